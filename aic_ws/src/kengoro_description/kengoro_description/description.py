@@ -1,0 +1,240 @@
+"""The robot description: joints, bodies, muscles and their routes, the actual robot's deviations, and
+the muscle-module spec, read from ``models/<name>.yaml``. Every other package reads the robot from here."""
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A hinge. ``axis`` is a unit vector in the frame of ``body``; ``range`` is (lower, upper) in rad."""
+
+    name: str
+    body: str
+    axis: np.ndarray
+    range: tuple
+    damping: float = 0.0
+    """Viscous joint friction (N m s/rad)."""
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A collision/visual shape of a body (capsule or sphere), in the body frame (m)."""
+
+    type: str
+    radius: float
+    fromto: tuple = None
+    pos: tuple = None
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid link. ``pos`` is its origin in the parent frame (m); its joints (hinges at that origin,
+    applied in order) connect it to the parent. ``mass`` in kg, ``com`` in m, ``inertia`` the principal
+    moments (kg m^2) about the centre of mass."""
+
+    name: str
+    parent: str
+    pos: np.ndarray
+    joints: tuple
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+    shapes: tuple
+
+
+@dataclass(frozen=True)
+class RoutePoint:
+    """A start, relay or end point of a wire: a position (m) in the frame of ``body``."""
+
+    body: str
+    pos: np.ndarray
+
+
+@dataclass(frozen=True)
+class Muscle:
+    """A muscle wire. ``joints`` are the joints it crosses (its polynomial's variables)."""
+
+    name: str
+    joints: tuple
+    route: tuple
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A cylinder of the actual robot's structure (bone plus cover) that wires cling around."""
+
+    name: str
+    body: str
+    pos: np.ndarray
+    axis: np.ndarray
+    radius: float
+    """Radius (m) at model_error_scale 1."""
+
+
+@dataclass(frozen=True)
+class Wrap:
+    """Muscle ``muscle`` passes over ``obstacle`` between route points ``segment`` and ``segment + 1``,
+    on the side of ``side`` (a point in the obstacle's body frame, m, outside the cylinder)."""
+
+    muscle: str
+    segment: int
+    obstacle: str
+    side: np.ndarray
+
+
+@dataclass(frozen=True)
+class ActualRobot:
+    """How the actual robot differs from the geometric model, at model_error_scale 1."""
+
+    obstacles: tuple
+    wraps: tuple
+    attachment_offset_std: float
+    """Standard deviation (m) of the per-axis offset of every route point."""
+    attachment_seed: int
+
+
+@dataclass(frozen=True)
+class ModuleSpec:
+    """The muscle module: motor, gear, pulley, wire, sensors. SI units; see models/*.yaml for values."""
+
+    gear_ratio: float
+    gear_efficiency: float
+    pulley_radius: float
+    torque_constant: float
+    rotor_inertia: float
+    motor_viscous_friction: float
+    max_current: float
+    winding_resistance: float
+    wire_axial_stiffness: float
+    wire_damping_ratio: float
+    load_cell_limit: float
+    load_cell_noise: float
+    encoder_resolution: float
+    ambient_temperature: float
+    thermal_resistance: float
+    thermal_time_constant: float
+
+    def tension_per_current(self) -> float:
+        """Wire tension (N) that one ampere of motor current holds statically, through gear and pulley."""
+        return self.torque_constant * self.gear_ratio * self.gear_efficiency / self.pulley_radius
+
+
+@dataclass(frozen=True)
+class RobotDescription:
+    name: str
+    bodies: tuple
+    joints: tuple
+    muscles: tuple
+    actual_robot: ActualRobot
+    module: ModuleSpec
+    calibration_posture: dict = field(default_factory=dict)
+
+    @property
+    def joint_names(self) -> list:
+        return [j.name for j in self.joints]
+
+    @property
+    def muscle_names(self) -> list:
+        return [m.name for m in self.muscles]
+
+    @property
+    def joint_lower(self) -> np.ndarray:
+        """Lower joint limits (rad), in joint order."""
+        return np.array([j.range[0] for j in self.joints])
+
+    @property
+    def joint_upper(self) -> np.ndarray:
+        """Upper joint limits (rad), in joint order."""
+        return np.array([j.range[1] for j in self.joints])
+
+    def joint_index(self) -> dict:
+        return {name: i for i, name in enumerate(self.joint_names)}
+
+    def muscle_index(self) -> dict:
+        return {name: i for i, name in enumerate(self.muscle_names)}
+
+    def calibration_vector(self) -> np.ndarray:
+        """Joint angles (rad) of the calibration posture, in joint order."""
+        return np.array([self.calibration_posture.get(name, 0.0) for name in self.joint_names])
+
+    def body(self, name: str) -> Body:
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise KeyError(name)
+
+
+def _vec(values) -> np.ndarray:
+    return np.asarray(values, dtype=float)
+
+
+def available_models() -> list:
+    """Names of the models shipped with this package."""
+    return sorted(p.name[:-5] for p in resources.files('kengoro_description').joinpath('models').iterdir()
+                  if p.name.endswith('.yaml'))
+
+
+def load_description(model: str) -> RobotDescription:
+    """Load a shipped model by name (``elbow``) or a description YAML file by path."""
+    if model.endswith('.yaml') or '/' in model:
+        text = Path(model).read_text()
+    else:
+        path = resources.files('kengoro_description').joinpath('models', f'{model}.yaml')
+        if not path.is_file():
+            raise ValueError(f'unknown model {model!r}; available: {", ".join(available_models())}')
+        text = path.read_text()
+    return parse_description(yaml.safe_load(text))
+
+
+def parse_description(data: dict) -> RobotDescription:
+    bodies, joints = [], []
+    for b in data['bodies']:
+        body_joints = []
+        for j in b.get('joints', []):
+            axis = _vec(j['axis'])
+            joint = Joint(name=j['name'], body=b['name'], axis=axis / np.linalg.norm(axis),
+                          range=(float(j['range'][0]), float(j['range'][1])),
+                          damping=float(j.get('damping', 0.0)))
+            body_joints.append(joint)
+            joints.append(joint)
+        shapes = tuple(Shape(type=s['type'], radius=float(s['radius']),
+                             fromto=tuple(s['fromto']) if 'fromto' in s else None,
+                             pos=tuple(s['pos']) if 'pos' in s else None) for s in b.get('shapes', []))
+        bodies.append(Body(name=b['name'], parent=b['parent'], pos=_vec(b['pos']), joints=tuple(body_joints),
+                           mass=float(b['mass']), com=_vec(b['com']), inertia=_vec(b['inertia']),
+                           shapes=shapes))
+    body_names = {b.name for b in bodies} | {'world'}
+    joint_names = {j.name for j in joints}
+    muscles = []
+    for m in data['muscles']:
+        route = tuple(RoutePoint(body=p['body'], pos=_vec(p['pos'])) for p in m['route'])
+        if len(route) < 2:
+            raise ValueError(f'muscle {m["name"]}: a route needs a start and an end point')
+        for p in route:
+            if p.body not in body_names:
+                raise ValueError(f'muscle {m["name"]}: unknown body {p.body!r}')
+        unknown = set(m['joints']) - joint_names
+        if unknown:
+            raise ValueError(f'muscle {m["name"]}: unknown joints {sorted(unknown)}')
+        muscles.append(Muscle(name=m['name'], joints=tuple(m['joints']), route=route))
+    a = data.get('actual_robot', {})
+    actual = ActualRobot(
+        obstacles=tuple(Obstacle(name=o['name'], body=o['body'], pos=_vec(o['pos']),
+                                 axis=_vec(o['axis']) / np.linalg.norm(o['axis']), radius=float(o['radius']))
+                        for o in a.get('obstacles', [])),
+        wraps=tuple(Wrap(muscle=w['muscle'], segment=int(w['segment']), obstacle=w['obstacle'],
+                         side=_vec(w['side'])) for w in a.get('wraps', [])),
+        attachment_offset_std=float(a.get('attachment_offset_std', 0.0)),
+        attachment_seed=int(a.get('attachment_seed', 0)))
+    module = ModuleSpec(**{k: float(v) for k, v in data['module'].items()})
+    for name in data.get('calibration_posture', {}):
+        if name not in joint_names:
+            raise ValueError(f'calibration posture names unknown joint {name!r}')
+    return RobotDescription(name=data['name'], bodies=tuple(bodies), joints=tuple(joints),
+                            muscles=tuple(muscles), actual_robot=actual, module=module,
+                            calibration_posture=dict(data.get('calibration_posture', {})))

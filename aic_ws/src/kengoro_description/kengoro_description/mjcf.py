@@ -1,0 +1,128 @@
+"""MJCF generators. Both variants come from the same description:
+
+- ``geometric``: every wire is a spatial tendon through the geometric model's route points, straight
+  segments only. MuJoCo's tendon length of this model equals GeometricModel.muscle_lengths (a test).
+- ``actual``: the simulated actual robot. Wires wrap around the structure (cylinder wrapping geoms with a
+  side site) where the model's straight line sinks into it, and every attachment point is moved by a seeded
+  offset of a few millimetres. ``model_error_scale`` scales both (0 gives the geometric routes).
+  The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
+
+Each muscle has a spatial tendon named after it and a ``general`` actuator of the same name acting on it
+with unit gain: the actuator's control is the tendon force, so a wire tension T (N) is applied as ctrl = -T.
+"""
+
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from .description import RobotDescription
+
+_CYLINDER_HALF_LENGTH = 0.05  # m; wrapping treats the cylinder as infinite, this is only for display
+
+
+def _fmt(values) -> str:
+    return ' '.join(f'{float(v):.9g}' for v in np.atleast_1d(values))
+
+
+def attachment_offsets(description: RobotDescription, model_error_scale: float) -> dict:
+    """Offset (m) of every route point of the actual robot: muscle name -> (n_points, 3) array."""
+    actual = description.actual_robot
+    rng = np.random.default_rng(actual.attachment_seed)
+    offsets = {}
+    for muscle in description.muscles:
+        draw = rng.normal(0.0, actual.attachment_offset_std, size=(len(muscle.route), 3))
+        offsets[muscle.name] = model_error_scale * draw
+    return offsets
+
+
+def build_mjcf(description: RobotDescription, variant: str = 'actual', model_error_scale: float = 1.0,
+               timestep: float = 0.0005) -> str:
+    """MJCF text of ``variant`` ('geometric' or 'actual'); ``timestep`` is the physics step (s)."""
+    if variant not in ('geometric', 'actual'):
+        raise ValueError(f'variant must be geometric or actual, not {variant!r}')
+    if model_error_scale < 0.0:
+        raise ValueError('model_error_scale must be >= 0')
+    actual = variant == 'actual' and model_error_scale > 0.0
+    offsets = attachment_offsets(description, model_error_scale) if actual else {}
+    obstacles = {o.name: o for o in description.actual_robot.obstacles} if actual else {}
+    wraps = {}
+    if actual:
+        for w in description.actual_robot.wraps:
+            wraps.setdefault((w.muscle, w.segment), []).append(w)
+
+    sites_by_body, geoms_by_body = {}, {}
+    for muscle in description.muscles:
+        for k, point in enumerate(muscle.route):
+            pos = point.pos + offsets[muscle.name][k] if actual else point.pos
+            sites_by_body.setdefault(point.body, []).append(
+                f'<site name={quoteattr(f"{muscle.name}_p{k}")} pos="{_fmt(pos)}" size="0.004"/>')
+    for obstacle in obstacles.values():
+        geoms_by_body.setdefault(obstacle.body, []).append(
+            f'<geom name={quoteattr(obstacle.name)} type="cylinder" pos="{_fmt(obstacle.pos)}" '
+            f'zaxis="{_fmt(obstacle.axis)}" size="{obstacle.radius * model_error_scale:.9g} '
+            f'{_CYLINDER_HALF_LENGTH}" contype="0" conaffinity="0" group="1" rgba="0.8 0.8 0.6 0.3"/>')
+    for (muscle_name, segment), muscle_wraps in wraps.items():
+        for w in muscle_wraps:
+            body = obstacles[w.obstacle].body
+            sites_by_body.setdefault(body, []).append(
+                f'<site name={quoteattr(f"{muscle_name}_s{segment}_{w.obstacle}")} pos="{_fmt(w.side)}" '
+                f'size="0.002" group="3"/>')
+
+    children = {}
+    for body in description.bodies:
+        children.setdefault(body.parent, []).append(body)
+
+    def body_xml(body, indent):
+        pad = ' ' * indent
+        lines = [f'{pad}<body name={quoteattr(body.name)} pos="{_fmt(body.pos)}">']
+        lines.append(f'{pad}  <inertial pos="{_fmt(body.com)}" mass="{body.mass:.9g}" '
+                     f'diaginertia="{_fmt(body.inertia)}"/>')
+        for joint in body.joints:
+            lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge" axis="{_fmt(joint.axis)}" '
+                         f'limited="true" range="{_fmt(joint.range)}" damping="{joint.damping:.9g}"/>')
+        for shape in body.shapes:
+            where = f'fromto="{_fmt(shape.fromto)}"' if shape.fromto else f'pos="{_fmt(shape.pos)}"'
+            lines.append(f'{pad}  <geom type="{shape.type}" {where} size="{shape.radius:.9g}" '
+                         f'contype="0" conaffinity="0" rgba="0.9 0.9 0.9 1"/>')
+        lines.extend(f'{pad}  {g}' for g in geoms_by_body.get(body.name, []))
+        lines.extend(f'{pad}  {s}' for s in sites_by_body.get(body.name, []))
+        for child in children.get(body.name, []):
+            lines.extend(body_xml(child, indent + 2))
+        lines.append(f'{pad}</body>')
+        return lines
+
+    world = []
+    world.extend(f'    {g}' for g in geoms_by_body.get('world', []))
+    world.extend(f'    {s}' for s in sites_by_body.get('world', []))
+    for body in children.get('world', []):
+        world.extend(body_xml(body, 4))
+
+    tendons, actuators = [], []
+    for muscle in description.muscles:
+        items = []
+        for k in range(len(muscle.route)):
+            items.append(f'<site site={quoteattr(f"{muscle.name}_p{k}")}/>')
+            for w in wraps.get((muscle.name, k), []):
+                items.append(f'<geom geom={quoteattr(w.obstacle)} '
+                             f'sidesite={quoteattr(f"{muscle.name}_s{k}_{w.obstacle}")}/>')
+        tendons.append(f'    <spatial name={quoteattr(muscle.name)} width="0.002">\n'
+                       + '\n'.join(f'      {i}' for i in items) + '\n    </spatial>')
+        actuators.append(f'    <general name={quoteattr(muscle.name)} tendon={quoteattr(muscle.name)} '
+                         f'gainprm="1" ctrllimited="false"/>')
+
+    label = f'{description.name}_{variant}' + (f'_error{model_error_scale:g}' if variant == 'actual' else '')
+    return '\n'.join([
+        f'<mujoco model={quoteattr(label)}>',
+        f'  <option timestep="{timestep:.9g}" integrator="implicitfast"/>',
+        '  <worldbody>',
+        *world,
+        '  </worldbody>',
+        '  <tendon>',
+        *tendons,
+        '  </tendon>',
+        '  <actuator>',
+        *actuators,
+        '  </actuator>',
+        '</mujoco>',
+        '',
+    ])
