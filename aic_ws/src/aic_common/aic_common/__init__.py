@@ -1,0 +1,1 @@
+"""Shared pieces of the AIC nodes. ``sync`` and ``validation`` import no rclpy."""

@@ -1,0 +1,55 @@
+"""Thin rclpy helpers shared by the nodes: parameter declaration with descriptors and ranges, throttled
+rejection logging, and the Jazzy spin/shutdown idiom."""
+
+import rclpy
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.executors import ExternalShutdownException
+
+
+def declare(node, name: str, default, description: str, lower=None, upper=None, read_only=False,
+            choices=None):
+    """Declare one parameter with a descriptor (range for numbers, allowed values in the description for
+    choices) and return its value. A value outside the range fails at start-up, as rclpy enforces it."""
+    descriptor = ParameterDescriptor(description=description, read_only=read_only)
+    if choices is not None:
+        descriptor.additional_constraints = 'one of: ' + ', '.join(map(str, choices))
+    if isinstance(default, bool):
+        pass
+    elif isinstance(default, int) and (lower is not None or upper is not None):
+        descriptor.integer_range = [IntegerRange(from_value=int(lower), to_value=int(upper), step=1)]
+    elif isinstance(default, float) and (lower is not None or upper is not None):
+        descriptor.floating_point_range = [FloatingPointRange(from_value=float(lower), to_value=float(upper),
+                                                              step=0.0)]
+    value = node.declare_parameter(name, default, descriptor).value
+    if choices is not None and value not in choices:
+        raise ValueError(f'parameter {name}={value!r} must be one of {choices}')
+    return value
+
+
+class RejectCounter:
+    """Counts refused inputs per topic and logs each reason at most once per ``period`` seconds."""
+
+    def __init__(self, node, period: float = 2.0):
+        self._node = node
+        self._period = period
+        self.counts = {}
+
+    def reject(self, topic: str, reason: str) -> None:
+        self.counts[topic] = self.counts.get(topic, 0) + 1
+        self._node.get_logger().error(f'rejected {topic}: {reason} ({self.counts[topic]} rejected so far)',
+                                      throttle_duration_sec=self._period)
+
+
+def spin_node(node_class, args=None) -> None:
+    """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom)."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = node_class()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()

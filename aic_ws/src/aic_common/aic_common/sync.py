@@ -1,0 +1,86 @@
+"""Pairing of a node's inputs by stamp, and the once-per-tick rule. No rclpy: stamps are integers (ns).
+
+In lockstep every message of tick k carries the stamp of the sim's state k. A node that needs a primary
+input (the one that triggers its update) and a secondary input (say /muscle_states) must use the pair of
+the same tick, whichever arrives first, or runs would depend on DDS delivery order. In real time it uses
+the newest secondary input it has, as a controller on a real robot does.
+"""
+
+from collections import OrderedDict
+
+
+def stamp_to_ns(stamp) -> int:
+    """builtin_interfaces/Time -> integer nanoseconds."""
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def ns_to_stamp(ns: int, stamp) -> None:
+    """Write integer nanoseconds into a builtin_interfaces/Time in place."""
+    stamp.sec, stamp.nanosec = divmod(int(ns), 1_000_000_000)
+
+
+class StampPairing:
+    """Pairs a primary input with the secondary input of the same stamp (``exact=True``, lockstep) or
+    with the newest secondary input (``exact=False``, real time).
+
+    ``push_primary`` and ``push_secondary`` return the pairs that became complete, as a list of
+    ``(stamp_ns, primary, secondary)``, oldest first.
+    """
+
+    def __init__(self, exact: bool, history: int = 64):
+        self.exact = exact
+        self.history = history
+        self._secondary = OrderedDict()
+        self._pending_primary = OrderedDict()
+        self._newest_secondary = None
+
+    def push_secondary(self, stamp_ns: int, message) -> list:
+        self._secondary[stamp_ns] = message
+        self._newest_secondary = message
+        while len(self._secondary) > self.history:
+            self._secondary.popitem(last=False)
+        if self.exact and stamp_ns in self._pending_primary:
+            primary = self._pending_primary.pop(stamp_ns)
+            return [(stamp_ns, primary, message)]
+        return []
+
+    def push_primary(self, stamp_ns: int, message) -> list:
+        if not self.exact:
+            if self._newest_secondary is None:
+                return []
+            return [(stamp_ns, message, self._newest_secondary)]
+        secondary = self._secondary.get(stamp_ns)
+        if secondary is not None:
+            return [(stamp_ns, message, secondary)]
+        self._pending_primary[stamp_ns] = message
+        while len(self._pending_primary) > self.history:
+            self._pending_primary.popitem(last=False)
+        return []
+
+    def newest_secondary(self):
+        return self._newest_secondary
+
+
+class TickGate:
+    """Once-per-tick rule. ``check(stamp_ns)`` returns:
+
+    - ``'new'`` for a stamp newer than any processed: process it;
+    - ``'repeat'`` for the stamp processed last: re-publish the cached output, do not process again (the
+      sim re-sends a tick while it waits at start-up; processing twice would change the result);
+    - ``'old'`` for an older stamp: drop it (out of order).
+    """
+
+    def __init__(self):
+        self.last_stamp_ns = None
+        self.cached_output = None
+
+    def check(self, stamp_ns: int) -> str:
+        if self.last_stamp_ns is None or stamp_ns > self.last_stamp_ns:
+            return 'new'
+        if stamp_ns == self.last_stamp_ns:
+            return 'repeat'
+        return 'old'
+
+    def done(self, stamp_ns: int, output) -> None:
+        self.last_stamp_ns = stamp_ns
+        self.cached_output = output
