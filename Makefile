@@ -1,0 +1,24 @@
+# The two entry points on a fresh machine: `make demo` and `make test`. Each sets everything up first.
+SHELL := /bin/bash
+EXP ?= elbow
+CONTROLLERS ?=
+RUN = source scripts/env.sh &&
+
+.PHONY: setup test demo experiment clean
+
+setup:
+	@scripts/setup_env.sh
+
+test: setup
+	@scripts/run_tests.sh
+
+demo: setup
+	@$(MAKE) --no-print-directory experiment EXP=elbow
+
+experiment: setup
+	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_experiment \
+	  --experiment config/experiments/$(EXP).yaml --output results/$(EXP) \
+	  $(if $(CONTROLLERS),--controllers $(CONTROLLERS))
+
+clean:
+	rm -rf aic_ws/build aic_ws/install aic_ws/log

@@ -1,0 +1,61 @@
+from aic_common.sync import StampPairing, TickGate, ns_to_stamp, stamp_to_ns
+from aic_common.validation import check_arrays, check_names, check_range
+
+
+class Stamp:
+    sec = 0
+    nanosec = 0
+
+
+def test_stamp_round_trip():
+    s = Stamp()
+    ns_to_stamp(12_345_678_901, s)
+    assert (s.sec, s.nanosec) == (12, 345_678_901)
+    assert stamp_to_ns(s) == 12_345_678_901
+
+
+def test_lockstep_pairs_by_equal_stamp_in_either_arrival_order():
+    pairing = StampPairing(exact=True)
+    assert pairing.push_primary(2, 'p2') == []          # its state has not arrived yet
+    assert pairing.push_secondary(1, 's1') == []
+    assert pairing.push_secondary(2, 's2') == [(2, 'p2', 's2')]
+    assert pairing.push_primary(1, 'p1') == [(1, 'p1', 's1')]
+
+
+def test_realtime_pairs_with_the_newest_secondary():
+    pairing = StampPairing(exact=False)
+    assert pairing.push_primary(5, 'p5') == []          # nothing to pair with yet
+    pairing.push_secondary(3, 's3')
+    pairing.push_secondary(4, 's4')
+    assert pairing.push_primary(6, 'p6') == [(6, 'p6', 's4')]
+
+
+def test_pairing_history_is_bounded():
+    pairing = StampPairing(exact=True, history=4)
+    for k in range(10):
+        pairing.push_secondary(k, k)
+    assert pairing.push_primary(2, 'old') == []
+    assert pairing.push_primary(9, 'new') == [(9, 'new', 9)]
+
+
+def test_tick_gate():
+    gate = TickGate()
+    assert gate.check(10) == 'new'
+    gate.done(10, 'out10')
+    assert gate.check(10) == 'repeat' and gate.cached_output == 'out10'
+    assert gate.check(9) == 'old'
+    assert gate.check(11) == 'new'
+
+
+def test_validation_messages():
+    assert check_names(['a', 'b'], ['a', 'b']) is None
+    assert 'duplicate' in check_names(['a', 'a'])
+    assert 'unknown' in check_names(['a', 'x'], ['a', 'b'])
+    assert 'order' in check_names(['b', 'a'], ['a', 'b'])
+    assert check_names(['b'], ['a', 'b'], allow_subset=True) is None
+    assert check_arrays(2, length=[1.0, 2.0]) is None
+    assert 'entries' in check_arrays(2, length=[1.0])
+    assert 'non-finite' in check_arrays(2, length=[1.0, float('nan')])
+    assert check_range(['j'], [0.5], [0.0], [1.0]) is None
+    assert 'outside' in check_range(['j'], [1.5], [0.0], [1.0])
+    assert 'outside' in check_range(['j'], [float('nan')], [0.0], [1.0])

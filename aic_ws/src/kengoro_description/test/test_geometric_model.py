@@ -1,0 +1,109 @@
+"""The geometric model against MuJoCo's own tendon lengths, and the actual robot's model error."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from kengoro_description import GeometricModel, build_mjcf, load_description
+from kengoro_description.mjcf import attachment_offsets
+
+
+@pytest.fixture(scope='module')
+def elbow():
+    return load_description('elbow')
+
+
+def mujoco_lengths(xml, postures):
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    lengths, moments = [], []
+    for q in postures:
+        data.qpos[:] = q
+        mujoco.mj_forward(model, data)
+        lengths.append(data.ten_length.copy())
+        moments.append(data.ten_J.reshape(model.ntendon, model.nv).copy())
+    return np.array(lengths), np.array(moments)
+
+
+def sweep(description, n=181):
+    lower, upper = description.joint_lower, description.joint_upper
+    return np.linspace(lower, upper, n)
+
+
+def test_geometric_model_equals_mujoco_tendons_of_the_geometric_mjcf(elbow):
+    gm = GeometricModel(elbow)
+    postures = sweep(elbow)
+    lengths, moments = mujoco_lengths(build_mjcf(elbow, 'geometric'), postures)
+    ours = np.array([gm.muscle_lengths(q) for q in postures])
+    jac = np.array([gm.muscle_jacobian(q) for q in postures])
+    assert np.max(np.abs(ours - lengths)) < 1e-9
+    assert np.max(np.abs(jac - moments)) < 1e-9
+
+
+def test_jacobian_is_the_derivative_of_the_lengths(elbow):
+    gm = GeometricModel(elbow)
+    q = np.array([-0.7])
+    h = 1e-6
+    numeric = (gm.muscle_lengths(q + h) - gm.muscle_lengths(q - h)) / (2 * h)
+    np.testing.assert_allclose(gm.muscle_jacobian(q)[:, 0], numeric, atol=1e-8)
+
+
+def test_flexion_shortens_the_flexors_and_lengthens_the_triceps(elbow):
+    gm = GeometricModel(elbow)
+    straight, flexed = gm.muscle_lengths([0.0]), gm.muscle_lengths([-np.pi / 2])
+    index = elbow.muscle_index()
+    assert flexed[index['triceps_brachii']] - straight[index['triceps_brachii']] > 0.04
+    assert straight[index['brachialis']] - flexed[index['brachialis']] > 0.04
+    assert straight[index['biceps_brachii']] - flexed[index['biceps_brachii']] > 0.04
+
+
+def test_zero_model_error_gives_the_geometric_robot(elbow):
+    postures = sweep(elbow, 37)
+    geometric, _ = mujoco_lengths(build_mjcf(elbow, 'geometric'), postures)
+    actual, _ = mujoco_lengths(build_mjcf(elbow, 'actual', model_error_scale=0.0), postures)
+    assert np.max(np.abs(actual - geometric)) < 1e-12
+
+
+def test_actual_robot_error_grows_with_flexion(elbow):
+    """Calibrated at 0 rad, the actual triceps (wrapping over the elbow cover) is longer than the model
+    by more the further the elbow flexes: the error the paper's elbow experiment shows."""
+    postures = np.radians([[0.0], [-30.0], [-60.0], [-90.0], [-120.0]])
+    geometric, _ = mujoco_lengths(build_mjcf(elbow, 'geometric'), postures)
+    actual, _ = mujoco_lengths(build_mjcf(elbow, 'actual'), postures)
+    error = (actual - actual[0]) - (geometric - geometric[0])
+    triceps = error[:, elbow.muscle_index()['triceps_brachii']]
+    assert np.all(np.diff(triceps[1:]) > 0)
+    assert triceps[3] > 0.004          # more than 4 mm at -90 deg
+    assert triceps[4] > 0.015          # more than 15 mm at -120 deg
+    assert np.max(np.abs(error)) < 0.05
+
+
+def test_attachment_offsets_are_seeded_and_scaled(elbow):
+    a = attachment_offsets(elbow, 1.0)
+    b = attachment_offsets(elbow, 1.0)
+    half = attachment_offsets(elbow, 0.5)
+    for name in elbow.muscle_names:
+        np.testing.assert_array_equal(a[name], b[name])
+        np.testing.assert_allclose(half[name], 0.5 * a[name])
+    spread = np.concatenate([a[n].ravel() for n in elbow.muscle_names])
+    assert 0.0005 < np.std(spread) < 0.01
+
+
+@pytest.mark.parametrize('variant', ['geometric', 'actual'])
+def test_no_muscle_length_jumps_over_the_joint_range(elbow, variant):
+    """A wrapping side flip shows as a jump in length; a sweep at 0.25 deg steps must be smooth."""
+    postures = sweep(elbow, 721)
+    lengths, _ = mujoco_lengths(build_mjcf(elbow, variant), postures)
+    step = np.abs(np.diff(lengths, axis=0))
+    # The largest moment arm is about 5 cm: 0.25 deg moves a wire by at most ~0.25 mm.
+    assert np.max(step) < 0.0004
+
+
+def test_description_rejects_unknown_joints():
+    from kengoro_description.description import parse_description
+    import yaml
+    from importlib import resources
+    data = yaml.safe_load(resources.files('kengoro_description').joinpath('models', 'elbow.yaml').read_text())
+    data['muscles'][0]['joints'] = ['wrist_roll']
+    with pytest.raises(ValueError, match='unknown joints'):
+        parse_description(data)

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Runs every test: the packages' own (aic_ws/src/*/test) and the cross-package ones (tests/).
+# Each run gets its own ROS domain, with discovery kept on this host, so parallel runs never cross-talk.
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$ROOT"
+# shellcheck disable=SC1091
+source scripts/env.sh
+export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-$(( 30 + $$ % 70 ))}
+export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+export MPLBACKEND=Agg
+echo "[test] ROS_DOMAIN_ID=$ROS_DOMAIN_ID" >&2
+exec python -m pytest -p no:cacheprovider --import-mode=importlib -q aic_ws/src/*/test tests "$@"
