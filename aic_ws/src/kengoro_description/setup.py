@@ -24,6 +24,7 @@ setup(
     entry_points={
         'console_scripts': [
             'generate_mjcf = kengoro_description.generate_mjcf:main',
+            'report_model_error = kengoro_description.model_error:main',
         ],
     },
 )
