@@ -1,0 +1,111 @@
+"""Motor current controller: target wire tension -> motor current, per muscle module. No rclpy.
+
+    i = i_ff + kp e + I + kv v,       i_ff = T_ref / tension_per_current,   e = T_ref - T_measured,
+    I(k) = I(k-1) + ki e dt                                              (anti-windup rules below),
+    i clamped to [-current_limit, current_limit].
+
+- Feed-forward: the current that holds T_ref statically through gear and pulley
+  (``ModuleSpec.tension_per_current()``, N/A = torque constant * gear ratio * gear efficiency / pulley
+  radius). Alone it already gives the right tension if the model of the module is right.
+- PI on the load cell tension (kp in A/N, ki in A/(N s)) corrects what the feed-forward gets wrong (gear
+  efficiency, friction) and stiffens the tension loop against motion of the joint side.
+- Velocity damping (kv in A/(m/s), v = muscle velocity, m/s, positive when the wire is paid out): the
+  reflected module inertia (rotor_inertia (gear/pulley_radius)^2, ~28 kg in wire coordinates) on the wire
+  spring (~8e4 N/m) is an 8.5 Hz mode with only the wire's own damping; kv adds damping to it. It opposes
+  the motor's motion: winding in (v < 0) lowers the current, being pulled out raises it. It acts on the
+  joint as a small extra viscosity (kv * tension_per_current, N s/m, per muscle).
+- Reference shaping: T_ref is the target tension through a first-order low-pass of time constant
+  ``target_time_constant`` (s). A step of the feed-forward would kick the underdamped mode and overshoot by
+  ~40 %; the shaped reference (15 ms) keeps the overshoot of a 20 N -> 200 N step near 1 % and still settles
+  within ~30 ms (see test_current_law.py's closed-loop simulation). 0 disables it.
+
+Anti-windup: (1) while the output is clamped at the current limit, the integral does not grow in the
+direction that pushes further into the limit; (2) while the load cell reads at (or above) its saturation
+limit, the integral does not grow upwards: a saturated reading says only "at least this much", so a
+positive error may be false.
+
+Time: dt is the difference of the stamps (sim time, s) of consecutive ticks. The first tick (and any tick
+with dt <= 0) has no integration; the reference filter starts at the first target (no transient).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+DEFAULT_KP = 0.03
+"""A/N: the tension loop gain kp * tension_per_current is ~3 (dimensionless)."""
+DEFAULT_KI = 0.1
+"""A/(N s): integral time kp/ki = 0.3 s, slow next to the 30 ms tension response; it only removes the
+feed-forward's model error."""
+DEFAULT_KV = 3.0
+"""A/(m/s): ~300 N s/m of damping in wire coordinates (~0.1 N m s/rad at a 2 cm moment arm)."""
+DEFAULT_TARGET_TIME_CONSTANT = 0.015
+"""s: time constant of the reference shaping."""
+
+
+@dataclass
+class CurrentGains:
+    """Gains of the current law. Units: kp A/N, ki A/(N s), kv A/(m/s), target_time_constant s,
+    current_limit A, tension_per_current N/A, load_cell_limit N."""
+
+    tension_per_current: float
+    current_limit: float
+    load_cell_limit: float
+    kp: float = DEFAULT_KP
+    ki: float = DEFAULT_KI
+    kv: float = DEFAULT_KV
+    target_time_constant: float = DEFAULT_TARGET_TIME_CONSTANT
+
+
+def feedforward_current(target_tension, tension_per_current: float) -> np.ndarray:
+    """Static current (A) that holds the target tension (N) through gear and pulley."""
+    return np.asarray(target_tension, dtype=float) / tension_per_current
+
+
+class CurrentController:
+    """PI + feed-forward tension controller of ``n`` muscle modules (vectorised over muscles)."""
+
+    def __init__(self, n: int, gains: CurrentGains):
+        self.n = n
+        self.gains = gains
+        self.integral = np.zeros(n)
+        """Integral term (A) per muscle."""
+        self.reference = None
+        """Shaped target tension (N) per muscle; None before the first tick."""
+        self.last_time = None
+        """Time (s) of the last tick."""
+
+    def reset(self) -> None:
+        self.integral = np.zeros(self.n)
+        self.reference = None
+        self.last_time = None
+
+    def update(self, time: float, target_tension, measured_tension, velocity=None) -> np.ndarray:
+        """One tick at ``time`` (s, sim time). target_tension, measured_tension in N, velocity (m/s, muscle
+        length rate) or None for no damping. Returns the current command (A) per muscle."""
+        g = self.gains
+        target = np.asarray(target_tension, dtype=float)
+        measured = np.asarray(measured_tension, dtype=float)
+        dt = None if self.last_time is None else time - self.last_time
+        if dt is not None and dt <= 0.0:
+            dt = None
+        if self.reference is None or g.target_time_constant <= 0.0:
+            self.reference = target.copy()
+        elif dt is not None:
+            # Exact discretisation of the first-order low-pass for this dt.
+            alpha = 1.0 - np.exp(-dt / g.target_time_constant)
+            self.reference = self.reference + alpha * (target - self.reference)
+        error = self.reference - measured
+        proportional = feedforward_current(self.reference, g.tension_per_current) + g.kp * error
+        if velocity is not None:
+            proportional = proportional + g.kv * np.asarray(velocity, dtype=float)
+        if dt is not None and g.ki > 0.0:
+            step = g.ki * error * dt
+            unclamped = proportional + self.integral + step
+            into_upper = (unclamped >= g.current_limit) & (step > 0.0)
+            into_lower = (unclamped <= -g.current_limit) & (step < 0.0)
+            saturated_cell = (measured >= g.load_cell_limit) & (step > 0.0)
+            hold = into_upper | into_lower | saturated_cell
+            self.integral = np.where(hold, self.integral, self.integral + step)
+        self.last_time = time
+        return np.clip(proportional + self.integral, -g.current_limit, g.current_limit)

@@ -1,0 +1,109 @@
+"""Node motor_current_controller: /muscle_tension_targets (+ /muscle_states of the same stamp) ->
+/muscle_commands, by the current law (current_law.py). The command's stamp is the stamp of the
+/muscle_states tick it answers: in lockstep the sim waits for exactly that stamp."""
+
+import numpy as np
+from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.qos import CONTROL_QOS
+from aic_common.sync import StampPairing, TickGate, stamp_to_ns
+from aic_common.validation import check_arrays, check_names
+from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
+from kengoro_description import load_description
+from rclpy.node import Node
+
+from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_TARGET_TIME_CONSTANT, CurrentController,
+                          CurrentGains)
+from .muscle_stiffness_controller import validate_states
+
+
+def validate_targets(msg, muscle_names) -> str:
+    error = check_names(msg.name, muscle_names)
+    if error:
+        return error
+    error = check_arrays(len(muscle_names), tension=msg.tension)
+    if error:
+        return error
+    if np.any(np.asarray(msg.tension, dtype=float) < 0.0):
+        return 'negative target tension (a wire can only pull)'
+    return None
+
+
+class MotorCurrentController(Node):
+
+    def __init__(self):
+        super().__init__('motor_current_controller')
+        model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
+                        read_only=True)
+        self.description = load_description(model)
+        self.muscle_names = self.description.muscle_names
+        spec = self.description.module
+        kp = declare(self, 'kp', DEFAULT_KP, 'Proportional gain on the tension error (A/N).', 0.0, 1.0,
+                     read_only=True)
+        ki = declare(self, 'ki', DEFAULT_KI, 'Integral gain on the tension error (A/(N s)).', 0.0, 10.0,
+                     read_only=True)
+        kv = declare(self, 'kv', DEFAULT_KV,
+                     'Damping gain on the muscle velocity (A/(m/s)); positive velocity = wire paid out.',
+                     0.0, 100.0, read_only=True)
+        tau = declare(self, 'target_time_constant', DEFAULT_TARGET_TIME_CONSTANT,
+                      'Time constant (s) of the low-pass shaping of the target tension; 0 disables it.',
+                      0.0, 1.0, read_only=True)
+        current_limit = declare(self, 'current_limit', spec.max_current,
+                                'Current command limit (A), at most the driver limit.', 0.0, spec.max_current,
+                                read_only=True)
+        self.lockstep = declare(self, 'lockstep', True,
+                                'Pair /muscle_tension_targets with /muscle_states of the same stamp.',
+                                read_only=True)
+        self.controller = CurrentController(len(self.muscle_names), CurrentGains(
+            tension_per_current=spec.tension_per_current(), current_limit=current_limit,
+            load_cell_limit=spec.load_cell_limit, kp=kp, ki=ki, kv=kv, target_time_constant=tau))
+        self.pairing = StampPairing(exact=self.lockstep)
+        self.gate = TickGate()
+        self.rejects = RejectCounter(self)
+        self.publisher = self.create_publisher(MuscleCommand, '/muscle_commands', CONTROL_QOS)
+        self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets, CONTROL_QOS)
+        self.create_subscription(MuscleState, '/muscle_states', self.on_states, CONTROL_QOS)
+        self.get_logger().info(f'current control of {len(self.muscle_names)} muscles of {model!r}: kp {kp} A/N, '
+                               f'ki {ki} A/(N s), kv {kv} A/(m/s), limit {current_limit} A')
+
+    def on_targets(self, msg):
+        error = validate_targets(msg, self.muscle_names)
+        if error:
+            self.rejects.reject('/muscle_tension_targets', error)
+            return
+        for pair in self.pairing.push_primary(stamp_to_ns(msg.header.stamp), msg):
+            self.update(*pair)
+
+    def on_states(self, msg):
+        error = validate_states(msg, self.muscle_names)
+        if error:
+            self.rejects.reject('/muscle_states', error)
+            return
+        for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
+            self.update(*pair)
+
+    def update(self, stamp_ns, targets_msg, states_msg):
+        state = self.gate.check(stamp_ns)
+        if state == 'repeat':
+            if self.gate.cached_output is not None:
+                self.publisher.publish(self.gate.cached_output)
+            return
+        if state == 'old':
+            return
+        states_ns = stamp_to_ns(states_msg.header.stamp)
+        currents = self.controller.update(states_ns * 1e-9, targets_msg.tension, states_msg.tension,
+                                          states_msg.velocity)
+        out = MuscleCommand()
+        out.header.stamp = states_msg.header.stamp
+        out.header.frame_id = states_msg.header.frame_id
+        out.name = list(self.muscle_names)
+        out.current = [float(c) for c in currents]
+        self.publisher.publish(out)
+        self.gate.done(stamp_ns, out)
+
+
+def main(args=None):
+    spin_node(MotorCurrentController, args)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,139 @@
+"""Node muscle_stiffness_controller: /muscle_stiffness (+ /muscle_states of the same stamp) ->
+/muscle_tension_targets, by the MSC law (stiffness_law.py).
+
+Staleness (real time only, lockstep false): a stiffness whose stamp is older than ``stiffness_timeout`` (s of
+sim time) relative to the /muscle_states it is paired with, or the newest stiffness when a new /muscle_states
+arrives, means the antagonist inhibition controller has stopped answering: every muscle is then commanded
+T_bias (all inhibited, the wire stays taut, the arm goes limp) with the states' stamp, and a throttled warning
+is logged. In lockstep this cannot happen (the sim waits for every tick), and the node never answers a tick
+without its stiffness, or the sim would advance without the controller.
+"""
+
+import numpy as np
+from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.qos import CONTROL_QOS
+from aic_common.sync import StampPairing, TickGate, stamp_to_ns
+from aic_common.validation import check_arrays, check_names
+from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
+from kengoro_description import load_description
+from rclpy.node import Node
+
+from .stiffness_law import DEFAULT_TENSION_BIAS, DEFAULT_TENSION_LIMIT, bias_tensions, target_tensions
+
+
+def validate_stiffness(msg, muscle_names) -> str:
+    error = check_names(msg.name, muscle_names)
+    if error:
+        return error
+    error = check_arrays(len(muscle_names), stiffness=msg.stiffness, target_length=msg.target_length, s=msg.s)
+    if error:
+        return error
+    if np.any(np.asarray(msg.stiffness, dtype=float) < 0.0):
+        return 'negative stiffness'
+    return None
+
+
+def validate_states(msg, muscle_names) -> str:
+    error = check_names(msg.name, muscle_names)
+    if error:
+        return error
+    return check_arrays(len(muscle_names), length=msg.length, velocity=msg.velocity, tension=msg.tension,
+                        temperature=msg.temperature, current=msg.current)
+
+
+class MuscleStiffnessController(Node):
+
+    def __init__(self):
+        super().__init__('muscle_stiffness_controller')
+        model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
+                        read_only=True)
+        self.description = load_description(model)
+        self.muscle_names = self.description.muscle_names
+        load_cell_limit = self.description.module.load_cell_limit
+        self.tension_limit = declare(
+            self, 'tension_limit', DEFAULT_TENSION_LIMIT,
+            'Upper limit of the target tension (N); below the load cell saturation.', 0.0, load_cell_limit)
+        self.tension_bias = declare(self, 'tension_bias', DEFAULT_TENSION_BIAS,
+                                    'T_bias (N): tension every muscle keeps so its wire never goes slack.',
+                                    0.0, self.tension_limit)
+        self.stiffness_timeout = declare(
+            self, 'stiffness_timeout', 0.1,
+            'Age (s, sim time) of the newest /muscle_stiffness relative to /muscle_states beyond which every '
+            'muscle gets T_bias (real time only).', 0.0, 10.0)
+        self.lockstep = declare(self, 'lockstep', True,
+                                'Pair /muscle_stiffness with /muscle_states of the same stamp.', read_only=True)
+        self.pairing = StampPairing(exact=self.lockstep)
+        self.gate = TickGate()
+        self.rejects = RejectCounter(self)
+        self.newest_stiffness_ns = None
+        self.stale_ticks = 0
+        self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
+        self.create_subscription(MuscleStiffness, '/muscle_stiffness', self.on_stiffness, CONTROL_QOS)
+        self.create_subscription(MuscleState, '/muscle_states', self.on_states, CONTROL_QOS)
+        self.get_logger().info(f'MSC for {len(self.muscle_names)} muscles of {model!r}, '
+                               f'T_bias {self.tension_bias:.4g} N, limit {self.tension_limit:.4g} N')
+
+    def on_stiffness(self, msg):
+        error = validate_stiffness(msg, self.muscle_names)
+        if error:
+            self.rejects.reject('/muscle_stiffness', error)
+            return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        if self.newest_stiffness_ns is None or stamp_ns > self.newest_stiffness_ns:
+            self.newest_stiffness_ns = stamp_ns
+        for pair in self.pairing.push_primary(stamp_ns, msg):
+            self.update(*pair)
+
+    def on_states(self, msg):
+        error = validate_states(msg, self.muscle_names)
+        if error:
+            self.rejects.reject('/muscle_states', error)
+            return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        for pair in self.pairing.push_secondary(stamp_ns, msg):
+            self.update(*pair)
+        if not self.lockstep and self.is_stale(self.newest_stiffness_ns, stamp_ns):
+            # Watchdog: the controller has gone quiet; answer this tick with T_bias.
+            self.update(stamp_ns, None, msg)
+
+    def is_stale(self, stiffness_ns, states_ns) -> bool:
+        if stiffness_ns is None:
+            return True
+        return (states_ns - stiffness_ns) * 1e-9 > self.stiffness_timeout
+
+    def update(self, stamp_ns, stiffness_msg, states_msg):
+        """One tick. ``stamp_ns`` is the tick's stamp; the output stamp is the stamp of the input it answers
+        (the stiffness, or the states message when falling back to T_bias)."""
+        answer_msg = stiffness_msg if stiffness_msg is not None else states_msg
+        state = self.gate.check(stamp_ns)
+        if state == 'repeat':
+            if self.gate.cached_output is not None:
+                self.publisher.publish(self.gate.cached_output)
+            return
+        if state == 'old':
+            return
+        states_ns = stamp_to_ns(states_msg.header.stamp)
+        if stiffness_msg is None or (not self.lockstep and self.is_stale(stamp_ns, states_ns)):
+            self.stale_ticks += 1
+            self.get_logger().warn(
+                f'/muscle_stiffness missing or older than {self.stiffness_timeout} s: commanding T_bias '
+                f'to every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
+            tensions = bias_tensions(len(self.muscle_names), self.tension_bias, self.tension_limit)
+        else:
+            tensions = target_tensions(states_msg.length, stiffness_msg.target_length, stiffness_msg.stiffness,
+                                       self.tension_bias, self.tension_limit)
+        out = MuscleTension()
+        out.header.stamp = answer_msg.header.stamp
+        out.header.frame_id = answer_msg.header.frame_id
+        out.name = list(self.muscle_names)
+        out.tension = [float(t) for t in tensions]
+        self.publisher.publish(out)
+        self.gate.done(stamp_ns, out)
+
+
+def main(args=None):
+    spin_node(MuscleStiffnessController, args)
+
+
+if __name__ == '__main__':
+    main()
