@@ -113,6 +113,7 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
     label = f'{description.name}_{variant}' + (f'_error{model_error_scale:g}' if variant == 'actual' else '')
     return '\n'.join([
         f'<mujoco model={quoteattr(label)}>',
+        '  <compiler angle="radian"/>',
         f'  <option timestep="{timestep:.9g}" integrator="implicitfast"/>',
         '  <worldbody>',
         *world,

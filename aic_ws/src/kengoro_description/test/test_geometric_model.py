@@ -107,3 +107,10 @@ def test_description_rejects_unknown_joints():
     data['muscles'][0]['joints'] = ['wrist_roll']
     with pytest.raises(ValueError, match='unknown joints'):
         parse_description(data)
+
+
+@pytest.mark.parametrize('variant', ['geometric', 'actual'])
+def test_mjcf_joint_ranges_are_the_description_ranges_in_rad(elbow, variant):
+    model = mujoco.MjModel.from_xml_string(build_mjcf(elbow, variant))
+    for joint in elbow.joints:
+        np.testing.assert_allclose(model.jnt_range[model.joint(joint.name).id], joint.range, atol=1e-9)

@@ -1,0 +1,186 @@
+"""Node ``muscle_driver_sim``: the simulated robot standing in for the muscle-module drivers.
+
+Publishes every tick ``/muscle_states`` (aic_interfaces/MuscleState, header.stamp = sim time),
+``/ground_truth/joint_states`` (sensor_msgs/JointState, position and velocity; for evaluation only, no
+controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_interfaces/MuscleCommand).
+
+- ``mode: lockstep``: publish tick 0, then advance one control period with the command's currents only
+  when a valid command whose stamp equals the current tick's arrives, and publish the next tick. While it
+  waits, the current tick is re-published every ``lockstep_resend_period`` s of wall time (DDS discovery at
+  start-up; the other nodes answer a repeated stamp from their cache). A command with any other stamp is
+  ignored.
+- ``mode: realtime``: a wall-clock timer at ``control_rate`` steps with the newest valid command; until the
+  first one arrives the modules' firmware holds ``initial_tension`` (safe hold).
+- ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
+"""
+
+import time
+
+import numpy as np
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.qos import CONTROL_QOS
+from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.validation import check_arrays, check_names, check_range
+from aic_interfaces.msg import MuscleCommand, MuscleState
+from kengoro_description import load_description
+
+from .simulation import KGF, MuscleRobotSim
+
+COMMAND_TOPIC = '/muscle_commands'
+
+
+class MuscleDriverSimNode(Node):
+
+    def __init__(self):
+        super().__init__('muscle_driver_sim')
+        robot_model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
+                              read_only=True)
+        self.mode = declare(self, 'mode', 'realtime', 'lockstep: advance one tick per answered command; '
+                            'realtime: step on the wall clock with the newest command.', read_only=True,
+                            choices=('lockstep', 'realtime'))
+        self.control_rate = declare(self, 'control_rate', 500.0, 'Control tick rate (Hz).', 1.0, 10000.0,
+                                    read_only=True)
+        physics_timestep = declare(self, 'physics_timestep', 0.0005, 'Physics substep (s).', 1e-5, 0.01,
+                                   read_only=True)
+        model_error_scale = declare(self, 'model_error_scale', 1.0, 'Scale of the actual robot\'s deviation '
+                                    'from the geometric model (0 = identical).', 0.0, 10.0, read_only=True)
+        initial_tension = declare(self, 'initial_tension', 2.0 * KGF, 'Pre-tension at calibration and the '
+                                  'safe-hold tension (N).', 0.0, 539.3, read_only=True)
+        sensor_seed = declare(self, 'sensor_seed', 0, 'Seed of the load-cell noise.', 0, 2**31 - 1,
+                              read_only=True)
+        self.resend_period = declare(self, 'lockstep_resend_period', 0.5, 'Wall time (s) after which '
+                                     'lockstep re-publishes the tick it waits on.', 0.01, 60.0, read_only=True)
+        autostart = declare(self, 'autostart', True, 'Start at once; otherwise wait for ~/start.',
+                            read_only=True)
+
+        self.control_period = 1.0 / self.control_rate
+        substeps = self.control_period / physics_timestep
+        if abs(substeps - round(substeps)) > 1e-6 or round(substeps) < 1:
+            raise ValueError(f'1/control_rate = {self.control_period} s is not a whole number of '
+                             f'physics_timestep = {physics_timestep} s')
+        self.description = load_description(robot_model)
+        self.muscle_names = list(self.description.muscle_names)
+        self.max_current = self.description.module.max_current
+        n = len(self.muscle_names)
+        self._lower = [-self.max_current] * n
+        self._upper = [self.max_current] * n
+        self.sim = MuscleRobotSim(self.description, model_error_scale=model_error_scale,
+                                  timestep=physics_timestep, initial_tension=initial_tension,
+                                  sensor_seed=sensor_seed)
+
+        # Messages are built once; each tick only writes stamps and numbers into them.
+        self._state_msg = MuscleState()
+        self._state_msg.header.frame_id = ''
+        self._state_msg.name = list(self.muscle_names)
+        self._joint_msg = JointState()
+        self._joint_msg.name = list(self.description.joint_names)
+        self._clock_msg = Clock()
+
+        self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
+        self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
+        self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
+        self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command, CONTROL_QOS)
+        self.create_service(Trigger, '~/start', self._on_start)
+        self.rejects = RejectCounter(self)
+        self.ignored_stamps = 0
+        """Valid commands whose stamp answered no pending tick (lockstep)."""
+        self.ticks_published = 0
+        self.started = False
+        self._newest_currents = None
+        self._last_publish_wall = 0.0
+        self._timer = None
+        if autostart:
+            self.start()
+        else:
+            self.get_logger().info('waiting for ~/start')
+
+    # --- start ----------------------------------------------------------------------------------------------
+    def _on_start(self, request, response):
+        if self.started:
+            response.success, response.message = False, 'already started'
+        else:
+            self.start()
+            response.success, response.message = True, f'started in {self.mode} mode'
+        return response
+
+    def start(self) -> None:
+        self.started = True
+        if self.mode == 'lockstep':
+            self._publish_tick()
+            self._timer = self.create_timer(min(self.resend_period, 0.1), self._on_resend_timer)
+        else:
+            self._timer = self.create_timer(self.control_period, self._on_control_timer)
+        self.get_logger().info(f'started: {self.mode}, {self.control_rate:g} Hz, '
+                               f'{self.sim.substeps_for(self.control_period)} substeps per tick')
+
+    # --- inputs ---------------------------------------------------------------------------------------------
+    def _validate(self, msg) -> str:
+        error = check_names(msg.name, self.muscle_names)
+        if error is None:
+            error = check_arrays(len(self.muscle_names), current=msg.current)
+        if error is None:
+            error = check_range(self.muscle_names, msg.current, self._lower, self._upper, 'current')
+        return error
+
+    def _on_command(self, msg: MuscleCommand) -> None:
+        error = self._validate(msg)
+        if error is not None:
+            self.rejects.reject(COMMAND_TOPIC, error)
+            return
+        if self.mode == 'realtime':
+            self._newest_currents = np.asarray(msg.current, dtype=float)
+            return
+        if not self.started or stamp_to_ns(msg.header.stamp) != self.sim.time_ns:
+            # A re-sent answer to a tick already advanced past, or one from another run: not ours to answer.
+            self.ignored_stamps += 1
+            self.get_logger().debug(f'ignored a command with stamp {stamp_to_ns(msg.header.stamp)} ns '
+                                    f'(waiting on {self.sim.time_ns} ns)', throttle_duration_sec=2.0)
+            return
+        self._advance(np.asarray(msg.current, dtype=float))
+
+    # --- update ---------------------------------------------------------------------------------------------
+    def _on_control_timer(self) -> None:
+        self._advance(self._newest_currents)
+
+    def _on_resend_timer(self) -> None:
+        if time.monotonic() - self._last_publish_wall >= self.resend_period:
+            self._publish_tick()
+
+    def _advance(self, currents) -> None:
+        """Step one control period (``currents`` in A, or None for safe hold) and publish the new tick."""
+        self.sim.step(currents, self.control_period)
+        self._publish_tick()
+
+    def _publish_tick(self) -> None:
+        sim = self.sim
+        stamp_ns = sim.time_ns
+        state = self._state_msg
+        ns_to_stamp(stamp_ns, state.header.stamp)
+        state.length = sim.muscle_length
+        state.velocity = sim.muscle_velocity
+        state.tension = sim.muscle_tension
+        state.temperature = sim.muscle_temperature
+        state.current = sim.muscle_current
+        joints = self._joint_msg
+        ns_to_stamp(stamp_ns, joints.header.stamp)
+        joints.position = sim.joint_positions
+        joints.velocity = sim.joint_velocities
+        ns_to_stamp(stamp_ns, self._clock_msg.clock)
+        self.clock_pub.publish(self._clock_msg)
+        self.state_pub.publish(state)
+        self.joint_pub.publish(joints)
+        self.ticks_published += 1
+        self._last_publish_wall = time.monotonic()
+
+
+def main(args=None):
+    spin_node(MuscleDriverSimNode, args)
+
+
+if __name__ == '__main__':
+    main()
