@@ -1,0 +1,187 @@
+"""Node antagonist_inhibition: the AIC decision per tick.
+
+Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (secondary, paired by stamp
+in lockstep; its lengths are MAIC's l), /target_posture (latched commands). Output: /muscle_stiffness
+(K, target length, s per muscle) with the stamp of the tick.
+
+Each valid target is sent (asynchronously; callbacks never block) to /geometric_model/get_muscle_targets
+for the target muscle lengths of the exact geometric model. Determinism rule: a tick whose stamp is >= the
+(non-zero) stamp of a received target whose answer is not in yet is buffered, and buffered ticks are
+processed in stamp order once the answer arrives. Zero-stamped targets apply from the first tick after their
+answer. Before the first target K = 0 (every muscle at T_bias), s = 0, and target_length is the geometric
+model's length at the calibration posture.
+"""
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.sync import StampPairing, TickGate, stamp_to_ns
+from aic_common.validation import check_arrays, check_names
+from aic_interfaces.msg import MuscleState, MuscleStiffness
+from aic_interfaces.srv import GetMuscleTargets
+from kengoro_description import GeometricModel, load_description
+from kengoro_description.muscle_polynomial import load_or_fit
+
+from .inhibition import MODES, AntagonistInhibition
+from .targets import TargetSchedule
+
+SERVICE = '/geometric_model/get_muscle_targets'
+
+
+class AntagonistInhibitionNode(Node):
+
+    def __init__(self):
+        super().__init__('antagonist_inhibition')
+        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
+                        read_only=True)
+        polynomial_file = declare(self, 'polynomial_file', '',
+                                  "muscle polynomial YAML; '' = fit from the geometric model at start-up",
+                                  read_only=True)
+        mode = declare(self, 'mode', 'jaic', 'jaic: joint-based AIC, maic: muscle-based AIC, '
+                       'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
+        stiffness = declare(self, 'stiffness', 9806.65,
+                            "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
+                            "paper's k = 10", 0.0, 1e7, read_only=True)
+        threshold = declare(self, 'threshold', 0.0, 'antagonist threshold C: K = k if s < C (unit of s: m/rad '
+                            'for jaic/msc, m for maic)', -1.0, 1.0, read_only=True)
+        ramp_time = declare(self, 'ramp_time', 1.0, 'time t_k (s) of the linear K ramp 0 -> k and k -> 0',
+                            0.0, 60.0, read_only=True)
+        deadband = declare(self, 'deadband', 0.01, 'JAIC: below this |theta_target - theta| (rad) the '
+                           'previous decision is kept', 0.0, 1.0, read_only=True)
+        lockstep = declare(self, 'lockstep', True, 'pair /muscle_states by equal stamp (lockstep) instead of '
+                           'the newest', read_only=True)
+
+        self.description = load_description(model)
+        self.joint_names = self.description.joint_names
+        self.muscle_names = self.description.muscle_names
+        self.polynomial = load_or_fit(self.description, polynomial_file)
+        self.calibration_lengths = GeometricModel(self.description).muscle_lengths(
+            self.description.calibration_vector())
+        self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
+                                               deadband)
+        self.schedule = TargetSchedule(self.description)
+        self.pairing = StampPairing(exact=lockstep)
+        self.gate = TickGate()
+        self.rejects = RejectCounter(self)
+        self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
+        self.unsent = []  # targets whose request waits for the service to appear
+
+        self.client = self.create_client(GetMuscleTargets, SERVICE)
+        self.publisher = self.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
+        self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
+        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate, CONTROL_QOS)
+        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states, CONTROL_QOS)
+        # Wall-clock retry of requests sent before the server was up: only latency, never results, depends on it.
+        self.create_timer(0.2, self.send_unsent)
+        self.get_logger().info(f'antagonist_inhibition ({mode}) for {model}: k={stiffness} N/m, C={threshold}, '
+                               f't_k={ramp_time} s, lockstep={lockstep}')
+
+    # --- callbacks: validate and store ------------------------------------------------------------
+    def on_target(self, msg: JointState) -> None:
+        target, error = self.schedule.receive(msg.name, msg.position, stamp_to_ns(msg.header.stamp),
+                                              ready=False)
+        if error:
+            self.rejects.reject('/target_posture', error)
+            return
+        self.unsent.append(target)
+        self.send_unsent()
+
+    def send_unsent(self) -> None:
+        if not self.unsent or not self.client.service_is_ready():
+            return
+        for target in self.unsent:
+            request = GetMuscleTargets.Request()
+            request.joint_name = list(self.joint_names)
+            request.joint_position = target.posture.tolist()
+            future = self.client.call_async(request)
+            future.add_done_callback(lambda f, t=target: self.on_answer(t, f))
+        self.unsent = []
+
+    def on_answer(self, target, future) -> None:
+        response = future.result()
+        error = None
+        if response is None:
+            error = 'no answer'
+        elif not response.success:
+            error = response.message
+        elif list(response.muscle_name) != self.muscle_names or len(response.target_length) != len(
+                self.muscle_names) or not np.all(np.isfinite(response.target_length)):
+            error = 'answer does not match the description'
+        if error:
+            self.schedule.drop(target)
+            self.rejects.reject('/target_posture', f'{SERVICE} refused target {target.posture}: {error}')
+        else:
+            target.data = np.asarray(response.target_length, dtype=float)
+            target.ready = True
+        self.process_ticks()
+
+    def on_estimate(self, msg: JointState) -> None:
+        error = (check_names(msg.name, self.joint_names)
+                 or check_arrays(len(self.joint_names), position=msg.position))
+        if error:
+            self.rejects.reject('/estimated_joint_states', error)
+            return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        state = self.gate.check(stamp_ns)
+        if state == 'repeat':
+            self.publisher.publish(self.gate.cached_output)
+            return
+        if state == 'old':
+            return
+        self.queue(self.pairing.push_primary(stamp_ns, msg))
+
+    def on_muscle_states(self, msg: MuscleState) -> None:
+        error = (check_names(msg.name, self.muscle_names)
+                 or check_arrays(len(self.muscle_names), length=msg.length))
+        if error:
+            self.rejects.reject('/muscle_states', error)
+            return
+        self.queue(self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg))
+
+    def queue(self, pairs) -> None:
+        for stamp_ns, estimate, muscle_states in pairs:
+            self.ticks.setdefault(stamp_ns, (estimate, muscle_states))
+        self.process_ticks()
+
+    # --- update step ------------------------------------------------------------------------------
+    def process_ticks(self) -> None:
+        """Process paired ticks in stamp order; stop at one a pending target answer blocks."""
+        for stamp_ns in sorted(self.ticks):
+            if self.gate.check(stamp_ns) != 'new':
+                del self.ticks[stamp_ns]
+                continue
+            if self.schedule.blocks(stamp_ns):
+                return
+            estimate, muscle_states = self.ticks.pop(stamp_ns)
+            self.update(stamp_ns, estimate, muscle_states)
+
+    def update(self, stamp_ns, estimate, muscle_states) -> None:
+        dt = 0.0 if self.gate.last_stamp_ns is None else (stamp_ns - self.gate.last_stamp_ns) * 1e-9
+        target = self.schedule.activate(stamp_ns)
+        if target is None:
+            stiffness, s = self.inhibition.no_target()
+            target_lengths = self.calibration_lengths
+        else:
+            theta = np.asarray(estimate.position, dtype=float)
+            stiffness, s = self.inhibition.update(dt, self.polynomial.jacobian(theta), theta, target.posture,
+                                                  np.asarray(muscle_states.length, dtype=float), target.data)
+            target_lengths = target.data
+        out = MuscleStiffness()
+        out.header.stamp = estimate.header.stamp
+        out.name = list(self.muscle_names)
+        out.stiffness = np.asarray(stiffness, dtype=float).tolist()
+        out.target_length = np.asarray(target_lengths, dtype=float).tolist()
+        out.s = np.asarray(s, dtype=float).tolist()
+        self.gate.done(stamp_ns, out)
+        self.publisher.publish(out)
+
+
+def main(args=None):
+    spin_node(AntagonistInhibitionNode, args)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,64 @@
+"""Node geometric_model_server: service /geometric_model/get_muscle_targets.
+
+Answers the exact geometric model (straight segments, kengoro_description.GeometricModel, not the
+polynomial): muscle lengths (m) and the muscle Jacobian dl/dtheta (m/rad) at the requested posture.
+Joints not named take the calibration posture. A bad request (unknown or duplicate names, mismatched
+lengths, NaN/inf, outside the joint range) is answered success=false with the reason, and logged.
+"""
+
+import numpy as np
+from rclpy.node import Node
+
+from aic_common.node_utils import declare, spin_node
+from aic_interfaces.srv import GetMuscleTargets
+from kengoro_description import GeometricModel, load_description
+
+from .targets import merge_posture
+
+
+def answer_request(description, geometric, joint_names, joint_positions, response):
+    """Fill ``response`` for the request; returns the error string or None. No rclpy needed."""
+    posture, error = merge_posture(description, description.calibration_vector(), joint_names,
+                                   joint_positions)
+    if error:
+        response.success = False
+        response.message = error
+        return error
+    response.success = True
+    response.message = ''
+    response.muscle_name = list(description.muscle_names)
+    response.target_length = geometric.muscle_lengths(posture).tolist()
+    response.jacobian_joint_name = list(description.joint_names)
+    response.jacobian = np.asarray(geometric.muscle_jacobian(posture)).ravel().tolist()
+    return None
+
+
+class GeometricModelServer(Node):
+
+    def __init__(self):
+        super().__init__('geometric_model_server')
+        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
+                        read_only=True)
+        self.description = load_description(model)
+        self.geometric = GeometricModel(self.description)
+        self.requests = 0
+        self.refused = 0
+        self.create_service(GetMuscleTargets, '/geometric_model/get_muscle_targets', self.on_request)
+        self.get_logger().info(f'geometric model of {model}: {len(self.description.muscle_names)} muscles')
+
+    def on_request(self, request, response):
+        self.requests += 1
+        error = answer_request(self.description, self.geometric, request.joint_name, request.joint_position,
+                               response)
+        if error:
+            self.refused += 1
+            self.get_logger().error(f'refused get_muscle_targets: {error} ({self.refused} refused so far)')
+        return response
+
+
+def main(args=None):
+    spin_node(GeometricModelServer, args)
+
+
+if __name__ == '__main__':
+    main()

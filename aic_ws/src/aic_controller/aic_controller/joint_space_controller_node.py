@@ -1,0 +1,98 @@
+"""Node joint_space_controller: the JSC baseline (Kawamura et al. 2016) per tick.
+
+/estimated_joint_states (primary) and /target_posture (latched commands; same validation and stamp rule as
+antagonist_inhibition, no service needed) -> /muscle_tension_targets with the stamp of the tick. Before the
+first target every muscle gets T_bias. JSC uses only the estimate, so ``lockstep`` has no input to pair;
+it is declared for a uniform parameter set.
+"""
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.sync import TickGate, stamp_to_ns
+from aic_common.validation import check_arrays, check_names
+from aic_interfaces.msg import MuscleTension
+from kengoro_description import load_description
+from kengoro_description.muscle_polynomial import load_or_fit
+
+from .joint_space import JointSpaceController
+from .targets import TargetSchedule
+
+
+class JointSpaceControllerNode(Node):
+
+    def __init__(self):
+        super().__init__('joint_space_controller')
+        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
+                        read_only=True)
+        polynomial_file = declare(self, 'polynomial_file', '',
+                                  "muscle polynomial YAML; '' = fit from the geometric model at start-up",
+                                  read_only=True)
+        kp = declare(self, 'kp', 20.0, 'joint stiffness gain Kp (N m/rad)', 0.0, 1e4, read_only=True)
+        kd = declare(self, 'kd', 1.0, 'joint damping gain Kd (N m s/rad)', 0.0, 1e3, read_only=True)
+        tension_bias = declare(self, 'tension_bias', 19.6133, 'minimum wire tension T_bias (N), 2 kgf',
+                               0.0, 1e4, read_only=True)
+        tension_limit = declare(self, 'tension_limit', 490.3, 'maximum target tension (N), 50 kgf',
+                                0.0, 1e4, read_only=True)
+        declare(self, 'lockstep', True, 'lockstep run (single per-tick input: no effect on this node)',
+                read_only=True)
+
+        self.description = load_description(model)
+        self.joint_names = self.description.joint_names
+        self.muscle_names = self.description.muscle_names
+        self.polynomial = load_or_fit(self.description, polynomial_file)
+        self.controller = JointSpaceController(kp, kd, tension_bias, tension_limit)
+        self.schedule = TargetSchedule(self.description)
+        self.gate = TickGate()
+        self.rejects = RejectCounter(self)
+        self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
+        self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
+        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate, CONTROL_QOS)
+        self.get_logger().info(f'joint_space_controller for {model}: kp={kp} N m/rad, kd={kd} N m s/rad')
+
+    def on_target(self, msg: JointState) -> None:
+        _, error = self.schedule.receive(msg.name, msg.position, stamp_to_ns(msg.header.stamp))
+        if error:
+            self.rejects.reject('/target_posture', error)
+
+    def on_estimate(self, msg: JointState) -> None:
+        n = len(self.joint_names)
+        error = (check_names(msg.name, self.joint_names)
+                 or check_arrays(n, position=msg.position, velocity=msg.velocity))
+        if error:
+            self.rejects.reject('/estimated_joint_states', error)
+            return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        state = self.gate.check(stamp_ns)
+        if state == 'repeat':
+            self.publisher.publish(self.gate.cached_output)
+            return
+        if state == 'old':
+            return
+        self.update(stamp_ns, msg)
+
+    def update(self, stamp_ns: int, estimate: JointState) -> None:
+        target = self.schedule.activate(stamp_ns)
+        if target is None:
+            tensions = self.controller.idle(len(self.muscle_names))
+        else:
+            theta = np.asarray(estimate.position, dtype=float)
+            tensions = self.controller.tensions(self.polynomial.jacobian(theta), target.posture, theta,
+                                                np.asarray(estimate.velocity, dtype=float))
+        out = MuscleTension()
+        out.header.stamp = estimate.header.stamp
+        out.name = list(self.muscle_names)
+        out.tension = np.asarray(tensions, dtype=float).tolist()
+        self.gate.done(stamp_ns, out)
+        self.publisher.publish(out)
+
+
+def main(args=None):
+    spin_node(JointSpaceControllerNode, args)
+
+
+if __name__ == '__main__':
+    main()

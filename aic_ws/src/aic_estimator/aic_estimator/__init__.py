@@ -1,0 +1,1 @@
+"""Joint-angle estimation from muscle lengths. ``ekf`` imports no rclpy."""

@@ -1,0 +1,114 @@
+"""Joint-angle EKF (Okubo et al., as used by the paper): joint angles cannot be measured on the ball joints of
+Kengoro, so they are estimated from the muscle lengths and velocities the muscle modules report. No rclpy.
+
+State x = [theta (n, rad), theta_dot (n, rad/s)].
+Process: constant velocity, theta' = theta + dt theta_dot, with white acceleration noise of standard
+deviation ``acceleration_noise`` (rad/s^2) per joint (the discrete white-noise-acceleration model:
+Q = sigma_a^2 [[dt^4/4, dt^3/2], [dt^3/2, dt^2]] per joint).
+Measurement z = [l (m muscles, m), l_dot (m, m/s)], h(x) = [poly(theta), G(theta) theta_dot] with the
+muscle polynomial model (G = dl/dtheta from its analytic derivative). The Jacobian is
+H = [[G, 0], [d(G theta_dot)/dtheta, G]], where d(G theta_dot)/dtheta [i, j] = sum_k d2l_i/dtheta_j dtheta_k
+theta_dot_k is taken *analytically* from the polynomial's second derivatives (nothing neglected).
+
+The filter time step is the difference of consecutive measurement stamps (sim time); the first
+measurement only updates (dt = 0). After each update the angle is clipped into the joint range and a
+velocity pointing further out of the range at a limit is set to zero, so the estimate never leaves the range
+(the joint cannot either); the covariance is left as the filter computed it.
+"""
+
+import numpy as np
+from filterpy.kalman import ExtendedKalmanFilter
+
+
+class JointAngleEKF:
+    """EKF over joint angles and velocities, driven by muscle lengths (m) and velocities (m/s).
+
+    ``polynomial``: a kengoro_description MusclePolynomialModel (lengths, jacobian, hessians).
+    ``lower``/``upper``: joint range (rad). ``initial_angles``: the start estimate (rad), usually the
+    calibration posture. ``initial_angle_std`` (rad) and ``initial_velocity_std`` (rad/s): start
+    uncertainty.
+    """
+
+    def __init__(self, polynomial, lower, upper, initial_angles, length_noise=1e-3, velocity_noise=1e-2,
+                 acceleration_noise=50.0, initial_angle_std=1.0, initial_velocity_std=1.0):
+        self.polynomial = polynomial
+        self.lower = np.asarray(lower, dtype=float)
+        self.upper = np.asarray(upper, dtype=float)
+        self.n = len(self.lower)
+        self.m = len(polynomial.muscle_names)
+        if length_noise <= 0 or velocity_noise <= 0 or acceleration_noise <= 0:
+            raise ValueError('noise standard deviations must be positive')
+        self.acceleration_noise = float(acceleration_noise)
+        self._filter = ExtendedKalmanFilter(dim_x=2 * self.n, dim_z=2 * self.m)
+        x0 = np.concatenate([np.clip(np.asarray(initial_angles, dtype=float), self.lower, self.upper),
+                             np.zeros(self.n)])
+        self._filter.x = x0.reshape(-1, 1)
+        self._filter.P = np.diag([initial_angle_std ** 2] * self.n + [initial_velocity_std ** 2] * self.n)
+        self._filter.R = np.diag([length_noise ** 2] * self.m + [velocity_noise ** 2] * self.m)
+        self.last_time_ns = None
+
+    @property
+    def angles(self) -> np.ndarray:
+        """Estimated joint angles (rad)."""
+        return self._filter.x[:self.n, 0].copy()
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """Estimated joint velocities (rad/s)."""
+        return self._filter.x[self.n:, 0].copy()
+
+    @property
+    def covariance(self) -> np.ndarray:
+        return self._filter.P.copy()
+
+    def measurement(self, x: np.ndarray) -> np.ndarray:
+        """h(x) = [l(theta), G(theta) theta_dot] as a column (2m, 1)."""
+        x = np.asarray(x, dtype=float).ravel()
+        theta, theta_dot = x[:self.n], x[self.n:]
+        return np.concatenate([self.polynomial.lengths(theta),
+                               self.polynomial.jacobian(theta) @ theta_dot]).reshape(-1, 1)
+
+    def measurement_jacobian(self, x: np.ndarray) -> np.ndarray:
+        """H = dh/dx, (2m, 2n)."""
+        x = np.asarray(x, dtype=float).ravel()
+        theta, theta_dot = x[:self.n], x[self.n:]
+        jac = self.polynomial.jacobian(theta)
+        dgv = np.einsum('ijk,k->ij', self.polynomial.hessians(theta), theta_dot)
+        return np.block([[jac, np.zeros_like(jac)], [dgv, jac]])
+
+    def _transition(self, dt: float):
+        eye = np.eye(self.n)
+        transition = np.block([[eye, dt * eye], [np.zeros_like(eye), eye]])
+        q = self.acceleration_noise ** 2
+        noise = q * np.block([[dt ** 4 / 4 * eye, dt ** 3 / 2 * eye], [dt ** 3 / 2 * eye, dt ** 2 * eye]])
+        return transition, noise
+
+    def step(self, time_ns: int, lengths, velocities):
+        """Predict to ``time_ns`` (sim time, ns) and update with muscle lengths (m) and velocities (m/s),
+        muscle order. Returns (angles rad, velocities rad/s). A time not after the previous one raises
+        ValueError (the node's TickGate keeps repeats and old stamps away)."""
+        lengths = np.asarray(lengths, dtype=float)
+        velocities = np.asarray(velocities, dtype=float)
+        if lengths.shape != (self.m,) or velocities.shape != (self.m,):
+            raise ValueError(f'expected {self.m} lengths and velocities')
+        if not (np.all(np.isfinite(lengths)) and np.all(np.isfinite(velocities))):
+            raise ValueError('non-finite measurement')
+        if self.last_time_ns is not None:
+            if time_ns <= self.last_time_ns:
+                raise ValueError(f'time {time_ns} ns is not after the previous {self.last_time_ns} ns')
+            dt = (time_ns - self.last_time_ns) * 1e-9
+            self._filter.F, self._filter.Q = self._transition(dt)
+            self._filter.predict()
+        self.last_time_ns = int(time_ns)
+        z = np.concatenate([lengths, velocities]).reshape(-1, 1)
+        self._filter.update(z, self.measurement_jacobian, self.measurement)
+        self._keep_in_range()
+        return self.angles, self.velocities
+
+    def _keep_in_range(self):
+        x = self._filter.x
+        theta, theta_dot = x[:self.n, 0], x[self.n:, 0]
+        at_lower, at_upper = theta < self.lower, theta > self.upper
+        theta_dot[(at_lower & (theta_dot < 0)) | (at_upper & (theta_dot > 0))] = 0.0
+        x[:self.n, 0] = np.clip(theta, self.lower, self.upper)
+        x[self.n:, 0] = theta_dot

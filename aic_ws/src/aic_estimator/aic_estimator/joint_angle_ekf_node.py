@@ -1,0 +1,90 @@
+"""Node joint_angle_ekf: /muscle_states -> /estimated_joint_states, one estimate per tick.
+
+Thin wrapper of aic_estimator.ekf.JointAngleEKF. The estimate of tick k carries the stamp of the
+/muscle_states of tick k; the filter's time step is the difference of consecutive stamps (sim time).
+The filter has a single input, so ``lockstep`` changes nothing here; it is declared for a uniform
+parameter set (every control node has it).
+"""
+
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.qos import CONTROL_QOS
+from aic_common.sync import TickGate, stamp_to_ns
+from aic_common.validation import check_arrays, check_names
+from aic_interfaces.msg import MuscleState
+from kengoro_description import load_description
+from kengoro_description.muscle_polynomial import load_or_fit
+
+from .ekf import JointAngleEKF
+
+
+class JointAngleEkfNode(Node):
+
+    def __init__(self):
+        super().__init__('joint_angle_ekf')
+        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
+                        read_only=True)
+        polynomial_file = declare(self, 'polynomial_file', '',
+                                  "muscle polynomial YAML; '' = fit from the geometric model at start-up",
+                                  read_only=True)
+        length_noise = declare(self, 'length_noise', 1e-3, 'muscle length measurement noise std (m)',
+                               1e-7, 1.0, read_only=True)
+        velocity_noise = declare(self, 'velocity_noise', 1e-2, 'muscle velocity measurement noise std (m/s)',
+                                 1e-6, 10.0, read_only=True)
+        acceleration_noise = declare(self, 'acceleration_noise', 50.0,
+                                     'white joint acceleration noise std of the process model (rad/s^2)',
+                                     1e-3, 1e5, read_only=True)
+        declare(self, 'lockstep', True, 'lockstep run (single input: no effect on this node)', read_only=True)
+
+        self.description = load_description(model)
+        self.joint_names = self.description.joint_names
+        self.muscle_names = self.description.muscle_names
+        polynomial = load_or_fit(self.description, polynomial_file)
+        self.ekf = JointAngleEKF(polynomial, self.description.joint_lower, self.description.joint_upper,
+                                 self.description.calibration_vector(), length_noise, velocity_noise,
+                                 acceleration_noise)
+        self.gate = TickGate()
+        self.rejects = RejectCounter(self)
+        self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
+        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states, CONTROL_QOS)
+        self.get_logger().info(f'joint_angle_ekf for {model}: {len(self.joint_names)} joints from '
+                               f'{len(self.muscle_names)} muscles, polynomial '
+                               f'{polynomial_file or "fitted at start-up"}')
+
+    def on_muscle_states(self, msg: MuscleState) -> None:
+        error = (check_names(msg.name, self.muscle_names)
+                 or check_arrays(len(self.muscle_names), length=msg.length, velocity=msg.velocity))
+        if error:
+            self.rejects.reject('/muscle_states', error)
+            return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        state = self.gate.check(stamp_ns)
+        if state == 'repeat':
+            if self.gate.cached_output is not None:
+                self.publisher.publish(self.gate.cached_output)
+            return
+        if state == 'old':
+            self.rejects.reject('/muscle_states', f'stamp {stamp_ns} ns older than the last processed')
+            return
+        self.update(msg, stamp_ns)
+
+    def update(self, msg: MuscleState, stamp_ns: int) -> None:
+        angles, velocities = self.ekf.step(stamp_ns, np.asarray(msg.length), np.asarray(msg.velocity))
+        out = JointState()
+        out.header.stamp = msg.header.stamp
+        out.name = list(self.joint_names)
+        out.position = angles.tolist()
+        out.velocity = velocities.tolist()
+        self.gate.done(stamp_ns, out)
+        self.publisher.publish(out)
+
+
+def main(args=None):
+    spin_node(JointAngleEkfNode, args)
+
+
+if __name__ == '__main__':
+    main()

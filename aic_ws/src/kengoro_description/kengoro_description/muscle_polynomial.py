@@ -1,0 +1,242 @@
+"""Muscle lengths as polynomials of joint angles, fitted to the geometric model (Okubo et al., used by the
+paper to obtain the muscle Jacobian G = dl/dtheta by differentiating the polynomial).
+
+Each muscle's length is a polynomial of total degree <= ``degree`` in only the joints it crosses
+(``Muscle.joints``). The variables are the joint angles scaled to [-1, 1] over the joint range,
+x = (theta - centre) / half_range, which keeps the least-squares problem well conditioned. Units: lengths
+in m, angles in rad, Jacobian in m/rad. Joint vectors are in ``description.joint_names`` order, muscle
+vectors in ``description.muscle_names`` order.
+"""
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .description import RobotDescription, load_description
+from .geometric_model import GeometricModel
+
+FORMAT_VERSION = 1
+
+
+def monomial_exponents(n_vars: int, degree: int) -> np.ndarray:
+    """All exponent tuples of ``n_vars`` variables with total degree <= ``degree``, ordered by degree
+    (constant first). Shape (n_terms, n_vars)."""
+    terms = [e for total in range(degree + 1)
+             for e in itertools.product(range(total + 1), repeat=n_vars) if sum(e) == total]
+    return np.array(terms, dtype=int).reshape(len(terms), n_vars)
+
+
+class _MusclePolynomial:
+    """One muscle: l(x) = sum_t c_t prod_j x_j^e_tj over the crossed joints ``joint_indices``."""
+
+    def __init__(self, name, joint_indices, exponents, coefficients):
+        self.name = name
+        self.joint_indices = np.asarray(joint_indices, dtype=int)
+        self.exponents = np.asarray(exponents, dtype=int).reshape(-1, len(self.joint_indices))
+        self.coefficients = np.asarray(coefficients, dtype=float)
+
+    def design(self, x: np.ndarray) -> np.ndarray:
+        """Monomials at scaled samples x (N, n_vars) -> (N, n_terms)."""
+        return np.prod(x[:, None, :] ** self.exponents[None, :, :], axis=2)
+
+    def value(self, x: np.ndarray) -> float:
+        return float(np.prod(x ** self.exponents, axis=1) @ self.coefficients)
+
+    def gradient(self, x: np.ndarray) -> np.ndarray:
+        """dl/dx (n_vars,) at one scaled point x."""
+        grad = np.zeros(len(x))
+        for j in range(len(x)):
+            e = self.exponents[:, j]
+            reduced = self.exponents.copy()
+            reduced[:, j] = np.maximum(e - 1, 0)
+            grad[j] = (e * np.prod(x ** reduced, axis=1)) @ self.coefficients
+        return grad
+
+    def hessian(self, x: np.ndarray) -> np.ndarray:
+        """d2l/dx2 (n_vars, n_vars) at one scaled point x."""
+        n = len(x)
+        hess = np.zeros((n, n))
+        for j in range(n):
+            for k in range(j, n):
+                e = self.exponents.astype(float)
+                factor = e[:, j] * (e[:, j] - 1) if j == k else e[:, j] * e[:, k]
+                reduced = self.exponents.copy()
+                reduced[:, j] -= 1
+                reduced[:, k] -= 1
+                reduced = np.maximum(reduced, 0)
+                hess[j, k] = hess[k, j] = (factor * np.prod(x ** reduced, axis=1)) @ self.coefficients
+        return hess
+
+
+class MusclePolynomialModel:
+    """Muscle lengths (m), muscle Jacobian (m/rad) and its derivative from per-muscle polynomials.
+
+    Build it with :meth:`fit` (from a description's geometric model) or :meth:`load` (a YAML file written
+    by :meth:`save`). ``fit_report`` holds the per-muscle held-out error: ``{muscle: {'rms': m, 'max': m}}``.
+    """
+
+    def __init__(self, model_name, joint_names, muscle_names, muscle_joints, exponents, coefficients,
+                 centre, half_range, degree, fit_report=None):
+        self.model_name = model_name
+        self.joint_names = list(joint_names)
+        self.muscle_names = list(muscle_names)
+        self.degree = int(degree)
+        self.centre = np.asarray(centre, dtype=float)
+        """Joint-range centres (rad), joint order."""
+        self.half_range = np.asarray(half_range, dtype=float)
+        """Joint-range half widths (rad), joint order."""
+        self.fit_report = dict(fit_report or {})
+        index = {name: i for i, name in enumerate(self.joint_names)}
+        self.muscle_joints = [list(j) for j in muscle_joints]
+        self._muscles = [_MusclePolynomial(name, [index[j] for j in joints], e, c)
+                         for name, joints, e, c in zip(self.muscle_names, self.muscle_joints, exponents,
+                                                       coefficients)]
+
+    # --- evaluation -------------------------------------------------------------------------------
+    def _scaled(self, q) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        if q.shape != (len(self.joint_names),):
+            raise ValueError(f'expected {len(self.joint_names)} joint angles, got shape {q.shape}')
+        return (q - self.centre) / self.half_range
+
+    def lengths(self, q) -> np.ndarray:
+        """Muscle lengths (m) at joint angles ``q`` (rad), muscle order."""
+        x = self._scaled(q)
+        return np.array([m.value(x[m.joint_indices]) for m in self._muscles])
+
+    def lengths_batch(self, q_samples) -> np.ndarray:
+        """Muscle lengths (m) for samples (N, n_joints) -> (N, n_muscles)."""
+        x = (np.asarray(q_samples, dtype=float) - self.centre) / self.half_range
+        return np.stack([m.design(x[:, m.joint_indices]) @ m.coefficients for m in self._muscles], axis=1)
+
+    def jacobian(self, q) -> np.ndarray:
+        """G = dl/dtheta (m/rad), muscles x joints: the analytic derivative of the polynomials; zero in the
+        columns of joints a muscle does not cross."""
+        x = self._scaled(q)
+        jac = np.zeros((len(self._muscles), len(self.joint_names)))
+        for i, m in enumerate(self._muscles):
+            jac[i, m.joint_indices] = m.gradient(x[m.joint_indices]) / self.half_range[m.joint_indices]
+        return jac
+
+    def hessians(self, q) -> np.ndarray:
+        """d2l/dtheta2 (m/rad^2), shape (muscles, joints, joints)."""
+        x = self._scaled(q)
+        n = len(self.joint_names)
+        out = np.zeros((len(self._muscles), n, n))
+        for i, m in enumerate(self._muscles):
+            idx = m.joint_indices
+            scale = 1.0 / self.half_range[idx]
+            out[i][np.ix_(idx, idx)] = m.hessian(x[idx]) * np.outer(scale, scale)
+        return out
+
+    # --- fitting ----------------------------------------------------------------------------------
+    @classmethod
+    def fit(cls, description, degree: int = 4, samples: int = 2000, seed: int = 0,
+            held_out: int = None) -> 'MusclePolynomialModel':
+        """Least-squares fit to the straight-segment geometric model of ``description`` (a
+        RobotDescription or a model name). Fit samples: ``samples`` uniform random postures inside the joint
+        ranges (``numpy.random.default_rng(seed)``) plus the corners of the range box (when there are at
+        most 12 joints). ``held_out`` further random postures (default max(200, samples // 4)) measure the
+        error stored in ``fit_report``."""
+        if isinstance(description, str):
+            description = load_description(description)
+        if degree < 0:
+            raise ValueError('degree must be >= 0')
+        geometric = GeometricModel(description)
+        lower, upper = description.joint_lower, description.joint_upper
+        n = len(lower)
+        rng = np.random.default_rng(seed)
+        q_fit = rng.uniform(lower, upper, size=(int(samples), n))
+        if n <= 12:
+            corners = np.array(list(itertools.product(*zip(lower, upper)))).reshape(-1, n)
+            q_fit = np.vstack([q_fit, corners])
+        held_out = max(200, int(samples) // 4) if held_out is None else int(held_out)
+        q_test = rng.uniform(lower, upper, size=(held_out, n))
+        l_fit = np.array([geometric.muscle_lengths(q) for q in q_fit])
+        l_test = np.array([geometric.muscle_lengths(q) for q in q_test])
+
+        centre, half_range = (upper + lower) / 2.0, (upper - lower) / 2.0
+        index = description.joint_index()
+        x_fit = (q_fit - centre) / half_range
+        muscle_joints, exponents, coefficients = [], [], []
+        for i, muscle in enumerate(description.muscles):
+            idx = [index[j] for j in muscle.joints]
+            e = monomial_exponents(len(idx), degree)
+            design = _MusclePolynomial(muscle.name, idx, e, np.zeros(len(e))).design(x_fit[:, idx])
+            if design.shape[0] < design.shape[1]:
+                raise ValueError(f'{muscle.name}: {design.shape[0]} samples for {design.shape[1]} terms')
+            c, *_ = np.linalg.lstsq(design, l_fit[:, i], rcond=None)
+            muscle_joints.append(list(muscle.joints))
+            exponents.append(e)
+            coefficients.append(c)
+        model = cls(description.name, description.joint_names, description.muscle_names, muscle_joints,
+                    exponents, coefficients, centre, half_range, degree)
+        error = model.lengths_batch(q_test) - l_test
+        model.fit_report = {name: {'rms': float(np.sqrt(np.mean(error[:, i] ** 2))),
+                                   'max': float(np.max(np.abs(error[:, i])))}
+                            for i, name in enumerate(model.muscle_names)}
+        model.fit_report['_held_out_samples'] = held_out
+        return model
+
+    def check_matches(self, description: RobotDescription) -> None:
+        """Raise ValueError unless this model's joints, muscles and per-muscle joints equal the
+        description's (a polynomial file must belong to the running robot model)."""
+        if self.joint_names != description.joint_names:
+            raise ValueError(f'polynomial joints {self.joint_names} != description {description.joint_names}')
+        if self.muscle_names != description.muscle_names:
+            raise ValueError(f'polynomial muscles {self.muscle_names} != description {description.muscle_names}')
+        for name, joints, muscle in zip(self.muscle_names, self.muscle_joints, description.muscles):
+            if list(joints) != list(muscle.joints):
+                raise ValueError(f'{name}: polynomial joints {joints} != description {list(muscle.joints)}')
+
+    # --- files ------------------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        return {
+            'format_version': FORMAT_VERSION,
+            'model': self.model_name,
+            'degree': self.degree,
+            'joint_names': list(self.joint_names),
+            'scaling': {'centre': self.centre.tolist(), 'half_range': self.half_range.tolist(),
+                        'note': 'x = (theta - centre) / half_range, per joint in joint_names order'},
+            'muscles': [{'name': m.name, 'joints': list(joints), 'exponents': m.exponents.tolist(),
+                         'coefficients': m.coefficients.tolist()}
+                        for m, joints in zip(self._muscles, self.muscle_joints)],
+            'fit_report': {'unit': 'm', **self.fit_report},
+        }
+
+    def save(self, path) -> None:
+        """Write the model as YAML (model name, joint order, scaling, per-muscle joints, exponents,
+        coefficients, fit report)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        header = (f'# Muscle length polynomials of model {self.model_name!r} (degree {self.degree}), fitted to '
+                  'the geometric model.\n# Lengths in m, angles in rad; written by MusclePolynomialModel.save.\n')
+        path.write_text(header + yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None))
+
+    @classmethod
+    def from_dict(cls, data: dict) -> 'MusclePolynomialModel':
+        if data.get('format_version') != FORMAT_VERSION:
+            raise ValueError(f'unsupported polynomial file format {data.get("format_version")!r}')
+        report = {k: v for k, v in data.get('fit_report', {}).items() if k != 'unit'}
+        muscles = data['muscles']
+        return cls(data['model'], data['joint_names'], [m['name'] for m in muscles],
+                   [m['joints'] for m in muscles], [m['exponents'] for m in muscles],
+                   [m['coefficients'] for m in muscles], data['scaling']['centre'],
+                   data['scaling']['half_range'], data['degree'], report)
+
+    @classmethod
+    def load(cls, path) -> 'MusclePolynomialModel':
+        return cls.from_dict(yaml.safe_load(Path(path).read_text()))
+
+
+def load_or_fit(description: RobotDescription, path: str = '', degree: int = 4, samples: int = 2000,
+                seed: int = 0) -> MusclePolynomialModel:
+    """The polynomial model a node uses: loaded from ``path`` (checked against ``description``), or, when
+    ``path`` is empty, fitted at start-up from the description's geometric model."""
+    if path:
+        model = MusclePolynomialModel.load(path)
+        model.check_matches(description)
+        return model
+    return MusclePolynomialModel.fit(description, degree, samples, seed)
