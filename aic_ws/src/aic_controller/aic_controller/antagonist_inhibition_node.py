@@ -12,6 +12,8 @@ answer. Before the first target K = 0 (every muscle at T_bias), s = 0, and targe
 model's length at the calibration posture.
 """
 
+import time
+
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -29,6 +31,8 @@ from .inhibition import MODES, AntagonistInhibition
 from .targets import TargetSchedule
 
 SERVICE = '/geometric_model/get_muscle_targets'
+REQUEST_RETRY = 1.0
+"""Wall time (s) after which an unanswered service request is sent again."""
 
 
 class AntagonistInhibitionNode(Node):
@@ -67,14 +71,16 @@ class AntagonistInhibitionNode(Node):
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
         self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
-        self.unsent = []  # targets whose request waits for the service to appear
+        self.unsent = []  # targets waiting for their service answer, oldest first
+        self.in_flight = None  # the target whose request is out
+        self.in_flight_since = 0.0
 
         self.client = self.create_client(GetMuscleTargets, SERVICE)
         self.publisher = self.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate, CONTROL_QOS)
         self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states, CONTROL_QOS)
-        # Wall-clock retry of requests sent before the server was up: only latency, never results, depends on it.
+        # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
         self.create_timer(0.2, self.send_unsent)
         self.get_logger().info(f'antagonist_inhibition ({mode}) for {model}: k={stiffness} N/m, C={threshold}, '
                                f't_k={ramp_time} s, lockstep={lockstep}')
@@ -90,17 +96,28 @@ class AntagonistInhibitionNode(Node):
         self.send_unsent()
 
     def send_unsent(self) -> None:
+        """Ask the service for the oldest unanswered target. One request is in flight at a time: the
+        service's request queue is shallow, and an experiment publishes hundreds of targets at once. A
+        request unanswered for ``REQUEST_RETRY`` s of wall time (lost during discovery) is sent again; the
+        answer is the same either way."""
         if not self.unsent or not self.client.service_is_ready():
             return
-        for target in self.unsent:
-            request = GetMuscleTargets.Request()
-            request.joint_name = list(self.joint_names)
-            request.joint_position = target.posture.tolist()
-            future = self.client.call_async(request)
-            future.add_done_callback(lambda f, t=target: self.on_answer(t, f))
-        self.unsent = []
+        now = time.monotonic()
+        if self.in_flight is not None and now - self.in_flight_since < REQUEST_RETRY:
+            return
+        target = self.unsent[0]
+        request = GetMuscleTargets.Request()
+        request.joint_name = list(self.joint_names)
+        request.joint_position = target.posture.tolist()
+        future = self.client.call_async(request)
+        future.add_done_callback(lambda f, t=target: self.on_answer(t, f))
+        self.in_flight, self.in_flight_since = target, now
 
     def on_answer(self, target, future) -> None:
+        if not self.unsent or self.unsent[0] is not target:
+            return  # the answer to a retried request that was already answered
+        self.unsent.pop(0)
+        self.in_flight = None
         response = future.result()
         error = None
         if response is None:
@@ -116,6 +133,7 @@ class AntagonistInhibitionNode(Node):
         else:
             target.data = np.asarray(response.target_length, dtype=float)
             target.ready = True
+        self.send_unsent()
         self.process_ticks()
 
     def on_estimate(self, msg: JointState) -> None:

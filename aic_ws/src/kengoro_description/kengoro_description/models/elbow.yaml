@@ -37,7 +37,7 @@ muscles:
     joints: [elbow_pitch]
     route:
       - {body: humerus, pos: [-0.010, 0.0, -0.12]}    # medial head, back of the humerus
-      - {body: forearm, pos: [-0.035, 0.0, 0.020]}   # olecranon, behind and above the axis
+      - {body: forearm, pos: [-0.045, 0.0, 0.015]}   # olecranon, behind and above the axis
   - name: brachialis
     joints: [elbow_pitch]
     route:
@@ -56,8 +56,8 @@ actual_robot:
   # it wraps over between two consecutive route points, with a side site outside the cylinder telling
   # MuJoCo which side the wire passes. The radius scales with model_error_scale.
   obstacles:
-    # Distal humerus (trochlea, radius 0.022) inside a 0.013 m foam cover: the triceps wire rides over it.
-    - {name: elbow_posterior_cover, body: humerus, pos: [0.0, 0.0, -0.30], axis: [0, 1, 0], radius: 0.035}
+    # Distal humerus (trochlea, radius 0.022) inside a 0.019 m foam cover: the triceps wire rides over it.
+    - {name: elbow_posterior_cover, body: humerus, pos: [0.0, 0.0, -0.30], axis: [0, 1, 0], radius: 0.041}
   wraps:
     - {muscle: triceps_brachii, segment: 0, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
   # Attachment points of the real robot are off the drawing by a few millimetres: each route point moves by
