@@ -1,0 +1,283 @@
+"""Analysis of an experiment's recordings: metrics per controller, summary (Markdown + JSON) and the
+figure laid out like the paper's "Basic experiment of elbow joint". No rclpy.
+
+Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kgf = 9.80665 N):
+- peak tension: the largest tension of any muscle over the run, and which muscle;
+- co-contraction of the antagonist pair: min(sum of side_a tensions, sum of side_b tensions) at each
+  tick, i.e. the part of the tension both sides pull against each other (for the elbow,
+  min(triceps, brachialis + biceps)); its peak is reported;
+- time above the heat threshold (30 kgf, where Kengoro's modules start to heat): sim time during which
+  at least one muscle is above it, and per muscle;
+- tracking error at the end of each rest: ground-truth angle minus the target held, per joint (deg);
+- JAIC roles: while moving (after role_check_margin s into each move), the fraction of ticks with s < 0
+  for each agonist and s > 0 for each antagonist; "kept" when every judged tick has the expected sign.
+Muscle and joint names come from the bag; only the antagonist pair and the roles come from the
+experiment file.
+"""
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .bag import read_bag
+from .experiment import CONTROLLERS, load_experiment
+
+KGF = 9.80665
+"""Newtons per kilogram-force."""
+
+DEFAULT_HEAT_THRESHOLD_KGF = 30.0
+
+
+def _durations(t: np.ndarray) -> np.ndarray:
+    """Sim time (s) each sample stands for: the interval to the next sample (the last one repeats the
+    median interval)."""
+    if len(t) < 2:
+        return np.zeros(len(t))
+    dt = np.diff(t)
+    return np.append(dt, np.median(dt))
+
+
+def _value_at(t: np.ndarray, values: np.ndarray, time: float, not_before: float = -math.inf):
+    """The last sample at or before ``time`` (and not before ``not_before``); NaN if none."""
+    k = np.searchsorted(t, time + 1e-9, side='right') - 1
+    if k < 0 or t[k] < not_before:
+        return float('nan')
+    return float(values[k])
+
+
+def tension_metrics(t, names, tension_n, pair=None, heat_threshold_kgf=DEFAULT_HEAT_THRESHOLD_KGF) -> dict:
+    """Peak tension, co-contraction and time above the threshold from tensions (N), shape (n, muscles)."""
+    kgf = np.asarray(tension_n, dtype=float) / KGF
+    result = {}
+    if kgf.size == 0:
+        return result
+    flat = int(np.nanargmax(kgf))
+    row, col = divmod(flat, kgf.shape[1])
+    result['peak_tension_kgf'] = float(kgf[row, col])
+    result['peak_tension_muscle'] = names[col]
+    result['peak_tension_time'] = float(t[row])
+    result['peak_tension_per_muscle_kgf'] = {n: float(np.nanmax(kgf[:, i])) for i, n in enumerate(names)}
+    durations = _durations(t)
+    above = kgf > heat_threshold_kgf
+    result['heat_threshold_kgf'] = float(heat_threshold_kgf)
+    result['time_above_threshold_s'] = float(np.sum(durations[np.any(above, axis=1)]))
+    result['time_above_threshold_per_muscle_s'] = {n: float(np.sum(durations[above[:, i]]))
+                                                   for i, n in enumerate(names)}
+    if pair:
+        side_a = kgf[:, [names.index(n) for n in pair['side_a']]].sum(axis=1)
+        side_b = kgf[:, [names.index(n) for n in pair['side_b']]].sum(axis=1)
+        co = np.minimum(side_a, side_b)
+        k = int(np.nanargmax(co))
+        result['peak_cocontraction_kgf'] = float(co[k])
+        result['peak_cocontraction_time'] = float(t[k])
+    return result
+
+
+def tracking_errors(t, names, position, experiment) -> list:
+    """Per rest period: ground truth minus target (deg) per joint at the end of the rest."""
+    errors = []
+    for i, phase in enumerate(experiment.phases()):
+        entry = {'step': i + 1, 'time': phase.rest_end, 'error_deg': {}}
+        for joint, goal in phase.goal.items():
+            if joint not in names:
+                continue
+            actual = _value_at(t, position[:, names.index(joint)], phase.rest_end, not_before=phase.move_end)
+            entry['error_deg'][joint] = math.degrees(actual - goal) if math.isfinite(actual) else None
+        errors.append(entry)
+    return errors
+
+
+def role_check(t, names, s, experiment, roles, margin) -> dict:
+    """Fraction of moving ticks on which each muscle had the sign of its role (agonist s<0, antagonist
+    s>0), and whether every judged tick did."""
+    moving = np.zeros(len(t), dtype=bool)
+    for phase in experiment.phases():
+        moving |= (t >= phase.move_start + margin) & (t < phase.move_end)
+    fractions = {}
+    for role, sign in (('agonist', -1.0), ('antagonist', 1.0)):
+        for muscle in roles.get(role, []):
+            if muscle not in names or not np.any(moving):
+                fractions[muscle] = None
+                continue
+            values = s[moving, names.index(muscle)]
+            fractions[muscle] = float(np.mean(np.sign(values) == sign))
+    judged = [f for f in fractions.values() if f is not None]
+    return {'moving_ticks': int(np.sum(moving)), 'fraction_expected_sign': fractions,
+            'kept': bool(judged) and all(f == 1.0 for f in judged)}
+
+
+def analyze_bag(bag, experiment, controller: str) -> dict:
+    settings = experiment.analysis
+    result = {'controller': controller, 'bag': str(bag.path), 'end_time': float(bag.end_time),
+              'duration': experiment.duration,
+              'complete': bool(bag.end_time >= experiment.duration - 2 * experiment.target_period)}
+    if bag.has('/muscle_states'):
+        states = bag['/muscle_states']
+        result.update(tension_metrics(states.t, states.names, states.fields['tension'],
+                                      settings.get('antagonist_pair'),
+                                      settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF)))
+    if bag.has('/ground_truth/joint_states'):
+        truth = bag['/ground_truth/joint_states']
+        result['tracking_error'] = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
+        finals = [abs(v) for e in result['tracking_error'] for v in e['error_deg'].values() if v is not None]
+        result['max_final_tracking_error_deg'] = max(finals) if finals else None
+    if controller == 'jaic' and bag.has('/muscle_stiffness') and settings.get('jaic_roles'):
+        stiffness = bag['/muscle_stiffness']
+        result['jaic_roles'] = role_check(stiffness.t, stiffness.names, stiffness.fields['s'], experiment,
+                                          settings['jaic_roles'], float(settings.get('role_check_margin', 0.1)))
+    return result
+
+
+def analyze_experiment(experiment, bags: dict) -> dict:
+    """``bags``: controller -> Bag. Returns the summary (JSON-ready)."""
+    return {'experiment': experiment.name, 'robot_model': experiment.robot_model,
+            'duration': experiment.duration,
+            'antagonist_pair': experiment.analysis.get('antagonist_pair'),
+            'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
+
+
+def _fmt(value, digits=1):
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return '-'
+    return f'{value:.{digits}f}'
+
+
+def summary_table(summary: dict) -> str:
+    """The per-controller table (Markdown)."""
+    thresholds = {r.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF)
+                  for r in summary['controllers'].values()}
+    threshold = thresholds.pop() if len(thresholds) == 1 else DEFAULT_HEAT_THRESHOLD_KGF
+    lines = ['| controller | peak tension (kgf) | muscle | peak co-contraction (kgf) | time > '
+             f'{threshold:g} kgf (s) | final error per step (deg) | JAIC roles kept |',
+             '|---|---|---|---|---|---|---|']
+    for controller, r in summary['controllers'].items():
+        errors = ' / '.join(_fmt(v, 2) for e in r.get('tracking_error', []) for v in e['error_deg'].values())
+        roles = r.get('jaic_roles')
+        roles_text = '-' if roles is None else ('yes' if roles['kept'] else 'no: ' + ', '.join(
+            f'{m} {_fmt(100 * f if f is not None else None, 0)}%'
+            for m, f in roles['fraction_expected_sign'].items()))
+        note = '' if r['complete'] else f' (incomplete: ends at {r["end_time"]:.2f} s)'
+        lines.append(f'| {controller.upper()}{note} | {_fmt(r.get("peak_tension_kgf"))} | '
+                     f'{r.get("peak_tension_muscle", "-")} | {_fmt(r.get("peak_cocontraction_kgf"))} | '
+                     f'{_fmt(r.get("time_above_threshold_s"), 2)} | {errors or "-"} | {roles_text} |')
+    return '\n'.join(lines)
+
+
+def summary_markdown(summary: dict) -> str:
+    pair = summary.get('antagonist_pair') or {}
+    definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
+    return '\n'.join([
+        f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time', '',
+        summary_table(summary), '',
+        'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
+        f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
+        'other. Time above the threshold counts sim time with at least one muscle above it. Final error = '
+        'ground truth minus target at the end of each rest. JAIC roles: agonists s < 0, antagonists s > 0 '
+        'on every tick while moving.', ''])
+
+
+def plot_experiment(experiment, bags: dict, path) -> None:
+    """Upper row: tensions (kgf) of the plotted muscles per controller; lower left: joint angle (deg,
+    ground truth) of every controller against the target; lower right: s of JAIC for every muscle."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    settings = experiment.analysis
+    pair = settings.get('antagonist_pair') or {}
+    joint = pair.get('joint') or experiment.joint_names[0]
+    figure = plt.figure(figsize=(16, 8), constrained_layout=True)
+    grid = figure.add_gridspec(2, len(CONTROLLERS))
+    top = None
+    for i, controller in enumerate(CONTROLLERS):
+        ax = figure.add_subplot(grid[0, i], sharey=top)
+        top = top or ax
+        ax.set_title(controller.upper())
+        ax.set_xlim(0.0, experiment.duration)
+        ax.set_xlabel('time (s)')
+        if i == 0:
+            ax.set_ylabel('muscle tension (kgf)')
+        bag = bags.get(controller)
+        if bag is None or not bag.has('/muscle_states'):
+            ax.text(0.5, 0.5, 'not run', ha='center', va='center', transform=ax.transAxes)
+            continue
+        states = bag['/muscle_states']
+        for muscle in settings.get('plot_muscles') or states.names:
+            ax.plot(states.t, states.column('tension', muscle) / KGF, label=muscle)
+        ax.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8,
+                   ls=':')
+        ax.legend(fontsize='small')
+        ax.grid(alpha=0.3)
+
+    half = len(CONTROLLERS) // 2
+    ax = figure.add_subplot(grid[1, :half])
+    t_end = experiment.duration
+    times = np.linspace(0.0, t_end, 2000)
+    ax.plot(times, np.degrees(experiment.target_at(times)[joint]), 'k--', label='target')
+    for controller in CONTROLLERS:
+        bag = bags.get(controller)
+        if bag is not None and bag.has('/ground_truth/joint_states'):
+            truth = bag['/ground_truth/joint_states']
+            if joint in truth.names:
+                ax.plot(truth.t, np.degrees(truth.column('position', joint)), label=controller.upper())
+    ax.set_xlim(0.0, experiment.duration)
+    ax.set_xlabel('time (s)')
+    ax.set_ylabel(f'{joint} (deg, ground truth)')
+    ax.legend(fontsize='small')
+    ax.grid(alpha=0.3)
+
+    ax = figure.add_subplot(grid[1, half:])
+    bag = bags.get('jaic')
+    if bag is not None and bag.has('/muscle_stiffness'):
+        stiffness = bag['/muscle_stiffness']
+        for muscle in stiffness.names:
+            ax.plot(stiffness.t, stiffness.column('s', muscle), label=muscle)
+        ax.axhline(0.0, color='grey', lw=0.8)
+        ax.legend(fontsize='small')
+    else:
+        ax.text(0.5, 0.5, 'JAIC not run', ha='center', va='center', transform=ax.transAxes)
+    ax.set_xlim(0.0, experiment.duration)
+    ax.set_xlabel('time (s)')
+    ax.set_ylabel('s of JAIC (m/rad)')
+    ax.grid(alpha=0.3)
+    figure.suptitle(f'{experiment.name}: basic experiment ({experiment.robot_model})')
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def run_analysis(experiment, results_dir, controllers=None) -> dict:
+    """Read results_dir/<controller>.mcap for each controller that has one, write summary.md,
+    summary.json and <name>.png into results_dir; return the summary."""
+    results_dir = Path(results_dir)
+    bags = {}
+    for controller in controllers or experiment.controllers:
+        path = results_dir / f'{controller}.mcap'
+        if path.is_file():
+            bags[controller] = read_bag(path)
+    if not bags:
+        raise FileNotFoundError(f'no bags (<controller>.mcap) in {results_dir}')
+    summary = analyze_experiment(experiment, bags)
+    (results_dir / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    (results_dir / 'summary.md').write_text(summary_markdown(summary))
+    plot_experiment(experiment, bags, results_dir / f'{experiment.name}.png')
+    return summary
+
+
+def main(args=None):
+    parser = argparse.ArgumentParser(prog='analyze_experiment',
+                                     description='Summary and figure of an experiment from its bags.')
+    parser.add_argument('--experiment', required=True, help='experiment YAML file')
+    parser.add_argument('--results', help='directory of the bags (default results/<name>)')
+    parser.add_argument('--controllers', nargs='+', choices=CONTROLLERS)
+    options = parser.parse_args(args)
+    experiment = load_experiment(options.experiment)
+    summary = run_analysis(experiment, options.results or f'results/{experiment.name}', options.controllers)
+    print(summary_table(summary))
+
+
+if __name__ == '__main__':
+    main()

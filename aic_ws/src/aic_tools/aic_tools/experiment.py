@@ -1,0 +1,145 @@
+"""Experiment files (config/experiments/*.yaml) and the stamped target postures they define. No rclpy.
+
+Timeline: [0, settle_time) no target; then per waypoint a move of ``move_time`` (target interpolated
+linearly from the previous posture, one stamped target every ``target_period``) and a rest of
+``rest_time`` (target held). Angles in the file are degrees; everything returned here is SI (s, rad)."""
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+CONTROLLERS = ('jaic', 'maic', 'msc', 'jsc')
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One step: moving in [move_start, move_end), resting in [move_end, rest_end) (sim time, s)."""
+
+    move_start: float
+    move_end: float
+    rest_end: float
+    start: dict
+    """Joint angles (rad) at the start of the move."""
+    goal: dict
+    """Joint angles (rad) held during the rest."""
+
+
+@dataclass(frozen=True)
+class TargetPosture:
+    stamp: float
+    """Sim time (s) from which the target applies; > 0."""
+    positions: dict
+    """Joint name -> angle (rad)."""
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    robot_model: str
+    controllers: tuple
+    settle_time: float
+    target_period: float
+    move_time: float
+    rest_time: float
+    start: dict
+    """Joint angles (rad)."""
+    waypoints: tuple
+    """Joint angles (rad) per step."""
+    sim_parameters: dict = field(default_factory=dict)
+    analysis: dict = field(default_factory=dict)
+
+    @property
+    def joint_names(self) -> list:
+        names = list(self.start)
+        for w in self.waypoints:
+            names += [n for n in w if n not in names]
+        return names
+
+    @property
+    def duration(self) -> float:
+        """Sim time (s) at which the experiment ends (the end of the last rest)."""
+        return self.settle_time + len(self.waypoints) * (self.move_time + self.rest_time)
+
+    def phases(self) -> list:
+        phases, posture, t = [], dict(self.start), self.settle_time
+        for waypoint in self.waypoints:
+            goal = {**posture, **waypoint}
+            phases.append(Phase(move_start=t, move_end=t + self.move_time,
+                                rest_end=t + self.move_time + self.rest_time, start=dict(posture), goal=goal))
+            posture, t = goal, t + self.move_time + self.rest_time
+        return phases
+
+    def targets(self) -> list:
+        """Every stamped target of the experiment, in stamp order."""
+        result = []
+        for phase in self.phases():
+            steps = max(1, int(math.ceil(self.move_time / self.target_period - 1e-9)))
+            for k in range(steps + 1):
+                # The last step lands exactly on the goal at move_end.
+                t = min(phase.move_start + k * self.target_period, phase.move_end)
+                fraction = (t - phase.move_start) / self.move_time
+                positions = {j: phase.start[j] + fraction * (phase.goal[j] - phase.start[j])
+                             for j in phase.goal}
+                if result and abs(result[-1].stamp - t) < 1e-12:
+                    result[-1] = TargetPosture(t, positions)
+                else:
+                    result.append(TargetPosture(t, positions))
+        return result
+
+    def target_at(self, times) -> dict:
+        """Target angle (rad) per joint at sim times ``times`` (s): NaN before the first target, then the
+        last target whose stamp is <= t (as the controllers apply stamped targets)."""
+        times = np.asarray(times, dtype=float)
+        targets = self.targets()
+        stamps = np.array([p.stamp for p in targets])
+        index = np.searchsorted(stamps, times + 1e-12, side='right') - 1
+        result = {}
+        for joint in self.joint_names:
+            values = np.array([p.positions.get(joint, np.nan) for p in targets])
+            result[joint] = np.where(index >= 0, values[np.clip(index, 0, None)], np.nan)
+        return result
+
+
+def _degrees_to_rad(mapping, what) -> dict:
+    if not isinstance(mapping, dict) or not mapping:
+        raise ValueError(f'{what} must be a non-empty mapping joint: degrees')
+    result = {}
+    for joint, value in mapping.items():
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f'{what}: {joint} is not finite')
+        result[str(joint)] = math.radians(value)
+    return result
+
+
+def parse_experiment(data: dict) -> Experiment:
+    for key in ('name', 'robot_model', 'controllers', 'settle_time', 'target_period', 'motion'):
+        if key not in data:
+            raise ValueError(f'experiment file misses {key!r}')
+    controllers = tuple(data['controllers'])
+    unknown = [c for c in controllers if c not in CONTROLLERS]
+    if unknown or not controllers:
+        raise ValueError(f'controllers must be a non-empty subset of {CONTROLLERS}; got {list(controllers)}')
+    motion = data['motion']
+    settle, period = float(data['settle_time']), float(data['target_period'])
+    move, rest = float(motion['move_time']), float(motion['rest_time'])
+    # A stamp of zero would mean "apply now"; every stamped target must be after the start.
+    if not settle > 0.0:
+        raise ValueError('settle_time must be > 0 s')
+    if not (period > 0.0 and move > 0.0 and rest >= 0.0):
+        raise ValueError('target_period and move_time must be > 0 s, rest_time >= 0 s')
+    waypoints = tuple(_degrees_to_rad(w, f'waypoint {i}') for i, w in enumerate(motion['waypoints']))
+    if not waypoints:
+        raise ValueError('motion.waypoints is empty')
+    return Experiment(name=str(data['name']), robot_model=str(data['robot_model']), controllers=controllers,
+                      settle_time=settle, target_period=period, move_time=move, rest_time=rest,
+                      start=_degrees_to_rad(motion['start'], 'motion.start'), waypoints=waypoints,
+                      sim_parameters=dict(data.get('sim_parameters') or {}),
+                      analysis=dict(data.get('analysis') or {}))
+
+
+def load_experiment(path) -> Experiment:
+    return parse_experiment(yaml.safe_load(Path(path).read_text()))

@@ -1,0 +1,255 @@
+"""run_experiment: run an experiment with each controller, record it, analyse it.
+
+    run_experiment --experiment config/experiments/elbow.yaml [--controllers jaic msc] [--output results/elbow]
+
+Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
+own process group; publish every stamped target of the experiment up front on /target_posture (transient
+local, deep enough for all of them); wait until the controller and the recorder have subscribed; call the
+sim's start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
+its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
+analysis writes summary.md, summary.json and the figure, and the summary table is printed."""
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from rclpy.duration import Duration
+from rclpy.executors import ExternalShutdownException
+from rclpy.qos import QoSProfile
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
+
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.sync import ns_to_stamp
+
+from .analysis import run_analysis, summary_table
+from .experiment import CONTROLLERS, load_experiment
+from .topics import DEFAULT_RECORDED_TOPICS
+
+TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
+"""Nodes that take /target_posture (one of them runs, depending on the controller)."""
+RECORDER_NODE = 'mcap_recorder'
+START_SERVICE = '/muscle_driver_sim/start'
+POLL_PERIOD = 0.05
+"""Wall time (s) between checks while waiting."""
+
+
+class GraphError(RuntimeError):
+    """The graph did not come up, stalled or a node died."""
+
+
+def target_messages(experiment) -> list:
+    messages = []
+    for target in experiment.targets():
+        message = JointState()
+        message.name = list(target.positions)
+        message.position = [float(v) for v in target.positions.values()]
+        ns_to_stamp(round(target.stamp * 1e9), message.header.stamp)
+        messages.append(message)
+    return messages
+
+
+def target_qos(count: int) -> QoSProfile:
+    """COMMAND_QOS, deepened if the experiment has more targets than it keeps."""
+    return QoSProfile(history=COMMAND_QOS.history, depth=max(COMMAND_QOS.depth, count),
+                      reliability=COMMAND_QOS.reliability, durability=COMMAND_QOS.durability)
+
+
+def _tail(path: Path, lines: int = 25) -> str:
+    try:
+        return '\n'.join(path.read_text(errors='replace').splitlines()[-lines:])
+    except OSError:
+        return f'(no log at {path})'
+
+
+class ControllerRun:
+    """One controller's run of the experiment."""
+
+    def __init__(self, experiment, controller, output_dir: Path, options):
+        self.experiment = experiment
+        self.controller = controller
+        self.bag_path = output_dir / f'{controller}.mcap'
+        self.log_dir = output_dir / 'logs' / controller
+        self.launcher_log = self.log_dir / 'launch_graph.log'
+        self.options = options
+        self.launcher = None
+        self.sim_time = None
+        self.clock_count = 0
+
+    def _launch(self):
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        if self.bag_path.exists():
+            self.bag_path.unlink()
+        command = [self.options.launcher, '--model', self.experiment.robot_model, '--controller', self.controller,
+                   '--mode', self.options.mode, '--record', str(self.bag_path),
+                   '--sim-param', 'autostart:=false']
+        for name, value in self.experiment.sim_parameters.items():
+            command += ['--sim-param', f'{name}:={value}']
+        env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
+        with open(self.launcher_log, 'w') as log:
+            # Its own process group: a Ctrl-C on the terminal reaches only this runner, which stops the
+            # launcher once, in order.
+            self.launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                             start_new_session=True)
+
+    def _check_launcher(self, what: str):
+        if self.launcher.poll() is not None:
+            at = '' if self.sim_time is None else f' at sim time {self.sim_time:.3f} s'
+            raise GraphError(f'{self.controller}: the graph stopped {what}{at} (launch_graph exit status '
+                             f'{self.launcher.returncode}). Launcher output ({self.launcher_log}):\n'
+                             f'{_tail(self.launcher_log)}\nNode logs: {self.log_dir}')
+
+    def _wait(self, node, condition, what: str, timeout: float):
+        deadline = time.monotonic() + timeout
+        while not condition():
+            self._check_launcher(f'while waiting for {what}')
+            if time.monotonic() > deadline:
+                raise GraphError(f'{self.controller}: timed out after {timeout:.0f} s waiting for {what}. '
+                                 f'Node logs: {self.log_dir}')
+            rclpy.spin_once(node, timeout_sec=POLL_PERIOD)
+
+    def _on_clock(self, message):
+        self.sim_time = message.clock.sec + message.clock.nanosec * 1e-9
+        self.clock_count += 1
+
+    def run(self, node):
+        targets = target_messages(self.experiment)
+        publisher = node.create_publisher(JointState, '/target_posture', target_qos(len(targets)))
+        clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock, CONTROL_QOS)
+        try:
+            for message in targets:
+                publisher.publish(message)
+            self._launch()
+            self._run_graph(node, publisher)
+        finally:
+            self.stop()
+            if rclpy.ok():
+                node.destroy_subscription(clock_subscription)
+                node.destroy_publisher(publisher)
+
+    def _subscribers(self, node, topic):
+        return {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}
+
+    def _run_graph(self, node, publisher):
+        timeout = self.options.startup_timeout
+        self._wait(node, lambda: bool(self._subscribers(node, '/target_posture') & set(TARGET_SUBSCRIBERS)),
+                   'the controller to subscribe to /target_posture', timeout)
+        self._wait(node, lambda: all(RECORDER_NODE in self._subscribers(node, t) for t in DEFAULT_RECORDED_TOPICS),
+                   'the recorder to subscribe to every topic', timeout)
+        if not publisher.wait_for_all_acked(Duration(seconds=timeout)):
+            raise GraphError(f'{self.controller}: the targets were not acknowledged within {timeout:.0f} s')
+        client = node.create_client(Trigger, START_SERVICE)
+        try:
+            self._wait(node, lambda: client.service_is_ready(), f'the service {START_SERVICE}', timeout)
+            future = client.call_async(Trigger.Request())
+            self._wait(node, future.done, f'the answer of {START_SERVICE}', timeout)
+            response = future.result()
+            if not response.success:
+                raise GraphError(f'{self.controller}: {START_SERVICE} refused: {response.message}')
+        finally:
+            node.destroy_client(client)
+        self._follow_clock(node)
+
+    def _follow_clock(self, node):
+        duration = self.experiment.duration
+        started = last_report = last_advance = time.monotonic()
+        last_time, last_count, reported_time = self.sim_time, self.clock_count, self.sim_time or 0.0
+        while self.sim_time is None or self.sim_time < duration:
+            self._check_launcher('before the end of the experiment')
+            rclpy.spin_once(node, timeout_sec=POLL_PERIOD)
+            now = time.monotonic()
+            if self.sim_time != last_time:
+                last_time, last_advance = self.sim_time, now
+            elif now - last_advance > self.options.stall_timeout:
+                raise GraphError(f'{self.controller}: the sim clock stalled at '
+                                 f'{self.sim_time if self.sim_time is not None else 0.0:.3f} s for '
+                                 f'{self.options.stall_timeout:.0f} s (a node not answering in lockstep?). '
+                                 f'Node logs: {self.log_dir}')
+            if now - last_report >= 1.0:
+                sim_now = self.sim_time or 0.0
+                ticks = (self.clock_count - last_count) / (now - last_report)
+                speed = (sim_now - reported_time) / (now - last_report)
+                print(f'[{self.controller}] sim {sim_now:6.2f} / {duration:.2f} s  {ticks:6.0f} ticks/s  '
+                      f'{speed:5.2f}x real time', flush=True)
+                last_report, last_count, reported_time = now, self.clock_count, sim_now
+        elapsed = time.monotonic() - started
+        print(f'[{self.controller}] done: {self.sim_time:.2f} s sim time in {elapsed:.1f} s', flush=True)
+
+    def stop(self):
+        """SIGINT to the launcher (it stops its nodes, the recorder finishes the bag); SIGKILL to its
+        process group after the timeout."""
+        if self.launcher is None or self.launcher.poll() is not None:
+            return
+        self.launcher.send_signal(signal.SIGINT)
+        try:
+            self.launcher.wait(timeout=self.options.stop_timeout)
+        except subprocess.TimeoutExpired:
+            print(f'[{self.controller}] launch_graph did not stop in {self.options.stop_timeout:.0f} s; killing',
+                  file=sys.stderr)
+            os.killpg(self.launcher.pid, signal.SIGKILL)
+            self.launcher.wait()
+        if self.launcher.returncode != 0:
+            print(f'[{self.controller}] launch_graph exited with status {self.launcher.returncode}; see '
+                  f'{self.launcher_log}', file=sys.stderr)
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog='run_experiment', description=__doc__.split('\n\n')[0])
+    parser.add_argument('--experiment', required=True, help='experiment YAML (config/experiments/...)')
+    parser.add_argument('--controllers', nargs='+', choices=CONTROLLERS,
+                        help='subset of the experiment\'s controllers (default: all of them)')
+    parser.add_argument('--output', help='results directory (default results/<experiment name>)')
+    parser.add_argument('--mode', default='lockstep', choices=['lockstep', 'realtime'])
+    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
+    parser.add_argument('--startup-timeout', type=float, default=60.0,
+                        help='wall seconds to wait for the graph to come up')
+    parser.add_argument('--stall-timeout', type=float, default=30.0,
+                        help='wall seconds without sim-clock progress before giving up')
+    parser.add_argument('--stop-timeout', type=float, default=30.0,
+                        help='wall seconds to wait for the launcher to stop the graph')
+    return parser
+
+
+def main(args=None):
+    options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
+    root = Path(os.environ.get('AIC_ROOT', '.'))
+    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
+    experiment = load_experiment(options.experiment)
+    controllers = options.controllers or list(experiment.controllers)
+    output_dir = Path(options.output or root / 'results' / experiment.name).resolve()
+    output_dir.mkdir(parents=True, exist_ok=True)
+    print(f'{experiment.name}: {len(experiment.targets())} targets, {experiment.duration:.2f} s sim time, '
+          f'controllers {", ".join(controllers)}, results in {output_dir}', flush=True)
+    rclpy.init(args=args)
+    node = rclpy.create_node('experiment_runner')
+    status = 0
+    try:
+        for controller in controllers:
+            ControllerRun(experiment, controller, output_dir, options).run(node)
+    except GraphError as error:
+        print(f'run_experiment: {error}', file=sys.stderr)
+        status = 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        print('run_experiment: interrupted', file=sys.stderr)
+        status = 130
+    finally:
+        if rclpy.ok():
+            node.destroy_node()
+        rclpy.try_shutdown()
+    if status:
+        sys.exit(status)
+    summary = run_analysis(experiment, output_dir, controllers)
+    print()
+    print(summary_table(summary))
+    print(f'\nsummary: {output_dir / "summary.md"}, {output_dir / "summary.json"}; '
+          f'figure: {output_dir / (experiment.name + ".png")}')
+
+
+if __name__ == '__main__':
+    main()

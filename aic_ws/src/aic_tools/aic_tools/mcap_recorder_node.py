@@ -1,0 +1,114 @@
+"""mcap_recorder: records the graph's topics into an MCAP file as rosbag2 would (profile ros2, CDR).
+
+Subscriptions are raw (serialized CDR bytes, no deserialisation cost). The file is finished (summary
+written) when the node is destroyed, which spin_node does on Ctrl-C / SIGTERM."""
+
+import signal
+import time
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile
+from rclpy.signals import SignalHandlerOptions
+
+from aic_common.node_utils import declare
+from aic_common.qos import COMMAND_QOS, RECORDER_QOS
+
+from .mcap_bag import McapBagWriter, qos_metadata_yaml
+from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, TOPIC_TYPES, import_message_type
+
+WAKE_PERIOD = 0.1
+"""Wall-clock period (s) of the timer that lets Python signal handlers run while spinning."""
+
+
+def _subscription_qos(topic: str) -> QoSProfile:
+    if topic in LATCHED_TOPICS:
+        # Transient local to receive the targets published before the recorder started.
+        return QoSProfile(history=RECORDER_QOS.history, depth=max(RECORDER_QOS.depth, COMMAND_QOS.depth),
+                          reliability=RECORDER_QOS.reliability, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    return RECORDER_QOS
+
+
+class McapRecorder(Node):
+    def __init__(self):
+        super().__init__('mcap_recorder')
+        self.output = declare(self, 'output', 'recording.mcap', 'Path of the MCAP file to write (overwritten).',
+                              read_only=True)
+        self.topics = list(declare(self, 'topics', list(DEFAULT_RECORDED_TOPICS),
+                                   'Topics to record; each must be in the recorder\'s type table.',
+                                   read_only=True))
+        compression = declare(self, 'compression', 'zstd', 'Chunk compression.', read_only=True,
+                              choices=['zstd', 'lz4', 'none'])
+        declare(self, 'robot_model', 'elbow', 'Robot description name (unused; every node takes it).',
+                read_only=True)
+        unknown = [t for t in self.topics if t not in TOPIC_TYPES]
+        if unknown:
+            raise ValueError(f'unknown topics {unknown}; known: {sorted(TOPIC_TYPES)}')
+        self.bag = McapBagWriter(self.output, compression=compression)
+        self._subscriptions_by_topic = {}
+        for topic in self.topics:
+            qos = _subscription_qos(topic)
+            self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml(
+                'reliable', 'transient_local' if topic in LATCHED_TOPICS else 'volatile', qos.depth))
+            self._subscriptions_by_topic[topic] = self.create_subscription(
+                import_message_type(TOPIC_TYPES[topic]), topic, self._callback_for(topic), qos, raw=True)
+        # Returns control to Python regularly so a pending SIGTERM handler runs even when no message flows.
+        self._wake_timer = self.create_timer(WAKE_PERIOD, lambda: None)
+        self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
+
+    def _callback_for(self, topic: str):
+        def callback(data: bytes):
+            # Receive time on the wall clock, as rosbag2 records; analysis uses the header stamps.
+            self.bag.write(topic, data, time.time_ns())
+        return callback
+
+    def close_bag(self) -> None:
+        if self.bag.closed:
+            return
+        # A second Ctrl-C must not interrupt writing the summary.
+        try:
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except ValueError:  # not the main thread (an in-process test): nothing to guard
+            previous = None
+        try:
+            self.bag.close()
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGINT, previous)
+        counts = ', '.join(f'{t} {n}' for t, n in self.bag.message_counts.items())
+        text = f'wrote {self.output}: {counts}'
+        if self.context.ok():
+            self.get_logger().info(text)
+        else:  # after Ctrl-C the context is shut down and /rosout is gone
+            print(f'[mcap_recorder] {text}', flush=True)
+
+    def destroy_node(self):
+        self.close_bag()
+        return super().destroy_node()
+
+
+def _sigterm_as_keyboard_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(args=None):
+    # rclpy's own SIGTERM handling sometimes leaves spin blocked in the wait set (seen with rclpy 7.1 on
+    # Jazzy), and then the bag would never be finished. So rclpy handles SIGINT only; SIGTERM becomes a
+    # KeyboardInterrupt in Python, which the wake-up timer of the node lets run promptly.
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
+    signal.signal(signal.SIGTERM, _sigterm_as_keyboard_interrupt)
+    node = None
+    try:
+        node = McapRecorder()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,36 @@
+"""The graph's topics and their message types (ROS type names, ``pkg/msg/Name``). No rclpy."""
+
+import importlib
+
+TOPIC_TYPES = {
+    '/muscle_states': 'aic_interfaces/msg/MuscleState',
+    '/ground_truth/joint_states': 'sensor_msgs/msg/JointState',
+    '/estimated_joint_states': 'sensor_msgs/msg/JointState',
+    '/target_posture': 'sensor_msgs/msg/JointState',
+    '/muscle_stiffness': 'aic_interfaces/msg/MuscleStiffness',
+    '/muscle_tension_targets': 'aic_interfaces/msg/MuscleTension',
+    '/muscle_commands': 'aic_interfaces/msg/MuscleCommand',
+    '/clock': 'rosgraph_msgs/msg/Clock',
+}
+"""Every topic the recorder knows, with its type."""
+
+DEFAULT_RECORDED_TOPICS = list(TOPIC_TYPES)
+
+LATCHED_TOPICS = {'/target_posture'}
+"""Topics published transient local: the recorder subscribes transient local to catch latched messages."""
+
+
+def split_type_name(type_name: str) -> tuple:
+    """'pkg/msg/Name' or 'pkg/Name' -> ('pkg', 'Name')."""
+    parts = type_name.split('/')
+    if len(parts) == 3 and parts[1] == 'msg':
+        return parts[0], parts[2]
+    if len(parts) == 2:
+        return parts[0], parts[1]
+    raise ValueError(f'not a message type name: {type_name!r}')
+
+
+def import_message_type(type_name: str):
+    """The Python class of a message type, e.g. 'sensor_msgs/msg/JointState' -> JointState."""
+    package, name = split_type_name(type_name)
+    return getattr(importlib.import_module(f'{package}.msg'), name)

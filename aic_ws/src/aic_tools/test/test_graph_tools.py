@@ -1,0 +1,102 @@
+"""launch_graph.sh and run_experiment against fake nodes (fake_graph.py) and the real recorder."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from fake_install import PACKAGE_DIR, make_fake_install
+
+ROOT = PACKAGE_DIR.parents[2]
+LAUNCHER = ROOT / 'scripts' / 'launch_graph.sh'
+
+SHORT_EXPERIMENT = """
+name: short
+robot_model: elbow
+controllers: [jaic, jsc]
+settle_time: 0.3
+target_period: 0.05
+motion:
+  start: {elbow_pitch: 0.0}
+  move_time: 0.5
+  rest_time: 0.3
+  waypoints:
+    - {elbow_pitch: -30.0}
+    - {elbow_pitch: -45.0}
+sim_parameters:
+  model_error_scale: 1.0
+analysis:
+  antagonist_pair: {joint: elbow_pitch, side_a: [triceps_brachii], side_b: [brachialis, biceps_brachii]}
+  jaic_roles: {agonist: [brachialis, biceps_brachii], antagonist: [triceps_brachii]}
+  role_check_margin: 0.1
+"""
+
+
+@pytest.fixture()
+def fake_env(tmp_path):
+    env = dict(os.environ)
+    env['AIC_INSTALL_DIR'] = str(make_fake_install(tmp_path / 'install'))
+    env['PYTHONPATH'] = f'{PACKAGE_DIR}:{env.get("PYTHONPATH", "")}'
+    env['AIC_STOP_TIMEOUT'] = '10'
+    return env
+
+
+def _run_experiment(tmp_path, env, *extra):
+    experiment = tmp_path / 'short.yaml'
+    experiment.write_text(SHORT_EXPERIMENT)
+    return subprocess.run([sys.executable, '-m', 'aic_tools.experiment_runner', '--experiment', str(experiment),
+                           '--output', str(tmp_path / 'results'), '--startup-timeout', '30', *extra],
+                          env=env, capture_output=True, text=True, timeout=180)
+
+
+def test_run_experiment_records_and_analyses(tmp_path, fake_env):
+    result = _run_experiment(tmp_path, fake_env)
+    assert result.returncode == 0, result.stdout + result.stderr
+    summary = json.loads((tmp_path / 'results' / 'summary.json').read_text())
+    jaic = summary['controllers']['jaic']
+    assert jaic['complete'] and jaic['end_time'] >= 1.9 - 1e-9
+    # The fake sim's angle is exactly the target that applies: no error at the end of either rest.
+    assert [e['error_deg']['elbow_pitch'] for e in jaic['tracking_error']] == pytest.approx([0.0, 0.0], abs=1e-9)
+    assert jaic['peak_tension_kgf'] == pytest.approx(10.0)
+    assert jaic['peak_tension_muscle'] == 'triceps_brachii'
+    assert jaic['jaic_roles']['kept'] is True
+    assert summary['controllers']['jsc']['complete']
+    assert '| JAIC | 10.0 | triceps_brachii |' in result.stdout
+    assert (tmp_path / 'results' / 'short.png').is_file()
+    # The recorder caught every latched target before the start.
+    from aic_tools.bag import read_bag
+    bag = read_bag(tmp_path / 'results' / 'jaic.mcap')
+    assert len(bag['/target_posture']) == 2 * 11
+    assert 'launch_graph: stopped' in (tmp_path / 'results' / 'logs' / 'jaic' / 'launch_graph.log').read_text()
+
+
+def test_run_experiment_reports_a_dead_node(tmp_path, fake_env):
+    fake_env.update(FAKE_EXIT_NODE='geometric_model_server', FAKE_EXIT_AFTER='0.05')
+    result = _run_experiment(tmp_path, fake_env, '--controllers', 'msc')
+    assert result.returncode == 1
+    assert 'node geometric_model_server exited on its own with status 3' in result.stderr
+
+
+def test_launch_graph_stops_when_a_node_exits(tmp_path, fake_env):
+    fake_env.update(FAKE_EXIT_NODE='joint_angle_ekf', FAKE_EXIT_AFTER='1.0', AIC_LOG_DIR=str(tmp_path / 'logs'))
+    result = subprocess.run([str(LAUNCHER), '--controller', 'msc', '--record', str(tmp_path / 'x.mcap')],
+                            env=fake_env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    assert 'node joint_angle_ekf exited on its own with status 3' in result.stderr
+    logs = sorted(p.name for p in (tmp_path / 'logs').iterdir())
+    assert logs == sorted(f'{n}.log' for n in ['mcap_recorder', 'muscle_driver_sim', 'joint_angle_ekf',
+                                               'geometric_model_server', 'antagonist_inhibition',
+                                               'muscle_stiffness_controller', 'motor_current_controller'])
+    # The recorder was stopped cleanly: the file has its summary.
+    from mcap.reader import make_reader
+    with open(tmp_path / 'x.mcap', 'rb') as f:
+        assert make_reader(f).get_summary() is not None
+
+
+def test_launch_graph_rejects_bad_arguments(fake_env):
+    result = subprocess.run([str(LAUNCHER), '--controller', 'pid'], env=fake_env, capture_output=True, text=True)
+    assert result.returncode == 2
+    assert '--controller must be jaic, maic, msc or jsc' in result.stderr

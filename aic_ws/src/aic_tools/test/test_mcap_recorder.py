@@ -1,0 +1,112 @@
+"""Recorder roundtrip: run mcap_recorder as a subprocess, publish custom and standard messages, stop it
+with SIGINT or SIGTERM, read the file back with mcap_ros2 (decoder from the stored schema)."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import rclpy
+from mcap.reader import make_reader
+from mcap_ros2.reader import read_ros2_messages
+
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_interfaces.msg import MuscleStiffness
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+
+
+def _start_recorder(output: Path, topics):
+    env = dict(os.environ)
+    env['PYTHONPATH'] = f'{PACKAGE_DIR}:{env.get("PYTHONPATH", "")}'
+    command = [sys.executable, '-m', 'aic_tools.mcap_recorder_node', '--ros-args', '-p', f'output:={output}',
+               '-p', 'topics:=[' + ','.join(f'"{t}"' for t in topics) + ']']
+    return subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def _wait_matched(node, publishers, recorder, timeout=30.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if all(p.get_subscription_count() > 0 for p in publishers):
+            return
+        if recorder.poll() is not None:
+            raise AssertionError('recorder died: ' + recorder.stdout.read())
+        rclpy.spin_once(node, timeout_sec=0.05)
+    raise AssertionError('recorder never subscribed')
+
+
+@pytest.mark.parametrize('stop_signal', [signal.SIGINT, signal.SIGTERM])
+def test_roundtrip(tmp_path, stop_signal):
+    output = tmp_path / 'bag.mcap'
+    topics = ['/muscle_stiffness', '/ground_truth/joint_states', '/target_posture', '/clock']
+    rclpy.init()
+    node = rclpy.create_node('recorder_test_publisher')
+    try:
+        # A latched target published before the recorder exists must still be recorded.
+        target_pub = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        target = JointState(name=['elbow_pitch'], position=[-0.5])
+        target.header.stamp.sec = 7
+        target_pub.publish(target)
+        recorder = _start_recorder(output, topics)
+        try:
+            stiffness_pub = node.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
+            joint_pub = node.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
+            clock_pub = node.create_publisher(Clock, '/clock', CONTROL_QOS)
+            _wait_matched(node, [stiffness_pub, joint_pub, clock_pub, target_pub], recorder)
+            time.sleep(0.5)  # let the matched subscriptions settle before the volatile messages
+            for k in range(5):
+                m = MuscleStiffness(name=['a', 'b'], stiffness=[100.0 * k, 0.0], target_length=[0.1, 0.2],
+                                    s=[-0.01, 0.02 * k])
+                m.header.stamp.nanosec = 1000 * (k + 1)
+                stiffness_pub.publish(m)
+                joint_pub.publish(JointState(name=['elbow_pitch'], position=[0.1 * k]))
+                c = Clock()
+                c.clock.sec = k
+                clock_pub.publish(c)
+                rclpy.spin_once(node, timeout_sec=0.02)
+            time.sleep(1.0)
+            recorder.send_signal(stop_signal)
+            out, _ = recorder.communicate(timeout=20)
+        finally:
+            if recorder.poll() is None:
+                recorder.kill()
+                recorder.wait()
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+    assert recorder.returncode == 0, out
+
+    with open(output, 'rb') as f:
+        reader = make_reader(f)
+        header = reader.get_header()
+        summary = reader.get_summary()
+    assert header.profile == 'ros2'
+    schemas = {s.name: s for s in summary.schemas.values()}
+    assert schemas['aic_interfaces/msg/MuscleStiffness'].encoding == 'ros2msg'
+    assert 'MSG: std_msgs/Header' in schemas['aic_interfaces/msg/MuscleStiffness'].data.decode()
+    assert 'MSG: builtin_interfaces/Time' in schemas['sensor_msgs/msg/JointState'].data.decode()
+    assert {c.topic: c.message_encoding for c in summary.channels.values()} == {t: 'cdr' for t in topics}
+
+    by_topic = {}
+    for m in read_ros2_messages(str(output)):
+        by_topic.setdefault(m.channel.topic, []).append(m.ros_msg)
+        assert m.log_time_ns == m.publish_time_ns
+    assert len(by_topic['/muscle_stiffness']) == 5
+    assert len(by_topic['/ground_truth/joint_states']) == 5
+    assert len(by_topic['/clock']) == 5
+    assert len(by_topic['/target_posture']) == 1
+    last = by_topic['/muscle_stiffness'][-1]
+    assert list(last.name) == ['a', 'b']
+    assert list(last.stiffness) == [400.0, 0.0]
+    assert list(last.s) == pytest.approx([-0.01, 0.08])
+    assert last.header.stamp.nanosec == 5000
+    assert [m.position[0] for m in by_topic['/ground_truth/joint_states']] == pytest.approx(
+        [0.0, 0.1, 0.2, 0.3, 0.4])
+    assert [m.clock.sec for m in by_topic['/clock']] == [0, 1, 2, 3, 4]
+    assert by_topic['/target_posture'][0].header.stamp.sec == 7
+    assert by_topic['/target_posture'][0].position[0] == pytest.approx(-0.5)

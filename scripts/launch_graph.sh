@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
+#   scripts/launch_graph.sh --model elbow --controller jaic|maic|msc|jsc [--mode realtime|lockstep]
+#                           [--record FILE.mcap] [--sim-param name:=value ...]
+# Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
+# --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
+# motor_current_controller, and mcap_recorder with --record. Each runs from
+# $AIC_INSTALL_DIR/<pkg>/lib/<pkg>/<exe> (default aic_ws/install) with config/<node>.yaml; its output goes
+# to $AIC_LOG_DIR/<node>.log (default results/logs/<model>_<controller>_<time>).
+# On Ctrl-C / SIGTERM every node gets SIGINT, then SIGKILL after $AIC_STOP_TIMEOUT s (default 10); exit 0.
+# If a node exits on its own, the others are stopped the same way and the script exits 1 naming the node.
+set -uo pipefail
+
+usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+die() { echo "launch_graph: $*" >&2; exit 2; }
+
+model=elbow controller='' mode=realtime record='' sim_params=()
+while (($#)); do
+    case $1 in
+        --model) model=${2:?--model needs a value}; shift 2 ;;
+        --controller) controller=${2:?--controller needs a value}; shift 2 ;;
+        --mode) mode=${2:?--mode needs a value}; shift 2 ;;
+        --record) record=${2:?--record needs a file}; shift 2 ;;
+        --sim-param) [[ ${2:-} == *:=* ]] || die "--sim-param needs name:=value, got '${2:-}'"
+                     sim_params+=(-p "$2"); shift 2 ;;
+        -h|--help) usage; exit 0 ;;
+        *) usage >&2; die "unknown argument '$1'" ;;
+    esac
+done
+case $controller in jaic|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, maic, msc or jsc" ;; esac
+case $mode in realtime) lockstep=false ;; lockstep) lockstep=true ;; *) die "--mode must be realtime or lockstep" ;; esac
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+# shellcheck disable=SC1091
+. "$here/env.sh"
+install_dir=${AIC_INSTALL_DIR:-$AIC_ROOT/aic_ws/install}
+config_dir=$AIC_ROOT/config
+log_dir=${AIC_LOG_DIR:-$AIC_ROOT/results/logs/${model}_${controller}_$(date +%Y%m%d_%H%M%S)}
+stop_timeout=${AIC_STOP_TIMEOUT:-10}
+mkdir -p "$log_dir" || die "cannot create log dir $log_dir"
+polynomials=$config_dir/muscle_polynomials/$model.yaml
+[[ -f $polynomials ]] || echo "launch_graph: warning: no polynomial file $polynomials" >&2
+if [[ -n $record ]]; then
+    mkdir -p "$(dirname "$record")" && record=$(cd "$(dirname "$record")" && pwd)/$(basename "$record")
+fi
+
+# name|package|executable|extra arguments (one word each)
+specs=()
+[[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p output:=$record")
+specs+=("muscle_driver_sim|kengoro_sim|muscle_driver_sim|-p mode:=$mode ${sim_params[*]}")
+specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
+specs+=("geometric_model_server|aic_controller|geometric_model_server|-p lockstep:=$lockstep")
+if [[ $controller == jsc ]]; then
+    specs+=("joint_space_controller|aic_controller|joint_space_controller|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
+else
+    specs+=("antagonist_inhibition|aic_controller|antagonist_inhibition|-p lockstep:=$lockstep -p mode:=$controller -p polynomial_file:=$polynomials")
+    specs+=("muscle_stiffness_controller|aic_msc|muscle_stiffness_controller|-p lockstep:=$lockstep")
+fi
+specs+=("motor_current_controller|aic_msc|motor_current_controller|-p lockstep:=$lockstep")
+
+missing=()
+for spec in "${specs[@]}"; do
+    IFS='|' read -r name pkg exe _ <<<"$spec"
+    [[ -x $install_dir/$pkg/lib/$pkg/$exe ]] || missing+=("$install_dir/$pkg/lib/$pkg/$exe")
+done
+((${#missing[@]} == 0)) || die "not built (run the workspace build first): ${missing[*]}"
+
+# Job control: every node gets its own process group, so a terminal Ctrl-C reaches only this script,
+# which then stops each node once (a second SIGINT could interrupt a node's clean-up).
+set -m
+declare -A node_of_pid=() log_of_pid=()
+stop_requested=0
+trap 'stop_requested=1' INT TERM
+
+for spec in "${specs[@]}"; do
+    IFS='|' read -r name pkg exe extra <<<"$spec"
+    args=(--ros-args)
+    [[ -f $config_dir/$name.yaml ]] && args+=(--params-file "$config_dir/$name.yaml")
+    args+=(-p "robot_model:=$model")
+    # shellcheck disable=SC2206  # extra holds whitespace-free words by construction
+    args+=($extra)
+    log=$log_dir/$name.log
+    echo "$install_dir/$pkg/lib/$pkg/$exe ${args[*]}" >"$log"
+    "$install_dir/$pkg/lib/$pkg/$exe" "${args[@]}" >>"$log" 2>&1 &
+    node_of_pid[$!]=$name
+    log_of_pid[$!]=$log
+    echo "launch_graph: started $name (pid $!), log $log"
+done
+echo "launch_graph: $controller graph of $model in $mode mode running; Ctrl-C to stop"
+
+alive() { kill -0 "$1" 2>/dev/null; }
+
+stop_all() {
+    local pid deadline
+    for pid in "${!node_of_pid[@]}"; do
+        alive "$pid" && kill -INT -- "-$pid" 2>/dev/null
+    done
+    deadline=$((SECONDS + stop_timeout))
+    for pid in "${!node_of_pid[@]}"; do
+        while alive "$pid" && ((SECONDS < deadline)); do sleep 0.1; done
+        if alive "$pid"; then
+            echo "launch_graph: ${node_of_pid[$pid]} did not stop within ${stop_timeout} s; killing it" >&2
+            kill -KILL -- "-$pid" 2>/dev/null
+        fi
+        wait "$pid" 2>/dev/null
+    done
+}
+
+failed=''
+while :; do
+    exited=''
+    wait -n -p exited "${!node_of_pid[@]}"
+    status=$?
+    ((stop_requested)) && break
+    if [[ -n $exited ]]; then
+        failed=${node_of_pid[$exited]}
+        echo "launch_graph: node $failed exited on its own with status $status; stopping the others" >&2
+        echo "launch_graph: last lines of ${log_of_pid[$exited]}:" >&2
+        tail -n 15 "${log_of_pid[$exited]}" >&2
+        unset "node_of_pid[$exited]"
+        break
+    fi
+done
+trap '' INT TERM   # the stop sequence runs to the end
+stop_all
+if [[ -n $failed ]]; then
+    echo "launch_graph: stopped after $failed exited" >&2
+    exit 1
+fi
+echo "launch_graph: stopped"
+exit 0

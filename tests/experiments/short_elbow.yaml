@@ -1,0 +1,25 @@
+# A short elbow run for the tests: one 45 deg flexion, a short rest.
+name: short_elbow
+robot_model: elbow
+controllers: [jaic, msc]
+settle_time: 0.2
+target_period: 0.05
+motion:
+  start: {elbow_pitch: 0.0}
+  move_time: 1.0
+  rest_time: 1.0
+  waypoints:
+    - {elbow_pitch: -90.0}
+sim_parameters:
+  model_error_scale: 1.0
+analysis:
+  antagonist_pair:
+    joint: elbow_pitch
+    side_a: [triceps_brachii]
+    side_b: [brachialis, biceps_brachii]
+  plot_muscles: [biceps_brachii, triceps_brachii]
+  jaic_roles:
+    agonist: [brachialis, biceps_brachii]
+    antagonist: [triceps_brachii]
+  role_check_margin: 0.1
+  heat_threshold_kgf: 30.0

@@ -1,0 +1,60 @@
+"""Whole-graph runs in lockstep through run_experiment (every node a separate process, as in the demo)."""
+
+import numpy as np
+import pytest
+
+from aic_tools.bag import read_bag
+from conftest import ROOT, run_experiment, write_experiment
+
+KGF = 9.80665
+
+
+@pytest.fixture(scope='module')
+def short_runs(tmp_path_factory):
+    """The short elbow flexion (0 to -90 deg), JAIC and MSC, with the nominal model error."""
+    out = tmp_path_factory.mktemp('short_elbow')
+    summary = run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', out)
+    return out, summary
+
+
+def test_jaic_avoids_the_internal_tension_msc_builds(short_runs):
+    _, summary = short_runs
+    jaic, msc = summary['controllers']['jaic'], summary['controllers']['msc']
+    assert jaic['complete'] and msc['complete']
+    # MSC follows the geometric model's triceps length, which the wrapped real triceps cannot reach at
+    # -90 deg: both sides pull (the paper's state 13). JAIC inhibits the triceps.
+    assert msc['peak_cocontraction_kgf'] > 1.5 * jaic['peak_cocontraction_kgf']
+    assert jaic['peak_cocontraction_kgf'] < 3.0          # T_bias is 2 kgf
+    assert jaic['peak_tension_per_muscle_kgf']['triceps_brachii'] < 3.0
+    assert msc['peak_tension_per_muscle_kgf']['triceps_brachii'] > 4.0
+    assert jaic['jaic_roles']['kept']
+    # JAIC reaches the target within a few degrees; MSC stops short.
+    assert abs(jaic['tracking_error'][-1]['error_deg']['elbow_pitch']) < 5.0
+    assert abs(msc['tracking_error'][-1]['error_deg']['elbow_pitch']) > abs(
+        jaic['tracking_error'][-1]['error_deg']['elbow_pitch'])
+
+
+def test_lockstep_runs_are_identical(short_runs, tmp_path):
+    """A second JAIC run of the same experiment gives bitwise the same tensions and angles."""
+    first_dir, _ = short_runs
+    run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', tmp_path, controllers=['jaic'])
+    first, second = read_bag(first_dir / 'jaic.mcap'), read_bag(tmp_path / 'jaic.mcap')
+    for topic, field in (('/muscle_states', 'tension'), ('/muscle_states', 'length'),
+                         ('/ground_truth/joint_states', 'position'), ('/muscle_commands', 'current')):
+        a, b = first[topic], second[topic]
+        n = min(len(a), len(b))
+        assert n > 1000
+        np.testing.assert_array_equal(a.t[:n], b.t[:n])
+        np.testing.assert_array_equal(a.fields[field][:n], b.fields[field][:n])
+
+
+def test_zero_model_error_builds_no_internal_tension(tmp_path):
+    """With an actual robot equal to the geometric model, even MSC (every muscle stiff) does not make the
+    antagonists fight: the co-contraction stays near T_bias."""
+    experiment = write_experiment(tmp_path, 'short_elbow', 'zero_error', model_error_scale=0.0)
+    summary = run_experiment(experiment, tmp_path / 'out', controllers=['msc', 'jaic'])
+    for controller in ('msc', 'jaic'):
+        result = summary['controllers'][controller]
+        assert result['complete']
+        assert result['peak_cocontraction_kgf'] < 3.0, controller
+        assert abs(result['tracking_error'][-1]['error_deg']['elbow_pitch']) < 5.0, controller

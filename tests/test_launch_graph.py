@@ -1,0 +1,76 @@
+"""The shell launcher in real time: start the graph, command a posture with send_posture.sh, watch the
+ground truth follow, stop with SIGTERM and find every node gone."""
+
+import math
+import os
+import signal
+import subprocess
+import time
+
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from aic_common.qos import CONTROL_QOS
+from aic_interfaces.msg import MuscleState
+from conftest import ROOT
+
+KGF = 9.80665
+
+
+def wait_for(node, predicate, timeout):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+        if predicate():
+            return True
+    return False
+
+
+def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
+    env = dict(os.environ, AIC_LOG_DIR=str(tmp_path / 'logs'))
+    launcher = subprocess.Popen([str(ROOT / 'scripts/launch_graph.sh'), '--model', 'elbow', '--controller',
+                                 'jaic'], cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+    rclpy.init()
+    node = Node('launch_graph_test')
+    latest = {}
+    peak = [0.0]
+
+    def on_states(msg):
+        latest['states'] = msg
+        peak[0] = max(peak[0], max(msg.tension) / KGF)
+
+    node.create_subscription(MuscleState, '/muscle_states', on_states, CONTROL_QOS)
+    node.create_subscription(JointState, '/ground_truth/joint_states',
+                             lambda m: latest.__setitem__('truth', m), CONTROL_QOS)
+    try:
+        assert wait_for(node, lambda: 'truth' in latest, 60.0), 'the graph never published'
+        sent = subprocess.run([str(ROOT / 'scripts/send_posture.sh'), 'elbow_pitch=-45'], cwd=ROOT,
+                              capture_output=True, text=True, timeout=60)
+        assert sent.returncode == 0, sent.stdout + sent.stderr
+        target = math.radians(-45.0)
+
+        def settled():
+            return abs(latest['truth'].position[0] - target) < math.radians(6.0)
+        assert wait_for(node, settled, 60.0), f'elbow at {math.degrees(latest["truth"].position[0]):.1f} deg'
+        assert wait_for(node, lambda: False, 2.0) is False
+        assert settled(), 'the elbow did not stay at the target'
+        assert peak[0] < 20.0
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        launcher.send_signal(signal.SIGTERM)
+        output = launcher.communicate(timeout=60)[0].decode(errors='replace')
+    assert launcher.returncode == 0, output
+    # Every node of this launch is gone (they run from this checkout's install space with our log dir).
+    leftovers = subprocess.run(['pgrep', '-f', str(ROOT / 'aic_ws/install')], capture_output=True, text=True)
+    assert [pid for pid in leftovers.stdout.split() if started_here(pid, tmp_path)] == []
+
+
+def started_here(pid: str, marker) -> bool:
+    try:
+        with open(f'/proc/{pid}/environ', 'rb') as f:
+            return str(marker) in f.read().decode(errors='replace')
+    except OSError:
+        return False  # already gone
