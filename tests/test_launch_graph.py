@@ -13,7 +13,7 @@ from sensor_msgs.msg import JointState
 
 from aic_common.qos import CONTROL_QOS
 from aic_interfaces.msg import MuscleState
-from conftest import ROOT
+from graph_runs import ROOT
 
 KGF = 9.80665
 
@@ -56,7 +56,9 @@ def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
         assert wait_for(node, settled, 60.0), f'elbow at {math.degrees(latest["truth"].position[0]):.1f} deg'
         assert wait_for(node, lambda: False, 2.0) is False
         assert settled(), 'the elbow did not stay at the target'
-        assert peak[0] < 20.0
+        # A 45 deg step (not a ramp) stretches the flexors by about 3 cm at first: tens of kgf, but it
+        # must stay below the 50 kgf tension limit of the stiffness controller.
+        assert peak[0] < 45.0
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -1,4 +1,4 @@
-# A short elbow run for the tests: one 45 deg flexion, a short rest.
+# A short elbow run for the tests: one 90 deg flexion over 2 s (the paper moves 30 deg in 3 s), a rest.
 name: short_elbow
 robot_model: elbow
 controllers: [jaic, msc]
@@ -6,8 +6,8 @@ settle_time: 0.2
 target_period: 0.05
 motion:
   start: {elbow_pitch: 0.0}
-  move_time: 1.0
-  rest_time: 1.0
+  move_time: 2.0
+  rest_time: 1.5
   waypoints:
     - {elbow_pitch: -90.0}
 sim_parameters:

@@ -1,10 +1,9 @@
-"""Shared pieces of the cross-package tests: they run the built graph (scripts/, aic_ws/install)."""
+"""Helpers of the cross-package tests: they run the built graph (scripts/, aic_ws/install)."""
 
 import json
 import subprocess
 from pathlib import Path
 
-import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -33,8 +32,3 @@ def write_experiment(tmp_path: Path, base: str, name: str, **overrides) -> Path:
     path = tmp_path / f'{name}.yaml'
     path.write_text(yaml.safe_dump(data))
     return path
-
-
-@pytest.fixture(scope='session')
-def root():
-    return ROOT
