@@ -1,9 +1,15 @@
 """Thin rclpy helpers shared by the nodes: parameter declaration with descriptors and ranges, throttled
 rejection logging, and the Jazzy spin/shutdown idiom."""
 
+import signal
+
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
+
+WAKE_PERIOD = 0.1
+"""Wall time (s) between wake-ups of an idle node, so that a SIGTERM is acted on promptly."""
 
 
 def declare(node, name: str, default, description: str, lower=None, upper=None, read_only=False,
@@ -40,12 +46,23 @@ class RejectCounter:
                                       throttle_duration_sec=self._period)
 
 
+def _sigterm_as_keyboard_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def spin_node(node_class, args=None) -> None:
-    """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom)."""
-    rclpy.init(args=args)
+    """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom).
+
+    rclpy's own SIGTERM handling sometimes left spin blocked in its wait set (seen with rclpy 7.1 on
+    Jazzy): the node never stopped, and a recorder never finished its bag. So rclpy handles SIGINT only,
+    SIGTERM becomes a KeyboardInterrupt in Python, and a timer wakes an idle node every WAKE_PERIOD so that
+    Python gets to run the handler."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
+    signal.signal(signal.SIGTERM, _sigterm_as_keyboard_interrupt)
     node = None
     try:
         node = node_class()
+        node.create_timer(WAKE_PERIOD, lambda: None)
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

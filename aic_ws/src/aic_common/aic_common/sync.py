@@ -81,6 +81,14 @@ class TickGate:
             return 'repeat'
         return 'old'
 
+    def admit(self, stamp_ns: int, republish) -> bool:
+        """True when ``stamp_ns`` is new and must be processed. For the stamp processed last, the cached
+        output goes to ``republish`` (a publisher's ``publish``) instead; an older stamp is dropped."""
+        state = self.check(stamp_ns)
+        if state == 'repeat' and self.cached_output is not None:
+            republish(self.cached_output)
+        return state == 'new'
+
     def done(self, stamp_ns: int, output) -> None:
         self.last_stamp_ns = stamp_ns
         self.cached_output = output

@@ -49,3 +49,21 @@ def check_range(names, values, lower, upper, what='value') -> str:
         if not (lo <= v <= hi) or math.isnan(v):
             return f'{what} of {name} = {v:.6g} outside [{lo:.6g}, {hi:.6g}]'
     return None
+
+
+MUSCLE_STATE_FIELDS = ('length', 'velocity', 'tension', 'temperature', 'current')
+"""The arrays of aic_interfaces/MuscleState that run parallel to ``name``."""
+
+
+def check_muscle_states(msg, muscle_names) -> str:
+    """A /muscle_states message must name exactly the description's muscles, in order, with every array
+    of that size and finite."""
+    return check_names(msg.name, muscle_names) or check_arrays(
+        len(muscle_names), **{field: getattr(msg, field) for field in MUSCLE_STATE_FIELDS})
+
+
+def check_joint_states(msg, joint_names, fields=('position',)) -> str:
+    """A sensor_msgs/JointState must name exactly ``joint_names``, in order, with the given arrays of that
+    size and finite."""
+    return check_names(msg.name, joint_names) or check_arrays(
+        len(joint_names), **{field: getattr(msg, field) for field in fields})

@@ -59,3 +59,38 @@ def test_validation_messages():
     assert check_range(['j'], [0.5], [0.0], [1.0]) is None
     assert 'outside' in check_range(['j'], [1.5], [0.0], [1.0])
     assert 'outside' in check_range(['j'], [float('nan')], [0.0], [1.0])
+
+
+def test_tick_gate_admit_republishes_the_cached_output_for_a_repeat():
+    gate = TickGate()
+    sent = []
+    assert gate.admit(5, sent.append) is True
+    gate.done(5, 'out5')
+    assert gate.admit(5, sent.append) is False and sent == ['out5']
+    assert gate.admit(4, sent.append) is False and sent == ['out5']   # older: dropped, nothing sent
+    assert gate.admit(6, sent.append) is True
+
+
+class FakeStates:
+    name = ['a', 'b']
+    length = [0.1, 0.2]
+    velocity = [0.0, 0.0]
+    tension = [20.0, 20.0]
+    temperature = [25.0, 25.0]
+    current = [0.2, 0.2]
+
+
+def test_muscle_state_check_covers_every_array():
+    from aic_common.validation import check_joint_states, check_muscle_states
+    assert check_muscle_states(FakeStates(), ['a', 'b']) is None
+    bad = FakeStates()
+    bad.temperature = [25.0, float('inf')]
+    assert 'temperature has non-finite' in check_muscle_states(bad, ['a', 'b'])
+    assert 'differs' in check_muscle_states(FakeStates(), ['a', 'c'])
+
+    class Joints:
+        name = ['j']
+        position = [0.1]
+        velocity = []
+    assert check_joint_states(Joints(), ['j']) is None
+    assert 'velocity has 0 entries' in check_joint_states(Joints(), ['j'], fields=('position', 'velocity'))

@@ -21,7 +21,7 @@ from sensor_msgs.msg import JointState
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_names
+from aic_common.validation import check_joint_states, check_muscle_states
 from aic_interfaces.msg import MuscleState, MuscleStiffness
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel, load_description
@@ -137,23 +137,17 @@ class AntagonistInhibitionNode(Node):
         self.process_ticks()
 
     def on_estimate(self, msg: JointState) -> None:
-        error = (check_names(msg.name, self.joint_names)
-                 or check_arrays(len(self.joint_names), position=msg.position))
+        error = check_joint_states(msg, self.joint_names)
         if error:
             self.rejects.reject('/estimated_joint_states', error)
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        state = self.gate.check(stamp_ns)
-        if state == 'repeat':
-            self.publisher.publish(self.gate.cached_output)
-            return
-        if state == 'old':
+        if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         self.queue(self.pairing.push_primary(stamp_ns, msg))
 
     def on_muscle_states(self, msg: MuscleState) -> None:
-        error = (check_names(msg.name, self.muscle_names)
-                 or check_arrays(len(self.muscle_names), length=msg.length))
+        error = check_muscle_states(msg, self.muscle_names)
         if error:
             self.rejects.reject('/muscle_states', error)
             return

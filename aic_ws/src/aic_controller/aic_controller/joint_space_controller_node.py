@@ -13,7 +13,7 @@ from sensor_msgs.msg import JointState
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.sync import TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_names
+from aic_common.validation import check_joint_states
 from aic_interfaces.msg import MuscleTension
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
@@ -59,18 +59,12 @@ class JointSpaceControllerNode(Node):
             self.rejects.reject('/target_posture', error)
 
     def on_estimate(self, msg: JointState) -> None:
-        n = len(self.joint_names)
-        error = (check_names(msg.name, self.joint_names)
-                 or check_arrays(n, position=msg.position, velocity=msg.velocity))
+        error = check_joint_states(msg, self.joint_names, fields=('position', 'velocity'))
         if error:
             self.rejects.reject('/estimated_joint_states', error)
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        state = self.gate.check(stamp_ns)
-        if state == 'repeat':
-            self.publisher.publish(self.gate.cached_output)
-            return
-        if state == 'old':
+        if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         self.update(stamp_ns, msg)
 

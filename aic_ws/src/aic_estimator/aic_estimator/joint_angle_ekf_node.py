@@ -13,7 +13,7 @@ from sensor_msgs.msg import JointState
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_names
+from aic_common.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
@@ -55,19 +55,15 @@ class JointAngleEkfNode(Node):
                                f'{polynomial_file or "fitted at start-up"}')
 
     def on_muscle_states(self, msg: MuscleState) -> None:
-        error = (check_names(msg.name, self.muscle_names)
-                 or check_arrays(len(self.muscle_names), length=msg.length, velocity=msg.velocity))
+        error = check_muscle_states(msg, self.muscle_names)
         if error:
             self.rejects.reject('/muscle_states', error)
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        state = self.gate.check(stamp_ns)
-        if state == 'repeat':
-            if self.gate.cached_output is not None:
-                self.publisher.publish(self.gate.cached_output)
-            return
-        if state == 'old':
+        if self.gate.check(stamp_ns) == 'old':
             self.rejects.reject('/muscle_states', f'stamp {stamp_ns} ns older than the last processed')
+            return
+        if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         self.update(msg, stamp_ns)
 

@@ -6,14 +6,13 @@ import numpy as np
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_names
+from aic_common.validation import check_arrays, check_muscle_states, check_names
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
 
 from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_TARGET_TIME_CONSTANT, CurrentController,
                           CurrentGains)
-from .muscle_stiffness_controller import validate_states
 
 
 def validate_targets(msg, muscle_names) -> str:
@@ -74,7 +73,7 @@ class MotorCurrentController(Node):
             self.update(*pair)
 
     def on_states(self, msg):
-        error = validate_states(msg, self.muscle_names)
+        error = check_muscle_states(msg, self.muscle_names)
         if error:
             self.rejects.reject('/muscle_states', error)
             return
@@ -82,12 +81,7 @@ class MotorCurrentController(Node):
             self.update(*pair)
 
     def update(self, stamp_ns, targets_msg, states_msg):
-        state = self.gate.check(stamp_ns)
-        if state == 'repeat':
-            if self.gate.cached_output is not None:
-                self.publisher.publish(self.gate.cached_output)
-            return
-        if state == 'old':
+        if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         states_ns = stamp_to_ns(states_msg.header.stamp)
         currents = self.controller.update(states_ns * 1e-9, targets_msg.tension, states_msg.tension,

@@ -13,7 +13,7 @@ import numpy as np
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_names
+from aic_common.validation import check_arrays, check_muscle_states, check_names
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
@@ -31,14 +31,6 @@ def validate_stiffness(msg, muscle_names) -> str:
     if np.any(np.asarray(msg.stiffness, dtype=float) < 0.0):
         return 'negative stiffness'
     return None
-
-
-def validate_states(msg, muscle_names) -> str:
-    error = check_names(msg.name, muscle_names)
-    if error:
-        return error
-    return check_arrays(len(muscle_names), length=msg.length, velocity=msg.velocity, tension=msg.tension,
-                        temperature=msg.temperature, current=msg.current)
 
 
 class MuscleStiffnessController(Node):
@@ -85,7 +77,7 @@ class MuscleStiffnessController(Node):
             self.update(*pair)
 
     def on_states(self, msg):
-        error = validate_states(msg, self.muscle_names)
+        error = check_muscle_states(msg, self.muscle_names)
         if error:
             self.rejects.reject('/muscle_states', error)
             return
@@ -105,12 +97,7 @@ class MuscleStiffnessController(Node):
         """One tick. ``stamp_ns`` is the tick's stamp; the output stamp is the stamp of the input it answers
         (the stiffness, or the states message when falling back to T_bias)."""
         answer_msg = stiffness_msg if stiffness_msg is not None else states_msg
-        state = self.gate.check(stamp_ns)
-        if state == 'repeat':
-            if self.gate.cached_output is not None:
-                self.publisher.publish(self.gate.cached_output)
-            return
-        if state == 'old':
+        if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         states_ns = stamp_to_ns(states_msg.header.stamp)
         if stiffness_msg is None or (not self.lockstep and self.is_stale(stamp_ns, states_ns)):

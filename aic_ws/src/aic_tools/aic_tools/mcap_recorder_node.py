@@ -6,21 +6,14 @@ written) when the node is destroyed, which spin_node does on Ctrl-C / SIGTERM.""
 import signal
 import time
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
-from rclpy.signals import SignalHandlerOptions
 
-from aic_common.node_utils import declare
+from aic_common.node_utils import declare, spin_node
 from aic_common.qos import COMMAND_QOS, RECORDER_QOS
 
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, TOPIC_TYPES, import_message_type
-
-WAKE_PERIOD = 0.1
-"""Wall-clock period (s) of the timer that lets Python signal handlers run while spinning."""
-
 
 def _subscription_qos(topic: str) -> QoSProfile:
     if topic in LATCHED_TOPICS:
@@ -53,8 +46,6 @@ class McapRecorder(Node):
                 'reliable', 'transient_local' if topic in LATCHED_TOPICS else 'volatile', qos.depth))
             self._subscriptions_by_topic[topic] = self.create_subscription(
                 import_message_type(TOPIC_TYPES[topic]), topic, self._callback_for(topic), qos, raw=True)
-        # Returns control to Python regularly so a pending SIGTERM handler runs even when no message flows.
-        self._wake_timer = self.create_timer(WAKE_PERIOD, lambda: None)
         self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
 
     def _callback_for(self, topic: str):
@@ -88,26 +79,8 @@ class McapRecorder(Node):
         return super().destroy_node()
 
 
-def _sigterm_as_keyboard_interrupt(signum, frame):
-    raise KeyboardInterrupt
-
-
 def main(args=None):
-    # rclpy's own SIGTERM handling sometimes leaves spin blocked in the wait set (seen with rclpy 7.1 on
-    # Jazzy), and then the bag would never be finished. So rclpy handles SIGINT only; SIGTERM becomes a
-    # KeyboardInterrupt in Python, which the wake-up timer of the node lets run promptly.
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
-    signal.signal(signal.SIGTERM, _sigterm_as_keyboard_interrupt)
-    node = None
-    try:
-        node = McapRecorder()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(McapRecorder, args)
 
 
 if __name__ == '__main__':
