@@ -35,11 +35,14 @@ def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
     rclpy.init()
     node = Node('launch_graph_test')
     latest = {}
-    peak = [0.0]
+    peak = {'kgf': 0.0, 'where': ''}
 
     def on_states(msg):
         latest['states'] = msg
-        peak[0] = max(peak[0], max(msg.tension) / KGF)
+        if max(msg.tension) / KGF > peak['kgf']:
+            muscle = max(range(len(msg.name)), key=lambda i: msg.tension[i])
+            peak.update(kgf=max(msg.tension) / KGF, where=f'{msg.name[muscle]} at sim time '
+                        f'{msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9:.3f} s')
 
     node.create_subscription(MuscleState, '/muscle_states', on_states, CONTROL_QOS)
     node.create_subscription(JointState, '/ground_truth/joint_states',
@@ -51,14 +54,21 @@ def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
         assert sent.returncode == 0, sent.stdout + sent.stderr
         target = math.radians(-45.0)
 
-        def settled():
-            return abs(latest['truth'].position[0] - target) < math.radians(6.0)
-        assert wait_for(node, settled, 60.0), f'elbow at {math.degrees(latest["truth"].position[0]):.1f} deg'
-        assert wait_for(node, lambda: False, 2.0) is False
-        assert settled(), 'the elbow did not stay at the target'
-        # A 45 deg step (not a ramp) stretches the flexors by about 3 cm at first: tens of kgf, but it
-        # must stay below the 50 kgf tension limit of the stiffness controller.
-        assert peak[0] < 45.0
+        band = math.radians(6.0)
+        outside = {'since': time.monotonic()}
+
+        def settled_for_two_seconds():
+            # A 45 deg step rings for a few seconds (the inhibited antagonist adds no stiffness); the elbow
+            # must then stay within 6 deg of the target.
+            if abs(latest['truth'].position[0] - target) > band:
+                outside['since'] = time.monotonic()
+            return time.monotonic() - outside['since'] > 2.0
+        assert wait_for(node, settled_for_two_seconds, 60.0), \
+            f'elbow at {math.degrees(latest["truth"].position[0]):.1f} deg'
+        # A 45 deg step (not a ramp): the agonists' stiffness ramps in over t_k, so the tension stays low
+        # (measured 6-8 kgf). A tension loop that lags behind the sim lets wires go slack and snap taut
+        # (it reached the 55 kgf load-cell limit before the real-time QoS and the winding speed limit).
+        assert peak['kgf'] < 25.0, f'peak {peak["kgf"]:.1f} kgf: {peak["where"]}'
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -4,7 +4,21 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
-"""Every per-tick topic: /muscle_states, /estimated_joint_states, /muscle_stiffness, ..."""
+"""Every per-tick topic: /muscle_states, /estimated_joint_states, /muscle_stiffness, ... Publishers always
+use it (the recorder must get every message); subscriptions use ``control_subscription_qos``."""
+
+REALTIME_CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                                  reliability=ReliabilityPolicy.BEST_EFFORT,
+                                  durability=DurabilityPolicy.VOLATILE)
+"""A controller's subscription to a per-tick topic in real time: only the newest sample counts. With a deeper
+queue a node that falls behind for a moment works through stale ticks, and the delay of every loop through
+it grows by the queue's length (measured on the elbow: 5 ticks, 10 ms, enough to make the tension loop
+oscillate)."""
+
+
+def control_subscription_qos(lockstep: bool) -> QoSProfile:
+    """Lockstep: reliable and queued, no tick may be lost. Real time: newest only."""
+    return CONTROL_QOS if lockstep else REALTIME_CONTROL_QOS
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)

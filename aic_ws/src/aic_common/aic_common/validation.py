@@ -55,15 +55,25 @@ MUSCLE_STATE_FIELDS = ('length', 'velocity', 'tension', 'temperature', 'current'
 """The arrays of aic_interfaces/MuscleState that run parallel to ``name``."""
 
 
+def check_named_message(msg, names, fields, nonnegative=()) -> str:
+    """A message of named arrays must name exactly ``names``, in order, with each of ``fields`` of that
+    size and finite; the fields in ``nonnegative`` must also be >= 0 (a stiffness, a wire tension)."""
+    error = check_names(msg.name, names) or check_arrays(
+        len(names), **{field: getattr(msg, field) for field in fields})
+    if error:
+        return error
+    for field in nonnegative:
+        if np.any(np.asarray(getattr(msg, field), dtype=float) < 0.0):
+            return f'negative {field}'
+    return None
+
+
 def check_muscle_states(msg, muscle_names) -> str:
-    """A /muscle_states message must name exactly the description's muscles, in order, with every array
-    of that size and finite."""
-    return check_names(msg.name, muscle_names) or check_arrays(
-        len(muscle_names), **{field: getattr(msg, field) for field in MUSCLE_STATE_FIELDS})
+    """A /muscle_states message: the description's muscles in order, every array sized and finite."""
+    return check_named_message(msg, muscle_names, MUSCLE_STATE_FIELDS)
 
 
 def check_joint_states(msg, joint_names, fields=('position',)) -> str:
-    """A sensor_msgs/JointState must name exactly ``joint_names``, in order, with the given arrays of that
-    size and finite."""
-    return check_names(msg.name, joint_names) or check_arrays(
-        len(joint_names), **{field: getattr(msg, field) for field in fields})
+    """A sensor_msgs/JointState naming exactly ``joint_names``, in order, with ``fields`` sized and
+    finite."""
+    return check_named_message(msg, joint_names, fields)

@@ -94,3 +94,14 @@ def test_muscle_state_check_covers_every_array():
         velocity = []
     assert check_joint_states(Joints(), ['j']) is None
     assert 'velocity has 0 entries' in check_joint_states(Joints(), ['j'], fields=('position', 'velocity'))
+
+
+def test_named_message_check_refuses_negative_values_where_asked():
+    from aic_common.validation import check_named_message
+
+    class Tensions:
+        name = ['a', 'b']
+        tension = [20.0, -1.0]
+    assert check_named_message(Tensions(), ['a', 'b'], ('tension',)) is None
+    assert check_named_message(Tensions(), ['a', 'b'], ('tension',), nonnegative=('tension',)) == \
+        'negative tension'

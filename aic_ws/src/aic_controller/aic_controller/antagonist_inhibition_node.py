@@ -19,7 +19,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import check_joint_states, check_muscle_states
 from aic_interfaces.msg import MuscleState, MuscleStiffness
@@ -78,8 +78,10 @@ class AntagonistInhibitionNode(Node):
         self.client = self.create_client(GetMuscleTargets, SERVICE)
         self.publisher = self.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
-        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate, CONTROL_QOS)
-        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states, CONTROL_QOS)
+        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
+                                 control_subscription_qos(lockstep))
+        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
+                                 control_subscription_qos(lockstep))
         # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
         self.create_timer(0.2, self.send_unsent)
         self.get_logger().info(f'antagonist_inhibition ({mode}) for {model}: k={stiffness} N/m, C={threshold}, '

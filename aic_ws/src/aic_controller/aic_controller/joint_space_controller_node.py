@@ -3,7 +3,7 @@
 /estimated_joint_states (primary) and /target_posture (latched commands; same validation and stamp rule as
 antagonist_inhibition, no service needed) -> /muscle_tension_targets with the stamp of the tick. Before the
 first target every muscle gets T_bias. JSC uses only the estimate, so ``lockstep`` has no input to pair;
-it is declared for a uniform parameter set.
+it only chooses the subscription's QoS (aic_common.qos).
 """
 
 import numpy as np
@@ -11,7 +11,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
 from aic_common.validation import check_joint_states
 from aic_interfaces.msg import MuscleTension
@@ -37,8 +37,7 @@ class JointSpaceControllerNode(Node):
                                0.0, 1e4, read_only=True)
         tension_limit = declare(self, 'tension_limit', 490.3, 'maximum target tension (N), 50 kgf',
                                 0.0, 1e4, read_only=True)
-        declare(self, 'lockstep', True, 'lockstep run (single per-tick input: no effect on this node)',
-                read_only=True)
+        lockstep = declare(self, 'lockstep', True, 'lockstep run (chooses the input QoS)', read_only=True)
 
         self.description = load_description(model)
         self.joint_names = self.description.joint_names
@@ -50,7 +49,8 @@ class JointSpaceControllerNode(Node):
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
-        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate, CONTROL_QOS)
+        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
+                                 control_subscription_qos(lockstep))
         self.get_logger().info(f'joint_space_controller for {model}: kp={kp} N m/rad, kd={kd} N m s/rad')
 
     def on_target(self, msg: JointState) -> None:

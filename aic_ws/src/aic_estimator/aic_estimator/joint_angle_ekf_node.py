@@ -2,8 +2,8 @@
 
 Thin wrapper of aic_estimator.ekf.JointAngleEKF. The estimate of tick k carries the stamp of the
 /muscle_states of tick k; the filter's time step is the difference of consecutive stamps (sim time).
-The filter has a single input, so ``lockstep`` changes nothing here; it is declared for a uniform
-parameter set (every control node has it).
+The filter has a single input, so ``lockstep`` only chooses the subscription's QoS: queued and reliable in
+lockstep, newest-only in real time (aic_common.qos).
 """
 
 import numpy as np
@@ -11,7 +11,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import CONTROL_QOS
+from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
 from aic_common.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState
@@ -37,7 +37,7 @@ class JointAngleEkfNode(Node):
         acceleration_noise = declare(self, 'acceleration_noise', 50.0,
                                      'white joint acceleration noise std of the process model (rad/s^2)',
                                      1e-3, 1e5, read_only=True)
-        declare(self, 'lockstep', True, 'lockstep run (single input: no effect on this node)', read_only=True)
+        lockstep = declare(self, 'lockstep', True, 'lockstep run (chooses the input QoS)', read_only=True)
 
         self.description = load_description(model)
         self.joint_names = self.description.joint_names
@@ -49,7 +49,8 @@ class JointAngleEkfNode(Node):
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
-        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states, CONTROL_QOS)
+        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
+                                 control_subscription_qos(lockstep))
         self.get_logger().info(f'joint_angle_ekf for {model}: {len(self.joint_names)} joints from '
                                f'{len(self.muscle_names)} muscles, polynomial '
                                f'{polynomial_file or "fitted at start-up"}')

@@ -1,6 +1,7 @@
 """Motor current controller: target wire tension -> motor current, per muscle module. No rclpy.
 
-    i = i_ff + kp e + I + kv v,       i_ff = T_ref / tension_per_current,   e = T_ref - T_measured,
+    i = i_ff + kp e + I + kv v + kw min(0, v + v_wind),
+    i_ff = T_ref / tension_per_current,   e = T_ref - T_measured,
     I(k) = I(k-1) + ki e dt                                              (anti-windup rules below),
     i clamped to [-current_limit, current_limit].
 
@@ -14,6 +15,13 @@
   spring (~8e4 N/m) is an 8.5 Hz mode with only the wire's own damping; kv adds damping to it. It opposes
   the motor's motion: winding in (v < 0) lowers the current, being pulled out raises it. It acts on the
   joint as a small extra viscosity (kv * tension_per_current, N s/m, per muscle).
+- Winding speed limit (kw in A/(m/s), v_wind in m/s): a slack wire reads 0 N, so the PI winds it in ever
+  faster until it goes taut, and the reflected inertia then hits the wire spring: the peak tension of that
+  snap is about v sqrt(k M) (0.27 m/s on the elbow's 1.2e5 N/m wire gives ~50 kgf, the load cell's limit).
+  Winding in faster than v_wind is braked with kw, so taking up slack ends in a snap of about
+  v_wind sqrt(k M) (0.1 m/s: ~18 kgf). Paying out is not limited: a muscle stretched by the joint must
+  follow. Real-time control makes slack likely: a tension spike answered one or two ticks late pays out
+  wire that the next ticks must take up.
 - Reference shaping: T_ref is the target tension through a first-order low-pass of time constant
   ``target_time_constant`` (s). A step of the feed-forward would kick the underdamped mode and overshoot by
   ~40 %; the shaped reference (15 ms) keeps the overshoot of a 20 N -> 200 N step near 1 % and still settles
@@ -41,12 +49,17 @@ DEFAULT_KV = 3.0
 """A/(m/s): ~300 N s/m of damping in wire coordinates (~0.1 N m s/rad at a 2 cm moment arm)."""
 DEFAULT_TARGET_TIME_CONSTANT = 0.015
 """s: time constant of the reference shaping."""
+DEFAULT_MAX_WINDING_SPEED = 0.1
+"""m/s: winding-in speed above which the speed limit brakes (~3 rad/s of elbow at a 3 cm moment arm)."""
+DEFAULT_KW = 10.0
+"""A/(m/s): braking gain of the speed limit, ~1000 N s/m in wire coordinates: a 28 ms time constant on the
+28 kg reflected inertia, slow enough next to one or two ticks of delay."""
 
 
 @dataclass
 class CurrentGains:
-    """Gains of the current law. Units: kp A/N, ki A/(N s), kv A/(m/s), target_time_constant s,
-    current_limit A, tension_per_current N/A, load_cell_limit N."""
+    """Gains of the current law. Units: kp A/N, ki A/(N s), kv and kw A/(m/s), max_winding_speed m/s,
+    target_time_constant s, current_limit A, tension_per_current N/A, load_cell_limit N."""
 
     tension_per_current: float
     current_limit: float
@@ -55,6 +68,8 @@ class CurrentGains:
     ki: float = DEFAULT_KI
     kv: float = DEFAULT_KV
     target_time_constant: float = DEFAULT_TARGET_TIME_CONSTANT
+    kw: float = DEFAULT_KW
+    max_winding_speed: float = DEFAULT_MAX_WINDING_SPEED
 
 
 def feedforward_current(target_tension, tension_per_current: float) -> np.ndarray:
@@ -98,7 +113,9 @@ class CurrentController:
         error = self.reference - measured
         proportional = feedforward_current(self.reference, g.tension_per_current) + g.kp * error
         if velocity is not None:
-            proportional = proportional + g.kv * np.asarray(velocity, dtype=float)
+            velocity = np.asarray(velocity, dtype=float)
+            proportional = (proportional + g.kv * velocity
+                            + g.kw * np.minimum(0.0, velocity + g.max_winding_speed))
         if dt is not None and g.ki > 0.0:
             step = g.ki * error * dt
             unclamped = proportional + self.integral + step

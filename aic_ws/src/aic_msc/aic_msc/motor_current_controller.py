@@ -2,29 +2,21 @@
 /muscle_commands, by the current law (current_law.py). The command's stamp is the stamp of the
 /muscle_states tick it answers: in lockstep the sim waits for exactly that stamp."""
 
-import numpy as np
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import CONTROL_QOS
+from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_muscle_states, check_names
+from aic_common.validation import check_muscle_states, check_named_message
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
 
-from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_TARGET_TIME_CONSTANT, CurrentController,
-                          CurrentGains)
+from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_KW, DEFAULT_MAX_WINDING_SPEED,
+                          DEFAULT_TARGET_TIME_CONSTANT, CurrentController, CurrentGains)
 
 
 def validate_targets(msg, muscle_names) -> str:
-    error = check_names(msg.name, muscle_names)
-    if error:
-        return error
-    error = check_arrays(len(muscle_names), tension=msg.tension)
-    if error:
-        return error
-    if np.any(np.asarray(msg.tension, dtype=float) < 0.0):
-        return 'negative target tension (a wire can only pull)'
-    return None
+    """Target tensions must be finite and >= 0: a wire can only pull."""
+    return check_named_message(msg, muscle_names, ('tension',), nonnegative=('tension',))
 
 
 class MotorCurrentController(Node):
@@ -43,6 +35,11 @@ class MotorCurrentController(Node):
         kv = declare(self, 'kv', DEFAULT_KV,
                      'Damping gain on the muscle velocity (A/(m/s)); positive velocity = wire paid out.',
                      0.0, 100.0, read_only=True)
+        kw = declare(self, 'kw', DEFAULT_KW, 'Braking gain (A/(m/s)) on winding in faster than '
+                     'max_winding_speed.', 0.0, 100.0, read_only=True)
+        max_winding_speed = declare(self, 'max_winding_speed', DEFAULT_MAX_WINDING_SPEED,
+                                    'Winding-in speed (m/s) above which kw brakes (slack take-up).', 0.001, 10.0,
+                                    read_only=True)
         tau = declare(self, 'target_time_constant', DEFAULT_TARGET_TIME_CONSTANT,
                       'Time constant (s) of the low-pass shaping of the target tension; 0 disables it.',
                       0.0, 1.0, read_only=True)
@@ -54,22 +51,29 @@ class MotorCurrentController(Node):
                                 read_only=True)
         self.controller = CurrentController(len(self.muscle_names), CurrentGains(
             tension_per_current=spec.tension_per_current(), current_limit=current_limit,
-            load_cell_limit=spec.load_cell_limit, kp=kp, ki=ki, kv=kv, target_time_constant=tau))
+            load_cell_limit=spec.load_cell_limit, kp=kp, ki=ki, kv=kv, target_time_constant=tau,
+            kw=kw, max_winding_speed=max_winding_speed))
+        # /muscle_states drives the update: in real time every sensor tick is answered at once with the
+        # newest target tensions, one DDS hop from the sim, so the tension loop's delay stays one tick
+        # however far behind the stiffness chain runs. In lockstep the pairing is exact either way.
         self.pairing = StampPairing(exact=self.lockstep)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(MuscleCommand, '/muscle_commands', CONTROL_QOS)
-        self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets, CONTROL_QOS)
-        self.create_subscription(MuscleState, '/muscle_states', self.on_states, CONTROL_QOS)
+        self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets,
+                                 control_subscription_qos(self.lockstep))
+        self.create_subscription(MuscleState, '/muscle_states', self.on_states,
+                                 control_subscription_qos(self.lockstep))
         self.get_logger().info(f'current control of {len(self.muscle_names)} muscles of {model!r}: kp {kp} A/N, '
-                               f'ki {ki} A/(N s), kv {kv} A/(m/s), limit {current_limit} A')
+                               f'ki {ki} A/(N s), kv {kv} A/(m/s), winding speed limit {max_winding_speed} m/s, '
+                               f'limit {current_limit} A')
 
     def on_targets(self, msg):
         error = validate_targets(msg, self.muscle_names)
         if error:
             self.rejects.reject('/muscle_tension_targets', error)
             return
-        for pair in self.pairing.push_primary(stamp_to_ns(msg.header.stamp), msg):
+        for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
 
     def on_states(self, msg):
@@ -77,10 +81,10 @@ class MotorCurrentController(Node):
         if error:
             self.rejects.reject('/muscle_states', error)
             return
-        for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
+        for pair in self.pairing.push_primary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
 
-    def update(self, stamp_ns, targets_msg, states_msg):
+    def update(self, stamp_ns, states_msg, targets_msg):
         if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         states_ns = stamp_to_ns(states_msg.header.stamp)

@@ -1,19 +1,19 @@
-"""Node muscle_stiffness_controller: /muscle_stiffness (+ /muscle_states of the same stamp) ->
-/muscle_tension_targets, by the MSC law (stiffness_law.py).
+"""Node muscle_stiffness_controller: /muscle_states + /muscle_stiffness -> /muscle_tension_targets, by the
+MSC law (stiffness_law.py). Each /muscle_states tick is answered once, with its stamp: in lockstep with the
+stiffness of the same stamp, in real time with the newest stiffness.
 
-Staleness (real time only, lockstep false): a stiffness whose stamp is older than ``stiffness_timeout`` (s of
-sim time) relative to the /muscle_states it is paired with, or the newest stiffness when a new /muscle_states
-arrives, means the antagonist inhibition controller has stopped answering: every muscle is then commanded
-T_bias (all inhibited, the wire stays taut, the arm goes limp) with the states' stamp, and a throttled warning
-is logged. In lockstep this cannot happen (the sim waits for every tick), and the node never answers a tick
-without its stiffness, or the sim would advance without the controller.
+Staleness (real time only, lockstep false): no stiffness yet, or a newest stiffness older than
+``stiffness_timeout`` (s of sim time) relative to the /muscle_states tick, means the antagonist inhibition
+controller has stopped answering: every muscle is then commanded T_bias (all inhibited, the wire stays taut,
+the arm goes limp) and a throttled warning is logged. In lockstep this cannot happen (the sim waits for every
+tick), and the node never answers a tick without its stiffness, or the sim would advance without the
+controller.
 """
 
-import numpy as np
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import CONTROL_QOS
+from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_arrays, check_muscle_states, check_names
+from aic_common.validation import check_muscle_states, check_named_message
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
@@ -22,15 +22,7 @@ from .stiffness_law import DEFAULT_TENSION_BIAS, DEFAULT_TENSION_LIMIT, bias_ten
 
 
 def validate_stiffness(msg, muscle_names) -> str:
-    error = check_names(msg.name, muscle_names)
-    if error:
-        return error
-    error = check_arrays(len(muscle_names), stiffness=msg.stiffness, target_length=msg.target_length, s=msg.s)
-    if error:
-        return error
-    if np.any(np.asarray(msg.stiffness, dtype=float) < 0.0):
-        return 'negative stiffness'
-    return None
+    return check_named_message(msg, muscle_names, ('stiffness', 'target_length', 's'), nonnegative=('stiffness',))
 
 
 class MuscleStiffnessController(Node):
@@ -57,11 +49,12 @@ class MuscleStiffnessController(Node):
         self.pairing = StampPairing(exact=self.lockstep)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
-        self.newest_stiffness_ns = None
         self.stale_ticks = 0
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
-        self.create_subscription(MuscleStiffness, '/muscle_stiffness', self.on_stiffness, CONTROL_QOS)
-        self.create_subscription(MuscleState, '/muscle_states', self.on_states, CONTROL_QOS)
+        self.create_subscription(MuscleStiffness, '/muscle_stiffness', self.on_stiffness,
+                                 control_subscription_qos(self.lockstep))
+        self.create_subscription(MuscleState, '/muscle_states', self.on_states,
+                                 control_subscription_qos(self.lockstep))
         self.get_logger().info(f'MSC for {len(self.muscle_names)} muscles of {model!r}, '
                                f'T_bias {self.tension_bias:.4g} N, limit {self.tension_limit:.4g} N')
 
@@ -70,37 +63,38 @@ class MuscleStiffnessController(Node):
         if error:
             self.rejects.reject('/muscle_stiffness', error)
             return
-        stamp_ns = stamp_to_ns(msg.header.stamp)
-        if self.newest_stiffness_ns is None or stamp_ns > self.newest_stiffness_ns:
-            self.newest_stiffness_ns = stamp_ns
-        for pair in self.pairing.push_primary(stamp_ns, msg):
+        for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
 
     def on_states(self, msg):
+        """/muscle_states drives the update: in real time each sensor tick is answered at once with the
+        newest stiffness (the law needs the fresh length; the stiffness changes slowly). In lockstep the
+        pairing is exact either way."""
         error = check_muscle_states(msg, self.muscle_names)
         if error:
             self.rejects.reject('/muscle_states', error)
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        for pair in self.pairing.push_secondary(stamp_ns, msg):
+        pairs = self.pairing.push_primary(stamp_ns, msg)
+        if not pairs and not self.lockstep:
+            pairs = [(stamp_ns, msg, None)]  # no stiffness yet: T_bias
+        for pair in pairs:
             self.update(*pair)
-        if not self.lockstep and self.is_stale(self.newest_stiffness_ns, stamp_ns):
-            # Watchdog: the controller has gone quiet; answer this tick with T_bias.
-            self.update(stamp_ns, None, msg)
 
-    def is_stale(self, stiffness_ns, states_ns) -> bool:
-        if stiffness_ns is None:
+    def is_stale(self, stiffness_msg, states_msg) -> bool:
+        """Real time: no stiffness yet, or the newest is older than ``stiffness_timeout`` (sim time)."""
+        if stiffness_msg is None:
             return True
-        return (states_ns - stiffness_ns) * 1e-9 > self.stiffness_timeout
+        age_ns = stamp_to_ns(states_msg.header.stamp) - stamp_to_ns(stiffness_msg.header.stamp)
+        return not self.lockstep and age_ns * 1e-9 > self.stiffness_timeout
 
-    def update(self, stamp_ns, stiffness_msg, states_msg):
-        """One tick. ``stamp_ns`` is the tick's stamp; the output stamp is the stamp of the input it answers
-        (the stiffness, or the states message when falling back to T_bias)."""
-        answer_msg = stiffness_msg if stiffness_msg is not None else states_msg
+    def update(self, stamp_ns, states_msg, stiffness_msg):
+        """One tick, answering the /muscle_states of ``stamp_ns``; ``stiffness_msg`` is the stiffness of
+        the same stamp (lockstep) or the newest one (real time, None before the first)."""
         if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
-        states_ns = stamp_to_ns(states_msg.header.stamp)
-        if stiffness_msg is None or (not self.lockstep and self.is_stale(stamp_ns, states_ns)):
+        if self.is_stale(stiffness_msg, states_msg):
+            # Watchdog: the stiffness source has gone quiet; every muscle holds T_bias.
             self.stale_ticks += 1
             self.get_logger().warn(
                 f'/muscle_stiffness missing or older than {self.stiffness_timeout} s: commanding T_bias '
@@ -110,8 +104,8 @@ class MuscleStiffnessController(Node):
             tensions = target_tensions(states_msg.length, stiffness_msg.target_length, stiffness_msg.stiffness,
                                        self.tension_bias, self.tension_limit)
         out = MuscleTension()
-        out.header.stamp = answer_msg.header.stamp
-        out.header.frame_id = answer_msg.header.frame_id
+        out.header.stamp = states_msg.header.stamp
+        out.header.frame_id = states_msg.header.frame_id
         out.name = list(self.muscle_names)
         out.tension = [float(t) for t in tensions]
         self.publisher.publish(out)

@@ -79,24 +79,24 @@ def test_velocity_damping_sign():
 
 
 def simulate_step(k_wire=8e4, delay_ticks=1, t0=20.0, t1=200.0, control_period=0.002, substeps=20,
-                  duration=0.3, step_time=0.01, g=None, seed=None):
+                  duration=0.3, step_time=0.01, g=None, seed=None, slack=0.0):
     """One module pulling a wire anchored to a fixed point (plain numpy). x (m) is the wire wound in
     (stretch of the wire), the reflected inertia m = rotor_inertia (gear/radius)^2 moves it with force
     tension_per_current * i against the wire tension k x + c xdot and the motor's viscous friction.
     The controller samples at 500 Hz and its command is applied ``delay_ticks`` ticks later, held (ZOH).
-    Returns times (s), measured tension (N)."""
+    ``slack`` (m) starts the wire that much slack. Returns times (s), measured tension (N)."""
     m = SPEC.rotor_inertia * (SPEC.gear_ratio / SPEC.pulley_radius) ** 2
     b = SPEC.motor_viscous_friction * (SPEC.gear_ratio / SPEC.pulley_radius) ** 2
     c_wire = 2.0 * SPEC.wire_damping_ratio * np.sqrt(k_wire * m)
     ctrl = CurrentController(1, g or gains())
     rng = np.random.default_rng(seed) if seed is not None else None
-    x, v = t0 / k_wire, 0.0
+    x, v = t0 / k_wire - slack, 0.0
     queue = [t0 / TPC] * delay_ticks
     h = control_period / substeps
     times, tensions = [], []
     for k in range(int(round(duration / control_period))):
         t = k * control_period
-        tension = max(0.0, k_wire * x + c_wire * v)
+        tension = max(0.0, k_wire * x + c_wire * v) if x > 0.0 else 0.0
         reading = min(tension, SPEC.load_cell_limit)
         if rng is not None:
             reading += rng.normal(0.0, SPEC.load_cell_noise)
@@ -104,11 +104,11 @@ def simulate_step(k_wire=8e4, delay_ticks=1, t0=20.0, t1=200.0, control_period=0
         queue.append(ctrl.update(t, [target], [reading], velocity=[-v])[0])
         current = queue.pop(0)
         for _ in range(substeps):
-            tension = max(0.0, k_wire * x + c_wire * v)
+            tension = max(0.0, k_wire * x + c_wire * v) if x > 0.0 else 0.0
             v += (TPC * current - tension - b * v) / m * h
             x += v * h
         times.append(t)
-        tensions.append(k_wire * x + c_wire * v)
+        tensions.append(max(0.0, k_wire * x + c_wire * v) if x > 0.0 else 0.0)
     return np.array(times), np.array(tensions)
 
 
@@ -161,3 +161,17 @@ def test_integral_removes_a_gear_efficiency_error():
     gp = gains(tension_per_current=TPC * 0.7 / 0.8, ki=0.0)
     times, tensions_p = simulate_step(g=gp, duration=2.0)
     assert abs(tensions_p[-1] - 200.0) > 3.0
+
+
+@pytest.mark.parametrize('delay', [1, 2])
+def test_taking_up_slack_does_not_snap_the_wire(delay):
+    # 30 mm of slack at T_bias (2 kgf): the PI winds in; the winding speed limit keeps the snap when the
+    # wire goes taut to about 0.1 m/s * sqrt(k M) (~15 kgf on this 8e4 N/m wire), not the load cell's limit.
+    kgf = 9.80665
+    times, tensions = simulate_step(t0=2 * kgf, t1=2 * kgf, slack=0.03, duration=1.0, delay_ticks=delay)
+    assert tensions[:5].max() == 0.0                         # it did start slack
+    assert tensions.max() < 20.0 * kgf
+    assert abs(tensions[-1] - 2 * kgf) < 0.5 * kgf           # and ends holding T_bias
+    _, unlimited = simulate_step(t0=2 * kgf, t1=2 * kgf, slack=0.03, duration=1.0, delay_ticks=delay,
+                                 g=gains(kw=0.0))
+    assert unlimited.max() > 1.5 * tensions.max()

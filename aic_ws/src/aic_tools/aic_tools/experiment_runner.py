@@ -147,11 +147,17 @@ class ControllerRun:
         client = node.create_client(Trigger, START_SERVICE)
         try:
             self._wait(node, lambda: client.service_is_ready(), f'the service {START_SERVICE}', timeout)
-            future = client.call_async(Trigger.Request())
-            self._wait(node, future.done, f'the answer of {START_SERVICE}', timeout)
-            response = future.result()
-            if not response.success:
-                raise GraphError(f'{self.controller}: {START_SERVICE} refused: {response.message}')
+            deadline = time.monotonic() + timeout
+            while True:
+                future = client.call_async(Trigger.Request())
+                self._wait(node, future.done, f'the answer of {START_SERVICE}', timeout)
+                response = future.result()
+                if response.success:
+                    break
+                # The sim refuses while its publishers have not matched every subscription it knows of.
+                if time.monotonic() > deadline:
+                    raise GraphError(f'{self.controller}: {START_SERVICE} refused: {response.message}')
+                time.sleep(POLL_PERIOD)
         finally:
             node.destroy_client(client)
         self._follow_clock(node)

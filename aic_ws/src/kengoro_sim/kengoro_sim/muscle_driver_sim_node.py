@@ -12,6 +12,9 @@ controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_inte
 - ``mode: realtime``: a wall-clock timer at ``control_rate`` steps with the newest valid command; until the
   first one arrives the modules' firmware holds ``initial_tension`` (safe hold).
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
+  It refuses (success false, retry) while a subscription that this node's graph shows on one of its
+  topics is not yet matched to its publisher: a recorder discovered but not matched would miss the first
+  ticks.
 """
 
 import time
@@ -23,7 +26,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import CONTROL_QOS
+from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.validation import check_arrays, check_names, check_range
 from aic_interfaces.msg import MuscleCommand, MuscleState
@@ -84,7 +87,8 @@ class MuscleDriverSimNode(Node):
         self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
         self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
         self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
-        self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command, CONTROL_QOS)
+        self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command,
+                                 control_subscription_qos(self.mode == 'lockstep'))
         self.create_service(Trigger, '~/start', self._on_start)
         self.rejects = RejectCounter(self)
         self.ignored_stamps = 0
@@ -101,12 +105,26 @@ class MuscleDriverSimNode(Node):
 
     # --- start ----------------------------------------------------------------------------------------------
     def _on_start(self, request, response):
+        unmatched = self.unmatched_subscriptions()
         if self.started:
             response.success, response.message = False, 'already started'
+        elif unmatched:
+            response.success, response.message = False, f'subscriptions not yet matched: {unmatched}'
         else:
             self.start()
             response.success, response.message = True, f'started in {self.mode} mode'
         return response
+
+    def unmatched_subscriptions(self) -> str:
+        """The published topics with fewer matched readers than the graph shows subscriptions, as
+        'topic (matched of known)', or '' when every known subscription is matched."""
+        gaps = []
+        for publisher in (self.state_pub, self.joint_pub, self.clock_pub):
+            known = self.count_subscribers(publisher.topic_name)
+            matched = publisher.get_subscription_count()
+            if matched < known:
+                gaps.append(f'{publisher.topic_name} ({matched} of {known})')
+        return ', '.join(gaps)
 
     def start(self) -> None:
         self.started = True
