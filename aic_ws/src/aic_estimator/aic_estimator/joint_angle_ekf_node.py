@@ -37,6 +37,11 @@ class JointAngleEkfNode(Node):
         acceleration_noise = declare(self, 'acceleration_noise', 50.0,
                                      'white joint acceleration noise std of the process model (rad/s^2)',
                                      1e-3, 1e5, read_only=True)
+        initial_angle_std = declare(self, 'initial_angle_std', 0.05,
+                                    'start uncertainty of the angles (rad); the robot starts at the '
+                                    'calibration posture', 1e-4, 10.0, read_only=True)
+        initial_velocity_std = declare(self, 'initial_velocity_std', 0.1,
+                                       'start uncertainty of the velocities (rad/s)', 1e-4, 100.0, read_only=True)
         lockstep = declare(self, 'lockstep', True, 'lockstep run (chooses the input QoS)', read_only=True)
 
         self.description = load_description(model)
@@ -45,7 +50,7 @@ class JointAngleEkfNode(Node):
         polynomial = load_or_fit(self.description, polynomial_file)
         self.ekf = JointAngleEKF(polynomial, self.description.joint_lower, self.description.joint_upper,
                                  self.description.calibration_vector(), length_noise, velocity_noise,
-                                 acceleration_noise)
+                                 acceleration_noise, initial_angle_std, initial_velocity_std)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)

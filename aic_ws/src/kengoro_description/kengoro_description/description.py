@@ -19,6 +19,9 @@ class Joint:
     range: tuple
     damping: float = 0.0
     """Viscous joint friction (N m s/rad)."""
+    armature: float = 0.0
+    """Extra rotational inertia of the joint (kg m^2): bearings and cover. On the light girdle bones it
+    also keeps the stiff wire modes stable at the 0.5 ms physics step."""
 
 
 @dataclass(frozen=True)
@@ -66,7 +69,8 @@ class Muscle:
 
 @dataclass(frozen=True)
 class Obstacle:
-    """A cylinder of the actual robot's structure (bone plus cover) that wires cling around."""
+    """A part of the actual robot's structure (bone plus cover) that wires cling around: a ``cylinder``
+    (infinite for wrapping, along ``axis``) or a ``sphere`` (``axis`` unused)."""
 
     name: str
     body: str
@@ -74,17 +78,21 @@ class Obstacle:
     axis: np.ndarray
     radius: float
     """Radius (m) at model_error_scale 1."""
+    type: str = 'cylinder'
 
 
 @dataclass(frozen=True)
 class Wrap:
     """Muscle ``muscle`` passes over ``obstacle`` between route points ``segment`` and ``segment + 1``,
-    on the side of ``side`` (a point in the obstacle's body frame, m, outside the cylinder)."""
+    on the side of ``side`` (a point, m, outside the obstacle, in the frame of ``side_body``: the obstacle's
+    body unless given; a side fixed to the wire's origin body keeps a wrap from flipping when the obstacle
+    turns under the wire)."""
 
     muscle: str
     segment: int
     obstacle: str
     side: np.ndarray
+    side_body: str = None
 
 
 @dataclass(frozen=True)
@@ -191,6 +199,15 @@ def load_description(model: str) -> RobotDescription:
     return parse_description(yaml.safe_load(text))
 
 
+def _obstacle(o: dict) -> Obstacle:
+    kind = o.get('type', 'cylinder')
+    if kind not in ('cylinder', 'sphere'):
+        raise ValueError(f'obstacle {o["name"]}: type must be cylinder or sphere, not {kind!r}')
+    axis = _vec(o.get('axis', [0.0, 0.0, 1.0]))
+    return Obstacle(name=o['name'], body=o['body'], pos=_vec(o['pos']), axis=axis / np.linalg.norm(axis),
+                    radius=float(o['radius']), type=kind)
+
+
 def parse_description(data: dict) -> RobotDescription:
     bodies, joints = [], []
     for b in data['bodies']:
@@ -199,7 +216,7 @@ def parse_description(data: dict) -> RobotDescription:
             axis = _vec(j['axis'])
             joint = Joint(name=j['name'], body=b['name'], axis=axis / np.linalg.norm(axis),
                           range=(float(j['range'][0]), float(j['range'][1])),
-                          damping=float(j.get('damping', 0.0)))
+                          damping=float(j.get('damping', 0.0)), armature=float(j.get('armature', 0.0)))
             body_joints.append(joint)
             joints.append(joint)
         shapes = tuple(Shape(type=s['type'], radius=float(s['radius']),
@@ -224,11 +241,9 @@ def parse_description(data: dict) -> RobotDescription:
         muscles.append(Muscle(name=m['name'], joints=tuple(m['joints']), route=route))
     a = data.get('actual_robot', {})
     actual = ActualRobot(
-        obstacles=tuple(Obstacle(name=o['name'], body=o['body'], pos=_vec(o['pos']),
-                                 axis=_vec(o['axis']) / np.linalg.norm(o['axis']), radius=float(o['radius']))
-                        for o in a.get('obstacles', [])),
+        obstacles=tuple(_obstacle(o) for o in a.get('obstacles', [])),
         wraps=tuple(Wrap(muscle=w['muscle'], segment=int(w['segment']), obstacle=w['obstacle'],
-                         side=_vec(w['side'])) for w in a.get('wraps', [])),
+                         side=_vec(w['side']), side_body=w.get('side_body')) for w in a.get('wraps', [])),
         attachment_offset_std=float(a.get('attachment_offset_std', 0.0)),
         attachment_seed=int(a.get('attachment_seed', 0)))
     module = ModuleSpec(**{k: float(v) for k, v in data['module'].items()})

@@ -2,8 +2,8 @@
 
 - ``geometric``: every wire is a spatial tendon through the geometric model's route points, straight
   segments only. MuJoCo's tendon length of this model equals GeometricModel.muscle_lengths (a test).
-- ``actual``: the simulated actual robot. Wires wrap around the structure (cylinder wrapping geoms with a
-  side site) where the model's straight line sinks into it, and every attachment point is moved by a seeded
+- ``actual``: the simulated actual robot. Wires wrap around the structure (cylinder or sphere wrapping
+  geoms with a side site) where the model's straight line sinks into it, and every attachment point is moved by a seeded
   offset of a few millimetres. ``model_error_scale`` scales both (0 gives the geometric routes).
   The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
 
@@ -57,13 +57,15 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
             sites_by_body.setdefault(point.body, []).append(
                 f'<site name={quoteattr(f"{muscle.name}_p{k}")} pos="{_fmt(pos)}" size="0.004"/>')
     for obstacle in obstacles.values():
+        radius = obstacle.radius * model_error_scale
+        shape = (f'type="sphere" size="{radius:.9g}"' if obstacle.type == 'sphere' else
+                 f'type="cylinder" zaxis="{_fmt(obstacle.axis)}" size="{radius:.9g} {_CYLINDER_HALF_LENGTH}"')
         geoms_by_body.setdefault(obstacle.body, []).append(
-            f'<geom name={quoteattr(obstacle.name)} type="cylinder" pos="{_fmt(obstacle.pos)}" '
-            f'zaxis="{_fmt(obstacle.axis)}" size="{obstacle.radius * model_error_scale:.9g} '
-            f'{_CYLINDER_HALF_LENGTH}" contype="0" conaffinity="0" group="1" rgba="0.8 0.8 0.6 0.3"/>')
+            f'<geom name={quoteattr(obstacle.name)} {shape} pos="{_fmt(obstacle.pos)}" '
+            f'contype="0" conaffinity="0" group="1" rgba="0.8 0.8 0.6 0.3"/>')
     for (muscle_name, segment), muscle_wraps in wraps.items():
         for w in muscle_wraps:
-            body = obstacles[w.obstacle].body
+            body = w.side_body or obstacles[w.obstacle].body
             sites_by_body.setdefault(body, []).append(
                 f'<site name={quoteattr(f"{muscle_name}_s{segment}_{w.obstacle}")} pos="{_fmt(w.side)}" '
                 f'size="0.002" group="3"/>')
@@ -79,7 +81,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
                      f'diaginertia="{_fmt(body.inertia)}"/>')
         for joint in body.joints:
             lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge" axis="{_fmt(joint.axis)}" '
-                         f'limited="true" range="{_fmt(joint.range)}" damping="{joint.damping:.9g}"/>')
+                         f'limited="true" range="{_fmt(joint.range)}" damping="{joint.damping:.9g}" '
+                         f'armature="{joint.armature:.9g}"/>')
         for shape in body.shapes:
             where = f'fromto="{_fmt(shape.fromto)}"' if shape.fromto else f'pos="{_fmt(shape.pos)}"'
             lines.append(f'{pad}  <geom type="{shape.type}" {where} size="{shape.radius:.9g}" '

@@ -1,0 +1,242 @@
+# Kengoro-like right upper limb: thorax (fixed), clavicle and scapula (the shoulder girdle, 3 DOF), humerus
+# on a 3 DOF glenohumeral ball joint, forearm on the 1 DOF elbow, moved by 18 muscles.
+# Frames: x anterior (forward), y to the robot's left (medial for this right arm), z up. Lengths in m,
+# masses in kg, angles in rad. Proportions of a 1.6 m, 56 kg person (Kengoro's size); see docs/arm_model.md.
+#
+# The shoulder girdle. The paper's scapula has three degrees of freedom (the SC and AC joints constrained by
+# the scapula sliding on the thorax, the ST joint). Here: the clavicle turns at the SC joint
+# (scapula_elevation, scapula_abduction) and the scapula turns at the AC joint (scapula_upward_rotation),
+# with the scapula's contact on the thorax not modelled as a joint.
+# The glenohumeral joint: three hinges at the humeral head centre applied in order
+# abduction (about the scapula's x), flexion (about the abducted y), rotation (about the humerus' long
+# axis), an X-Y-Z Euler sequence. It is singular at flexion = +-90 deg (abduction and rotation axes align);
+# the flexion range stops short of it (-57 .. +80 deg).
+# Armature: 0.002 kg m^2 on the girdle and shoulder joints (bearings and cover; small next to the arm's
+# ~0.13 kg m^2 about the shoulder). Without it the short, stiff wires on the light clavicle and scapula
+# (wire modes near 1000 rad/s) make the 0.5 ms physics step unstable within 10 ms.
+name: arm
+calibration_posture: {}   # every joint 0: girdle at rest, arm hanging, elbow straight
+
+bodies:
+  - name: thorax
+    parent: world
+    pos: [0.0, 0.0, 0.0]          # origin at the sternal notch, mid-line
+    mass: 20.0
+    com: [-0.05, 0.0, -0.15]
+    inertia: [0.3, 0.25, 0.15]
+    shapes:
+      - {type: capsule, fromto: [-0.05, 0, 0.05, -0.05, 0, -0.35], radius: 0.11}
+  - name: clavicle
+    parent: thorax
+    pos: [0.02, -0.02, 0.0]       # sternoclavicular (SC) joint
+    joints:
+      - name: scapula_elevation
+        axis: [-1, 0, 0]          # + lifts the lateral end (elevation), - depression
+        range: [-0.1745, 0.6981]  # -10 .. +40 deg
+        damping: 0.5
+        armature: 0.002         # kg m^2 (see below)
+      - name: scapula_abduction
+        axis: [0, 0, 1]           # + moves the lateral end forward (protraction), - retraction
+        range: [-0.4363, 0.4363]  # -25 .. +25 deg
+        damping: 0.5
+        armature: 0.002         # kg m^2 (see below)
+    mass: 0.3
+    com: [-0.015, -0.07, 0.005]
+    inertia: [0.0006, 0.0001, 0.0006]
+    shapes:
+      - {type: capsule, fromto: [0, 0, 0, -0.03, -0.14, 0.01], radius: 0.01}
+  - name: scapula
+    parent: clavicle
+    pos: [-0.03, -0.14, 0.01]     # acromioclavicular (AC) joint
+    joints:
+      - name: scapula_upward_rotation
+        axis: [-1, 0, 0]          # + turns the glenoid up (the medial border down), - downward rotation
+        range: [-0.1745, 1.1345]  # -10 .. +65 deg
+        damping: 0.5
+        armature: 0.002         # kg m^2 (see below)
+    mass: 0.5
+    com: [-0.04, 0.05, -0.06]
+    inertia: [0.0015, 0.0010, 0.0010]
+    shapes:
+      - {type: capsule, fromto: [0, 0, 0, -0.07, 0.09, -0.03], radius: 0.008}       # spine
+      - {type: capsule, fromto: [-0.06, 0.08, 0.0, -0.07, 0.07, -0.14], radius: 0.008}  # medial border
+      - {type: capsule, fromto: [-0.07, 0.07, -0.14, 0.0, -0.02, -0.05], radius: 0.008}  # lateral border
+  - name: humerus
+    parent: scapula
+    pos: [0.0, -0.02, -0.035]     # glenohumeral (GH) joint: the humeral head centre
+    joints:
+      - name: shoulder_abduction
+        axis: [-1, 0, 0]          # + raises the arm sideways
+        range: [-0.3491, 2.2689]  # -20 .. +130 deg
+        damping: 0.3
+        armature: 0.002         # kg m^2 (see below)
+      - name: shoulder_flexion
+        axis: [0, -1, 0]          # + raises the arm forward
+        range: [-1.0, 1.3963]     # -57 .. +80 deg (short of the singularity at 90)
+        damping: 0.3
+        armature: 0.002         # kg m^2 (see below)
+      - name: shoulder_rotation
+        axis: [0, 0, 1]           # + internal rotation
+        range: [-1.2217, 1.2217]  # -70 .. +70 deg
+        damping: 0.3
+        armature: 0.002         # kg m^2 (see below)
+    mass: 1.6
+    com: [0.0, 0.0, -0.15]
+    inertia: [0.0125, 0.0125, 0.0015]
+    shapes:
+      - {type: sphere, pos: [0, 0, 0], radius: 0.024}                  # humeral head
+      - {type: capsule, fromto: [0, 0, -0.03, 0, 0, -0.28], radius: 0.02}
+  - name: forearm
+    parent: humerus
+    pos: [0.0, 0.0, -0.30]        # the elbow axis
+    joints:
+      - name: elbow_pitch
+        axis: [0, 1, 0]           # 0 straight, negative flexion (as models/elbow.yaml)
+        range: [-2.5307, 0.0873]  # -145 .. +5 deg
+        damping: 0.15
+    mass: 1.6                     # forearm 1.15 kg + hand 0.45 kg
+    com: [0.0, 0.0, -0.14]
+    inertia: [0.0145, 0.0145, 0.0012]
+    shapes:
+      - {type: capsule, fromto: [0, 0, -0.02, 0, 0, -0.25], radius: 0.02}
+      - {type: sphere, pos: [0, 0, -0.31], radius: 0.04}
+
+# Geometric model: start point, relay points, end point (body frames), straight segments in between.
+# Numbered as in the paper: #1-#7 move the scapula, #6-#15 the shoulder (#6 and #7 cross both).
+muscles:
+  - name: trapezius_upper             # 1
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
+    route:
+      - {body: thorax, pos: [-0.06, -0.02, 0.12]}      # nuchal ligament, C7
+      - {body: scapula, pos: [-0.012, -0.005, 0.012]}  # acromion, top
+  - name: trapezius_lower             # 2
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
+    route:
+      - {body: thorax, pos: [-0.11, 0.0, -0.20]}       # spinous processes T8-T12
+      - {body: scapula, pos: [-0.11, 0.10, -0.03]}     # root of the scapular spine
+  - name: levator_scapulae            # 3
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
+    route:
+      - {body: thorax, pos: [-0.03, -0.04, 0.15]}      # transverse processes C1-C4
+      - {body: scapula, pos: [-0.10, 0.09, 0.0]}       # superior angle
+  - name: rhomboid                    # 4
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
+    route:
+      - {body: thorax, pos: [-0.11, 0.0, -0.04]}       # spinous processes C7-T5
+      - {body: scapula, pos: [-0.115, 0.11, -0.08]}    # medial border
+  - name: serratus_anterior           # 5
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
+    route:
+      - {body: thorax, pos: [0.04, -0.13, -0.15]}      # ribs 1-8, lateral
+      - {body: thorax, pos: [-0.04, -0.155, -0.15]}    # relay: along the side of the ribcage
+      - {body: scapula, pos: [-0.10, 0.08, -0.14]}     # inferior angle, anterior face
+  - name: pectoralis_major            # 6
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation, shoulder_abduction,
+             shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: thorax, pos: [0.09, -0.03, -0.07]}      # sternum and medial clavicle
+      - {body: humerus, pos: [0.018, 0.0, -0.08]}      # crest of the greater tubercle
+  - name: latissimus_dorsi            # 7
+    joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation, shoulder_abduction,
+             shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: thorax, pos: [-0.12, -0.06, -0.33]}     # thoracolumbar fascia, iliac crest
+      - {body: thorax, pos: [-0.09, -0.15, -0.17]}     # relay: around the back of the ribcage
+      - {body: humerus, pos: [0.012, 0.016, -0.06]}    # floor of the intertubercular groove
+  - name: deltoid_front               # 8
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [0.03, 0.0, 0.0]}         # lateral clavicle (carried by the scapula here)
+      - {body: humerus, pos: [0.036, -0.012, -0.01]}   # relay: in front of the humeral head
+      - {body: humerus, pos: [0.01, -0.018, -0.13]}    # deltoid tuberosity
+  - name: deltoid_middle              # 9
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [0.0, -0.04, 0.005]}      # acromion, lateral
+      - {body: humerus, pos: [0.0, -0.038, -0.02]}     # relay: over the greater tubercle
+      - {body: humerus, pos: [0.0, -0.02, -0.13]}      # deltoid tuberosity
+  - name: deltoid_back                # 10
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [-0.04, -0.01, 0.0]}      # scapular spine
+      - {body: humerus, pos: [-0.036, -0.012, -0.01]}  # relay: behind the humeral head
+      - {body: humerus, pos: [-0.008, -0.018, -0.13]}  # deltoid tuberosity
+  - name: supraspinatus               # 11
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [-0.08, 0.07, -0.005]}    # supraspinous fossa
+      - {body: humerus, pos: [0.0, -0.026, 0.024]}     # greater tubercle, top
+  - name: infraspinatus               # 12
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [-0.10, 0.06, -0.08]}     # infraspinous fossa
+      - {body: humerus, pos: [-0.028, -0.02, 0.0]}     # greater tubercle, back
+  - name: subscapularis               # 13
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [-0.085, 0.06, -0.07]}    # subscapular fossa (front face of the scapula)
+      - {body: humerus, pos: [0.03, 0.016, -0.005]}    # lesser tubercle
+  - name: teres_major                 # 14
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [-0.10, 0.06, -0.13]}     # inferior angle, back
+      - {body: humerus, pos: [0.01, 0.016, -0.07]}     # crest of the lesser tubercle
+  - name: teres_minor                 # 15
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
+    route:
+      - {body: scapula, pos: [-0.08, 0.03, -0.09]}     # lateral border
+      - {body: humerus, pos: [-0.02, -0.016, -0.02]}   # greater tubercle, back, low
+  - name: biceps_brachii              # 16
+    joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation, elbow_pitch]
+    route:
+      - {body: scapula, pos: [0.01, -0.02, -0.002]}    # supraglenoid tubercle (long head)
+      - {body: humerus, pos: [0.026, 0.0, -0.03]}      # relay: intertubercular groove
+      - {body: forearm, pos: [0.018, 0.0, -0.045]}     # radial tuberosity
+  - name: triceps_brachii             # 17
+    joints: [elbow_pitch]
+    route:
+      - {body: humerus, pos: [-0.010, 0.0, -0.12]}     # medial head
+      - {body: forearm, pos: [-0.045, 0.0, 0.015]}     # olecranon
+  - name: brachialis                  # 18
+    joints: [elbow_pitch]
+    route:
+      - {body: humerus, pos: [0.022, 0.0, -0.17]}
+      - {body: forearm, pos: [0.014, 0.0, -0.035]}
+
+# How the actual robot differs from the geometric model (scaled by model_error_scale; 0 = identical).
+actual_robot:
+  obstacles:
+    # The humeral head (radius 0.024) in its rotator-cuff cover: the wires crossing the shoulder ride on it,
+    # while the model fixes their relay points to the humerus. Every route point next to it lies at least
+    # 6 mm outside (3 standard deviations of the attachment offset).
+    - {name: humeral_head_cover, type: sphere, body: humerus, pos: [0.0, 0.0, 0.0], radius: 0.028}
+    # Distal humerus in its cover (as models/elbow.yaml).
+    - {name: elbow_posterior_cover, body: humerus, pos: [0.0, 0.0, -0.30], axis: [0, 1, 0], radius: 0.041}
+  wraps:
+    - {muscle: deltoid_middle, segment: 0, obstacle: humeral_head_cover, side: [0.0, -0.06, 0.02]}
+    - {muscle: deltoid_front, segment: 0, obstacle: humeral_head_cover, side: [0.06, -0.02, 0.0]}
+    - {muscle: deltoid_back, segment: 0, obstacle: humeral_head_cover, side: [-0.06, -0.02, 0.0]}
+    - {muscle: supraspinatus, segment: 0, obstacle: humeral_head_cover, side: [-0.01, -0.02, 0.06]}
+    - {muscle: infraspinatus, segment: 0, obstacle: humeral_head_cover, side: [-0.06, 0.0, 0.0]}
+    - {muscle: triceps_brachii, segment: 0, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
+  attachment_offset_std: 0.002
+  attachment_seed: 11
+
+# Muscle module: as the elbow's (Kengoro's sensor-driver integrated module).
+module:
+  gear_ratio: 29.0
+  gear_efficiency: 0.8
+  pulley_radius: 0.006
+  torque_constant: 0.0255
+  rotor_inertia: 1.2e-6
+  motor_viscous_friction: 2.0e-6
+  max_current: 10.0
+  winding_resistance: 1.0
+  wire_axial_stiffness: 2.0e4
+  wire_damping_ratio: 0.3
+  load_cell_limit: 539.3
+  load_cell_noise: 0.5
+  encoder_resolution: 1.0e-6
+  ambient_temperature: 25.0
+  thermal_resistance: 2.0
+  thermal_time_constant: 300.0

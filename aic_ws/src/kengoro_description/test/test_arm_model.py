@@ -1,0 +1,260 @@
+"""The arm model (models/arm.yaml): smooth wire lengths in both MJCF variants, the geometric model against
+MuJoCo, the muscles' anatomical actions and joint crossings, and the actual robot's model error."""
+
+from importlib import resources
+
+import mujoco
+import numpy as np
+import pytest
+import yaml
+
+from kengoro_description import GeometricModel, build_mjcf
+from kengoro_description.description import parse_description
+from kengoro_description.model_error import actual_lengths, model_error, workspace_samples
+
+HUMERAL_HEAD_MUSCLES = ('deltoid_front', 'deltoid_middle', 'deltoid_back', 'supraspinatus', 'infraspinatus')
+
+
+def arm_data():
+    """The parsed YAML of the arm model (a fresh copy, free to edit)."""
+    return yaml.safe_load(resources.files('kengoro_description').joinpath('models', 'arm.yaml').read_text())
+
+
+@pytest.fixture(scope='module')
+def arm():
+    return parse_description(arm_data())
+
+
+@pytest.fixture(scope='module')
+def gm(arm):
+    return GeometricModel(arm)
+
+
+def posture(arm, **degrees):
+    """Joint vector (rad) with the named joints at the given angles (deg), the others at 0."""
+    q = np.zeros(len(arm.joints))
+    index = arm.joint_index()
+    for name, value in degrees.items():
+        q[index[name]] = np.radians(value)
+    return q
+
+
+class TendonProbe:
+    """MuJoCo tendon lengths (m) and moment arms dl/dq (m/rad, dense muscles x joints) of an MJCF."""
+
+    def __init__(self, xml):
+        self.model = mujoco.MjModel.from_xml_string(xml)
+        self.data = mujoco.MjData(self.model)
+        self._dense = np.zeros((self.model.ntendon, self.model.nv))
+
+    def __call__(self, q):
+        m, d = self.model, self.data
+        d.qpos[:] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_tendon(m, d)
+        # ten_J is stored sparse (as in MuJoCo 4.0.1); the sparsity pattern is fixed in the model.
+        mujoco.mju_sparse2dense(self._dense, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+        return d.ten_length.copy(), self._dense.copy()
+
+
+SWEEP_STEPS = 400   # steps of 0.125 deg (scapula_elevation, _abduction) .. 0.375 deg (shoulder_abduction, elbow)
+SWEEP_BASES = 10    # seeded random base postures, besides the zero posture
+
+
+def length_jumps(description, variant):
+    """Sweep every joint through its whole range in SWEEP_STEPS steps, from the zero posture and from
+    SWEEP_BASES seeded random postures, and return every step at which a muscle length changes by more
+    than a smooth path can: (muscle, joint, base index, angle (deg), step (m), bound (m)).
+
+    The bound: a continuous length changes over a step dtheta by at most dtheta * max|dl/dtheta| along
+    the step (mean value theorem). dl/dtheta is MuJoCo's own moment arm of the model being swept
+    (ten_J, the derivative of the very length that is checked, wrapping included); its largest magnitude
+    over the sweep, doubled as headroom for a peak between samples, plus 0.1 mm for moment arms near zero.
+    Measured on arm.yaml (both variants): no step exceeds 1.00 x dtheta * max|dl/dtheta|, i.e. 0.46 of the
+    bound; the largest step is 0.32 mm (latissimus_dorsi over scapula_elevation). A wrapping side flip is
+    a jump no moment arm accounts for: the known bad biceps wrap (test below) jumps 3.6-45 mm in one step
+    against bounds of 0.3-0.5 mm.
+    """
+    probe = TendonProbe(build_mjcf(description, variant, model_error_scale=1.0))
+    lower, upper = description.joint_lower, description.joint_upper
+    rng = np.random.default_rng(7)
+    bases = [np.zeros(len(lower))] + list(rng.uniform(lower, upper, size=(SWEEP_BASES, len(lower))))
+    jumps = []
+    for b, base in enumerate(bases):
+        for k, joint in enumerate(description.joint_names):
+            angles = np.linspace(lower[k], upper[k], SWEEP_STEPS + 1)
+            lengths, moments = [], []
+            for angle in angles:
+                q = base.copy()
+                q[k] = angle
+                length, jacobian = probe(q)
+                lengths.append(length)
+                moments.append(jacobian[:, k])
+            step = np.abs(np.diff(lengths, axis=0))
+            bound = 2.0 * (angles[1] - angles[0]) * np.max(np.abs(moments), axis=0) + 1e-4
+            for s, i in zip(*np.nonzero(step > bound)):
+                jumps.append((description.muscle_names[i], joint, b, float(np.degrees(angles[s])),
+                              float(step[s, i]), float(bound[i])))
+    return jumps
+
+
+def describe(jumps, limit=8):
+    return '; '.join(f'{muscle} jumps {step * 1e3:.1f} mm (bound {bound * 1e3:.2f} mm) at {joint} = '
+                     f'{angle:.1f} deg from base posture {b}'
+                     for muscle, joint, b, angle, step, bound in jumps[:limit])
+
+
+@pytest.mark.parametrize('variant', ['geometric', 'actual'])
+def test_no_muscle_length_jumps_over_any_joint_range(arm, variant):
+    """No wrapping side flip (or any other discontinuity) anywhere in the sweeps."""
+    jumps = length_jumps(arm, variant)
+    assert not jumps, f'{variant}: {len(jumps)} length jumps: {describe(jumps)}'
+
+
+def test_length_jump_check_catches_a_flipping_wrap():
+    """The checker above is not blind: a biceps wrap over the humeral head with its side site in front
+    (tried once, dropped) flips sides during shoulder motion, and is flagged, for the biceps only."""
+    data = arm_data()
+    data['actual_robot']['wraps'].append({'muscle': 'biceps_brachii', 'segment': 0,
+                                          'obstacle': 'humeral_head_cover', 'side': [0.06, 0.0, 0.01]})
+    jumps = length_jumps(parse_description(data), 'actual')
+    assert {j[0] for j in jumps} == {'biceps_brachii'}, describe(jumps)
+    assert 'shoulder_abduction' in {j[1] for j in jumps}
+    assert max(j[4] for j in jumps) > 0.03                  # measured 45 mm in one step
+    assert min(j[4] / j[5] for j in jumps) > 5.0            # every flagged step 7.8x its bound or more
+    assert max(j[5] for j in jumps) < 0.001                 # bounds measured 0.3-0.5 mm
+
+
+def test_geometric_mjcf_equals_the_geometric_model(arm, gm):
+    probe = TendonProbe(build_mjcf(arm, 'geometric'))
+    postures = np.random.default_rng(3).uniform(arm.joint_lower, arm.joint_upper, size=(200, len(arm.joints)))
+    for q in postures:
+        lengths, moments = probe(q)
+        np.testing.assert_allclose(lengths, gm.muscle_lengths(q), rtol=0, atol=1e-9)
+        np.testing.assert_allclose(moments, gm.muscle_jacobian(q), rtol=0, atol=1e-9)
+
+
+# (muscle, joint, +1 if the muscle pulls the joint in its + direction, -1 if in its - direction).
+# A muscle pulls a joint in + when contracting it turns the joint in +, i.e. when dl/dtheta < 0.
+ACTIONS = [
+    ('deltoid_middle', 'shoulder_abduction', +1),      # abduction
+    ('supraspinatus', 'shoulder_abduction', +1),
+    ('pectoralis_major', 'shoulder_abduction', -1),    # adduction
+    ('teres_major', 'shoulder_abduction', -1),
+    ('deltoid_front', 'shoulder_flexion', +1),         # flexion
+    ('deltoid_back', 'shoulder_flexion', -1),          # extension
+    ('latissimus_dorsi', 'shoulder_flexion', -1),
+    ('subscapularis', 'shoulder_rotation', +1),        # internal rotation
+    ('infraspinatus', 'shoulder_rotation', -1),        # external rotation
+    ('teres_minor', 'shoulder_rotation', -1),
+    ('trapezius_upper', 'scapula_elevation', +1),      # elevation
+    ('levator_scapulae', 'scapula_elevation', +1),
+    ('trapezius_lower', 'scapula_upward_rotation', +1),    # upward rotation
+    ('serratus_anterior', 'scapula_upward_rotation', +1),
+    ('levator_scapulae', 'scapula_upward_rotation', -1),   # downward rotation
+    ('rhomboid', 'scapula_upward_rotation', -1),
+    ('serratus_anterior', 'scapula_abduction', +1),    # protraction
+    ('rhomboid', 'scapula_abduction', -1),             # retraction
+    ('trapezius_lower', 'scapula_abduction', -1),
+    ('biceps_brachii', 'elbow_pitch', -1),             # elbow flexion (elbow_pitch negative)
+    ('triceps_brachii', 'elbow_pitch', +1),            # elbow extension
+]
+
+
+def action_postures(arm):
+    """The zero posture, four everyday postures, and 20 seeded postures within 15 % of each joint's range
+    width around zero (inside the range)."""
+    named = [posture(arm),
+             posture(arm, shoulder_abduction=45, scapula_upward_rotation=15),
+             posture(arm, shoulder_flexion=45, scapula_abduction=10, scapula_upward_rotation=10),
+             posture(arm, elbow_pitch=-90, shoulder_rotation=30, shoulder_flexion=20),
+             posture(arm, scapula_elevation=15, scapula_abduction=-10, shoulder_rotation=-30,
+                     shoulder_abduction=-10)]
+    lower, upper = arm.joint_lower, arm.joint_upper
+    width = upper - lower
+    near = np.random.default_rng(5).uniform(-0.15 * width, 0.15 * width, size=(20, len(lower)))
+    return named + list(np.clip(near, lower, upper))
+
+
+def test_muscles_have_their_anatomical_actions(arm, gm):
+    """Each action holds with a moment arm of at least 1.5 mm at every one of these postures (smallest
+    measured: teres_major adducting, 9.5 mm at a seeded posture; at zero: biceps on the elbow, 19 mm)."""
+    muscles, joints = arm.muscle_index(), arm.joint_index()
+    failures = []
+    for n, q in enumerate(action_postures(arm)):
+        jacobian = gm.muscle_jacobian(q)
+        for muscle, joint, direction in ACTIONS:
+            pull = -direction * jacobian[muscles[muscle], joints[joint]]   # -dl/dtheta, signed by action
+            if pull < 0.0015:
+                failures.append(f'{muscle} on {joint} at posture {n} (deg {np.round(np.degrees(q))}): '
+                                f'dl/dtheta = {jacobian[muscles[muscle], joints[joint]] * 1e3:+.1f} mm/rad')
+    assert not failures, '\n'.join(failures)
+
+
+def test_each_muscle_crosses_exactly_its_listed_joints(arm, gm):
+    postures = np.random.default_rng(4).uniform(arm.joint_lower, arm.joint_upper, size=(200, len(arm.joints)))
+    jacobians = np.abs([gm.muscle_jacobian(q) for q in postures])      # postures x muscles x joints
+    joints = arm.joint_index()
+    for i, muscle in enumerate(arm.muscles):
+        for joint, k in joints.items():
+            largest = jacobians[:, i, k].max()
+            if joint in muscle.joints:
+                # smallest measured: trapezius_upper on scapula_upward_rotation, 12.7 mm
+                assert largest > 0.005, f'{muscle.name} lists {joint} but its moment arm peaks at {largest} m'
+            else:
+                assert largest < 1e-12, f'{muscle.name} does not list {joint} but has a moment arm of {largest} m'
+
+
+def calibrated_error(description, postures):
+    """Calibrated actual length minus geometric model length (m), postures x muscles, as model_error."""
+    gm = GeometricModel(description)
+    calibration = description.calibration_vector()
+    actual = actual_lengths(description, np.vstack([calibration, postures]))
+    actual = actual[1:] - actual[0] + gm.muscle_lengths(calibration)
+    return actual - np.array([gm.muscle_lengths(q) for q in postures])
+
+
+def test_actual_robot_differs_from_the_model_over_the_humeral_head(arm):
+    report = model_error(arm, samples=2000)
+    for name in HUMERAL_HEAD_MUSCLES:
+        assert report[name]['max_abs'] > 0.001, f'{name}: {report[name]}'   # measured 5.0-7.9 mm
+    assert report['triceps_brachii']['max_abs'] > 0.03                      # elbow cover, measured 51 mm
+    # The 1 mm is not the attachment offsets alone: the head wrap by itself (actual robot with and
+    # without the wraps, both calibrated at the zero posture) lengthens each of these wires by more than
+    # 3 mm somewhere (measured 3.5 deltoid_back .. 9.3 mm supraspinatus) and never shortens one by
+    # more than 0.1 mm (a wrapped path is never shorter than the straight one; calibration shifts it).
+    no_wraps = arm_data()
+    no_wraps['actual_robot']['wraps'] = []
+    postures = np.vstack([arm.calibration_vector(), workspace_samples(arm, 2000)])
+    wrapped = actual_lengths(arm, postures)
+    straight = actual_lengths(parse_description(no_wraps), postures)
+    effect = (wrapped - wrapped[0]) - (straight - straight[0])
+    muscles = arm.muscle_index()
+    for name in HUMERAL_HEAD_MUSCLES:
+        column = effect[:, muscles[name]]
+        assert column.max() > 0.003, f'{name}: the head wrap adds at most {column.max() * 1e3:.2f} mm'
+        assert column.min() > -0.0001, f'{name}: the head wrap shortens it by {-column.min() * 1e3:.2f} mm'
+
+
+def test_model_error_grows_with_the_range_of_motion(arm):
+    """The same seeded postures at 30 % of the way from the calibration posture (zero) towards them,
+    i.e. sampled from the inner 30 % of each range about the calibration posture, against the full
+    ranges. Measured max over all muscles: 4.2 mm inner (latissimus_dorsi), 51.3 mm full (triceps)."""
+    full = workspace_samples(arm, 2000)
+    calibration = arm.calibration_vector()
+    inner = calibration + 0.3 * (full - calibration)
+    assert np.all(inner >= arm.joint_lower) and np.all(inner <= arm.joint_upper)
+    error_full = np.abs(calibrated_error(arm, full)).max(axis=0)
+    error_inner = np.abs(calibrated_error(arm, inner)).max(axis=0)
+    report = model_error(arm, samples=2000)
+    np.testing.assert_allclose(error_full, [report[n]['max_abs'] for n in arm.muscle_names], atol=1e-12)
+    for i, name in enumerate(arm.muscle_names):
+        assert error_full[i] > error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
+                                                f'{error_full[i] * 1e3:.2f} mm full')
+    muscles = arm.muscle_index()
+    for name in HUMERAL_HEAD_MUSCLES:      # measured ratios 2.4 (deltoid_back) .. 7.0 (infraspinatus)
+        i = muscles[name]
+        assert error_full[i] > 2.0 * error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
+                                                      f'{error_full[i] * 1e3:.2f} mm full')
+    assert error_full.max() > 5 * error_inner.max()
