@@ -18,8 +18,4 @@ sim_parameters:
   model_error_scale: 1.0
 analysis:
   heat_threshold_kgf: 30.0
-  # The paper's figure shows every muscle; the table names the peak muscle.
-  jaic_roles:
-    agonist: []
-    antagonist: []
-  role_check_margin: 0.1
+  figure: all_muscles               # the paper's layout: every muscle's tension, MSC above AIC

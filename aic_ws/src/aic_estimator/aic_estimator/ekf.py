@@ -46,6 +46,8 @@ class JointAngleEKF:
         self._filter.P = np.diag([initial_angle_std ** 2] * self.n + [initial_velocity_std ** 2] * self.n)
         self._filter.R = np.diag([length_noise ** 2] * self.m + [velocity_noise ** 2] * self.m)
         self.last_time_ns = None
+        self._cached_theta = None
+        self._cached = None
 
     @property
     def angles(self) -> np.ndarray:
@@ -61,19 +63,27 @@ class JointAngleEKF:
     def covariance(self) -> np.ndarray:
         return self._filter.P.copy()
 
+    def _polynomial_at(self, theta: np.ndarray):
+        """(lengths, Jacobian, Hessians) at ``theta``, kept for the last angle: filterpy evaluates h and its
+        Jacobian at the same prior state, so the polynomials are evaluated once per update."""
+        if self._cached_theta is None or not np.array_equal(theta, self._cached_theta):
+            self._cached = self.polynomial.evaluate(theta)
+            self._cached_theta = theta.copy()
+        return self._cached
+
     def measurement(self, x: np.ndarray) -> np.ndarray:
         """h(x) = [l(theta), G(theta) theta_dot] as a column (2m, 1)."""
         x = np.asarray(x, dtype=float).ravel()
         theta, theta_dot = x[:self.n], x[self.n:]
-        return np.concatenate([self.polynomial.lengths(theta),
-                               self.polynomial.jacobian(theta) @ theta_dot]).reshape(-1, 1)
+        lengths, jac, _ = self._polynomial_at(theta)
+        return np.concatenate([lengths, jac @ theta_dot]).reshape(-1, 1)
 
     def measurement_jacobian(self, x: np.ndarray) -> np.ndarray:
         """H = dh/dx, (2m, 2n)."""
         x = np.asarray(x, dtype=float).ravel()
         theta, theta_dot = x[:self.n], x[self.n:]
-        jac = self.polynomial.jacobian(theta)
-        dgv = np.einsum('ijk,k->ij', self.polynomial.hessians(theta), theta_dot)
+        _, jac, hessians = self._polynomial_at(theta)
+        dgv = np.einsum('ijk,k->ij', hessians, theta_dot)
         return np.block([[jac, np.zeros_like(jac)], [dgv, jac]])
 
     def _transition(self, dt: float):

@@ -8,7 +8,11 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
   min(triceps, brachialis + biceps)); its peak is reported;
 - time above the heat threshold (30 kgf, where Kengoro's modules start to heat): sim time during which
   at least one muscle is above it, and per muscle;
+- time at the load-cell limit: sim time during which at least one muscle reads the load cell's
+  saturation (the module's rated load, from the robot description), and per muscle;
 - tracking error at the end of each rest: ground-truth angle minus the target held, per joint (deg);
+- EKF error: /estimated_joint_states minus ground truth per joint after the settle time, RMS and max
+  (deg), ground truth taken at the estimate's stamp;
 - JAIC roles: while moving (after role_check_margin s into each move), the fraction of ticks with s < 0
   for each agonist and s > 0 for each antagonist; "kept" when every judged tick has the expected sign.
 Muscle and joint names come from the bag; only the antagonist pair and the roles come from the
@@ -48,8 +52,14 @@ def _value_at(t: np.ndarray, values: np.ndarray, time: float, not_before: float 
     return float(values[k])
 
 
-def tension_metrics(t, names, tension_n, pair=None, heat_threshold_kgf=DEFAULT_HEAT_THRESHOLD_KGF) -> dict:
-    """Peak tension, co-contraction and time above the threshold from tensions (N), shape (n, muscles)."""
+LIMIT_MARGIN_KGF = 0.05
+"""A reading within this of the load cell's limit counts as saturated (the reading is clipped there)."""
+
+
+def tension_metrics(t, names, tension_n, pair=None, heat_threshold_kgf=DEFAULT_HEAT_THRESHOLD_KGF,
+                    load_cell_limit_kgf=None) -> dict:
+    """Peak tension, co-contraction, time above the threshold and at the load-cell limit from tensions
+    (N), shape (n, muscles)."""
     kgf = np.asarray(tension_n, dtype=float) / KGF
     result = {}
     if kgf.size == 0:
@@ -66,6 +76,12 @@ def tension_metrics(t, names, tension_n, pair=None, heat_threshold_kgf=DEFAULT_H
     result['time_above_threshold_s'] = float(np.sum(durations[np.any(above, axis=1)]))
     result['time_above_threshold_per_muscle_s'] = {n: float(np.sum(durations[above[:, i]]))
                                                    for i, n in enumerate(names)}
+    if load_cell_limit_kgf is not None:
+        saturated = kgf >= load_cell_limit_kgf - LIMIT_MARGIN_KGF
+        result['load_cell_limit_kgf'] = float(load_cell_limit_kgf)
+        result['time_at_limit_s'] = float(np.sum(durations[np.any(saturated, axis=1)]))
+        result['time_at_limit_per_muscle_s'] = {n: float(np.sum(durations[saturated[:, i]]))
+                                                for i, n in enumerate(names) if np.any(saturated[:, i])}
     if pair:
         side_a = kgf[:, [names.index(n) for n in pair['side_a']]].sum(axis=1)
         side_b = kgf[:, [names.index(n) for n in pair['side_b']]].sum(axis=1)
@@ -88,6 +104,22 @@ def tracking_errors(t, names, position, experiment) -> list:
             entry['error_deg'][joint] = math.degrees(actual - goal) if math.isfinite(actual) else None
         errors.append(entry)
     return errors
+
+
+def estimation_errors(estimate_t, estimate_names, estimate, truth_t, truth_names, truth, after: float) -> dict:
+    """Per joint: RMS and max of |estimate - ground truth| (deg) over estimates stamped after ``after``
+    (s), the ground truth taken at the estimate's stamp (the last sample at or before it)."""
+    keep = estimate_t > after
+    result = {}
+    if not np.any(keep):
+        return result
+    k = np.clip(np.searchsorted(truth_t, estimate_t[keep] + 1e-9, side='right') - 1, 0, len(truth_t) - 1)
+    for j, joint in enumerate(estimate_names):
+        if joint not in truth_names:
+            continue
+        error = np.degrees(estimate[keep, j] - truth[k, truth_names.index(joint)])
+        result[joint] = {'rms_deg': float(np.sqrt(np.mean(error ** 2))), 'max_deg': float(np.max(np.abs(error)))}
+    return result
 
 
 def role_check(t, names, s, experiment, roles, margin) -> dict:
@@ -118,17 +150,32 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
         states = bag['/muscle_states']
         result.update(tension_metrics(states.t, states.names, states.fields['tension'],
                                       settings.get('antagonist_pair'),
-                                      settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF)))
+                                      settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF),
+                                      _load_cell_limit_kgf(experiment)))
     if bag.has('/ground_truth/joint_states'):
         truth = bag['/ground_truth/joint_states']
         result['tracking_error'] = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
         finals = [abs(v) for e in result['tracking_error'] for v in e['error_deg'].values() if v is not None]
         result['max_final_tracking_error_deg'] = max(finals) if finals else None
+        if bag.has('/estimated_joint_states'):
+            estimate = bag['/estimated_joint_states']
+            result['estimation_error'] = estimation_errors(
+                estimate.t, estimate.names, estimate.fields['position'], truth.t, truth.names,
+                truth.fields['position'], experiment.settle_time)
     if controller == 'jaic' and bag.has('/muscle_stiffness') and settings.get('jaic_roles'):
         stiffness = bag['/muscle_stiffness']
         result['jaic_roles'] = role_check(stiffness.t, stiffness.names, stiffness.fields['s'], experiment,
                                           settings['jaic_roles'], float(settings.get('role_check_margin', 0.1)))
     return result
+
+
+def _load_cell_limit_kgf(experiment):
+    """The load cell's saturation (kgf) of the experiment's robot, or None if the model is unknown."""
+    try:
+        from kengoro_description import load_description
+        return load_description(experiment.robot_model).module.load_cell_limit / KGF
+    except (ImportError, ValueError, OSError):
+        return None
 
 
 def analyze_experiment(experiment, bags: dict) -> dict:
@@ -151,8 +198,9 @@ def summary_table(summary: dict) -> str:
                   for r in summary['controllers'].values()}
     threshold = thresholds.pop() if len(thresholds) == 1 else DEFAULT_HEAT_THRESHOLD_KGF
     lines = ['| controller | peak tension (kgf) | muscle | peak co-contraction (kgf) | time > '
-             f'{threshold:g} kgf (s) | final error per step (deg) | JAIC roles kept |',
-             '|---|---|---|---|---|---|---|']
+             f'{threshold:g} kgf (s) | time at load-cell limit (s) | final error per step (deg) | '
+             'JAIC roles kept |',
+             '|---|---|---|---|---|---|---|---|']
     for controller, r in summary['controllers'].items():
         errors = ' / '.join(_fmt(v, 2) for e in r.get('tracking_error', []) for v in e['error_deg'].values())
         roles = r.get('jaic_roles')
@@ -162,7 +210,27 @@ def summary_table(summary: dict) -> str:
         note = '' if r['complete'] else f' (incomplete: ends at {r["end_time"]:.2f} s)'
         lines.append(f'| {controller.upper()}{note} | {_fmt(r.get("peak_tension_kgf"))} | '
                      f'{r.get("peak_tension_muscle", "-")} | {_fmt(r.get("peak_cocontraction_kgf"))} | '
-                     f'{_fmt(r.get("time_above_threshold_s"), 2)} | {errors or "-"} | {roles_text} |')
+                     f'{_fmt(r.get("time_above_threshold_s"), 2)} | {_fmt(r.get("time_at_limit_s"), 2)} | '
+                     f'{errors or "-"} | {roles_text} |')
+    return '\n'.join(lines)
+
+
+def joint_table(summary: dict) -> str:
+    """Per controller and joint: the largest final tracking error over the rests, and the EKF error
+    (Markdown)."""
+    lines = ['| controller | joint | max final tracking error (deg) | EKF RMS error (deg) | EKF max error (deg) |',
+             '|---|---|---|---|---|']
+    for controller, r in summary['controllers'].items():
+        joints = []
+        for entry in r.get('tracking_error', []):
+            joints += [j for j in entry['error_deg'] if j not in joints]
+        estimation = r.get('estimation_error', {})
+        for joint in joints:
+            finals = [abs(e['error_deg'][joint]) for e in r['tracking_error']
+                      if e['error_deg'].get(joint) is not None]
+            ekf = estimation.get(joint, {})
+            lines.append(f'| {controller.upper()} | {joint} | {_fmt(max(finals) if finals else None, 2)} | '
+                         f'{_fmt(ekf.get("rms_deg"), 2)} | {_fmt(ekf.get("max_deg"), 2)} |')
     return '\n'.join(lines)
 
 
@@ -171,11 +239,13 @@ def summary_markdown(summary: dict) -> str:
     definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time', '',
-        summary_table(summary), '',
+        summary_table(summary), '', joint_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
-        'other. Time above the threshold counts sim time with at least one muscle above it. Final error = '
-        'ground truth minus target at the end of each rest. JAIC roles: agonists s < 0, antagonists s > 0 '
+        'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
+        'load-cell limit, with at least one muscle reading the saturation. Final error = '
+        'ground truth minus target at the end of each rest. EKF error: estimate minus ground truth after the '
+        'settle time. JAIC roles: agonists s < 0, antagonists s > 0 '
         'on every tick while moving.', ''])
 
 
@@ -249,6 +319,62 @@ def plot_experiment(experiment, bags: dict, path) -> None:
     plt.close(figure)
 
 
+PAPER_ROW_ORDER = ('msc', 'jaic', 'maic', 'jsc')
+"""Rows of the all-muscle figure: the paper puts MSC above AIC."""
+
+
+def plot_all_muscles(experiment, bags: dict, path) -> None:
+    """The paper's layout for the upper-limb experiments: one row per controller (MSC first, then JAIC,
+    MAIC, JSC as run) with the tension (kgf) of every muscle against time, the heat threshold and the
+    load-cell limit dotted; a last row with the moved joints (ground truth, deg) against their targets."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    settings = experiment.analysis
+    rows = [c for c in PAPER_ROW_ORDER if c in bags and bags[c].has('/muscle_states')]
+    targets = experiment.target_at(np.linspace(0.0, experiment.duration, 2000))
+    moved = [j for j in experiment.joint_names
+             if np.nanmax(targets[j]) - np.nanmin(targets[j]) > 1e-6] or experiment.joint_names[:1]
+    figure, axes = plt.subplots(len(rows) + 1, 1, figsize=(14, 3.2 * (len(rows) + 1)), sharex=True,
+                                constrained_layout=True, squeeze=False)
+    axes = axes[:, 0]
+    limit = _load_cell_limit_kgf(experiment)
+    colours = plt.get_cmap('tab20')
+    for ax, controller in zip(axes, rows):
+        states = bags[controller]['/muscle_states']
+        for i, muscle in enumerate(states.names):
+            ax.plot(states.t, states.column('tension', muscle) / KGF, lw=0.9, color=colours(i % 20),
+                    label=muscle)
+        ax.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8, ls=':')
+        if limit is not None:
+            ax.axhline(limit, color='red', lw=0.8, ls=':')
+        ax.set_ylabel(f'{controller.upper()}\ntension (kgf)')
+        ax.grid(alpha=0.3)
+    if rows:
+        axes[0].legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
+    ax = axes[-1]
+    times = np.linspace(0.0, experiment.duration, 2000)
+    styles = ['-', '--', '-.', ':']
+    for j, joint in enumerate(moved):
+        ax.plot(times, np.degrees(targets[joint]), color='k', lw=1.2, ls=styles[j % 4], label=f'{joint} target')
+        for c, controller in enumerate(rows):
+            bag = bags[controller]
+            if bag.has('/ground_truth/joint_states') and joint in bag['/ground_truth/joint_states'].names:
+                truth = bag['/ground_truth/joint_states']
+                ax.plot(truth.t, np.degrees(truth.column('position', joint)), ls=styles[j % 4], lw=0.9,
+                        color=f'C{c}', label=f'{joint} {controller.upper()}')
+    ax.set_ylabel('joint angle (deg,\nground truth)')
+    ax.set_xlabel('time (s)')
+    ax.set_xlim(0.0, experiment.duration)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
+    figure.suptitle(f'{experiment.name} ({experiment.robot_model}): muscle tensions per controller')
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
 def run_analysis(experiment, results_dir, controllers=None) -> dict:
     """Read results_dir/<controller>.mcap for each controller that has one, write summary.md,
     summary.json and <name>.png into results_dir; return the summary."""
@@ -263,7 +389,10 @@ def run_analysis(experiment, results_dir, controllers=None) -> dict:
     summary = analyze_experiment(experiment, bags)
     (results_dir / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     (results_dir / 'summary.md').write_text(summary_markdown(summary))
-    plot_experiment(experiment, bags, results_dir / f'{experiment.name}.png')
+    if experiment.analysis.get('figure') == 'all_muscles':
+        plot_all_muscles(experiment, bags, results_dir / f'{experiment.name}.png')
+    else:
+        plot_experiment(experiment, bags, results_dir / f'{experiment.name}.png')
     return summary
 
 

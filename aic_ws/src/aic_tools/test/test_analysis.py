@@ -85,7 +85,52 @@ def test_run_analysis_writes_summary_and_figure(tmp_path, experiment):
     data = json.loads((tmp_path / 'summary.json').read_text())
     assert data['controllers']['jaic']['peak_tension_kgf'] == pytest.approx(35.0)
     markdown = (tmp_path / 'summary.md').read_text()
-    assert '| JAIC | 35.0 | triceps_brachii | 13.0 | 0.50 | 0.50 / -1.00 / 1.50 | yes |' in markdown
+    assert '| JAIC | 35.0 | triceps_brachii | 13.0 | 0.50 | 0.00 | 0.50 / -1.00 / 1.50 | yes |' in markdown
     assert summary_table(summary) in markdown
     png = (tmp_path / 'elbow.png').read_bytes()
     assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 20000
+
+
+def test_time_at_the_load_cell_limit():
+    # 55 kgf is where the load cell saturates: 0.5 s of triceps at the limit (two 0.25 s samples), one
+    # sample of biceps just below it (not saturated).
+    t = np.array([0.0, 0.25, 0.5, 0.75])
+    tension = np.array([[10.0, 5.0], [55.0, 5.0], [55.0, 54.5], [10.0, 5.0]]) * 9.80665
+    r = tension_metrics(t, ['tri', 'bic'], tension, heat_threshold_kgf=30.0, load_cell_limit_kgf=55.0)
+    assert r['time_at_limit_s'] == pytest.approx(0.5)
+    assert r['time_at_limit_per_muscle_s'] == {'tri': pytest.approx(0.5)}
+    assert r['time_above_threshold_s'] == pytest.approx(0.5)
+    assert 'time_at_limit_s' not in tension_metrics(t, ['tri', 'bic'], tension)
+
+
+def test_estimation_error_against_ground_truth_at_the_estimate_stamp():
+    from aic_tools.analysis import estimation_errors
+    truth_t = np.arange(0.0, 2.0, 0.002)
+    truth = np.stack([np.sin(truth_t), np.zeros_like(truth_t)], axis=1)
+    estimate_t = truth_t[::5]                       # the EKF skipped ticks: compare at its own stamps
+    estimate = truth[::5].copy()
+    estimate[:, 0] += np.radians(2.0)              # a 2 deg bias on the first joint
+    estimate[estimate_t > 1.5, 1] = np.radians(-4.0)  # a late 4 deg error on the second
+    estimate[estimate_t < 0.5, 1] = np.radians(30.0)  # before the settle time: not counted
+    errors = estimation_errors(estimate_t, ['a', 'b'], estimate, truth_t, ['b', 'a'][::-1], truth, after=0.5)
+    assert errors['a']['rms_deg'] == pytest.approx(2.0, abs=1e-9)
+    assert errors['a']['max_deg'] == pytest.approx(2.0, abs=1e-9)
+    assert errors['b']['max_deg'] == pytest.approx(4.0, abs=1e-9)
+    late = np.sum(estimate_t > 1.5) / np.sum(estimate_t > 0.5)
+    assert errors['b']['rms_deg'] == pytest.approx(4.0 * math.sqrt(late), rel=1e-9)
+
+
+def test_all_muscle_figure_and_joint_table(tmp_path, experiment):
+    from dataclasses import replace
+
+    from aic_tools.analysis import joint_table
+    write_synthetic_bag(tmp_path / 'jaic.mcap', experiment)
+    write_synthetic_bag(tmp_path / 'msc.mcap', experiment)
+    paper_layout = replace(experiment, analysis={**experiment.analysis, 'figure': 'all_muscles'})
+    summary = run_analysis(paper_layout, tmp_path)
+    figure = tmp_path / f'{experiment.name}.png'
+    assert figure.stat().st_size > 20_000
+    table = joint_table(summary)
+    # One row per controller and joint, with the largest final error over the rests (1.5 deg here).
+    assert '| JAIC | elbow_pitch | 1.50 |' in table and '| MSC | elbow_pitch | 1.50 |' in table
+    assert table in (tmp_path / 'summary.md').read_text()

@@ -29,45 +29,71 @@ def monomial_exponents(n_vars: int, degree: int) -> np.ndarray:
 
 
 class _MusclePolynomial:
-    """One muscle: l(x) = sum_t c_t prod_j x_j^e_tj over the crossed joints ``joint_indices``."""
+    """One muscle: l(x) = sum_t c_t prod_j x_j^e_tj over the crossed joints ``joint_indices``.
+
+    The first and second derivatives of a polynomial are polynomials on the same monomials (each
+    exponent lowered by one or two), so they are precomputed once as coefficient matrices over the
+    muscle's own monomial basis: one evaluation of the basis then gives the value (c . b), the gradient
+    (G b) and the Hessian (H b) as matrix-vector products. This keeps the per-tick cost of the EKF linear
+    in the number of terms, instead of one product over all terms per derivative.
+    """
 
     def __init__(self, name, joint_indices, exponents, coefficients):
         self.name = name
         self.joint_indices = np.asarray(joint_indices, dtype=int)
-        self.exponents = np.asarray(exponents, dtype=int).reshape(-1, len(self.joint_indices))
+        n_vars = len(self.joint_indices)
+        self.exponents = np.asarray(exponents, dtype=int).reshape(-1, n_vars)
         self.coefficients = np.asarray(coefficients, dtype=float)
+        self._max_power = int(self.exponents.max()) if self.exponents.size else 0
+        position = {tuple(e): t for t, e in enumerate(self.exponents)}
+        self._gradient_matrix = np.zeros((n_vars, len(self.exponents)))
+        self._hessian_matrix = np.zeros((n_vars, n_vars, len(self.exponents)))
+        for t, (e, c) in enumerate(zip(self.exponents, self.coefficients)):
+            for j in range(n_vars):
+                if e[j] == 0:
+                    continue
+                lowered = e.copy()
+                lowered[j] -= 1
+                self._gradient_matrix[j, self._term(position, lowered)] += c * e[j]
+                for k in range(n_vars):
+                    if lowered[k] == 0:
+                        continue
+                    twice = lowered.copy()
+                    twice[k] -= 1
+                    self._hessian_matrix[j, k, self._term(position, twice)] += c * e[j] * lowered[k]
+
+    @staticmethod
+    def _term(position, exponent) -> int:
+        # A full total-degree basis holds every lowered exponent; a file with a pruned basis would not.
+        try:
+            return position[tuple(exponent)]
+        except KeyError:
+            raise ValueError(f'the monomial basis lacks the derivative term {tuple(exponent)}') from None
+
+    def _basis(self, x: np.ndarray) -> np.ndarray:
+        """The monomials at one scaled point x (n_vars,)."""
+        powers = x[:, None] ** np.arange(self._max_power + 1)[None, :]
+        return np.prod(powers[np.arange(len(x))[None, :], self.exponents], axis=1)
 
     def design(self, x: np.ndarray) -> np.ndarray:
         """Monomials at scaled samples x (N, n_vars) -> (N, n_terms)."""
         return np.prod(x[:, None, :] ** self.exponents[None, :, :], axis=2)
 
     def value(self, x: np.ndarray) -> float:
-        return float(np.prod(x ** self.exponents, axis=1) @ self.coefficients)
+        return float(self._basis(x) @ self.coefficients)
 
     def gradient(self, x: np.ndarray) -> np.ndarray:
         """dl/dx (n_vars,) at one scaled point x."""
-        grad = np.zeros(len(x))
-        for j in range(len(x)):
-            e = self.exponents[:, j]
-            reduced = self.exponents.copy()
-            reduced[:, j] = np.maximum(e - 1, 0)
-            grad[j] = (e * np.prod(x ** reduced, axis=1)) @ self.coefficients
-        return grad
+        return self._gradient_matrix @ self._basis(x)
 
     def hessian(self, x: np.ndarray) -> np.ndarray:
         """d2l/dx2 (n_vars, n_vars) at one scaled point x."""
-        n = len(x)
-        hess = np.zeros((n, n))
-        for j in range(n):
-            for k in range(j, n):
-                e = self.exponents.astype(float)
-                factor = e[:, j] * (e[:, j] - 1) if j == k else e[:, j] * e[:, k]
-                reduced = self.exponents.copy()
-                reduced[:, j] -= 1
-                reduced[:, k] -= 1
-                reduced = np.maximum(reduced, 0)
-                hess[j, k] = hess[k, j] = (factor * np.prod(x ** reduced, axis=1)) @ self.coefficients
-        return hess
+        return self._hessian_matrix @ self._basis(x)
+
+    def all_derivatives(self, x: np.ndarray):
+        """(value, gradient, Hessian) at one scaled point, from one evaluation of the basis."""
+        basis = self._basis(x)
+        return float(basis @ self.coefficients), self._gradient_matrix @ basis, self._hessian_matrix @ basis
 
 
 class MusclePolynomialModel:
@@ -130,6 +156,22 @@ class MusclePolynomialModel:
             scale = 1.0 / self.half_range[idx]
             out[i][np.ix_(idx, idx)] = m.hessian(x[idx]) * np.outer(scale, scale)
         return out
+
+    def evaluate(self, q):
+        """(lengths (m), Jacobian (m/rad), Hessians (m/rad^2)) at ``q`` from one evaluation of each muscle's
+        monomials: what the EKF needs every tick."""
+        x = self._scaled(q)
+        n = len(self.joint_names)
+        lengths = np.empty(len(self._muscles))
+        jac = np.zeros((len(self._muscles), n))
+        hess = np.zeros((len(self._muscles), n, n))
+        for i, m in enumerate(self._muscles):
+            idx = m.joint_indices
+            scale = 1.0 / self.half_range[idx]
+            lengths[i], gradient, hessian = m.all_derivatives(x[idx])
+            jac[i, idx] = gradient * scale
+            hess[i][np.ix_(idx, idx)] = hessian * np.outer(scale, scale)
+        return lengths, jac, hess
 
     # --- fitting ----------------------------------------------------------------------------------
     @classmethod

@@ -110,6 +110,11 @@ def test_two_joints_only_crossed_joints():
     fd = np.column_stack([(model.jacobian(q + h * e) - model.jacobian(q - h * e))[1] / (2 * h)
                           for e in np.eye(2)])
     np.testing.assert_allclose(model.hessians(q)[1], fd, atol=1e-6)
+    # The EKF's one-pass evaluation gives the same three quantities.
+    lengths, jacobian, hessians = model.evaluate(q)
+    np.testing.assert_allclose(lengths, model.lengths(q), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(jacobian, jac, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(hessians, model.hessians(q), rtol=0, atol=1e-15)
 
 
 def test_load_or_fit_checks_the_file_against_the_description(elbow, tmp_path):

@@ -11,9 +11,11 @@
 # abduction (about the scapula's x), flexion (about the abducted y), rotation (about the humerus' long
 # axis), an X-Y-Z Euler sequence. It is singular at flexion = +-90 deg (abduction and rotation axes align);
 # the flexion range stops short of it (-57 .. +80 deg).
-# Armature: 0.002 kg m^2 on the girdle and shoulder joints (bearings and cover; small next to the arm's
-# ~0.13 kg m^2 about the shoulder). Without it the short, stiff wires on the light clavicle and scapula
-# (wire modes near 1000 rad/s) make the 0.5 ms physics step unstable within 10 ms.
+# Armature: 0.01 kg m^2 on the girdle and shoulder joints (bearings and cover; 7 % of the arm's ~0.13 kg m^2
+# about the shoulder). The wire force reaches the skeleton explicitly once per 0.5 ms physics step; on the
+# light clavicle and scapula the short, stiff wires (moment arms up to 0.13 m/rad) then ring: with no
+# armature the sim diverges within 10 ms, with 0.002 kg m^2 the girdle muscles chatter between slack and
+# 20-50 kgf spikes, with 0.01 kg m^2 they hold 2-5 kgf steadily (as with a 0.1 ms step and no armature).
 name: arm
 calibration_posture: {}   # every joint 0: girdle at rest, arm hanging, elbow straight
 
@@ -34,12 +36,12 @@ bodies:
         axis: [-1, 0, 0]          # + lifts the lateral end (elevation), - depression
         range: [-0.1745, 0.6981]  # -10 .. +40 deg
         damping: 0.5
-        armature: 0.002         # kg m^2 (see below)
+        armature: 0.01          # kg m^2 (see the header)
       - name: scapula_abduction
         axis: [0, 0, 1]           # + moves the lateral end forward (protraction), - retraction
         range: [-0.4363, 0.4363]  # -25 .. +25 deg
         damping: 0.5
-        armature: 0.002         # kg m^2 (see below)
+        armature: 0.01          # kg m^2 (see the header)
     mass: 0.3
     com: [-0.015, -0.07, 0.005]
     inertia: [0.0006, 0.0001, 0.0006]
@@ -53,7 +55,7 @@ bodies:
         axis: [-1, 0, 0]          # + turns the glenoid up (the medial border down), - downward rotation
         range: [-0.1745, 1.1345]  # -10 .. +65 deg
         damping: 0.5
-        armature: 0.002         # kg m^2 (see below)
+        armature: 0.01          # kg m^2 (see the header)
     mass: 0.5
     com: [-0.04, 0.05, -0.06]
     inertia: [0.0015, 0.0010, 0.0010]
@@ -69,17 +71,17 @@ bodies:
         axis: [-1, 0, 0]          # + raises the arm sideways
         range: [-0.3491, 2.2689]  # -20 .. +130 deg
         damping: 0.3
-        armature: 0.002         # kg m^2 (see below)
+        armature: 0.01          # kg m^2 (see the header)
       - name: shoulder_flexion
         axis: [0, -1, 0]          # + raises the arm forward
         range: [-1.0, 1.3963]     # -57 .. +80 deg (short of the singularity at 90)
         damping: 0.3
-        armature: 0.002         # kg m^2 (see below)
+        armature: 0.01          # kg m^2 (see the header)
       - name: shoulder_rotation
         axis: [0, 0, 1]           # + internal rotation
         range: [-1.2217, 1.2217]  # -70 .. +70 deg
         damping: 0.3
-        armature: 0.002         # kg m^2 (see below)
+        armature: 0.01          # kg m^2 (see the header)
     mass: 1.6
     com: [0.0, 0.0, -0.15]
     inertia: [0.0125, 0.0125, 0.0015]
