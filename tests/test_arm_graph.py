@@ -1,0 +1,50 @@
+"""The upper-limb graph in lockstep, every node a process: the same nodes as the elbow's, on the arm's
+18 muscles and 7 joints."""
+
+import pytest
+
+from aic_tools.bag import read_bag
+from graph_runs import ROOT, run_experiment
+from kengoro_description import load_description
+
+
+@pytest.fixture(scope='module')
+def arm_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp('short_arm')
+    return out, run_experiment(ROOT / 'tests/experiments/short_arm.yaml', out, timeout=600)
+
+
+def test_the_arm_graph_carries_every_muscle_and_joint(arm_run):
+    out, summary = arm_run
+    description = load_description('arm')
+    bag = read_bag(out / 'jaic.mcap')
+    assert summary['controllers']['jaic']['complete']
+    for topic in ('/muscle_states', '/muscle_stiffness', '/muscle_tension_targets', '/muscle_commands'):
+        assert bag[topic].names == description.muscle_names, topic
+    for topic in ('/ground_truth/joint_states', '/estimated_joint_states'):
+        assert bag[topic].names == description.joint_names, topic
+    # Lockstep: one state per 2 ms tick from 0 to the end of the experiment (5 s).
+    assert len(bag['/muscle_states']) == pytest.approx(5.0 / 0.002, abs=2)
+
+
+def test_jaic_raises_the_arm_without_saturating_a_wire(arm_run):
+    _, summary = arm_run
+    jaic = summary['controllers']['jaic']
+    # Stiffness control is a spring: about 15 N m/rad from the abductors at k = 10 kgf/cm against ~4 N m
+    # of gravity, so the 3.2 kg arm held at 45 deg sags below the target (measured 14.8 deg; the shoulder
+    # experiment's 90 deg hold sags by 20 deg). It must get well over half way and hold the girdle.
+    final = jaic['tracking_error'][-1]['error_deg']
+    assert -20.0 < final['shoulder_abduction'] < 2.0
+    for joint in ('scapula_elevation', 'scapula_abduction', 'scapula_upward_rotation'):
+        assert abs(final[joint]) < 8.0, joint
+    assert jaic['time_at_limit_s'] == 0.0
+    assert jaic['peak_tension_kgf'] < 30.0
+
+
+def test_the_ekf_follows_the_arm(arm_run):
+    _, summary = arm_run
+    # The estimate only decides agonist against antagonist, but on this model it is good to a few degrees
+    # on every joint (measured 0.2-1 deg RMS on the shoulder experiment).
+    for joint, error in summary['controllers']['jaic']['estimation_error'].items():
+        assert error['rms_deg'] < 3.0, joint
+        assert error['max_deg'] < 10.0, joint
