@@ -5,8 +5,10 @@
 #
 # The shoulder girdle. The paper's scapula has three degrees of freedom (the SC and AC joints constrained by
 # the scapula sliding on the thorax, the ST joint). Here: the clavicle turns at the SC joint
-# (scapula_elevation, scapula_abduction) and the scapula turns at the AC joint (scapula_upward_rotation),
-# with the scapula's contact on the thorax not modelled as a joint.
+# (scapula_elevation, scapula_abduction) and the scapula turns about its own centre, the ST joint's centre
+# of rotation, 0.12 m medial-posterior of the AC joint (scapula_upward_rotation): the glenoid rises, the
+# inferior angle swings lateral, and the AC joint's small sliding is not modelled. (Turning about the AC
+# joint instead made serratus anterior and trapezius lower downward rotators past 28-36 deg.)
 # The glenohumeral joint: three hinges at the humeral head centre applied in order
 # abduction (about the scapula's x), flexion (about the abducted y), rotation (about the humerus' long
 # axis), an X-Y-Z Euler sequence. It is singular at flexion = +-90 deg (abduction and rotation axes align);
@@ -49,7 +51,7 @@ bodies:
       - {type: capsule, fromto: [0, 0, 0, -0.03, -0.14, 0.01], radius: 0.01}
   - name: scapula
     parent: clavicle
-    pos: [-0.03, -0.14, 0.01]     # acromioclavicular (AC) joint
+    pos: [-0.12, -0.08, -0.05]    # the scapula's centre: AC joint (-0.03, -0.14, 0.01) + (-0.09, 0.06, -0.06)
     joints:
       - name: scapula_upward_rotation
         axis: [-1, 0, 0]          # + turns the glenoid up (the medial border down), - downward rotation
@@ -57,15 +59,15 @@ bodies:
         damping: 0.5
         armature: 0.01          # kg m^2 (see the header)
     mass: 0.5
-    com: [-0.04, 0.05, -0.06]
+    com: [0.05, -0.01, 0.0]
     inertia: [0.0015, 0.0010, 0.0010]
     shapes:
-      - {type: capsule, fromto: [0, 0, 0, -0.07, 0.09, -0.03], radius: 0.008}       # spine
-      - {type: capsule, fromto: [-0.06, 0.08, 0.0, -0.07, 0.07, -0.14], radius: 0.008}  # medial border
-      - {type: capsule, fromto: [-0.07, 0.07, -0.14, 0.0, -0.02, -0.05], radius: 0.008}  # lateral border
+      - {type: capsule, fromto: [0.09, -0.06, 0.06, 0.02, 0.03, 0.03], radius: 0.008}       # spine
+      - {type: capsule, fromto: [0.03, 0.02, 0.06, 0.02, 0.01, -0.08], radius: 0.008}  # medial border
+      - {type: capsule, fromto: [0.02, 0.01, -0.08, 0.09, -0.08, 0.01], radius: 0.008}  # lateral border
   - name: humerus
     parent: scapula
-    pos: [0.0, -0.02, -0.035]     # glenohumeral (GH) joint: the humeral head centre
+    pos: [0.09, -0.08, 0.025]     # glenohumeral (GH) joint: the humeral head centre (0.040 m below-lateral of AC)
     joints:
       - name: shoulder_abduction
         axis: [-1, 0, 0]          # + raises the arm sideways
@@ -110,28 +112,28 @@ muscles:
     joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
     route:
       - {body: thorax, pos: [-0.06, -0.02, 0.12]}      # nuchal ligament, C7
-      - {body: scapula, pos: [-0.012, -0.005, 0.012]}  # acromion, top
+      - {body: scapula, pos: [0.078, -0.065, 0.072]}  # acromion, top
   - name: trapezius_lower             # 2
     joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
     route:
       - {body: thorax, pos: [-0.11, 0.0, -0.20]}       # spinous processes T8-T12
-      - {body: scapula, pos: [-0.11, 0.10, -0.03]}     # root of the scapular spine
+      - {body: scapula, pos: [-0.02, 0.04, 0.03]}     # root of the scapular spine
   - name: levator_scapulae            # 3
     joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
     route:
       - {body: thorax, pos: [-0.03, -0.04, 0.15]}      # transverse processes C1-C4
-      - {body: scapula, pos: [-0.10, 0.09, 0.0]}       # superior angle
+      - {body: scapula, pos: [-0.01, 0.05, 0.06]}      # superior angle
   - name: rhomboid                    # 4
     joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
     route:
       - {body: thorax, pos: [-0.11, 0.0, -0.04]}       # spinous processes C7-T5
-      - {body: scapula, pos: [-0.115, 0.11, -0.08]}    # medial border
+      - {body: scapula, pos: [-0.025, 0.05, -0.02]}    # medial border
   - name: serratus_anterior           # 5
     joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation]
     route:
       - {body: thorax, pos: [0.04, -0.13, -0.15]}      # ribs 1-8, lateral
       - {body: thorax, pos: [-0.04, -0.155, -0.15]}    # relay: along the side of the ribcage
-      - {body: scapula, pos: [-0.10, 0.08, -0.14]}     # inferior angle, anterior face
+      - {body: scapula, pos: [-0.01, 0.02, -0.08]}     # inferior angle, anterior face
   - name: pectoralis_major            # 6
     joints: [scapula_elevation, scapula_abduction, scapula_upward_rotation, shoulder_abduction,
              shoulder_flexion, shoulder_rotation]
@@ -148,50 +150,50 @@ muscles:
   - name: deltoid_front               # 8
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [0.03, 0.0, 0.0]}         # lateral clavicle (carried by the scapula here)
+      - {body: scapula, pos: [0.12, -0.06, 0.06]}         # lateral clavicle (carried by the scapula here)
       - {body: humerus, pos: [0.036, -0.012, -0.01]}   # relay: in front of the humeral head
       - {body: humerus, pos: [0.01, -0.018, -0.13]}    # deltoid tuberosity
   - name: deltoid_middle              # 9
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [0.0, -0.04, 0.005]}      # acromion, lateral
+      - {body: scapula, pos: [0.09, -0.1, 0.065]}      # acromion, lateral
       - {body: humerus, pos: [0.0, -0.038, -0.02]}     # relay: over the greater tubercle
       - {body: humerus, pos: [0.0, -0.02, -0.13]}      # deltoid tuberosity
   - name: deltoid_back                # 10
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [-0.04, -0.01, 0.0]}      # scapular spine
+      - {body: scapula, pos: [0.05, -0.07, 0.06]}      # scapular spine
       - {body: humerus, pos: [-0.036, -0.012, -0.01]}  # relay: behind the humeral head
       - {body: humerus, pos: [-0.008, -0.018, -0.13]}  # deltoid tuberosity
   - name: supraspinatus               # 11
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [-0.08, 0.07, -0.005]}    # supraspinous fossa
+      - {body: scapula, pos: [0.01, 0.01, 0.055]}    # supraspinous fossa
       - {body: humerus, pos: [0.0, -0.026, 0.024]}     # greater tubercle, top
   - name: infraspinatus               # 12
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [-0.10, 0.06, -0.08]}     # infraspinous fossa
+      - {body: scapula, pos: [-0.01, 0.0, -0.02]}     # infraspinous fossa
       - {body: humerus, pos: [-0.028, -0.02, 0.0]}     # greater tubercle, back
   - name: subscapularis               # 13
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [-0.085, 0.06, -0.07]}    # subscapular fossa (front face of the scapula)
+      - {body: scapula, pos: [0.005, 0.0, -0.01]}    # subscapular fossa (front face of the scapula)
       - {body: humerus, pos: [0.03, 0.016, -0.005]}    # lesser tubercle
   - name: teres_major                 # 14
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [-0.10, 0.06, -0.13]}     # inferior angle, back
+      - {body: scapula, pos: [-0.01, 0.0, -0.07]}     # inferior angle, back
       - {body: humerus, pos: [0.01, 0.016, -0.07]}     # crest of the lesser tubercle
   - name: teres_minor                 # 15
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
-      - {body: scapula, pos: [-0.08, 0.03, -0.09]}     # lateral border
+      - {body: scapula, pos: [0.01, -0.03, -0.03]}     # lateral border
       - {body: humerus, pos: [-0.02, -0.016, -0.02]}   # greater tubercle, back, low
   - name: biceps_brachii              # 16
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation, elbow_pitch]
     route:
-      - {body: scapula, pos: [0.01, -0.02, -0.002]}    # supraglenoid tubercle (long head)
+      - {body: scapula, pos: [0.1, -0.08, 0.058]}    # supraglenoid tubercle (long head)
       - {body: humerus, pos: [0.026, 0.0, -0.03]}      # relay: intertubercular groove
       - {body: forearm, pos: [0.018, 0.0, -0.045]}     # radial tuberosity
   - name: triceps_brachii             # 17
