@@ -46,26 +46,51 @@ class RejectCounter:
                                       throttle_duration_sec=self._period)
 
 
+def unmatched_subscriptions(node, publishers) -> str:
+    """The topics of ``publishers`` with fewer matched readers than ``node``'s graph shows subscriptions,
+    as 'topic (matched of known)', or '' when every known subscription is matched. A node that starts a
+    run on request checks this first: a recorder already discovered but not yet matched would miss the
+    first messages."""
+    gaps = []
+    for publisher in publishers:
+        known = node.count_subscribers(publisher.topic_name)
+        matched = publisher.get_subscription_count()
+        if matched < known:
+            gaps.append(f'{publisher.topic_name} ({matched} of {known})')
+    return ', '.join(gaps)
+
+
 def _sigterm_as_keyboard_interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-def spin_node(node_class, args=None) -> None:
+def spin_node(node_class, args=None, drain=False) -> None:
     """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom).
 
     rclpy's own SIGTERM handling sometimes left spin blocked in its wait set (seen with rclpy 7.1 on
     Jazzy): the node never stopped, and a recorder never finished its bag. So rclpy handles SIGINT only,
     SIGTERM becomes a KeyboardInterrupt in Python, and a timer wakes an idle node every WAKE_PERIOD so that
-    Python gets to run the handler."""
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.SIGINT)
+    Python gets to run the handler.
+
+    ``drain``: rclpy handles no signal at all (SIGINT too is a KeyboardInterrupt), so the context is still
+    up after the stop and ``node.drain()`` can take what is already queued in its subscriptions before the
+    node is destroyed (the recorder: every message up to the stop ends in the file)."""
+    options = SignalHandlerOptions.NO if drain else SignalHandlerOptions.SIGINT
+    rclpy.init(args=args, signal_handler_options=options)
     signal.signal(signal.SIGTERM, _sigterm_as_keyboard_interrupt)
+    if drain:
+        signal.signal(signal.SIGINT, _sigterm_as_keyboard_interrupt)
     node = None
     try:
         node = node_class()
         node.create_timer(WAKE_PERIOD, lambda: None)
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        if drain and node is not None and rclpy.ok():
+            try:
+                node.drain()
+            except KeyboardInterrupt:
+                pass  # a second Ctrl-C: stop draining, still finish cleanly
     finally:
         if node is not None:
             node.destroy_node()

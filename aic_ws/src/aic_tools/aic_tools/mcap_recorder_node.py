@@ -1,11 +1,14 @@
 """mcap_recorder: records the graph's topics into an MCAP file as rosbag2 would (profile ros2, CDR).
 
-Subscriptions are raw (serialized CDR bytes, no deserialisation cost). The file is finished (summary
-written) when the node is destroyed, which spin_node does on Ctrl-C / SIGTERM."""
+Subscriptions are raw (serialized CDR bytes, no deserialisation cost). On Ctrl-C / SIGTERM the recorder
+first takes every message already queued in its subscriptions (``drain``: until none arrives for
+DRAIN_IDLE s, at most DRAIN_TIMEOUT s), then finishes the file (summary written) when the node is
+destroyed: a recorder stopped together with the graph still holds every message sent before the stop."""
 
 import signal
 import time
 
+import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
@@ -14,6 +17,12 @@ from aic_common.qos import COMMAND_QOS, RECORDER_QOS
 
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, TOPIC_TYPES, import_message_type
+
+DRAIN_IDLE = 0.2
+"""Wall time (s) without a new message after which the queues count as drained."""
+DRAIN_TIMEOUT = 5.0
+"""Wall time (s) the drain may take at most (a publisher still running would keep it going)."""
+
 
 def _subscription_qos(topic: str) -> QoSProfile:
     if topic in LATCHED_TOPICS:
@@ -54,6 +63,17 @@ class McapRecorder(Node):
             self.bag.write(topic, data, time.time_ns())
         return callback
 
+    def drain(self) -> None:
+        """Write what is queued in the subscriptions, until DRAIN_IDLE s pass with nothing new."""
+        deadline = time.monotonic() + DRAIN_TIMEOUT
+        idle_since = time.monotonic()
+        written = sum(self.bag.message_counts.values())
+        while time.monotonic() < deadline and time.monotonic() - idle_since < DRAIN_IDLE:
+            rclpy.spin_once(self, timeout_sec=0.02)
+            now_written = sum(self.bag.message_counts.values())
+            if now_written != written:
+                written, idle_since = now_written, time.monotonic()
+
     def close_bag(self) -> None:
         if self.bag.closed:
             return
@@ -80,7 +100,7 @@ class McapRecorder(Node):
 
 
 def main(args=None):
-    spin_node(McapRecorder, args)
+    spin_node(McapRecorder, args, drain=True)
 
 
 if __name__ == '__main__':

@@ -20,6 +20,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from aic_common.node_utils import unmatched_subscriptions
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
@@ -56,8 +57,11 @@ class FakeNode(Node):
             self.create_timer(float(exit_after), lambda: os._exit(3))
 
     def start(self, request, response):
-        self.running = True
-        response.success = True
+        # As the real sim: refuse until every subscription it knows of is matched (the recorder's).
+        unmatched = unmatched_subscriptions(self, (self.clock_pub, self.state_pub, self.truth_pub))
+        response.success = not unmatched
+        response.message = f'subscriptions not yet matched: {unmatched}' if unmatched else 'started'
+        self.running = self.running or response.success
         return response
 
     def angle(self, t):

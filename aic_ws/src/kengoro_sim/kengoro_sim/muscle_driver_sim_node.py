@@ -25,7 +25,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.validation import check_arrays, check_names, check_range
@@ -105,7 +105,7 @@ class MuscleDriverSimNode(Node):
 
     # --- start ----------------------------------------------------------------------------------------------
     def _on_start(self, request, response):
-        unmatched = self.unmatched_subscriptions()
+        unmatched = unmatched_subscriptions(self, (self.state_pub, self.joint_pub, self.clock_pub))
         if self.started:
             response.success, response.message = False, 'already started'
         elif unmatched:
@@ -114,17 +114,6 @@ class MuscleDriverSimNode(Node):
             self.start()
             response.success, response.message = True, f'started in {self.mode} mode'
         return response
-
-    def unmatched_subscriptions(self) -> str:
-        """The published topics with fewer matched readers than the graph shows subscriptions, as
-        'topic (matched of known)', or '' when every known subscription is matched."""
-        gaps = []
-        for publisher in (self.state_pub, self.joint_pub, self.clock_pub):
-            known = self.count_subscribers(publisher.topic_name)
-            matched = publisher.get_subscription_count()
-            if matched < known:
-                gaps.append(f'{publisher.topic_name} ({matched} of {known})')
-        return ', '.join(gaps)
 
     def start(self) -> None:
         self.started = True
