@@ -2,10 +2,13 @@
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
 """Every per-tick topic: /muscle_states, /estimated_joint_states, /muscle_stiffness, ... Publishers always
-use it (the recorder must get every message); subscriptions use ``control_subscription_qos``."""
+use it (the recorder must get every message); subscriptions use ``control_subscription_qos``. Deep because
+a reliable KEEP_LAST writer drops what its readers have not acknowledged once its history is full: with
+10, a recorder busy for a moment at start-up lost the first 0.18 s of a lockstep run (about 90 ticks).
+1000 ticks are 2 s at 500 Hz, a few MB for 116 muscles."""
 
 REALTIME_CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                                   reliability=ReliabilityPolicy.BEST_EFFORT,
