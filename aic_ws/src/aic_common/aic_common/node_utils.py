@@ -46,17 +46,21 @@ class RejectCounter:
                                       throttle_duration_sec=self._period)
 
 
-def unmatched_subscriptions(node, publishers) -> str:
-    """The topics of ``publishers`` with fewer matched readers than ``node``'s graph shows subscriptions,
-    as 'topic (matched of known)', or '' when every known subscription is matched. A node that starts a
-    run on request checks this first: a recorder already discovered but not yet matched would miss the
-    first messages."""
+def unmatched_subscriptions(node, publishers, required_nodes=()) -> str:
+    """What keeps ``publishers`` from reaching their subscribers: topics with fewer matched readers than
+    ``node``'s graph shows subscriptions ('topic (matched of known)'), and nodes of ``required_nodes`` that
+    ``node`` does not yet see subscribed to a topic ('topic: no <name>'); '' when nothing. A node that
+    starts a run on request checks this first: a recorder not yet discovered, or discovered but not yet
+    matched, would miss the first messages."""
     gaps = []
     for publisher in publishers:
-        known = node.count_subscribers(publisher.topic_name)
+        topic = publisher.topic_name
+        subscribers = {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}
+        gaps += [f'{topic}: no {name}' for name in required_nodes if name not in subscribers]
+        known = node.count_subscribers(topic)
         matched = publisher.get_subscription_count()
         if matched < known:
-            gaps.append(f'{publisher.topic_name} ({matched} of {known})')
+            gaps.append(f'{topic} ({matched} of {known})')
     return ', '.join(gaps)
 
 

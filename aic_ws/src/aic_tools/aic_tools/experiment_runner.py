@@ -88,7 +88,7 @@ class ControllerRun:
             self.bag_path.unlink()
         command = [self.options.launcher, '--model', self.experiment.robot_model, '--controller', self.controller,
                    '--mode', self.options.mode, '--record', str(self.bag_path),
-                   '--sim-param', 'autostart:=false']
+                   '--sim-param', 'autostart:=false', '--sim-param', f'start_wait_for:={RECORDER_NODE}']
         for name, value in self.experiment.sim_parameters.items():
             command += ['--sim-param', f'{name}:={value}']
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))

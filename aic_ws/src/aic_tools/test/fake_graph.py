@@ -41,6 +41,8 @@ class FakeNode(Node):
         if name == 'muscle_driver_sim':
             self.t_ns = 0
             self.running = bool(self.get_parameter_or('autostart', rclpy.Parameter('a', value=True)).value)
+            self.start_wait_for = [n for n in str(self.get_parameter_or(
+                'start_wait_for', rclpy.Parameter('w', value='')).value).split(',') if n]
             self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
             self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
             self.truth_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
@@ -58,7 +60,8 @@ class FakeNode(Node):
 
     def start(self, request, response):
         # As the real sim: refuse until every subscription it knows of is matched (the recorder's).
-        unmatched = unmatched_subscriptions(self, (self.clock_pub, self.state_pub, self.truth_pub))
+        unmatched = unmatched_subscriptions(self, (self.clock_pub, self.state_pub, self.truth_pub),
+                                            self.start_wait_for)
         response.success = not unmatched
         response.message = f'subscriptions not yet matched: {unmatched}' if unmatched else 'started'
         self.running = self.running or response.success

@@ -12,9 +12,9 @@ controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_inte
 - ``mode: realtime``: a wall-clock timer at ``control_rate`` steps with the newest valid command; until the
   first one arrives the modules' firmware holds ``initial_tension`` (safe hold).
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
-  It refuses (success false, retry) while a subscription that this node's graph shows on one of its
-  topics is not yet matched to its publisher: a recorder discovered but not matched would miss the first
-  ticks.
+  It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
+  to every published topic, or a subscription this node's graph shows is not yet matched to its
+  publisher: a recorder not yet discovered or matched would miss the first ticks.
 """
 
 import time
@@ -60,6 +60,9 @@ class MuscleDriverSimNode(Node):
                                      'lockstep re-publishes the tick it waits on.', 0.01, 60.0, read_only=True)
         autostart = declare(self, 'autostart', True, 'Start at once; otherwise wait for ~/start.',
                             read_only=True)
+        self.start_wait_for = [name for name in declare(
+            self, 'start_wait_for', '', 'Comma-separated node names (a recorder) that must be subscribed to '
+            'every published topic before ~/start is accepted.', read_only=True).split(',') if name]
 
         self.control_period = 1.0 / self.control_rate
         substeps = self.control_period / physics_timestep
@@ -105,7 +108,8 @@ class MuscleDriverSimNode(Node):
 
     # --- start ----------------------------------------------------------------------------------------------
     def _on_start(self, request, response):
-        unmatched = unmatched_subscriptions(self, (self.state_pub, self.joint_pub, self.clock_pub))
+        unmatched = unmatched_subscriptions(self, (self.state_pub, self.joint_pub, self.clock_pub),
+                                            self.start_wait_for)
         if self.started:
             response.success, response.message = False, 'already started'
         elif unmatched:
