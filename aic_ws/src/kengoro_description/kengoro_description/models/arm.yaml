@@ -157,7 +157,7 @@ muscles:
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
       - {body: scapula, pos: [0.09, -0.1, 0.065]}      # acromion, lateral
-      - {body: humerus, pos: [0.0, -0.038, -0.02]}     # relay: over the greater tubercle
+      - {body: humerus, pos: [0.0, -0.036, -0.05]}     # relay: over the greater tubercle, below the head
       - {body: humerus, pos: [0.0, -0.02, -0.13]}      # deltoid tuberosity
   - name: deltoid_back                # 10
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
