@@ -46,8 +46,6 @@ class JointAngleEKF:
         self._filter.P = np.diag([initial_angle_std ** 2] * self.n + [initial_velocity_std ** 2] * self.n)
         self._filter.R = np.diag([length_noise ** 2] * self.m + [velocity_noise ** 2] * self.m)
         self.last_time_ns = None
-        self._cached_theta = None
-        self._cached = None
 
     @property
     def angles(self) -> np.ndarray:
@@ -63,28 +61,23 @@ class JointAngleEKF:
     def covariance(self) -> np.ndarray:
         return self._filter.P.copy()
 
-    def _polynomial_at(self, theta: np.ndarray):
-        """(lengths, Jacobian, Hessians) at ``theta``, kept for the last angle: filterpy evaluates h and its
-        Jacobian at the same prior state, so the polynomials are evaluated once per update."""
-        if self._cached_theta is None or not np.array_equal(theta, self._cached_theta):
-            self._cached = self.polynomial.evaluate(theta)
-            self._cached_theta = theta.copy()
-        return self._cached
+    def linearise(self, x: np.ndarray):
+        """(h(x), H = dh/dx) from one evaluation of the polynomials: h(x) = [l(theta), G(theta) theta_dot] as
+        a column (2m, 1) and H (2m, 2n)."""
+        x = np.asarray(x, dtype=float).ravel()
+        theta, theta_dot = x[:self.n], x[self.n:]
+        lengths, jac, hessians = self.polynomial.evaluate(theta)
+        dgv = np.einsum('ijk,k->ij', hessians, theta_dot)
+        return (np.concatenate([lengths, jac @ theta_dot]).reshape(-1, 1),
+                np.block([[jac, np.zeros_like(jac)], [dgv, jac]]))
 
     def measurement(self, x: np.ndarray) -> np.ndarray:
         """h(x) = [l(theta), G(theta) theta_dot] as a column (2m, 1)."""
-        x = np.asarray(x, dtype=float).ravel()
-        theta, theta_dot = x[:self.n], x[self.n:]
-        lengths, jac, _ = self._polynomial_at(theta)
-        return np.concatenate([lengths, jac @ theta_dot]).reshape(-1, 1)
+        return self.linearise(x)[0]
 
     def measurement_jacobian(self, x: np.ndarray) -> np.ndarray:
         """H = dh/dx, (2m, 2n)."""
-        x = np.asarray(x, dtype=float).ravel()
-        theta, theta_dot = x[:self.n], x[self.n:]
-        _, jac, hessians = self._polynomial_at(theta)
-        dgv = np.einsum('ijk,k->ij', hessians, theta_dot)
-        return np.block([[jac, np.zeros_like(jac)], [dgv, jac]])
+        return self.linearise(x)[1]
 
     def _transition(self, dt: float):
         eye = np.eye(self.n)
@@ -111,7 +104,9 @@ class JointAngleEKF:
             self._filter.predict()
         self.last_time_ns = int(time_ns)
         z = np.concatenate([lengths, velocities]).reshape(-1, 1)
-        self._filter.update(z, self.measurement_jacobian, self.measurement)
+        # filterpy evaluates h and H at the prior state: linearise once there.
+        h, H = self.linearise(self._filter.x)
+        self._filter.update(z, lambda _x: H, lambda _x: h)
         self._keep_in_range()
         return self.angles, self.velocities
 

@@ -20,11 +20,13 @@ experiment file.
 """
 
 import argparse
+import functools
 import json
 import math
 from pathlib import Path
 
 import numpy as np
+from kengoro_description import load_description
 
 from .bag import read_bag
 from .experiment import CONTROLLERS, load_experiment
@@ -151,7 +153,7 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
         result.update(tension_metrics(states.t, states.names, states.fields['tension'],
                                       settings.get('antagonist_pair'),
                                       settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF),
-                                      _load_cell_limit_kgf(experiment)))
+                                      _load_cell_limit_kgf(experiment.robot_model)))
     if bag.has('/ground_truth/joint_states'):
         truth = bag['/ground_truth/joint_states']
         result['tracking_error'] = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
@@ -169,12 +171,13 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
     return result
 
 
-def _load_cell_limit_kgf(experiment):
-    """The load cell's saturation (kgf) of the experiment's robot, or None if the model is unknown."""
+@functools.lru_cache(maxsize=None)
+def _load_cell_limit_kgf(robot_model: str):
+    """The load cell's saturation (kgf) of a robot model, or None if the model is unknown. Read once per
+    model, not per bag and figure."""
     try:
-        from kengoro_description import load_description
-        return load_description(experiment.robot_model).module.load_cell_limit / KGF
-    except (ImportError, ValueError, OSError):
+        return load_description(robot_model).module.load_cell_limit / KGF
+    except (ValueError, OSError):
         return None
 
 
@@ -339,7 +342,7 @@ def plot_all_muscles(experiment, bags: dict, path) -> None:
     figure, axes = plt.subplots(len(rows) + 1, 1, figsize=(14, 3.2 * (len(rows) + 1)), sharex=True,
                                 constrained_layout=True, squeeze=False)
     axes = axes[:, 0]
-    limit = _load_cell_limit_kgf(experiment)
+    limit = _load_cell_limit_kgf(experiment.robot_model)
     colours = plt.get_cmap('tab20')
     for ax, controller in zip(axes, rows):
         states = bags[controller]['/muscle_states']

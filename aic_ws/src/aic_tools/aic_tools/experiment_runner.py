@@ -154,7 +154,7 @@ class ControllerRun:
                 response = future.result()
                 if response.success:
                     break
-                # The sim refuses while its publishers have not matched every subscription it knows of.
+                # The sim refuses until it sees the recorder and every known subscription is matched.
                 if time.monotonic() > deadline:
                     raise GraphError(f'{self.controller}: {START_SERVICE} refused: {response.message}')
                 time.sleep(POLL_PERIOD)

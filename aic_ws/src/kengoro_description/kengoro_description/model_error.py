@@ -35,15 +35,18 @@ def actual_lengths(description: RobotDescription, postures: np.ndarray, model_er
     return out
 
 
+def calibrated_error(description: RobotDescription, postures: np.ndarray, model_error_scale: float = 1.0):
+    """Calibrated actual length minus geometric model length (m) at each posture: postures x muscles."""
+    gm = GeometricModel(description)
+    calibration = description.calibration_vector()
+    actual = actual_lengths(description, np.vstack([calibration, postures]), model_error_scale)
+    actual = actual[1:] - actual[0] + gm.muscle_lengths(calibration)
+    return actual - np.array([gm.muscle_lengths(q) for q in postures])
+
+
 def model_error(description: RobotDescription, samples: int = 181, model_error_scale: float = 1.0) -> dict:
     """Per muscle: max and RMS of (calibrated actual length - geometric model length), in m."""
-    gm = GeometricModel(description)
-    postures = workspace_samples(description, samples)
-    calibration = description.calibration_vector()[None, :]
-    actual = actual_lengths(description, np.vstack([calibration, postures]), model_error_scale)
-    actual = actual[1:] - actual[0] + gm.muscle_lengths(calibration[0])
-    geometric = np.array([gm.muscle_lengths(q) for q in postures])
-    error = actual - geometric
+    error = calibrated_error(description, workspace_samples(description, samples), model_error_scale)
     return {name: {'max_abs': float(np.max(np.abs(error[:, i]))), 'rms': float(np.sqrt(np.mean(error[:, i] ** 2)))}
             for i, name in enumerate(description.muscle_names)}
 

@@ -28,39 +28,54 @@ def monomial_exponents(n_vars: int, degree: int) -> np.ndarray:
     return np.array(terms, dtype=int).reshape(len(terms), n_vars)
 
 
+def monomials(x: np.ndarray, exponents: np.ndarray) -> np.ndarray:
+    """Monomials prod_j x_j^e_tj at samples x (N, n_vars) -> (N, n_terms)."""
+    return np.prod(x[:, None, :] ** exponents[None, :, :], axis=2)
+
+
 class _MusclePolynomial:
-    """One muscle: l(x) = sum_t c_t prod_j x_j^e_tj over the crossed joints ``joint_indices``.
+    """One muscle: l(x) = sum_t c_t prod_j x_j^e_tj over the crossed joints ``joint_indices``, with
+    x = (theta - centre) * ``scale`` (``scale`` = 1 / half range, per crossed joint).
 
     The first and second derivatives of a polynomial are polynomials on the same monomials (each
-    exponent lowered by one or two), so they are precomputed once as coefficient matrices over the
-    muscle's own monomial basis: one evaluation of the basis then gives the value (c . b), the gradient
-    (G b) and the Hessian (H b) as matrix-vector products. This keeps the per-tick cost of the EKF linear
-    in the number of terms, instead of one product over all terms per derivative.
+    exponent lowered by one or two), so they are precomputed once, already in joint units (m/rad,
+    m/rad^2), as coefficient matrices over the muscle's own monomial basis: one evaluation of the basis
+    then gives the value (c . b), the gradient (G b) and the Hessian (H b) as matrix-vector products.
+    This keeps the per-tick cost of the EKF linear in the number of terms, instead of one product over
+    all terms per derivative.
     """
 
-    def __init__(self, name, joint_indices, exponents, coefficients):
+    def __init__(self, name, joint_indices, exponents, coefficients, scale):
         self.name = name
         self.joint_indices = np.asarray(joint_indices, dtype=int)
         n_vars = len(self.joint_indices)
         self.exponents = np.asarray(exponents, dtype=int).reshape(-1, n_vars)
         self.coefficients = np.asarray(coefficients, dtype=float)
-        self._max_power = int(self.exponents.max()) if self.exponents.size else 0
+        scale = np.asarray(scale, dtype=float)
+        max_power = int(self.exponents.max()) if self.exponents.size else 0
+        self._powers = np.arange(max_power + 1)[None, :]
+        self._variables = np.arange(n_vars)[None, :]
+        self.hessian_index = np.ix_(self.joint_indices, self.joint_indices)
+        """Where this muscle's Hessian goes in the (joints x joints) matrix."""
         position = {tuple(e): t for t, e in enumerate(self.exponents)}
-        self._gradient_matrix = np.zeros((n_vars, len(self.exponents)))
-        self._hessian_matrix = np.zeros((n_vars, n_vars, len(self.exponents)))
-        for t, (e, c) in enumerate(zip(self.exponents, self.coefficients)):
+        gradient = np.zeros((n_vars, len(self.exponents)))
+        hessian = np.zeros((n_vars, n_vars, len(self.exponents)))
+        for e, c in zip(self.exponents, self.coefficients):
             for j in range(n_vars):
                 if e[j] == 0:
                     continue
                 lowered = e.copy()
                 lowered[j] -= 1
-                self._gradient_matrix[j, self._term(position, lowered)] += c * e[j]
+                gradient[j, self._term(position, lowered)] += c * e[j]
                 for k in range(n_vars):
                     if lowered[k] == 0:
                         continue
                     twice = lowered.copy()
                     twice[k] -= 1
-                    self._hessian_matrix[j, k, self._term(position, twice)] += c * e[j] * lowered[k]
+                    hessian[j, k, self._term(position, twice)] += c * e[j] * lowered[k]
+        # d/dtheta = scale * d/dx: folded in here, not per tick.
+        self._gradient_matrix = gradient * scale[:, None]
+        self._hessian_matrix = hessian * np.outer(scale, scale)[:, :, None]
 
     @staticmethod
     def _term(position, exponent) -> int:
@@ -72,23 +87,15 @@ class _MusclePolynomial:
 
     def _basis(self, x: np.ndarray) -> np.ndarray:
         """The monomials at one scaled point x (n_vars,)."""
-        powers = x[:, None] ** np.arange(self._max_power + 1)[None, :]
-        return np.prod(powers[np.arange(len(x))[None, :], self.exponents], axis=1)
-
-    def design(self, x: np.ndarray) -> np.ndarray:
-        """Monomials at scaled samples x (N, n_vars) -> (N, n_terms)."""
-        return np.prod(x[:, None, :] ** self.exponents[None, :, :], axis=2)
+        return np.prod((x[:, None] ** self._powers)[self._variables, self.exponents], axis=1)
 
     def value(self, x: np.ndarray) -> float:
+        """Length (m) at one scaled point x."""
         return float(self._basis(x) @ self.coefficients)
 
     def gradient(self, x: np.ndarray) -> np.ndarray:
-        """dl/dx (n_vars,) at one scaled point x."""
+        """dl/dtheta (m/rad) over the crossed joints at one scaled point x."""
         return self._gradient_matrix @ self._basis(x)
-
-    def hessian(self, x: np.ndarray) -> np.ndarray:
-        """d2l/dx2 (n_vars, n_vars) at one scaled point x."""
-        return self._hessian_matrix @ self._basis(x)
 
     def all_derivatives(self, x: np.ndarray):
         """(value, gradient, Hessian) at one scaled point, from one evaluation of the basis."""
@@ -116,9 +123,10 @@ class MusclePolynomialModel:
         self.fit_report = dict(fit_report or {})
         index = {name: i for i, name in enumerate(self.joint_names)}
         self.muscle_joints = [list(j) for j in muscle_joints]
-        self._muscles = [_MusclePolynomial(name, [index[j] for j in joints], e, c)
-                         for name, joints, e, c in zip(self.muscle_names, self.muscle_joints, exponents,
-                                                       coefficients)]
+        self._muscles = []
+        for name, joints, e, c in zip(self.muscle_names, self.muscle_joints, exponents, coefficients):
+            idx = [index[j] for j in joints]
+            self._muscles.append(_MusclePolynomial(name, idx, e, c, 1.0 / self.half_range[idx]))
 
     # --- evaluation -------------------------------------------------------------------------------
     def _scaled(self, q) -> np.ndarray:
@@ -135,7 +143,8 @@ class MusclePolynomialModel:
     def lengths_batch(self, q_samples) -> np.ndarray:
         """Muscle lengths (m) for samples (N, n_joints) -> (N, n_muscles)."""
         x = (np.asarray(q_samples, dtype=float) - self.centre) / self.half_range
-        return np.stack([m.design(x[:, m.joint_indices]) @ m.coefficients for m in self._muscles], axis=1)
+        return np.stack([monomials(x[:, m.joint_indices], m.exponents) @ m.coefficients for m in self._muscles],
+                        axis=1)
 
     def jacobian(self, q) -> np.ndarray:
         """G = dl/dtheta (m/rad), muscles x joints: the analytic derivative of the polynomials; zero in the
@@ -143,19 +152,12 @@ class MusclePolynomialModel:
         x = self._scaled(q)
         jac = np.zeros((len(self._muscles), len(self.joint_names)))
         for i, m in enumerate(self._muscles):
-            jac[i, m.joint_indices] = m.gradient(x[m.joint_indices]) / self.half_range[m.joint_indices]
+            jac[i, m.joint_indices] = m.gradient(x[m.joint_indices])
         return jac
 
     def hessians(self, q) -> np.ndarray:
         """d2l/dtheta2 (m/rad^2), shape (muscles, joints, joints)."""
-        x = self._scaled(q)
-        n = len(self.joint_names)
-        out = np.zeros((len(self._muscles), n, n))
-        for i, m in enumerate(self._muscles):
-            idx = m.joint_indices
-            scale = 1.0 / self.half_range[idx]
-            out[i][np.ix_(idx, idx)] = m.hessian(x[idx]) * np.outer(scale, scale)
-        return out
+        return self.evaluate(q)[2]
 
     def evaluate(self, q):
         """(lengths (m), Jacobian (m/rad), Hessians (m/rad^2)) at ``q`` from one evaluation of each muscle's
@@ -166,11 +168,7 @@ class MusclePolynomialModel:
         jac = np.zeros((len(self._muscles), n))
         hess = np.zeros((len(self._muscles), n, n))
         for i, m in enumerate(self._muscles):
-            idx = m.joint_indices
-            scale = 1.0 / self.half_range[idx]
-            lengths[i], gradient, hessian = m.all_derivatives(x[idx])
-            jac[i, idx] = gradient * scale
-            hess[i][np.ix_(idx, idx)] = hessian * np.outer(scale, scale)
+            lengths[i], jac[i, m.joint_indices], hess[i][m.hessian_index] = m.all_derivatives(x[m.joint_indices])
         return lengths, jac, hess
 
     # --- fitting ----------------------------------------------------------------------------------
@@ -206,7 +204,7 @@ class MusclePolynomialModel:
         for i, muscle in enumerate(description.muscles):
             idx = [index[j] for j in muscle.joints]
             e = monomial_exponents(len(idx), degree)
-            design = _MusclePolynomial(muscle.name, idx, e, np.zeros(len(e))).design(x_fit[:, idx])
+            design = monomials(x_fit[:, idx], e)
             if design.shape[0] < design.shape[1]:
                 raise ValueError(f'{muscle.name}: {design.shape[0]} samples for {design.shape[1]} terms')
             c, *_ = np.linalg.lstsq(design, l_fit[:, i], rcond=None)

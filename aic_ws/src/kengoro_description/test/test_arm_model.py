@@ -10,7 +10,7 @@ import yaml
 
 from kengoro_description import GeometricModel, build_mjcf
 from kengoro_description.description import parse_description
-from kengoro_description.model_error import actual_lengths, model_error, workspace_samples
+from kengoro_description.model_error import actual_lengths, calibrated_error, model_error, workspace_samples
 
 HUMERAL_HEAD_MUSCLES = ('deltoid_front', 'deltoid_middle', 'deltoid_back', 'supraspinatus', 'infraspinatus')
 
@@ -204,15 +204,6 @@ def test_each_muscle_crosses_exactly_its_listed_joints(arm, gm):
                 assert largest > 0.005, f'{muscle.name} lists {joint} but its moment arm peaks at {largest} m'
             else:
                 assert largest < 1e-12, f'{muscle.name} does not list {joint} but has a moment arm of {largest} m'
-
-
-def calibrated_error(description, postures):
-    """Calibrated actual length minus geometric model length (m), postures x muscles, as model_error."""
-    gm = GeometricModel(description)
-    calibration = description.calibration_vector()
-    actual = actual_lengths(description, np.vstack([calibration, postures]))
-    actual = actual[1:] - actual[0] + gm.muscle_lengths(calibration)
-    return actual - np.array([gm.muscle_lengths(q) for q in postures])
 
 
 def test_actual_robot_differs_from_the_model_over_the_humeral_head(arm):
