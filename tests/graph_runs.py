@@ -1,6 +1,7 @@
 """Helpers of the cross-package tests: they run the built graph (scripts/, aic_ws/install)."""
 
 import json
+import signal
 import subprocess
 from pathlib import Path
 
@@ -15,9 +16,31 @@ def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300
     command = [str(RUN_EXPERIMENT), '--experiment', str(experiment), '--output', str(output)]
     if controllers:
         command += ['--controllers', *controllers]
-    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
-    assert result.returncode == 0, f'run_experiment failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}'
+    runner = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        stdout, stderr = runner.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        # Ctrl-C lets the runner stop its graph; killed outright, it would leave the graph running.
+        runner.send_signal(signal.SIGINT)
+        try:
+            stdout, stderr = runner.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            runner.kill()
+            stdout, stderr = runner.communicate()
+        raise AssertionError(f'run_experiment still running after {timeout} s:\n{stdout[-3000:]}\n'
+                             f'{stderr[-3000:]}\n{node_log_tails(output)}') from None
+    assert runner.returncode == 0, (f'run_experiment failed:\n{stdout[-3000:]}\n{stderr[-3000:]}\n'
+                                    f'{node_log_tails(output)}')
     return json.loads((output / 'summary.json').read_text())
+
+
+def node_log_tails(output: Path, lines: int = 8) -> str:
+    """The last lines of every node log of a run (output/logs/<controller>/<node>.log)."""
+    parts = []
+    for log in sorted(output.glob('logs/*/*.log')):
+        tail = log.read_text(errors='replace').splitlines()[-lines:]
+        parts.append(f'--- {log.relative_to(output)}\n' + '\n'.join(tail))
+    return '\n'.join(parts)
 
 
 def write_experiment(tmp_path: Path, base: str, name: str, **overrides) -> Path:

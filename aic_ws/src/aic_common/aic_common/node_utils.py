@@ -5,11 +5,11 @@ import signal
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
 WAKE_PERIOD = 0.1
-"""Wall time (s) between wake-ups of an idle node, so that a SIGTERM is acted on promptly."""
+"""Wall time (s) an idle node waits at most before it looks at a stop request (Ctrl-C, SIGTERM)."""
 
 
 def declare(node, name: str, default, description: str, lower=None, upper=None, read_only=False,
@@ -64,38 +64,47 @@ def unmatched_subscriptions(node, publishers, required_nodes=()) -> str:
     return ', '.join(gaps)
 
 
-def _sigterm_as_keyboard_interrupt(signum, frame):
-    raise KeyboardInterrupt
+class StopRequest:
+    """A signal handler that only counts: SIGINT and SIGTERM set ``count`` and the spin loop ends at its
+    next turn. Raising KeyboardInterrupt from the handler instead (as Python does by default) can land in the
+    middle of any callback: in the recorder it cut an MCAP record in half and left an unreadable chunk."""
+
+    def __init__(self):
+        self.count = 0
+
+    def __call__(self, signum, frame):
+        self.count += 1
+
+    def install(self) -> None:
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(signum, self)
 
 
 def spin_node(node_class, args=None, drain=False) -> None:
     """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom).
 
-    rclpy's own SIGTERM handling sometimes left spin blocked in its wait set (seen with rclpy 7.1 on
-    Jazzy): the node never stopped, and a recorder never finished its bag. So rclpy handles SIGINT only,
-    SIGTERM becomes a KeyboardInterrupt in Python, and a timer wakes an idle node every WAKE_PERIOD so that
-    Python gets to run the handler.
-
-    ``drain``: rclpy handles no signal at all (SIGINT too is a KeyboardInterrupt), so the context is still
-    up after the stop and ``node.drain()`` can take what is already queued in its subscriptions before the
-    node is destroyed (the recorder: every message up to the stop ends in the file)."""
-    options = SignalHandlerOptions.NO if drain else SignalHandlerOptions.SIGINT
-    rclpy.init(args=args, signal_handler_options=options)
-    signal.signal(signal.SIGTERM, _sigterm_as_keyboard_interrupt)
-    if drain:
-        signal.signal(signal.SIGINT, _sigterm_as_keyboard_interrupt)
+    Neither signal interrupts a callback: rclpy installs no handler, StopRequest counts the signal, and the
+    executor is turned with a WAKE_PERIOD timeout so that an idle node sees the request promptly (rclpy's
+    own SIGTERM handling sometimes left spin blocked in its wait set, seen with rclpy 7.1 on Jazzy). The
+    context is still up after the stop, so with ``drain`` the node's ``drain(executor, aborted)`` takes what
+    is already queued in its subscriptions before the node is destroyed (the recorder: every message up to
+    the stop ends in the file); ``aborted()`` turns true at a second signal."""
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = StopRequest()
+    stop.install()
+    executor = SingleThreadedExecutor()
     node = None
     try:
         node = node_class()
-        node.create_timer(WAKE_PERIOD, lambda: None)
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        if drain and node is not None and rclpy.ok():
-            try:
-                node.drain()
-            except KeyboardInterrupt:
-                pass  # a second Ctrl-C: stop draining, still finish cleanly
+        executor.add_node(node)
+        while not stop.count and rclpy.ok():
+            executor.spin_once(timeout_sec=WAKE_PERIOD)
+        if drain and rclpy.ok():
+            node.drain(executor, lambda: stop.count > 1)
+    except ExternalShutdownException:
+        pass
     finally:
+        executor.shutdown(timeout_sec=0)
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()

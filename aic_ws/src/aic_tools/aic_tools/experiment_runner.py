@@ -188,21 +188,47 @@ class ControllerRun:
         print(f'[{self.controller}] done: {self.sim_time:.2f} s sim time in {elapsed:.1f} s', flush=True)
 
     def stop(self):
-        """SIGINT to the launcher (it stops its nodes, the recorder finishes the bag); SIGKILL to its
-        process group after the timeout."""
-        if self.launcher is None or self.launcher.poll() is not None:
+        """SIGINT to the launcher (it stops its nodes, the recorder finishes the bag); after the timeout, or
+        if a node outlived the launcher, SIGKILL to everything left in the launcher's session (its nodes
+        run in process groups of their own, so killing the launcher's group would orphan them, and an
+        orphaned graph would drive the next controller's run)."""
+        if self.launcher is None:
             return
-        self.launcher.send_signal(signal.SIGINT)
-        try:
-            self.launcher.wait(timeout=self.options.stop_timeout)
-        except subprocess.TimeoutExpired:
-            print(f'[{self.controller}] launch_graph did not stop in {self.options.stop_timeout:.0f} s; killing',
-                  file=sys.stderr)
-            os.killpg(self.launcher.pid, signal.SIGKILL)
-            self.launcher.wait()
+        if self.launcher.poll() is None:
+            self.launcher.send_signal(signal.SIGINT)
+            try:
+                self.launcher.wait(timeout=self.options.stop_timeout)
+            except subprocess.TimeoutExpired:
+                print(f'[{self.controller}] launch_graph did not stop in {self.options.stop_timeout:.0f} s; '
+                      'killing it and its nodes', file=sys.stderr)
+        leftover = kill_session(self.launcher.pid)
+        if leftover:
+            print(f'[{self.controller}] killed {len(leftover)} process(es) left by launch_graph: '
+                  f'{", ".join(leftover)}', file=sys.stderr)
+        self.launcher.wait()
         if self.launcher.returncode != 0:
             print(f'[{self.controller}] launch_graph exited with status {self.launcher.returncode}; see '
                   f'{self.launcher_log}', file=sys.stderr)
+
+
+def kill_session(session_id: int) -> list:
+    """SIGKILL every process of the session ``session_id`` (Linux /proc); returns their command lines."""
+    killed = []
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit():
+            continue
+        pid = int(entry.name)
+        try:
+            if os.getsid(pid) != session_id:
+                continue
+            if (entry / 'stat').read_text().rsplit(')', 1)[1].split()[0] == 'Z':
+                continue  # exited, waiting to be reaped
+            command = (entry / 'cmdline').read_bytes().replace(b'\0', b' ').decode(errors='replace').strip()
+            os.kill(pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError, FileNotFoundError):
+            continue
+        killed.append(f'{pid} {command[:80]}')
+    return killed
 
 
 def build_parser():

@@ -5,10 +5,8 @@ first takes every message already queued in its subscriptions (``drain``: until 
 DRAIN_IDLE s, at most DRAIN_TIMEOUT s), then finishes the file (summary written) when the node is
 destroyed: a recorder stopped together with the graph still holds every message sent before the stop."""
 
-import signal
 import time
 
-import rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
@@ -63,13 +61,15 @@ class McapRecorder(Node):
             self.bag.write(topic, data, time.time_ns())
         return callback
 
-    def drain(self) -> None:
-        """Write what is queued in the subscriptions, until DRAIN_IDLE s pass with nothing new."""
+    def drain(self, executor, aborted=lambda: False) -> None:
+        """Write what is queued in the subscriptions, until DRAIN_IDLE s pass with nothing new (or
+        DRAIN_TIMEOUT, or ``aborted()``: a second Ctrl-C)."""
         deadline = time.monotonic() + DRAIN_TIMEOUT
         idle_since = time.monotonic()
         written = sum(self.bag.message_counts.values())
-        while time.monotonic() < deadline and time.monotonic() - idle_since < DRAIN_IDLE:
-            rclpy.spin_once(self, timeout_sec=0.02)
+        while (time.monotonic() < deadline and time.monotonic() - idle_since < DRAIN_IDLE
+               and not aborted()):
+            executor.spin_once(timeout_sec=0.02)
             now_written = sum(self.bag.message_counts.values())
             if now_written != written:
                 written, idle_since = now_written, time.monotonic()
@@ -77,16 +77,7 @@ class McapRecorder(Node):
     def close_bag(self) -> None:
         if self.bag.closed:
             return
-        # A second Ctrl-C must not interrupt writing the summary.
-        try:
-            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-        except ValueError:  # not the main thread (an in-process test): nothing to guard
-            previous = None
-        try:
-            self.bag.close()
-        finally:
-            if previous is not None:
-                signal.signal(signal.SIGINT, previous)
+        self.bag.close()
         counts = ', '.join(f'{t} {n}' for t, n in self.bag.message_counts.items())
         text = f'wrote {self.output}: {counts}'
         if self.context.ok():

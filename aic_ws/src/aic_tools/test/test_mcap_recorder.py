@@ -110,3 +110,50 @@ def test_roundtrip(tmp_path, stop_signal):
     assert [m.clock.sec for m in by_topic['/clock']] == [0, 1, 2, 3, 4]
     assert by_topic['/target_posture'][0].header.stamp.sec == 7
     assert by_topic['/target_posture'][0].position[0] == pytest.approx(-0.5)
+
+
+@pytest.mark.parametrize('stop_signal', [signal.SIGINT, signal.SIGTERM])
+def test_stop_while_messages_stream_keeps_a_valid_file_with_every_message_before_it(tmp_path, stop_signal):
+    """The signal arrives while the recorder writes and compresses chunks (116-wide joint states at about
+    1 kHz, 1 MB chunks every few hundred messages), and publishing goes on after it. The file must be
+    complete (summary readable) and hold an unbroken run of messages from the first one to at least the last
+    one published before the signal."""
+    output = tmp_path / 'bag.mcap'
+    names = [f'muscle_{i:03d}' for i in range(116)]
+    rclpy.init()
+    node = rclpy.create_node('recorder_stream_publisher')
+    try:
+        recorder = _start_recorder(output, ['/ground_truth/joint_states'])
+        try:
+            publisher = node.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
+            _wait_matched(node, [publisher], recorder)
+            time.sleep(0.5)
+            published_before_signal = None
+            start = time.monotonic()
+            for k in range(1500):
+                message = JointState(name=names, position=[float(k)] * 116, velocity=[0.5] * 116,
+                                     effort=[float(i) for i in range(116)])
+                message.header.stamp.sec = k
+                publisher.publish(message)
+                if published_before_signal is None and time.monotonic() - start > 0.7:
+                    recorder.send_signal(stop_signal)
+                    published_before_signal = k + 1
+                time.sleep(0.001)
+            out, _ = recorder.communicate(timeout=30)
+        finally:
+            if recorder.poll() is None:
+                recorder.kill()
+                recorder.wait()
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+    assert recorder.returncode == 0, out
+    assert published_before_signal is not None
+
+    with open(output, 'rb') as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.statistics.message_count > 0
+    stamps = [m.ros_msg.header.stamp.sec for m in read_ros2_messages(str(output))]
+    assert len(stamps) == summary.statistics.message_count
+    assert stamps == list(range(len(stamps))), 'a message is missing or out of order'
+    assert len(stamps) >= published_before_signal, (len(stamps), published_before_signal)
