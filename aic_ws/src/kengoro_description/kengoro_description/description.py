@@ -96,11 +96,26 @@ class Wrap:
 
 
 @dataclass(frozen=True)
+class Guide:
+    """The actual wire of ``muscle`` runs through a guide the geometric model leaves out (a hole, pulley or
+    edge of the structure, at ``pos``, m, in the frame of ``body``), between route points ``segment`` and
+    ``segment + 1`` (after any wrap of that segment). The model's route ignores it, so the wire is
+    deflected by an amount that depends on the posture: a route "deviating from the desired path
+    depending on the joint angle" (the paper, Sec. 2.3)."""
+
+    muscle: str
+    segment: int
+    body: str
+    pos: np.ndarray
+
+
+@dataclass(frozen=True)
 class ActualRobot:
     """How the actual robot differs from the geometric model, at model_error_scale 1."""
 
     obstacles: tuple
     wraps: tuple
+    guides: tuple
     attachment_offset_std: float
     """Standard deviation (m) of the per-axis offset of every route point."""
     attachment_seed: int
@@ -208,6 +223,24 @@ def _obstacle(o: dict) -> Obstacle:
                     radius=float(o['radius']), type=kind)
 
 
+def _check_actual_robot(actual: ActualRobot, muscles: dict, body_names: set) -> None:
+    """Wraps and guides name a known muscle, a segment of its route and known obstacles and bodies."""
+    obstacles = {o.name for o in actual.obstacles}
+    for kind, items in (('wrap', actual.wraps), ('guide', actual.guides)):
+        for item in items:
+            if item.muscle not in muscles:
+                raise ValueError(f'{kind} of unknown muscle {item.muscle!r}')
+            if not 0 <= item.segment < len(muscles[item.muscle].route) - 1:
+                raise ValueError(f'{kind} of {item.muscle}: no segment {item.segment}')
+    for w in actual.wraps:
+        if w.obstacle not in obstacles:
+            raise ValueError(f'wrap of {w.muscle}: unknown obstacle {w.obstacle!r}')
+    for body in [o.body for o in actual.obstacles] + [g.body for g in actual.guides] + \
+            [w.side_body for w in actual.wraps if w.side_body]:
+        if body not in body_names:
+            raise ValueError(f'actual robot: unknown body {body!r}')
+
+
 def parse_description(data: dict) -> RobotDescription:
     bodies, joints = [], []
     for b in data['bodies']:
@@ -244,8 +277,11 @@ def parse_description(data: dict) -> RobotDescription:
         obstacles=tuple(_obstacle(o) for o in a.get('obstacles', [])),
         wraps=tuple(Wrap(muscle=w['muscle'], segment=int(w['segment']), obstacle=w['obstacle'],
                          side=_vec(w['side']), side_body=w.get('side_body')) for w in a.get('wraps', [])),
+        guides=tuple(Guide(muscle=g['muscle'], segment=int(g['segment']), body=g['body'], pos=_vec(g['pos']))
+                     for g in a.get('guides', [])),
         attachment_offset_std=float(a.get('attachment_offset_std', 0.0)),
         attachment_seed=int(a.get('attachment_seed', 0)))
+    _check_actual_robot(actual, {m.name: m for m in muscles}, body_names)
     module = ModuleSpec(**{k: float(v) for k, v in data['module'].items()})
     for name in data.get('calibration_posture', {}):
         if name not in joint_names:

@@ -3,8 +3,10 @@
 - ``geometric``: every wire is a spatial tendon through the geometric model's route points, straight
   segments only. MuJoCo's tendon length of this model equals GeometricModel.muscle_lengths (a test).
 - ``actual``: the simulated actual robot. Wires wrap around the structure (cylinder or sphere wrapping
-  geoms with a side site) where the model's straight line sinks into it, and every attachment point is moved by a seeded
-  offset of a few millimetres. ``model_error_scale`` scales both (0 gives the geometric routes).
+  geoms with a side site) where the model's straight line sinks into it, runs through guides the model
+  leaves out, and every attachment point is moved by a seeded offset of a few millimetres.
+  ``model_error_scale`` scales the wrap radii and the offsets; guides are there for any scale above 0
+  (0 gives the geometric routes).
   The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
 
 Each muscle has a spatial tendon named after it and a ``general`` actuator of the same name acting on it
@@ -63,6 +65,14 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
         geoms_by_body.setdefault(obstacle.body, []).append(
             f'<geom name={quoteattr(obstacle.name)} {shape} pos="{_fmt(obstacle.pos)}" '
             f'contype="0" conaffinity="0" group="1" rgba="0.8 0.8 0.6 0.3"/>')
+    guides = {}
+    if actual:
+        for g in description.actual_robot.guides:
+            guides.setdefault((g.muscle, g.segment), []).append(g)
+    for (muscle_name, segment), muscle_guides in guides.items():
+        for n, g in enumerate(muscle_guides):
+            sites_by_body.setdefault(g.body, []).append(
+                f'<site name={quoteattr(f"{muscle_name}_g{segment}_{n}")} pos="{_fmt(g.pos)}" size="0.003"/>')
     for (muscle_name, segment), muscle_wraps in wraps.items():
         for w in muscle_wraps:
             body = w.side_body or obstacles[w.obstacle].body
@@ -108,6 +118,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
             for w in wraps.get((muscle.name, k), []):
                 items.append(f'<geom geom={quoteattr(w.obstacle)} '
                              f'sidesite={quoteattr(f"{muscle.name}_s{k}_{w.obstacle}")}/>')
+            items.extend(f'<site site={quoteattr(f"{muscle.name}_g{k}_{n}")}/>'
+                         for n in range(len(guides.get((muscle.name, k), []))))
         tendons.append(f'    <spatial name={quoteattr(muscle.name)} width="0.002">\n'
                        + '\n'.join(f'      {i}' for i in items) + '\n    </spatial>')
         actuators.append(f'    <general name={quoteattr(muscle.name)} tendon={quoteattr(muscle.name)} '

@@ -12,7 +12,8 @@ from kengoro_description import GeometricModel, build_mjcf
 from kengoro_description.description import parse_description
 from kengoro_description.model_error import actual_lengths, calibrated_error, model_error, workspace_samples
 
-HUMERAL_HEAD_MUSCLES = ('deltoid_front', 'deltoid_middle', 'deltoid_back', 'supraspinatus', 'infraspinatus')
+HUMERAL_HEAD_MUSCLES = ('deltoid_front', 'deltoid_middle', 'deltoid_back', 'supraspinatus')
+"""The wires wrapping over the humeral head cover on the actual robot."""
 
 
 def arm_data():
@@ -231,7 +232,7 @@ def test_actual_robot_differs_from_the_model_over_the_humeral_head(arm):
 def test_model_error_grows_with_the_range_of_motion(arm):
     """The same seeded postures at 30 % of the way from the calibration posture (zero) towards them,
     i.e. sampled from the inner 30 % of each range about the calibration posture, against the full
-    ranges. Measured max over all muscles: 4.2 mm inner (latissimus_dorsi), 51.3 mm full (triceps)."""
+    ranges. Measured max over all muscles: 28.8 mm inner (infraspinatus), 51.3 mm full (triceps)."""
     full = workspace_samples(arm, 2000)
     calibration = arm.calibration_vector()
     inner = calibration + 0.3 * (full - calibration)
@@ -244,8 +245,51 @@ def test_model_error_grows_with_the_range_of_motion(arm):
         assert error_full[i] > error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
                                                 f'{error_full[i] * 1e3:.2f} mm full')
     muscles = arm.muscle_index()
-    for name in HUMERAL_HEAD_MUSCLES:      # measured ratios 2.4 (deltoid_back) .. 7.0 (infraspinatus)
+    for name in HUMERAL_HEAD_MUSCLES:      # measured ratios 2.4 (deltoid_back) .. 36 (deltoid_middle)
         i = muscles[name]
         assert error_full[i] > 2.0 * error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
                                                       f'{error_full[i] * 1e3:.2f} mm full')
-    assert error_full.max() > 5 * error_inner.max()
+    for name in ('subscapularis', 'infraspinatus'):   # measured ratios 2.5 and 1.65 (guides under the head)
+        i = muscles[name]
+        assert error_full[i] > 1.4 * error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
+                                                      f'{error_full[i] * 1e3:.2f} mm full')
+
+
+def test_rotator_cuff_guides_lengthen_the_wires_as_the_arm_abducts(arm):
+    """The subscapularis and infraspinatus run under the humeral head on the actual robot (guides on the
+    humerus): their error is small near the hanging arm and grows to centimetres as the arm abducts, the
+    large subscapularis error the paper reports. Measured at 90 deg abduction: subscapularis 26 mm,
+    infraspinatus 35 mm; at 120 deg with the scapula at 60: 30 and 42 mm."""
+    abduction = arm.joint_index()['shoulder_abduction']
+    postures = np.zeros((4, len(arm.joint_names)))
+    postures[:, abduction] = np.radians([5.0, 45.0, 90.0, 120.0])
+    error = calibrated_error(arm, postures)
+    muscles = arm.muscle_index()
+    for name in ('subscapularis', 'infraspinatus'):
+        column = error[:, muscles[name]] * 1e3
+        assert abs(column[0]) < 3.0 and column[2] > 15.0, f'{name}: {np.round(column, 1)} mm'
+        assert np.all(np.diff(column) > 0), f'{name}: {np.round(column, 1)} mm'
+    # The guides, not the offsets or wraps, make it: without them the error stays within a few mm.
+    no_guides = arm_data()
+    no_guides['actual_robot']['guides'] = []
+    error = calibrated_error(parse_description(no_guides), postures)
+    assert np.abs(error[:, [muscles['subscapularis'], muscles['infraspinatus']]]).max() < 0.003
+
+
+@pytest.mark.parametrize('guide, message', [
+    ({'muscle': 'supinator', 'segment': 0, 'body': 'humerus', 'pos': [0, 0, 0]}, 'unknown muscle'),
+    ({'muscle': 'subscapularis', 'segment': 1, 'body': 'humerus', 'pos': [0, 0, 0]}, 'no segment 1'),
+    ({'muscle': 'subscapularis', 'segment': 0, 'body': 'ulna', 'pos': [0, 0, 0]}, 'unknown body'),
+])
+def test_description_rejects_a_guide_it_cannot_place(guide, message):
+    data = arm_data()
+    data['actual_robot']['guides'] = [guide]
+    with pytest.raises(ValueError, match=message):
+        parse_description(data)
+
+
+def test_guides_are_via_points_of_the_actual_wire_only(arm):
+    actual = build_mjcf(arm, 'actual')
+    assert '<site site="subscapularis_g0_0"/>' in actual
+    assert 'subscapularis_g0_0' not in build_mjcf(arm, 'geometric')
+    assert 'subscapularis_g0_0' not in build_mjcf(arm, 'actual', model_error_scale=0.0)

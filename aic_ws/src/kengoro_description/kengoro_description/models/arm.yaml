@@ -221,8 +221,15 @@ actual_robot:
     - {muscle: deltoid_front, segment: 0, obstacle: humeral_head_cover, side: [0.06, -0.02, 0.0]}
     - {muscle: deltoid_back, segment: 0, obstacle: humeral_head_cover, side: [-0.06, -0.02, 0.0]}
     - {muscle: supraspinatus, segment: 0, obstacle: humeral_head_cover, side: [-0.01, -0.02, 0.06]}
-    - {muscle: infraspinatus, segment: 0, obstacle: humeral_head_cover, side: [-0.06, 0.0, 0.0]}
     - {muscle: triceps_brachii, segment: 0, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
+  # Rotator-cuff tendons that the model runs straight from the scapula to the tubercles ride, on the actual
+  # robot, around the lower edge of the humeral head in its cover (the inferior capsule, 4-5 cm from the
+  # head centre): the wire is held to the humerus below the head. Hanging, the guide lies next to the
+  # model's line; as the arm abducts it swings up under the head and the wire lengthens where the model
+  # says it hardly changes (the paper: the subscapularis "exhibits large model error").
+  guides:
+    - {muscle: subscapularis, segment: 0, body: humerus, pos: [0.02, 0.03, -0.03]}     # front, below the head
+    - {muscle: infraspinatus, segment: 0, body: humerus, pos: [-0.02, -0.01, -0.035]}  # back, below the head
   attachment_offset_std: 0.002
   attachment_seed: 11
 
