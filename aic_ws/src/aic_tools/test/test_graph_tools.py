@@ -100,3 +100,48 @@ def test_launch_graph_rejects_bad_arguments(fake_env):
     result = subprocess.run([str(LAUNCHER), '--controller', 'pid'], env=fake_env, capture_output=True, text=True)
     assert result.returncode == 2
     assert '--controller must be jaic, maic, msc or jsc' in result.stderr
+
+
+def test_stop_kills_nodes_that_outlive_the_launcher():
+    """A launcher that starts its nodes in process groups of their own (as launch_graph.sh does, with job
+    control) and dies without stopping them: everything left in its session is killed, nothing else."""
+    import signal
+    import time
+    from aic_tools.experiment_runner import kill_session
+    launcher = subprocess.Popen(['bash', '-c', 'set -m; sleep 120 & sleep 120 & echo started; wait'],
+                                stdout=subprocess.PIPE, text=True, start_new_session=True)
+    bystander = subprocess.Popen(['sleep', '120'])
+    try:
+        assert launcher.stdout.readline().strip() == 'started'
+        children = [p for p in os.listdir('/proc') if p.isdigit() and int(p) != launcher.pid
+                    and _session(int(p)) == launcher.pid]
+        assert len(children) == 2
+        launcher.send_signal(signal.SIGKILL)
+        launcher.wait()
+        killed = kill_session(launcher.pid)
+        assert sorted(k.split()[0] for k in killed) == sorted(children)
+        assert all('sleep 120' in k for k in killed)
+        deadline = time.monotonic() + 5
+        while any(_session(int(p)) == launcher.pid for p in children) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not any(_alive(int(p)) for p in children)
+        assert bystander.poll() is None
+    finally:
+        bystander.kill()
+        bystander.wait()
+
+
+def _session(pid):
+    try:
+        return os.getsid(pid)
+    except ProcessLookupError:
+        return None
+
+
+def _alive(pid):
+    """Running (a killed child reparented to init may linger a moment as a zombie)."""
+    try:
+        with open(f'/proc/{pid}/stat') as f:
+            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except FileNotFoundError:
+        return False
