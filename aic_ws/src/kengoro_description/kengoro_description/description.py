@@ -141,6 +141,9 @@ class ModuleSpec:
     ambient_temperature: float
     thermal_resistance: float
     thermal_time_constant: float
+    route_friction: float = 0.0
+    """Coulomb friction (N) of the wire sliding over its route (relay points, guides, covers) on the actual
+    robot: MuJoCo tendon frictionloss, scaled by model_error_scale; the geometric model has none."""
 
     def tension_per_current(self) -> float:
         """Wire tension (N) that one ampere of motor current holds statically, through gear and pulley."""

@@ -120,7 +120,9 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
                              f'sidesite={quoteattr(f"{muscle.name}_s{k}_{w.obstacle}")}/>')
             items.extend(f'<site site={quoteattr(f"{muscle.name}_g{k}_{n}")}/>'
                          for n in range(len(guides.get((muscle.name, k), []))))
-        tendons.append(f'    <spatial name={quoteattr(muscle.name)} width="0.002">\n'
+        friction = (f' frictionloss="{description.module.route_friction * model_error_scale:.9g}"'
+                    if actual and description.module.route_friction > 0.0 else '')
+        tendons.append(f'    <spatial name={quoteattr(muscle.name)} width="0.002"{friction}>\n'
                        + '\n'.join(f'      {i}' for i in items) + '\n    </spatial>')
         actuators.append(f'    <general name={quoteattr(muscle.name)} tendon={quoteattr(muscle.name)} '
                          f'gainprm="1" ctrllimited="false"/>')

@@ -293,3 +293,18 @@ def test_guides_are_via_points_of_the_actual_wire_only(arm):
     assert '<site site="subscapularis_g0_0"/>' in actual
     assert 'subscapularis_g0_0' not in build_mjcf(arm, 'geometric')
     assert 'subscapularis_g0_0' not in build_mjcf(arm, 'actual', model_error_scale=0.0)
+
+
+def test_route_friction_is_on_the_actual_wires_only(arm):
+    """The wire's sliding friction over its route (module route_friction, N) is a tendon frictionloss of
+    the actual robot, scaled by model_error_scale; the geometric model and the elbow model have none."""
+    assert arm.module.route_friction == pytest.approx(5.0)
+    model = mujoco.MjModel.from_xml_string(build_mjcf(arm, 'actual'))
+    np.testing.assert_allclose(model.tendon_frictionloss, 5.0)
+    half = mujoco.MjModel.from_xml_string(build_mjcf(arm, 'actual', model_error_scale=0.5))
+    np.testing.assert_allclose(half.tendon_frictionloss, 2.5)
+    geometric = mujoco.MjModel.from_xml_string(build_mjcf(arm, 'geometric'))
+    np.testing.assert_allclose(geometric.tendon_frictionloss, 0.0)
+    elbow = parse_description(yaml.safe_load(
+        resources.files('kengoro_description').joinpath('models', 'elbow.yaml').read_text()))
+    np.testing.assert_allclose(mujoco.MjModel.from_xml_string(build_mjcf(elbow, 'actual')).tendon_frictionloss, 0.0)

@@ -251,3 +251,4 @@ module:
   ambient_temperature: 25.0
   thermal_resistance: 2.0
   thermal_time_constant: 300.0
+  route_friction: 5.0           # N, the wire sliding over relays, guides and covers (docs/arm_model.md)
