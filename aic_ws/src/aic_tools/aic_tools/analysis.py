@@ -336,7 +336,8 @@ def plot_all_muscles(experiment, bags: dict, path) -> None:
 
     settings = experiment.analysis
     rows = [c for c in PAPER_ROW_ORDER if c in bags and bags[c].has('/muscle_states')]
-    targets = experiment.target_at(np.linspace(0.0, experiment.duration, 2000))
+    times = np.linspace(0.0, experiment.duration, 2000)
+    targets = experiment.target_at(times)
     moved = [j for j in experiment.joint_names
              if np.nanmax(targets[j]) - np.nanmin(targets[j]) > 1e-6] or experiment.joint_names[:1]
     figure, axes = plt.subplots(len(rows) + 1, 1, figsize=(14, 3.2 * (len(rows) + 1)), sharex=True,
@@ -357,7 +358,6 @@ def plot_all_muscles(experiment, bags: dict, path) -> None:
     if rows:
         axes[0].legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
     ax = axes[-1]
-    times = np.linspace(0.0, experiment.duration, 2000)
     styles = ['-', '--', '-.', ':']
     for j, joint in enumerate(moved):
         ax.plot(times, np.degrees(targets[joint]), color='k', lw=1.2, ls=styles[j % 4], label=f'{joint} target')

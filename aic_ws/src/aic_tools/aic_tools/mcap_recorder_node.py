@@ -82,7 +82,7 @@ class McapRecorder(Node):
         text = f'wrote {self.output}: {counts}'
         if self.context.ok():
             self.get_logger().info(text)
-        else:  # after Ctrl-C the context is shut down and /rosout is gone
+        else:  # shut down from outside (ExternalShutdownException): /rosout is gone
             print(f'[mcap_recorder] {text}', flush=True)
 
     def destroy_node(self):

@@ -1,6 +1,7 @@
 """Recorder roundtrip: run mcap_recorder as a subprocess, publish custom and standard messages, stop it
 with SIGINT or SIGTERM, read the file back with mcap_ros2 (decoder from the stored schema)."""
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -29,6 +30,29 @@ def _start_recorder(output: Path, topics):
     return subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
+@contextlib.contextmanager
+def _publisher_node(name):
+    rclpy.init()
+    node = rclpy.create_node(name)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+
+
+@contextlib.contextmanager
+def _recorder(output: Path, topics):
+    """The recorder subprocess; killed if the test left it running."""
+    recorder = _start_recorder(output, topics)
+    try:
+        yield recorder
+    finally:
+        if recorder.poll() is None:
+            recorder.kill()
+            recorder.wait()
+
+
 def _wait_matched(node, publishers, recorder, timeout=30.0):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
@@ -44,16 +68,13 @@ def _wait_matched(node, publishers, recorder, timeout=30.0):
 def test_roundtrip(tmp_path, stop_signal):
     output = tmp_path / 'bag.mcap'
     topics = ['/muscle_stiffness', '/ground_truth/joint_states', '/target_posture', '/clock']
-    rclpy.init()
-    node = rclpy.create_node('recorder_test_publisher')
-    try:
+    with _publisher_node('recorder_test_publisher') as node:
         # A latched target published before the recorder exists must still be recorded.
         target_pub = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
         target = JointState(name=['elbow_pitch'], position=[-0.5])
         target.header.stamp.sec = 7
         target_pub.publish(target)
-        recorder = _start_recorder(output, topics)
-        try:
+        with _recorder(output, topics) as recorder:
             stiffness_pub = node.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
             joint_pub = node.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
             clock_pub = node.create_publisher(Clock, '/clock', CONTROL_QOS)
@@ -72,13 +93,6 @@ def test_roundtrip(tmp_path, stop_signal):
             time.sleep(1.0)
             recorder.send_signal(stop_signal)
             out, _ = recorder.communicate(timeout=20)
-        finally:
-            if recorder.poll() is None:
-                recorder.kill()
-                recorder.wait()
-    finally:
-        node.destroy_node()
-        rclpy.shutdown()
     assert recorder.returncode == 0, out
 
     with open(output, 'rb') as f:
@@ -120,33 +134,23 @@ def test_stop_while_messages_stream_keeps_a_valid_file_with_every_message_before
     one published before the signal."""
     output = tmp_path / 'bag.mcap'
     names = [f'muscle_{i:03d}' for i in range(116)]
-    rclpy.init()
-    node = rclpy.create_node('recorder_stream_publisher')
-    try:
-        recorder = _start_recorder(output, ['/ground_truth/joint_states'])
-        try:
-            publisher = node.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
-            _wait_matched(node, [publisher], recorder)
-            time.sleep(0.5)
-            published_before_signal = None
-            start = time.monotonic()
-            for k in range(1500):
-                message = JointState(name=names, position=[float(k)] * 116, velocity=[0.5] * 116,
-                                     effort=[float(i) for i in range(116)])
-                message.header.stamp.sec = k
-                publisher.publish(message)
-                if published_before_signal is None and time.monotonic() - start > 0.7:
-                    recorder.send_signal(stop_signal)
-                    published_before_signal = k + 1
-                time.sleep(0.001)
-            out, _ = recorder.communicate(timeout=30)
-        finally:
-            if recorder.poll() is None:
-                recorder.kill()
-                recorder.wait()
-    finally:
-        node.destroy_node()
-        rclpy.shutdown()
+    with _publisher_node('recorder_stream_publisher') as node, \
+            _recorder(output, ['/ground_truth/joint_states']) as recorder:
+        publisher = node.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
+        _wait_matched(node, [publisher], recorder)
+        time.sleep(0.5)
+        published_before_signal = None
+        start = time.monotonic()
+        for k in range(1500):
+            message = JointState(name=names, position=[float(k)] * 116, velocity=[0.5] * 116,
+                                 effort=[float(i) for i in range(116)])
+            message.header.stamp.sec = k
+            publisher.publish(message)
+            if published_before_signal is None and time.monotonic() - start > 0.7:
+                recorder.send_signal(stop_signal)
+                published_before_signal = k + 1
+            time.sleep(0.001)
+        out, _ = recorder.communicate(timeout=30)
     assert recorder.returncode == 0, out
     assert published_before_signal is not None
 

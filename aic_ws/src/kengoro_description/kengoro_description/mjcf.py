@@ -5,8 +5,9 @@
 - ``actual``: the simulated actual robot. Wires wrap around the structure (cylinder or sphere wrapping
   geoms with a side site) where the model's straight line sinks into it, runs through guides the model
   leaves out, and every attachment point is moved by a seeded offset of a few millimetres.
-  ``model_error_scale`` scales the wrap radii and the offsets; guides are there for any scale above 0
-  (0 gives the geometric routes).
+  The wire slides over its route with ``module.route_friction`` (tendon frictionloss).
+  ``model_error_scale`` scales the wrap radii, the offsets and the friction; guides are there for any scale
+  above 0 (0 gives the geometric routes).
   The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
 
 Each muscle has a spatial tendon named after it and a ``general`` actuator of the same name acting on it
@@ -37,6 +38,14 @@ def attachment_offsets(description: RobotDescription, model_error_scale: float) 
     return offsets
 
 
+def _by_segment(items) -> dict:
+    """Wraps or guides grouped by (muscle, segment), in description order."""
+    grouped = {}
+    for item in items:
+        grouped.setdefault((item.muscle, item.segment), []).append(item)
+    return grouped
+
+
 def build_mjcf(description: RobotDescription, variant: str = 'actual', model_error_scale: float = 1.0,
                timestep: float = 0.0005) -> str:
     """MJCF text of ``variant`` ('geometric' or 'actual'); ``timestep`` is the physics step (s)."""
@@ -47,10 +56,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
     actual = variant == 'actual' and model_error_scale > 0.0
     offsets = attachment_offsets(description, model_error_scale) if actual else {}
     obstacles = {o.name: o for o in description.actual_robot.obstacles} if actual else {}
-    wraps = {}
-    if actual:
-        for w in description.actual_robot.wraps:
-            wraps.setdefault((w.muscle, w.segment), []).append(w)
+    wraps = _by_segment(description.actual_robot.wraps) if actual else {}
+    guides = _by_segment(description.actual_robot.guides) if actual else {}
 
     sites_by_body, geoms_by_body = {}, {}
     for muscle in description.muscles:
@@ -65,10 +72,6 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
         geoms_by_body.setdefault(obstacle.body, []).append(
             f'<geom name={quoteattr(obstacle.name)} {shape} pos="{_fmt(obstacle.pos)}" '
             f'contype="0" conaffinity="0" group="1" rgba="0.8 0.8 0.6 0.3"/>')
-    guides = {}
-    if actual:
-        for g in description.actual_robot.guides:
-            guides.setdefault((g.muscle, g.segment), []).append(g)
     for (muscle_name, segment), muscle_guides in guides.items():
         for n, g in enumerate(muscle_guides):
             sites_by_body.setdefault(g.body, []).append(

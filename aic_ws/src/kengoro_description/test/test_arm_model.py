@@ -9,8 +9,9 @@ import pytest
 import yaml
 
 from kengoro_description import GeometricModel, build_mjcf
-from kengoro_description.description import parse_description
+from kengoro_description.description import load_description, parse_description
 from kengoro_description.model_error import actual_lengths, calibrated_error, model_error, workspace_samples
+from tendon_probe import TendonProbe
 
 HUMERAL_HEAD_MUSCLES = ('deltoid_front', 'deltoid_middle', 'deltoid_back', 'supraspinatus')
 """The wires wrapping over the humeral head cover on the actual robot."""
@@ -38,25 +39,6 @@ def posture(arm, **degrees):
     for name, value in degrees.items():
         q[index[name]] = np.radians(value)
     return q
-
-
-class TendonProbe:
-    """MuJoCo tendon lengths (m) and moment arms dl/dq (m/rad, dense muscles x joints) of an MJCF."""
-
-    def __init__(self, xml):
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        self.data = mujoco.MjData(self.model)
-        self._dense = np.zeros((self.model.ntendon, self.model.nv))
-
-    def __call__(self, q):
-        m, d = self.model, self.data
-        d.qpos[:] = q
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_tendon(m, d)
-        # ten_J is stored sparse (as in MuJoCo 4.0.1); the sparsity pattern is fixed in the model.
-        mujoco.mju_sparse2dense(self._dense, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
-        return d.ten_length.copy(), self._dense.copy()
 
 
 SWEEP_STEPS = 400   # steps of 0.125 deg (scapula_elevation, _abduction) .. 0.375 deg (shoulder_abduction, elbow)
@@ -260,9 +242,7 @@ def test_rotator_cuff_guides_lengthen_the_wires_as_the_arm_abducts(arm):
     humerus): their error is small near the hanging arm and grows to centimetres as the arm abducts, the
     large subscapularis error the paper reports. Measured at 90 deg abduction: subscapularis 26 mm,
     infraspinatus 35 mm; at 120 deg with the scapula at 60: 30 and 42 mm."""
-    abduction = arm.joint_index()['shoulder_abduction']
-    postures = np.zeros((4, len(arm.joint_names)))
-    postures[:, abduction] = np.radians([5.0, 45.0, 90.0, 120.0])
+    postures = np.array([posture(arm, shoulder_abduction=a) for a in (5.0, 45.0, 90.0, 120.0)])
     error = calibrated_error(arm, postures)
     muscles = arm.muscle_index()
     for name in ('subscapularis', 'infraspinatus'):
@@ -305,6 +285,5 @@ def test_route_friction_is_on_the_actual_wires_only(arm):
     np.testing.assert_allclose(half.tendon_frictionloss, 2.5)
     geometric = mujoco.MjModel.from_xml_string(build_mjcf(arm, 'geometric'))
     np.testing.assert_allclose(geometric.tendon_frictionloss, 0.0)
-    elbow = parse_description(yaml.safe_load(
-        resources.files('kengoro_description').joinpath('models', 'elbow.yaml').read_text()))
+    elbow = load_description('elbow')
     np.testing.assert_allclose(mujoco.MjModel.from_xml_string(build_mjcf(elbow, 'actual')).tendon_frictionloss, 0.0)

@@ -6,23 +6,12 @@ import pytest
 
 from kengoro_description import GeometricModel, build_mjcf, load_description
 from kengoro_description.mjcf import attachment_offsets
+from tendon_probe import mujoco_lengths
 
 
 @pytest.fixture(scope='module')
 def elbow():
     return load_description('elbow')
-
-
-def mujoco_lengths(xml, postures):
-    model = mujoco.MjModel.from_xml_string(xml)
-    data = mujoco.MjData(model)
-    lengths, moments = [], []
-    for q in postures:
-        data.qpos[:] = q
-        mujoco.mj_forward(model, data)
-        lengths.append(data.ten_length.copy())
-        moments.append(data.ten_J.reshape(model.ntendon, model.nv).copy())
-    return np.array(lengths), np.array(moments)
 
 
 def sweep(description, n=181):

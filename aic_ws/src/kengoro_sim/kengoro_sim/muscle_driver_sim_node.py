@@ -108,8 +108,8 @@ class MuscleDriverSimNode(Node):
 
     # --- start ----------------------------------------------------------------------------------------------
     def _on_start(self, request, response):
-        unmatched = unmatched_subscriptions(self, (self.state_pub, self.joint_pub, self.clock_pub),
-                                            self.start_wait_for)
+        unmatched = '' if self.started else unmatched_subscriptions(
+            self, (self.state_pub, self.joint_pub, self.clock_pub), self.start_wait_for)
         if self.started:
             response.success, response.message = False, 'already started'
         elif unmatched:
