@@ -71,7 +71,7 @@ bodies:
     joints:
       - name: shoulder_abduction
         axis: [-1, 0, 0]          # + raises the arm sideways
-        range: [-0.3491, 2.2689]  # -20 .. +130 deg
+        range: [-0.3491, 2.0944]  # -20 .. +120 deg: the GH share of the 180 deg raise (2:1 rhythm)
         damping: 0.3
         armature: 0.01          # kg m^2 (see the header)
       - name: shoulder_flexion
