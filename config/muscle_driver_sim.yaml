@@ -10,3 +10,4 @@ muscle_driver_sim:
     sensor_seed: 0                # seed of the load-cell noise
     lockstep_resend_period: 0.5   # s of wall time, re-publish the waited-on tick (lockstep)
     autostart: true               # false: wait for ~/start
+    command_timeout: 0.5          # s of wall time (real time): no valid command this long -> safe hold

@@ -1,5 +1,6 @@
 """Target posture validation, merging and the stamp schedule."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -9,10 +10,6 @@ from aic_controller.targets import APPLY_NOW, TargetSchedule, merge_posture, val
 from kengoro_description import load_description
 from kengoro_description.description import parse_description
 
-MODULE_KEYS = ['gear_ratio', 'gear_efficiency', 'pulley_radius', 'torque_constant', 'rotor_inertia',
-               'motor_viscous_friction', 'max_current', 'winding_resistance', 'wire_axial_stiffness',
-               'wire_damping_ratio', 'load_cell_limit', 'load_cell_noise', 'encoder_resolution',
-               'ambient_temperature', 'thermal_resistance', 'thermal_time_constant']
 
 TWO_JOINT = {
     'name': 'two_joint',
@@ -29,7 +26,7 @@ TWO_JOINT = {
         {'name': 'bi', 'joints': ['a', 'b'], 'route': [{'body': 'world', 'pos': [0.03, 0.02, 0.1]},
                                                        {'body': 'lower', 'pos': [0.0, 0.03, -0.05]}]},
     ],
-    'module': {k: 1.0 for k in MODULE_KEYS},
+    'module': dataclasses.asdict(load_description('elbow').module),
 }
 
 

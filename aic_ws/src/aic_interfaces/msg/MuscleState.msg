@@ -13,3 +13,12 @@ float64[] tension
 float64[] temperature
 # Measured motor current (A).
 float64[] current
+# What the driver's own protection did since the previous state, per module: a bitmask of the flags below
+# (0: under current command, nothing limiting). Empty when the driver reports no status.
+uint8[] status
+# The firmware holds the safe tension: no command yet, or no valid command within the watchdog time.
+uint8 STATUS_SAFE_HOLD=1
+# Tension limiting cut the motor current (the wire was above the driver's tension limit).
+uint8 STATUS_TENSION_LIMITED=2
+# Over-temperature derating lowered the current limit.
+uint8 STATUS_DERATED=4

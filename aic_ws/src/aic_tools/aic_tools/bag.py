@@ -12,7 +12,7 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 NAMED_ARRAY_FIELDS = {
-    '/muscle_states': ('length', 'velocity', 'tension', 'temperature', 'current'),
+    '/muscle_states': ('length', 'velocity', 'tension', 'temperature', 'current', 'status'),
     '/ground_truth/joint_states': ('position', 'velocity', 'effort'),
     '/estimated_joint_states': ('position', 'velocity', 'effort'),
     '/target_posture': ('position',),

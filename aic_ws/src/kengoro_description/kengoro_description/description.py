@@ -144,6 +144,13 @@ class ModuleSpec:
     route_friction: float = 0.0
     """Coulomb friction (N) of the wire sliding over its route (relay points, guides, covers) on the actual
     robot: MuJoCo tendon frictionloss, scaled by model_error_scale; the geometric model has none."""
+    tension_limit: float = 490.3
+    """Wire tension (N) above which the driver's firmware cuts the motor current (tension limiting), below
+    the load cell's saturation so that the limiter still sees the true tension. Default 50 kgf."""
+    derating_start_temperature: float = 60.0
+    """Module temperature (degC) at which the driver starts to lower its current limit (derating)."""
+    derating_end_temperature: float = 80.0
+    """Module temperature (degC) at which the current limit has fallen to the safe-hold current."""
 
     def tension_per_current(self) -> float:
         """Wire tension (N) that one ampere of motor current holds statically, through gear and pulley."""
@@ -286,6 +293,11 @@ def parse_description(data: dict) -> RobotDescription:
         attachment_seed=int(a.get('attachment_seed', 0)))
     _check_actual_robot(actual, {m.name: m for m in muscles}, body_names)
     module = ModuleSpec(**{k: float(v) for k, v in data['module'].items()})
+    if not 0.0 < module.tension_limit <= module.load_cell_limit:
+        raise ValueError(f'module tension_limit {module.tension_limit} N must be in (0, load_cell_limit '
+                         f'{module.load_cell_limit} N]: above it the limiter reads a saturated load cell')
+    if not module.ambient_temperature < module.derating_start_temperature < module.derating_end_temperature:
+        raise ValueError('module temperatures must rise: ambient < derating_start < derating_end')
     for name in data.get('calibration_posture', {}):
         if name not in joint_names:
             raise ValueError(f'calibration posture names unknown joint {name!r}')

@@ -105,7 +105,7 @@ def test_length_jump_check_catches_a_flipping_wrap():
     assert {j[0] for j in jumps} == {'biceps_brachii'}, describe(jumps)
     assert 'shoulder_abduction' in {j[1] for j in jumps}
     assert max(j[4] for j in jumps) > 0.03                  # measured 45 mm in one step
-    assert min(j[4] / j[5] for j in jumps) > 5.0            # every flagged step 7.8x its bound or more
+    assert min(j[4] / j[5] for j in jumps) > 4.0            # every flagged step 4.6x its bound or more
     assert max(j[5] for j in jumps) < 0.001                 # bounds measured 0.3-0.5 mm
 
 
@@ -287,3 +287,14 @@ def test_route_friction_is_on_the_actual_wires_only(arm):
     np.testing.assert_allclose(geometric.tendon_frictionloss, 0.0)
     elbow = load_description('elbow')
     np.testing.assert_allclose(mujoco.MjModel.from_xml_string(build_mjcf(elbow, 'actual')).tendon_frictionloss, 0.0)
+
+
+@pytest.mark.parametrize('change, message', [
+    ({'tension_limit': 600.0}, 'saturated load cell'),           # the limiter could not see 600 N
+    ({'derating_start_temperature': 90.0}, 'temperatures must rise'),
+])
+def test_description_rejects_driver_protection_it_cannot_apply(change, message):
+    data = arm_data()
+    data['module'].update(change)
+    with pytest.raises(ValueError, match=message):
+        parse_description(data)

@@ -1,5 +1,7 @@
 """MusclePolynomialModel: fit accuracy on the elbow, analytic derivatives, YAML round trip."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -89,11 +91,7 @@ TWO_JOINT = {
         {'name': 'bi', 'joints': ['a', 'b'], 'route': [{'body': 'world', 'pos': [0.03, 0.02, 0.1]},
                                                        {'body': 'lower', 'pos': [0.0, 0.03, -0.05]}]},
     ],
-    'module': {k: 1.0 for k in [
-        'gear_ratio', 'gear_efficiency', 'pulley_radius', 'torque_constant', 'rotor_inertia',
-        'motor_viscous_friction', 'max_current', 'winding_resistance', 'wire_axial_stiffness',
-        'wire_damping_ratio', 'load_cell_limit', 'load_cell_noise', 'encoder_resolution',
-        'ambient_temperature', 'thermal_resistance', 'thermal_time_constant']},
+    'module': dataclasses.asdict(load_description('elbow').module),
 }
 
 

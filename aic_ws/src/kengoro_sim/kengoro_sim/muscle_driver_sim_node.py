@@ -11,12 +11,20 @@ controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_inte
   ignored.
 - ``mode: realtime``: a wall-clock timer at ``control_rate`` steps with the newest valid command; until the
   first one arrives the modules' firmware holds ``initial_tension`` (safe hold).
+- Command watchdog (real time): when no valid command has arrived for ``command_timeout`` s of wall time
+  (a crashed or stalled current controller), every module falls back to safe hold at ``initial_tension``
+  and the node says so (warning); it resumes current control with the next valid command (info). The last
+  command is never replayed past the timeout: a stale current is a tension nobody asked for any more.
+- Driver protection (tension limiting, over-temperature derating; see ``muscle_module``) is the modules'
+  own: ``status`` of /muscle_states carries its flags every tick, and the node warns (throttled) when a
+  module starts limiting or derating.
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
   It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
   to every published topic, or a subscription this node's graph shows is not yet matched to its
   publisher: a recorder not yet discovered or matched would miss the first ticks.
 """
 
+import array
 import time
 
 import numpy as np
@@ -32,6 +40,7 @@ from aic_common.validation import check_arrays, check_names, check_range
 from aic_interfaces.msg import MuscleCommand, MuscleState
 from kengoro_description import load_description
 
+from .muscle_module import STATUS_DERATED, STATUS_TENSION_LIMITED
 from .simulation import KGF, MuscleRobotSim
 
 COMMAND_TOPIC = '/muscle_commands'
@@ -60,6 +69,9 @@ class MuscleDriverSimNode(Node):
                                      'lockstep re-publishes the tick it waits on.', 0.01, 60.0, read_only=True)
         autostart = declare(self, 'autostart', True, 'Start at once; otherwise wait for ~/start.',
                             read_only=True)
+        self.command_timeout = declare(self, 'command_timeout', 0.5, 'Real time: wall time (s) without a '
+                                       'valid command after which every module falls back to safe hold.',
+                                       0.01, 10.0, read_only=True)
         self.start_wait_for = [name for name in declare(
             self, 'start_wait_for', '', 'Comma-separated node names (a recorder) that must be subscribed to '
             'every published topic before ~/start is accepted.', read_only=True).split(',') if name]
@@ -99,6 +111,12 @@ class MuscleDriverSimNode(Node):
         self.ticks_published = 0
         self.started = False
         self._newest_currents = None
+        self._last_command_wall = None
+        self.watchdog_trips = 0
+        """Times the command watchdog put the modules in safe hold (real time)."""
+        self.safety_events = {'tension_limited': 0, 'derated': 0}
+        """Per protection, the times a module entered it."""
+        self._previous_status = np.zeros(n, dtype=np.uint8)
         self._last_publish_wall = 0.0
         self._timer = None
         if autostart:
@@ -144,7 +162,12 @@ class MuscleDriverSimNode(Node):
             self.rejects.reject(COMMAND_TOPIC, error)
             return
         if self.mode == 'realtime':
+            now = time.monotonic()
+            if self._newest_currents is None and self._last_command_wall is not None:
+                self.get_logger().info(f'valid commands again after {now - self._last_command_wall:.2f} s: '
+                                       'current control resumed')
             self._newest_currents = np.asarray(msg.current, dtype=float)
+            self._last_command_wall = now
             return
         if not self.started or stamp_to_ns(msg.header.stamp) != self.sim.time_ns:
             # A re-sent answer to a tick already advanced past, or one from another run: not ours to answer.
@@ -156,6 +179,13 @@ class MuscleDriverSimNode(Node):
 
     # --- update ---------------------------------------------------------------------------------------------
     def _on_control_timer(self) -> None:
+        if self._newest_currents is not None and \
+                time.monotonic() - self._last_command_wall > self.command_timeout:
+            self._newest_currents = None
+            self.watchdog_trips += 1
+            self.get_logger().warning(
+                f'no valid {COMMAND_TOPIC} for {self.command_timeout:g} s: every module in safe hold at '
+                f'{self.sim.initial_tension:.1f} N')
         self._advance(self._newest_currents)
 
     def _on_resend_timer(self) -> None:
@@ -165,7 +195,22 @@ class MuscleDriverSimNode(Node):
     def _advance(self, currents) -> None:
         """Step one control period (``currents`` in A, or None for safe hold) and publish the new tick."""
         self.sim.step(currents, self.control_period)
+        self._report_protection()
         self._publish_tick()
+
+    def _report_protection(self) -> None:
+        status = self.sim.muscle_status
+        entered = status & ~self._previous_status
+        self._previous_status[:] = status
+        if not entered.any():
+            return
+        for key, flag in (('tension_limited', STATUS_TENSION_LIMITED), ('derated', STATUS_DERATED)):
+            muscles = [name for name, bits in zip(self.muscle_names, entered) if bits & flag]
+            if muscles:
+                self.safety_events[key] += len(muscles)
+                # A child logger per protection: rclpy throttles per logger and call site.
+                self.get_logger().get_child(key).warning(f'{key.replace("_", " ")}: {", ".join(muscles)}',
+                                                         throttle_duration_sec=1.0)
 
     def _publish_tick(self) -> None:
         sim = self.sim
@@ -177,6 +222,7 @@ class MuscleDriverSimNode(Node):
         state.tension = sim.muscle_tension
         state.temperature = sim.muscle_temperature
         state.current = sim.muscle_current
+        state.status = array.array('B', sim.muscle_status.tobytes())
         joints = self._joint_msg
         ns_to_stamp(stamp_ns, joints.header.stamp)
         joints.position = sim.joint_positions

@@ -42,18 +42,45 @@ Sensors (``sample_sensors``):
   ("the temperature starts to rise when the muscle tension is more than about 30 kgf").
 - Current: the current applied to the motor (A), after clamping.
 
+Driver protection (firmware, every physics substep, on the module's own noisy load-cell reading and
+temperature; it acts on every current, commanded or the firmware's own):
+
+- Tension limiting: the current is cut to
+  ``(tension_limit - limiter_gain (T_measured - tension_limit)) / tension_per_current``, which only bites
+  near ``tension_limit`` (N, 50 kgf by default, under the load cell's 55 kgf saturation so that the limiter
+  reads the true tension; far below it the cut is above any current a command asks for there). Statically
+  the wire then holds ``tension_limit``; when the joint side stretches the wire further, the motor yields
+  and pays out wire instead of the wire tearing.
+- Over-temperature derating: the current limit falls linearly from ``max_current`` at
+  ``derating_start_temperature`` to the safe-hold current (``hold_tension / tension_per_current``) at
+  ``derating_end_temperature`` and stays there: a hot module keeps its wire taut at the bias tension but
+  can no longer heat itself further.
+- ``status`` (per muscle, a bitmask of ``STATUS_SAFE_HOLD``, ``STATUS_TENSION_LIMITED``,
+  ``STATUS_DERATED``, the values of aic_interfaces/MuscleState): what the module did during the substeps
+  since the previous ``sample_sensors``.
+
 Safe hold: before the first command arrives, a module's own firmware holds a given tension with a PI loop
 on its own load-cell reading (feed-forward ``T_hold / tension_per_current`` plus proportional and integral
 terms on the tension error), run every physics substep. The loop's gains are dimensionless loop gain and
 1/s. Against a fixed path, proportional gain g scales the wire mode's stiffness and damping by (1 + g), so
 its damping ratio grows by sqrt(1 + g) (the default g = 1: 0.3 -> 0.42): the loop is as stable as the open
 module. The elbow's wire mode coupled to the forearm is faster than the module's alone (reduced mass) but
-still far below 1/dt.
+still far below 1/dt. A module entering safe hold under load does not drop to ``T_hold`` at once: its
+reference starts at the tension the wire has and moves to ``T_hold`` at ``hold_ramp_rate`` (N/s). A step
+from 300 N to 20 N let the motor pay out so fast that the wires went slack and then snapped taut again at
+~20 kgf; ramped at 1000 N/s they stay taut.
 """
 
 import math
 
 import numpy as np
+
+STATUS_SAFE_HOLD = 1
+"""The firmware holds the safe tension (no command yet, or the driver's command watchdog fired)."""
+STATUS_TENSION_LIMITED = 2
+"""Tension limiting cut the motor current."""
+STATUS_DERATED = 4
+"""Over-temperature derating lowered the current limit."""
 
 
 class MuscleModules:
@@ -66,7 +93,7 @@ class MuscleModules:
     """
 
     def __init__(self, spec, rest_lengths, calibration_lengths, seed: int = 0, hold_gain: float = 1.0,
-                 hold_integral_gain: float = 20.0):
+                 hold_integral_gain: float = 20.0, limiter_gain: float = 1.0, hold_ramp_rate: float = 1000.0):
         self.spec = spec
         self.rest_lengths = np.array(rest_lengths, dtype=float)
         self.calibration_lengths = np.array(calibration_lengths, dtype=float)
@@ -90,6 +117,10 @@ class MuscleModules:
         self.max_tension = spec.max_current * self.tension_per_current
         self.hold_gain = float(hold_gain)
         self.hold_integral_gain = float(hold_integral_gain)
+        self.limiter_gain = float(limiter_gain)
+        self.hold_ramp_rate = float(hold_ramp_rate)
+        """N/s: rate at which the safe-hold reference moves from the tension at entry to ``hold_tension``."""
+        """Dimensionless: the tension limiter's current cut per N over the limit, in units of 1/tension_per_current."""
         seeds = np.random.SeedSequence(int(seed)).spawn(2)
         # Two streams: the published load-cell noise does not depend on whether the firmware loop runs.
         self._sensor_rng = np.random.default_rng(seeds[0])
@@ -108,9 +139,14 @@ class MuscleModules:
         """Per module: True while its firmware holds ``hold_tension`` (safe hold), False under current
         commands."""
         self.hold_tension = np.zeros(n)
+        self.hold_reference = np.zeros(n)
+        """Reference (N) of the safe-hold loop, ramping towards ``hold_tension``."""
         self.hold_integral = np.zeros(n)
         self.tension = np.zeros(n)
         """True wire tension (N) of the last substep."""
+        self.safe_current = np.zeros(n)
+        """Current (A) of the safe-hold tension set at calibration: the floor of derating."""
+        self._status = np.zeros(n, dtype=np.uint8)
         self._paid_out_calibration = np.zeros(n)
         self._exp_dt = None
         self._exp_factor = 1.0
@@ -120,6 +156,8 @@ class MuscleModules:
         self.load_cell = np.zeros(n)
         self.temperature_reading = self.temperature.copy()
         self.current_reading = np.zeros(n)
+        self.status = np.zeros(n, dtype=np.uint8)
+        """Per module, the STATUS_* flags of the substeps since the previous reading."""
         # Scratch buffers: the substep runs thousands of times a second.
         self._stretch = np.zeros(n)
         self._force = np.zeros(n)
@@ -140,8 +178,11 @@ class MuscleModules:
         self.tension[:] = tension
         self.temperature[:] = self.spec.ambient_temperature
         self.hold(tension)
+        self.hold_reference[:] = tension
         self.hold_integral[:] = 0.0
         self.applied_current[:] = tension / self.tension_per_current
+        self.safe_current[:] = tension / self.tension_per_current
+        self._status[:] = 0
         self.sample_sensors()
 
     def hold(self, tension, mask=None) -> None:
@@ -150,6 +191,7 @@ class MuscleModules:
         tension = np.broadcast_to(np.asarray(tension, dtype=float), (self.n,))
         entering = mask & ~self.holding
         self.hold_integral[entering] = 0.0
+        self.hold_reference[entering] = self.tension[entering]
         self.hold_tension[mask] = tension[mask]
         self.holding[mask] = True
 
@@ -180,11 +222,15 @@ class MuscleModules:
         module's own buffer ``self.tension``."""
         tension = self.wire_tension(path_lengths, path_rates, out=self.tension)
         current = self.applied_current
+        measured = tension + self._firmware_rng.normal(0.0, self.spec.load_cell_noise, self.n)
+        np.clip(measured, 0.0, self.spec.load_cell_limit, out=measured)
         if self.holding.any():
-            self._firmware_current(tension, dt)
+            self._firmware_current(measured, dt)
             np.copyto(current, self.commanded_current, where=~self.holding)
+            self._status |= self.holding.astype(np.uint8) * STATUS_SAFE_HOLD
         else:
             np.copyto(current, self.commanded_current)
+        self._protect(current, measured)
         force = np.multiply(current, self.tension_per_current, out=self._force)
         # M (v' - v) / dt = T - F - b v'  (motor friction implicit)
         mass = self.reflected_mass
@@ -196,18 +242,39 @@ class MuscleModules:
         self._heat(current, dt)
         return tension
 
-    def _firmware_current(self, tension, dt: float) -> None:
-        """PI tension loop of the modules in safe hold, on their own (noisy) load-cell reading."""
+    def _protect(self, current, measured) -> None:
+        """Derating and tension limiting of ``current`` (A, in place) from the module's own readings."""
+        spec = self.spec
+        # Derating: the fraction of the headroom above the safe current left at this temperature.
+        fraction = (spec.derating_end_temperature - self.temperature) / (
+            spec.derating_end_temperature - spec.derating_start_temperature)
+        derated = fraction < 1.0
+        if derated.any():
+            limit = self.safe_current + np.clip(fraction, 0.0, 1.0) * (spec.max_current - self.safe_current)
+            np.clip(current, -limit, limit, out=current)
+            self._status |= derated.astype(np.uint8) * STATUS_DERATED
+        # The cut applies at every reading, not only above the limit: switching it off whenever noise dips
+        # the reading under the limit would let the full command through for that substep (chatter).
+        cut = (spec.tension_limit - self.limiter_gain * (measured - spec.tension_limit)) / self.tension_per_current
+        limited = current > cut
+        if limited.any():
+            np.copyto(current, cut, where=limited)
+            self._status |= limited.astype(np.uint8) * STATUS_TENSION_LIMITED
+
+    def _firmware_current(self, measured, dt: float) -> None:
+        """PI tension loop of the modules in safe hold, on their own (noisy, saturated) load-cell reading
+        ``measured`` (N)."""
         spec = self.spec
         hold = self.holding
-        measured = tension + self._firmware_rng.normal(0.0, spec.load_cell_noise, self.n)
-        np.clip(measured, 0.0, spec.load_cell_limit, out=measured)
-        error = self.hold_tension - measured
+        step = self.hold_ramp_rate * dt
+        reference = self.hold_reference
+        reference += np.clip(self.hold_tension - reference, -step, step)
+        error = reference - measured
         # Anti-windup: the integral alone never asks for more than the driver can give.
         integral = np.clip(self.hold_integral + dt * self.hold_integral_gain * error,
                            -self.max_tension, self.max_tension)
         self.hold_integral[hold] = integral[hold]
-        wanted = (self.hold_tension + self.hold_gain * error + self.hold_integral) / self.tension_per_current
+        wanted = (reference + self.hold_gain * error + self.hold_integral) / self.tension_per_current
         np.clip(wanted, -spec.max_current, spec.max_current, out=wanted)
         np.copyto(self.applied_current, wanted, where=hold)
 
@@ -226,8 +293,8 @@ class MuscleModules:
     # --- sensors ------------------------------------------------------------------------------------------
     def sample_sensors(self) -> None:
         """Read every sensor once (draws the load-cell noise) into ``encoder_length`` (m),
-        ``velocity_reading`` (m/s), ``load_cell`` (N), ``temperature_reading`` (degC) and
-        ``current_reading`` (A)."""
+        ``velocity_reading`` (m/s), ``load_cell`` (N), ``temperature_reading`` (degC),
+        ``current_reading`` (A) and ``status`` (STATUS_* flags since the previous reading)."""
         spec = self.spec
         res = spec.encoder_resolution
         counts = np.rint((self.paid_out - self._paid_out_calibration) / res)
@@ -237,6 +304,8 @@ class MuscleModules:
         np.clip(noisy, 0.0, spec.load_cell_limit, out=self.load_cell)
         np.copyto(self.temperature_reading, self.temperature)
         np.copyto(self.current_reading, self.applied_current)
+        np.copyto(self.status, self._status)
+        self._status[:] = 0
 
     def steady_temperature_rise(self, tension) -> np.ndarray:
         """Steady temperature rise (K) of a module holding ``tension`` (N) statically."""

@@ -124,6 +124,11 @@ class MuscleRobotSim:
         return self.modules.current_reading
 
     @property
+    def muscle_status(self) -> np.ndarray:
+        """Driver protection flags per module (muscle_module.STATUS_*) since the previous step."""
+        return self.modules.status
+
+    @property
     def true_tension(self) -> np.ndarray:
         """Wire tension (N) of the last substep, without sensor noise or saturation (evaluation only)."""
         return self.modules.tension

@@ -6,8 +6,10 @@ import rclpy
 from rclpy.parameter import Parameter
 
 from aic_common.sync import ns_to_stamp
-from aic_interfaces.msg import MuscleCommand
+from aic_interfaces.msg import MuscleCommand, MuscleState
+from kengoro_sim import muscle_driver_sim_node as sim_node_module
 from kengoro_sim.muscle_driver_sim_node import MuscleDriverSimNode
+from kengoro_sim.simulation import KGF
 
 
 @pytest.fixture
@@ -53,3 +55,67 @@ def test_lockstep_advances_only_on_answers(node):
     node._on_command(command(node, 2_000_000, [0.2, 0.6, 0.6]))
     assert [s for s, _ in node.published] == [0, 2_000_000, 4_000_000]
     assert node.get_parameter('physics_timestep').type_ == Parameter.Type.DOUBLE
+
+
+@pytest.fixture
+def realtime_node(monkeypatch):
+    """A real-time node whose wall clock is ``node.wall`` (s), stepped by calling the control timer."""
+    rclpy.init(args=['--ros-args', '-p', 'mode:=realtime', '-p', 'autostart:=false',
+                     '-p', 'command_timeout:=0.2'])
+    n = MuscleDriverSimNode()
+    n.wall = 1000.0
+    monkeypatch.setattr(sim_node_module.time, 'monotonic', lambda: n.wall)
+    n.published = []
+    n.state_pub.publish = lambda msg: n.published.append(
+        (np.array(msg.tension), np.frombuffer(msg.status, dtype=np.uint8).copy()))
+    yield n
+    n.destroy_node()
+    rclpy.try_shutdown()
+
+
+def run_ticks(node, seconds):
+    """Run the control timer for ``seconds`` of wall time (= sim time) at the control rate."""
+    for _ in range(int(round(seconds * node.control_rate))):
+        node.wall += node.control_period
+        node._on_control_timer()
+
+
+def test_watchdog_falls_back_to_safe_hold_and_resumes(realtime_node):
+    """A current controller that stops sending: after command_timeout (0.2 s) every module holds the 2 kgf
+    safe tension instead of the last 296 N command, says so in /muscle_states, and resumes control when
+    commands return."""
+    node = realtime_node
+    hold = MuscleState.STATUS_SAFE_HOLD
+    run_ticks(node, 0.1)
+    assert all(status.tolist() == [hold] * 3 for _, status in node.published)   # no command yet
+    node._on_command(command(node, 0, [3.0, 3.0, 3.0]))        # 3 A: 296 N per wire
+    run_ticks(node, 0.15)                                      # within the timeout
+    tension, status = node.published[-1]
+    assert status.tolist() == [0, 0, 0]
+    np.testing.assert_allclose(tension, 3.0 * node.sim.modules.tension_per_current, rtol=0.1)
+    assert node.watchdog_trips == 0
+    before = len(node.published)
+    run_ticks(node, 0.8)                                       # 0.95 s without a command
+    assert node.watchdog_trips == 1
+    tension, status = node.published[-1]
+    assert status.tolist() == [hold] * 3
+    np.testing.assert_allclose(tension, 2.0 * KGF, atol=3.0)   # back at the safe tension, N
+    # On the way down from 296 N no wire went slack (a slack wire snaps taut again).
+    assert min(t.min() for t, _ in node.published[before:]) > 10.0
+    node._on_command(command(node, 0, [1.0, 1.0, 1.0]))
+    run_ticks(node, 0.1)
+    tension, status = node.published[-1]
+    assert status.tolist() == [0, 0, 0]
+    np.testing.assert_allclose(tension, node.sim.modules.tension_per_current, rtol=0.15)
+    assert node.watchdog_trips == 1
+
+
+def test_protection_flags_reach_muscle_states(realtime_node):
+    """A command far above the driver's 50 kgf tension limit is cut to it, and the state says so."""
+    node = realtime_node
+    node._on_command(command(node, 0, [9.0, 1.0, 1.0]))        # 9 A would hold 887 N
+    run_ticks(node, 0.15)
+    tension, status = node.published[-1]
+    assert status.tolist() == [MuscleState.STATUS_TENSION_LIMITED, 0, 0]
+    assert tension[0] == pytest.approx(node.description.module.tension_limit, abs=25.0)
+    assert node.safety_events['tension_limited'] == 1

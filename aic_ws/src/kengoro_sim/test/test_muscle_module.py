@@ -1,10 +1,13 @@
 """Muscle-module physics with a fixed (or prescribed) wire path: no MuJoCo."""
 
+import dataclasses
+import math
+
 import numpy as np
 import pytest
 
 from kengoro_description import load_description
-from kengoro_sim.muscle_module import MuscleModules
+from kengoro_sim.muscle_module import STATUS_DERATED, STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED, MuscleModules
 
 KGF = 9.80665
 DT = 0.0005
@@ -13,6 +16,12 @@ DT = 0.0005
 @pytest.fixture(scope='module')
 def spec():
     return load_description('elbow').module
+
+
+@pytest.fixture(scope='module')
+def unlimited(spec):
+    """The module without its tension limiter (an infinite limit): the plain physics."""
+    return dataclasses.replace(spec, tension_limit=math.inf)
 
 
 def make(spec, n=1, rest=0.16, tension=2 * KGF, seed=0):
@@ -48,8 +57,8 @@ def test_static_tension_per_current(spec):
     np.testing.assert_allclose(path - m.paid_out, m.tension / m.wire_stiffness, rtol=1e-9)
 
 
-def test_current_is_clamped(spec):
-    m = make(spec)
+def test_current_is_clamped(unlimited):
+    m = make(unlimited)
     m.command_currents(np.array([25.0]))
     run(m, np.array([0.16]), 3.0)
     assert m.current_reading[0] == pytest.approx(10.0)
@@ -84,8 +93,8 @@ def test_pull_only_slack_wire_has_no_tension(spec):
     assert m.wire_tension(np.array([0.15]), np.array([-1.0]))[0] == 0.0
 
 
-def test_load_cell_saturates_at_55_kgf(spec):
-    m = make(spec)
+def test_load_cell_saturates_at_55_kgf(unlimited):
+    m = make(unlimited)
     m.command_currents(np.array([8.0]))              # 788.8 N in the wire
     run(m, np.array([0.16]), 3.0)
     assert m.tension[0] == pytest.approx(788.8, rel=1e-6)
@@ -162,3 +171,51 @@ def test_safe_hold_reaches_tension_against_a_moving_path(spec):
     assert errors.max() < 3.0                        # N, against 15.7 mm/s of path motion
     assert errors.mean() < 1.0
     assert m.applied_current[1] == pytest.approx(10 * KGF / m.tension_per_current, rel=0.05)
+
+
+def test_tension_limiting_holds_the_limit(spec):
+    """8 A would hold 789 N: the driver cuts the current so the wire holds its 50 kgf limit (490 N), and
+    says so; a command under the limit is left alone."""
+    m = make(spec, n=2)
+    m.command_currents(np.array([8.0, 3.0]))
+    run(m, np.full(2, 0.16), 2.0)
+    assert m.tension[0] == pytest.approx(spec.tension_limit, abs=3.0)
+    assert m.current_reading[0] == pytest.approx(spec.tension_limit / m.tension_per_current, abs=0.05)
+    assert m.tension[1] == pytest.approx(3.0 * m.tension_per_current, rel=1e-3)
+    assert m.status.tolist() == [STATUS_TENSION_LIMITED, 0]
+
+
+def test_a_stretching_joint_is_yielded_to_at_the_limit(spec):
+    """The joint side pulls the wire out at 5 cm/s while the command asks for 8 A: the motor pays out, the
+    tension stays near the limit instead of growing with the stretch (1.25e5 N/m: 6 kN for 5 cm)."""
+    m = make(spec)
+    m.command_currents(np.array([8.0]))
+    run(m, np.array([0.16]), 1.0)
+    for i in range(int(1.0 / DT)):
+        m.substep(np.array([0.16 + 0.05 * i * DT]), np.array([0.05]), DT)
+    assert m.tension[0] == pytest.approx(spec.tension_limit, abs=10.0)
+    assert m.paid_out_rate[0] == pytest.approx(0.05, rel=0.05)       # the motor follows the joint
+
+
+def test_derating_lowers_the_current_limit_with_temperature(unlimited):
+    """At 70 degC (halfway from 60 to 80) the limit is halfway between the safe-hold current and 10 A; at
+    85 degC the module only holds its safe tension. Below 60 degC nothing is derated."""
+    safe = 2 * KGF / 98.6
+    for temperature, expected, flags in ((50.0, 4.0, 0), (70.0, safe + 0.5 * (10.0 - safe), STATUS_DERATED),
+                                         (85.0, safe, STATUS_DERATED)):
+        m = make(unlimited)
+        m.temperature[:] = temperature
+        m.command_currents(np.array([4.0 if temperature < 60 else 10.0]))
+        m.substep(np.array([0.16]), np.zeros(1), DT)
+        m.sample_sensors()
+        assert m.current_reading[0] == pytest.approx(expected, rel=0.01), temperature
+        assert m.status[0] == flags
+
+
+def test_safe_hold_is_flagged_until_the_first_command(spec):
+    m = make(spec)
+    run(m, np.array([0.16]), 0.01)
+    assert m.status[0] == STATUS_SAFE_HOLD
+    m.command_currents(np.array([0.2]))
+    run(m, np.array([0.16]), 0.01)
+    assert m.status[0] == 0
