@@ -11,3 +11,4 @@ mcap_recorder:
       - /muscle_tension_targets
       - /muscle_commands
       - /clock
+      - /diagnostics

@@ -18,6 +18,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
@@ -70,6 +71,8 @@ class AntagonistInhibitionNode(Node):
         self.pairing = StampPairing(exact=lockstep)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
+        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
+                                           counters=lambda: {'mode': self.inhibition.mode})
         self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
         self.unsent = []  # targets waiting for their service answer, oldest first
         self.in_flight = None  # the target whose request is out
@@ -191,6 +194,7 @@ class AntagonistInhibitionNode(Node):
         out.s = np.asarray(s, dtype=float).tolist()
         self.gate.done(stamp_ns, out)
         self.publisher.publish(out)
+        self.diagnostics.tick()
 
 
 def main(args=None):

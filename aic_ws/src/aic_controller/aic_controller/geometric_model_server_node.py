@@ -9,6 +9,7 @@ lengths, NaN/inf, outside the joint range) is answered success=false with the re
 import numpy as np
 from rclpy.node import Node
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import declare, spin_node
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel, load_description
@@ -43,11 +44,13 @@ class GeometricModelServer(Node):
         self.geometric = GeometricModel(self.description)
         self.requests = 0
         self.refused = 0
+        self.diagnostics = NodeDiagnostics(self, hardware_id=model, events=lambda: {'refused_requests': self.refused})
         self.create_service(GetMuscleTargets, '/geometric_model/get_muscle_targets', self.on_request)
         self.get_logger().info(f'geometric model of {model}: {len(self.description.muscle_names)} muscles')
 
     def on_request(self, request, response):
         self.requests += 1
+        self.diagnostics.tick()
         error = answer_request(self.description, self.geometric, request.joint_name, request.joint_position,
                                response)
         if error:

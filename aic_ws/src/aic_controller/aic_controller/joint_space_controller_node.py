@@ -10,6 +10,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
@@ -47,6 +48,7 @@ class JointSpaceControllerNode(Node):
         self.schedule = TargetSchedule(self.description)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
+        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
@@ -82,6 +84,7 @@ class JointSpaceControllerNode(Node):
         out.tension = np.asarray(tensions, dtype=float).tolist()
         self.gate.done(stamp_ns, out)
         self.publisher.publish(out)
+        self.diagnostics.tick()
 
 
 def main(args=None):

@@ -10,6 +10,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
@@ -53,6 +54,7 @@ class JointAngleEkfNode(Node):
                                  acceleration_noise, initial_angle_std, initial_velocity_std)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
+        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
         self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
         self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
                                  control_subscription_qos(lockstep))
@@ -82,6 +84,7 @@ class JointAngleEkfNode(Node):
         out.velocity = velocities.tolist()
         self.gate.done(stamp_ns, out)
         self.publisher.publish(out)
+        self.diagnostics.tick()
 
 
 def main(args=None):

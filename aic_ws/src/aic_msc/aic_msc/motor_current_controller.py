@@ -1,7 +1,18 @@
 """Node motor_current_controller: /muscle_tension_targets (+ /muscle_states of the same stamp) ->
 /muscle_commands, by the current law (current_law.py). The command's stamp is the stamp of the
-/muscle_states tick it answers: in lockstep the sim waits for exactly that stamp."""
+/muscle_states tick it answers: in lockstep the sim waits for exactly that stamp.
 
+Staleness (real time only): no target tensions yet, or a newest target older than ``target_timeout`` (s of
+sim time) relative to the /muscle_states tick, means the tension source (MSC or JSC) has stopped answering.
+The node then keeps the tension loop closed on ``fallback_tension`` (T_bias) for every muscle, so the wires
+stay taut and the arm goes limp, and warns (throttled); fresh targets resume normal control. Before the first
+target nothing is commanded at all, so the driver's firmware keeps its safe hold. If this node itself dies,
+the driver's command watchdog puts every module in safe hold (docs/architecture.md)."""
+
+import numpy as np
+
+
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
@@ -49,6 +60,14 @@ class MotorCurrentController(Node):
         self.lockstep = declare(self, 'lockstep', True,
                                 'Pair /muscle_tension_targets with /muscle_states of the same stamp.',
                                 read_only=True)
+        self.target_timeout = declare(
+            self, 'target_timeout', 0.1, 'Age (s, sim time) of the newest /muscle_tension_targets relative to '
+            '/muscle_states beyond which every muscle is regulated to fallback_tension (real time only).',
+            0.0, 10.0)
+        self.fallback_tension = declare(
+            self, 'fallback_tension', 19.6133, 'Tension (N) held by every muscle while the targets are stale '
+            '(T_bias, 2 kgf).', 0.0, spec.load_cell_limit)
+        self.stale_ticks = 0
         self.controller = CurrentController(len(self.muscle_names), CurrentGains(
             tension_per_current=spec.tension_per_current(), current_limit=current_limit,
             load_cell_limit=spec.load_cell_limit, kp=kp, ki=ki, kv=kv, target_time_constant=tau,
@@ -59,6 +78,8 @@ class MotorCurrentController(Node):
         self.pairing = StampPairing(exact=self.lockstep)
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
+        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
+                                           events=lambda: {'stale_target_ticks': self.stale_ticks})
         self.publisher = self.create_publisher(MuscleCommand, '/muscle_commands', CONTROL_QOS)
         self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets,
                                  control_subscription_qos(self.lockstep))
@@ -84,12 +105,24 @@ class MotorCurrentController(Node):
         for pair in self.pairing.push_primary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
 
+    def is_stale(self, targets_msg, states_msg) -> bool:
+        """Real time: the newest target is older than ``target_timeout`` (sim time)."""
+        age_ns = stamp_to_ns(states_msg.header.stamp) - stamp_to_ns(targets_msg.header.stamp)
+        return not self.lockstep and age_ns * 1e-9 > self.target_timeout
+
     def update(self, stamp_ns, states_msg, targets_msg):
         if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         states_ns = stamp_to_ns(states_msg.header.stamp)
-        currents = self.controller.update(states_ns * 1e-9, targets_msg.tension, states_msg.tension,
-                                          states_msg.velocity)
+        if self.is_stale(targets_msg, states_msg):
+            self.stale_ticks += 1
+            self.get_logger().warning(
+                f'/muscle_tension_targets older than {self.target_timeout} s: holding {self.fallback_tension:.4g} N '
+                f'on every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
+            targets = np.full(len(self.muscle_names), self.fallback_tension)
+        else:
+            targets = targets_msg.tension
+        currents = self.controller.update(states_ns * 1e-9, targets, states_msg.tension, states_msg.velocity)
         out = MuscleCommand()
         out.header.stamp = states_msg.header.stamp
         out.header.frame_id = states_msg.header.frame_id
@@ -97,6 +130,7 @@ class MotorCurrentController(Node):
         out.current = [float(c) for c in currents]
         self.publisher.publish(out)
         self.gate.done(stamp_ns, out)
+        self.diagnostics.tick()
 
 
 def main(args=None):

@@ -10,6 +10,7 @@ tick), and the node never answers a tick without its stiffness, or the sim would
 controller.
 """
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
@@ -50,6 +51,8 @@ class MuscleStiffnessController(Node):
         self.gate = TickGate()
         self.rejects = RejectCounter(self)
         self.stale_ticks = 0
+        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
+                                           events=lambda: {'stale_stiffness_ticks': self.stale_ticks})
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
         self.create_subscription(MuscleStiffness, '/muscle_stiffness', self.on_stiffness,
                                  control_subscription_qos(self.lockstep))
@@ -110,6 +113,7 @@ class MuscleStiffnessController(Node):
         out.tension = [float(t) for t in tensions]
         self.publisher.publish(out)
         self.gate.done(stamp_ns, out)
+        self.diagnostics.tick()
 
 
 def main(args=None):

@@ -10,6 +10,7 @@ import time
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import declare, spin_node
 from aic_common.qos import COMMAND_QOS, RECORDER_QOS
 
@@ -53,12 +54,14 @@ class McapRecorder(Node):
                 'reliable', 'transient_local' if topic in LATCHED_TOPICS else 'volatile', qos.depth))
             self._subscriptions_by_topic[topic] = self.create_subscription(
                 import_message_type(TOPIC_TYPES[topic]), topic, self._callback_for(topic), qos, raw=True)
+        self.diagnostics = NodeDiagnostics(self, counters=lambda: dict(self.bag.message_counts))
         self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
 
     def _callback_for(self, topic: str):
         def callback(data: bytes):
             # Receive time on the wall clock, as rosbag2 records; analysis uses the header stamps.
             self.bag.write(topic, data, time.time_ns())
+            self.diagnostics.tick()
         return callback
 
     def drain(self, executor, aborted=lambda: False) -> None:

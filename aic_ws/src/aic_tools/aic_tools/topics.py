@@ -11,6 +11,7 @@ TOPIC_TYPES = {
     '/muscle_tension_targets': 'aic_interfaces/msg/MuscleTension',
     '/muscle_commands': 'aic_interfaces/msg/MuscleCommand',
     '/clock': 'rosgraph_msgs/msg/Clock',
+    '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
 }
 """Every topic the recorder knows, with its type."""
 

@@ -33,6 +33,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import ns_to_stamp, stamp_to_ns
@@ -117,6 +118,11 @@ class MuscleDriverSimNode(Node):
         self.safety_events = {'tension_limited': 0, 'derated': 0}
         """Per protection, the times a module entered it."""
         self._previous_status = np.zeros(n, dtype=np.uint8)
+        self.diagnostics = NodeDiagnostics(
+            self, self.rejects, hardware_id=robot_model,
+            events=lambda: {'watchdog_trips': self.watchdog_trips, **self.safety_events},
+            counters=lambda: {'ignored_stamps': self.ignored_stamps, 'sim_time_s': f'{self.sim.time:.3f}'},
+            fault=self._standing_fault)
         self._last_publish_wall = 0.0
         self._timer = None
         if autostart:
@@ -198,6 +204,12 @@ class MuscleDriverSimNode(Node):
         self._report_protection()
         self._publish_tick()
 
+    def _standing_fault(self) -> str:
+        if self.mode == 'realtime' and self._newest_currents is None and self._last_command_wall is not None:
+            return (f'no valid {COMMAND_TOPIC} for {time.monotonic() - self._last_command_wall:.1f} s: every '
+                    'module in safe hold')
+        return ''
+
     def _report_protection(self) -> None:
         status = self.sim.muscle_status
         entered = status & ~self._previous_status
@@ -232,6 +244,7 @@ class MuscleDriverSimNode(Node):
         self.state_pub.publish(state)
         self.joint_pub.publish(joints)
         self.ticks_published += 1
+        self.diagnostics.tick()
         self._last_publish_wall = time.monotonic()
 
 

@@ -1,6 +1,7 @@
 """Smoke test of the node's lockstep logic, driving its callbacks directly (no DDS delivery involved)."""
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
@@ -102,12 +103,15 @@ def test_watchdog_falls_back_to_safe_hold_and_resumes(realtime_node):
     np.testing.assert_allclose(tension, 2.0 * KGF, atol=3.0)   # back at the safe tension, N
     # On the way down from 296 N no wire went slack (a slack wire snaps taut again).
     assert min(t.min() for t, _ in node.published[before:]) > 10.0
+    diagnostics = node.diagnostics.status()
+    assert diagnostics.level == DiagnosticStatus.ERROR and 'safe hold' in diagnostics.message
     node._on_command(command(node, 0, [1.0, 1.0, 1.0]))
     run_ticks(node, 0.1)
     tension, status = node.published[-1]
     assert status.tolist() == [0, 0, 0]
     np.testing.assert_allclose(tension, node.sim.modules.tension_per_current, rtol=0.15)
     assert node.watchdog_trips == 1
+    assert node.diagnostics.status().level == DiagnosticStatus.OK    # the trip was reported already
 
 
 def test_protection_flags_reach_muscle_states(realtime_node):

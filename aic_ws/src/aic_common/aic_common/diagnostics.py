@@ -1,0 +1,92 @@
+"""/diagnostics (diagnostic_msgs/DiagnosticArray) of every node, the way ROS robot stacks report health:
+one DiagnosticStatus per node, published every ``period`` s of wall time, with
+
+- ``tick_rate_hz``: updates (ticks answered, messages written, requests served) per second of wall time
+  over the last period, and ``ticks``, the total;
+- ``rejected <topic>``: inputs refused per topic (the node's RejectCounter), and ``rejected_total``;
+- ``safety <event>``: the node's safety events so far (watchdog trips, stale-input fallbacks, tension
+  limiting, derating);
+- the node's own counters (informational).
+
+Level: ERROR while the node reports a fault condition (for the sim: modules in safe hold after the command
+watchdog fired), WARN when inputs were rejected or a safety event happened during the last period, else OK.
+``diagnostic_status`` is plain message building (no rclpy); ``NodeDiagnostics`` is the publisher glue.
+"""
+
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+DIAGNOSTICS_TOPIC = '/diagnostics'
+DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.VOLATILE)
+"""As diagnostic_updater publishes: reliable, keep-last 10, volatile."""
+
+
+def diagnostic_status(name: str, hardware_id: str, tick_rate_hz: float, ticks: int, rejected: dict,
+                      events: dict, counters: dict, new_events: int, fault: str = '') -> DiagnosticStatus:
+    """One node's status. ``rejected``: topic -> inputs refused so far; ``events``: safety event -> times
+    so far; ``counters``: name -> number (informational); ``new_events``: rejects and safety events since
+    the previous status (they make the level WARN); ``fault``: a standing fault (level ERROR, the message
+    says what)."""
+    status = DiagnosticStatus()
+    status.name = name
+    status.hardware_id = hardware_id
+    total_rejected = sum(rejected.values())
+    if fault:
+        status.level, status.message = DiagnosticStatus.ERROR, fault
+    elif new_events:
+        status.level = DiagnosticStatus.WARN
+        status.message = f'{new_events} rejected inputs or safety events in the last period'
+    else:
+        status.level, status.message = DiagnosticStatus.OK, 'ok'
+    values = [('tick_rate_hz', f'{tick_rate_hz:.1f}'), ('ticks', str(ticks)),
+              ('rejected_total', str(total_rejected))]
+    values += [(f'rejected {topic}', str(count)) for topic, count in sorted(rejected.items())]
+    values += [(f'safety {event}', str(count)) for event, count in events.items()]
+    values += [(key, str(value)) for key, value in counters.items()]
+    status.values = [KeyValue(key=k, value=v) for k, v in values]
+    return status
+
+
+class NodeDiagnostics:
+    """Publishes the node's status every ``period`` s of wall time. The node calls ``tick()`` once per
+    update; ``events`` and ``counters`` (callables returning name -> number) and ``fault`` (a callable
+    returning '' or a description of a standing fault) are read at each publication."""
+
+    def __init__(self, node, rejects=None, events=None, counters=None, fault=None, hardware_id: str = '',
+                 period: float = 1.0):
+        self._node = node
+        self._rejects = rejects
+        self._events = events or (lambda: {})
+        self._counters = counters or (lambda: {})
+        self._fault = fault or (lambda: '')
+        self._hardware_id = hardware_id
+        self.ticks = 0
+        self._last_ticks = 0
+        self._last_wall = time.monotonic()
+        self._last_event_total = 0
+        self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS)
+        self._timer = node.create_timer(period, self.publish)
+
+    def tick(self) -> None:
+        self.ticks += 1
+
+    def status(self) -> DiagnosticStatus:
+        now = time.monotonic()
+        elapsed = max(now - self._last_wall, 1e-9)
+        rate = (self.ticks - self._last_ticks) / elapsed
+        self._last_ticks, self._last_wall = self.ticks, now
+        rejected = dict(self._rejects.counts) if self._rejects is not None else {}
+        events = self._events()
+        event_total = sum(rejected.values()) + sum(events.values())
+        new_events, self._last_event_total = event_total - self._last_event_total, event_total
+        return diagnostic_status(self._node.get_fully_qualified_name(), self._hardware_id, rate, self.ticks,
+                                 rejected, events, self._counters(), new_events, self._fault())
+
+    def publish(self) -> None:
+        msg = DiagnosticArray()
+        msg.header.stamp = self._node.get_clock().now().to_msg()
+        msg.status = [self.status()]
+        self._publisher.publish(msg)
