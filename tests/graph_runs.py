@@ -1,11 +1,13 @@
 """Helpers of the cross-package tests: they run the built graph (scripts/, aic_ws/install)."""
 
 import json
+import os
 import signal
 import subprocess
 from pathlib import Path
 
 import yaml
+from ros_domain import isolated_ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN_EXPERIMENT = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_experiment'
@@ -16,7 +18,15 @@ def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300
     command = [str(RUN_EXPERIMENT), '--experiment', str(experiment), '--output', str(output)]
     if controllers:
         command += ['--controllers', *controllers]
-    runner = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Module-scoped fixtures call this before any test's own domain exists: the run takes a domain too.
+    env = dict(os.environ)
+    with isolated_ros_environment(env):
+        return _run(command, env, output, timeout)
+
+
+def _run(command, env, output: Path, timeout: float) -> dict:
+    runner = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True)
     try:
         stdout, stderr = runner.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
