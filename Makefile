@@ -4,7 +4,7 @@ EXP ?= elbow
 CONTROLLERS ?=
 RUN = source scripts/env.sh &&
 
-.PHONY: setup test demo experiment clean
+.PHONY: setup test demo experiment faults clean
 
 setup:
 	@scripts/setup_env.sh
@@ -19,6 +19,9 @@ experiment: setup
 	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_experiment \
 	  --experiment config/experiments/$(EXP).yaml --output results/$(EXP) \
 	  $(if $(CONTROLLERS),--controllers $(CONTROLLERS))
+
+faults: setup
+	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_faults --output results/faults
 
 clean:
 	rm -rf aic_ws/build aic_ws/install aic_ws/log

@@ -11,4 +11,9 @@ _aic_nounset=$(set +o | grep nounset); set +u
 . "$_aic_root/aic_ws/install/setup.bash"
 eval "$_aic_nounset"
 export AIC_ROOT=$_aic_root
+# Fast DDS over UDP only, no shared memory: a node killed with SIGKILL leaves its shared-memory port behind
+# and the processes writing to it stall for seconds (measured: the sim stopped publishing for more than
+# 2.5 s after the current controller was killed; eProsima/Fast-DDS#5469); over loopback UDP the graph runs
+# on. It is also what two hosts use. Set FASTDDS_BUILTIN_TRANSPORTS=DEFAULT to get shared memory back.
+export FASTDDS_BUILTIN_TRANSPORTS=${FASTDDS_BUILTIN_TRANSPORTS:-UDPv4}
 unset _aic_root _aic_nounset

@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|maic|msc|jsc [--mode realtime|lockstep]
-#                           [--record FILE.mcap] [--sim-param name:=value ...]
+#                           [--record FILE.mcap] [--sim-param name:=value ...] [--keep-going]
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record. Each runs from
 # $AIC_INSTALL_DIR/<pkg>/lib/<pkg>/<exe> (default aic_ws/install) with config/<node>.yaml; its output goes
 # to $AIC_LOG_DIR/<node>.log (default results/logs/<model>_<controller>_<time>).
 # On Ctrl-C / SIGTERM every node gets SIGINT, then SIGKILL after $AIC_STOP_TIMEOUT s (default 10); exit 0.
-# If a node exits on its own, the others are stopped the same way and the script exits 1 naming the node.
+# If a node exits on its own, the others are stopped the same way and the script exits 1 naming the node;
+# with --keep-going the others run on (fault tests kill and restart nodes; the first line of each node's
+# log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
 set -uo pipefail
 
-usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
-model=elbow controller='' mode=realtime record='' sim_params=()
+model=elbow controller='' mode=realtime record='' sim_params=() keep_going=0
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -23,6 +25,7 @@ while (($#)); do
         --record) record=${2:?--record needs a file}; shift 2 ;;
         --sim-param) [[ ${2:-} == *:=* ]] || die "--sim-param needs name:=value, got '${2:-}'"
                      sim_params+=(-p "$2"); shift 2 ;;
+        --keep-going) keep_going=1; shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac
@@ -112,6 +115,12 @@ while :; do
     wait -n -p exited "${!node_of_pid[@]}"
     status=$?
     ((stop_requested)) && break
+    if [[ -n $exited ]] && ((keep_going)); then
+        echo "launch_graph: node ${node_of_pid[$exited]} exited with status $status; the others run on" >&2
+        unset "node_of_pid[$exited]"
+        ((${#node_of_pid[@]})) || break
+        continue
+    fi
     if [[ -n $exited ]]; then
         failed=${node_of_pid[$exited]}
         echo "launch_graph: node $failed exited on its own with status $status; stopping the others" >&2

@@ -22,5 +22,6 @@ setup(
         'send_posture = aic_tools.send_posture_node:main',
         'run_experiment = aic_tools.experiment_runner:main',
         'analyze_experiment = aic_tools.analysis:main',
+        'run_faults = aic_tools.fault_runner:main',
     ]},
 )

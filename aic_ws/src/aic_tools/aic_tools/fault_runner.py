@@ -1,0 +1,302 @@
+"""run_faults: crash each controller node in the middle of a real-time run, restart it, and measure what the
+muscle modules did and how long the graph took to recover. `make faults` runs every scenario.
+
+    run_faults [--scenarios motor_current_controller ...] [--output results/faults]
+
+Each scenario is a fresh real-time elbow graph (scripts/launch_graph.sh --keep-going, so the others run on
+when one node dies):
+
+1. settle: the elbow is commanded to ``--target`` deg and held for ``--settle`` s;
+2. kill: SIGKILL to the node's process group (a crash: no clean-up, no last message);
+3. outage: ``--outage`` s without it;
+4. restart: the node again, with its own command line (the first line of its log, as launch_graph wrote it);
+5. recover: ``--recover`` s.
+
+Measured from what this runner receives (/muscle_states, the killed node's output topic, the ground-truth
+elbow angle): whether every other node still runs, the sim's tick rate during the outage, when every module
+settled at T_bias (and whether the driver reported its own safe hold), the peak tension during the outage,
+and after the restart when the node's output came back and when the elbow was back within ``--tolerance``
+deg of the target. Writes ``faults.json`` and ``faults.md`` and prints the table.
+
+Expected behaviour (docs/architecture.md): a dead EKF or AIC leaves the MSC without fresh stiffness, so after
+its ``stiffness_timeout`` it commands T_bias to every muscle; a dead MSC or JSC leaves the current controller
+without fresh target tensions, so after its ``target_timeout`` it regulates every muscle to T_bias; a dead
+current controller leaves the driver without commands, so after ``command_timeout`` the modules' firmware
+holds T_bias (safe hold). In every case the elbow goes limp with taut wires, and control resumes when the
+node is back.
+"""
+
+import argparse
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from aic_interfaces.msg import MuscleState
+from rclpy.executors import ExternalShutdownException
+from sensor_msgs.msg import JointState
+
+from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+
+from .experiment_runner import kill_session
+from .fault_metrics import KGF, Series, outage_metrics, recovery_metrics
+from .topics import TOPIC_TYPES, import_message_type
+
+SCENARIOS = {
+    # killed node: (controller of the graph, the node's output topic)
+    'joint_angle_ekf': ('jaic', '/estimated_joint_states'),
+    'antagonist_inhibition': ('jaic', '/muscle_stiffness'),
+    'muscle_stiffness_controller': ('jaic', '/muscle_tension_targets'),
+    'joint_space_controller': ('jsc', '/muscle_tension_targets'),
+    'motor_current_controller': ('jaic', '/muscle_commands'),
+}
+"""Every controller node that can be killed, the graph it is killed in and the topic it publishes."""
+MODEL = 'elbow'
+JOINT = 'elbow_pitch'
+SAFE_TENSION = 2.0 * KGF
+"""T_bias and the modules' safe-hold tension (N), as config/ sets them."""
+SAFE_TOLERANCE = 4.0
+"""N: a module counts as at T_bias within this band (load-cell noise 0.5 N, the hold loop's ripple)."""
+POLL = 0.02
+"""s: spin period of the runner."""
+
+
+class ScenarioError(RuntimeError):
+    """A scenario could not be run (the graph did not come up)."""
+
+
+class Observer:
+    """What the runner receives during one scenario, stamped with its own wall clock."""
+
+    def __init__(self, node, output_topic):
+        self.tension, self.status, self.angle, self.output_times = [], [], [], []
+        self.muscle_names = None
+        self._node = node
+        self._subscriptions = [
+            node.create_subscription(MuscleState, '/muscle_states', self._on_states, CONTROL_QOS),
+            node.create_subscription(JointState, '/ground_truth/joint_states', self._on_joints, CONTROL_QOS),
+            node.create_subscription(import_message_type(TOPIC_TYPES[output_topic]), output_topic,
+                                     lambda _: self.output_times.append(time.monotonic()), CONTROL_QOS),
+        ]
+
+    def _on_states(self, msg):
+        now = time.monotonic()
+        self.muscle_names = list(msg.name)
+        self.tension.append((now, list(msg.tension)))
+        self.status.append((now, list(msg.status)))
+
+    def _on_joints(self, msg):
+        if JOINT in msg.name:
+            self.angle.append((time.monotonic(), [msg.position[list(msg.name).index(JOINT)]]))
+
+    def close(self):
+        for subscription in self._subscriptions:
+            self._node.destroy_subscription(subscription)
+
+
+def spin_for(node, seconds: float, check=None) -> None:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=POLL)
+        if check is not None:
+            check()
+
+
+def node_pids(launcher_log: Path) -> dict:
+    """node name -> pid, from launch_graph's 'started NAME (pid N)' lines."""
+    pids = {}
+    for line in launcher_log.read_text(errors='replace').splitlines():
+        if line.startswith('launch_graph: started '):
+            name, rest = line[len('launch_graph: started '):].split(' (pid ', 1)
+            pids[name] = int(rest.split(')', 1)[0])
+    return pids
+
+
+def alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:  # a zombie has exited
+        return Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] != 'Z'
+    except FileNotFoundError:
+        return False
+
+
+def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
+    controller, output_topic = SCENARIOS[killed]
+    log_dir = output_dir / 'logs' / killed
+    log_dir.mkdir(parents=True, exist_ok=True)
+    launcher_log = log_dir / 'launch_graph.log'
+    command = [options.launcher, '--model', MODEL, '--controller', controller, '--mode', 'realtime',
+               '--keep-going', '--sim-param', f'control_rate:={options.control_rate}']
+    env = dict(os.environ, AIC_LOG_DIR=str(log_dir))
+    target = math.radians(options.target)
+    publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+    observer = Observer(node, output_topic)
+    restarted = None
+    with open(launcher_log, 'w') as log:
+        launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                    start_new_session=True)
+    try:
+        def check_launcher():
+            if launcher.poll() is not None:
+                raise ScenarioError(f'{killed}: the graph stopped (status {launcher.returncode}); see '
+                                    f'{launcher_log}')
+
+        deadline = time.monotonic() + options.startup_timeout
+        while len(observer.output_times) < 10:
+            if time.monotonic() > deadline:
+                raise ScenarioError(f'{killed}: no {output_topic} within {options.startup_timeout:.0f} s; '
+                                    f'logs in {log_dir}')
+            spin_for(node, 0.1, check_launcher)
+        message = JointState()
+        message.name = [JOINT]
+        message.position = [target]
+        publisher.publish(message)          # zero stamp: apply now
+        spin_for(node, options.settle, check_launcher)
+
+        pids = node_pids(launcher_log)
+        kill_time = time.monotonic()
+        os.killpg(pids[killed], signal.SIGKILL)
+        spin_for(node, options.outage, check_launcher)
+        others = {name: alive(pid) for name, pid in pids.items() if name != killed}
+
+        node_log = log_dir / f'{killed}.log'
+        restart_command = node_log.read_text(errors='replace').splitlines()[0].split()
+        restart_time = time.monotonic()
+        with open(log_dir / f'{killed}.restarted.log', 'w') as log:
+            restarted = subprocess.Popen(restart_command, stdout=log, stderr=subprocess.STDOUT,
+                                         start_new_session=True)
+        spin_for(node, options.recover, check_launcher)
+        end_time = time.monotonic()
+        restarted_alive = restarted.poll() is None
+    finally:
+        observer.close()
+        node.destroy_publisher(publisher)
+        stop(launcher, restarted)
+
+    width = len(observer.muscle_names or [])
+    tension = Series.from_samples(observer.tension, width)
+    status = Series.from_samples([(t, s) for t, s in observer.status if len(s) == width], width)
+    angle = Series.from_samples(observer.angle, 1)
+    np.savez_compressed(log_dir / 'series.npz', kill_time=kill_time, restart_time=restart_time,
+                        tension_t=tension.t, tension=tension.values, status_t=status.t, status=status.values,
+                        angle_t=angle.t, angle=angle.values, output_times=np.asarray(observer.output_times))
+    result = {'killed': killed, 'controller': controller, 'others_alive': all(others.values()),
+              'dead_others': sorted(name for name, ok in others.items() if not ok),
+              'restarted_alive': restarted_alive, 'outage_s': restart_time - kill_time,
+              'recover_window_s': end_time - restart_time}
+    result.update(outage_metrics(tension, status, kill_time, restart_time, SAFE_TENSION, SAFE_TOLERANCE,
+                                 MuscleState.STATUS_SAFE_HOLD))
+    result.update(recovery_metrics(observer.output_times, angle, restart_time, target,
+                                   math.radians(options.tolerance)))
+    before = angle.between(kill_time - 1.0, kill_time)
+    result['angle_before_kill_deg'] = float(math.degrees(before.values[-1, 0])) if len(before.t) else None
+    lowest = angle.between(kill_time, restart_time)
+    result['angle_end_of_outage_deg'] = float(math.degrees(lowest.values[-1, 0])) if len(lowest.t) else None
+    return result
+
+
+def stop(launcher, restarted) -> None:
+    """SIGINT to the launcher (it stops its nodes) and to the restarted node; then SIGKILL whatever is left
+    in either session."""
+    for process in (restarted, launcher):
+        if process is not None and process.poll() is None:
+            process.send_signal(signal.SIGINT)
+    for process in (restarted, launcher):
+        if process is None:
+            continue
+        try:
+            process.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            pass
+        kill_session(process.pid)
+        process.wait()
+
+
+def _fmt(value, digits=2, unit=''):
+    if value is None:
+        return 'never'
+    if isinstance(value, bool):
+        return 'yes' if value else 'NO'
+    return f'{value:.{digits}f}{unit}'
+
+
+def fault_table(results) -> str:
+    lines = ['| killed node | graph | others alive | sim during outage (ticks/s) | every module at T_bias after (s) '
+             '| driver safe hold | tensions at end of outage (kgf) | peak tension in outage (kgf) '
+             '| elbow at end of outage (deg) | output back after restart (s) | elbow near target after restart (s) '
+             '| elbow at the end (deg) |',
+             '|---|---|---|---|---|---|---|---|---|---|---|---|']
+    for r in results:
+        others = 'yes' if r['others_alive'] else 'NO: ' + ', '.join(r['dead_others'])
+        lines.append(f"| {r['killed']} | {r['controller']} | {others} | {r['sim_rate_hz']:.0f} "
+                     f"| {_fmt(r['safe_tension_after_s'])} | {_fmt(r['driver_safe_hold'])} "
+                     f"| {' / '.join(f'{v:.1f}' for v in r['tension_end_of_outage_kgf'] or [])} "
+                     f"| {_fmt(r['peak_tension_kgf'], 1)} | {_fmt(r['angle_end_of_outage_deg'], 1)} "
+                     f"| {_fmt(r['output_back_s'])} | {_fmt(r['posture_back_s'])} "
+                     f"| {_fmt(None if r['final_angle'] is None else math.degrees(r['final_angle']), 1)} |")
+    return '\n'.join(lines)
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog='run_faults', description=__doc__.split('\n\n')[0])
+    parser.add_argument('--scenarios', nargs='+', choices=list(SCENARIOS), default=list(SCENARIOS),
+                        help='nodes to kill, one scenario each (default: all)')
+    parser.add_argument('--output', help='results directory (default results/faults)')
+    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
+    parser.add_argument('--control-rate', type=float, default=500.0, help='control rate of the sim (Hz)')
+    parser.add_argument('--target', type=float, default=-45.0, help='elbow target (deg)')
+    parser.add_argument('--tolerance', type=float, default=10.0,
+                        help='elbow within this of the target (deg) counts as recovered')
+    parser.add_argument('--settle', type=float, default=4.0, help='s before the kill')
+    parser.add_argument('--outage', type=float, default=3.0, help='s between the kill and the restart')
+    parser.add_argument('--recover', type=float, default=8.0, help='s after the restart')
+    parser.add_argument('--startup-timeout', type=float, default=60.0, help='s for the graph to come up')
+    return parser
+
+
+def main(args=None):
+    options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
+    root = Path(os.environ.get('AIC_ROOT', '.'))
+    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
+    output_dir = Path(options.output or root / 'results' / 'faults').resolve()
+    output_dir.mkdir(parents=True, exist_ok=True)
+    rclpy.init(args=args)
+    node = rclpy.create_node('fault_runner')
+    results, status = [], 0
+    try:
+        for killed in options.scenarios:
+            print(f'[faults] {killed}: settle {options.settle:g} s, kill, {options.outage:g} s outage, restart, '
+                  f'{options.recover:g} s', flush=True)
+            results.append(run_scenario(node, killed, options, output_dir))
+    except ScenarioError as error:
+        print(f'run_faults: {error}', file=sys.stderr)
+        status = 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        print('run_faults: interrupted', file=sys.stderr)
+        status = 130
+    finally:
+        if rclpy.ok():
+            node.destroy_node()
+        rclpy.try_shutdown()
+    (output_dir / 'faults.json').write_text(json.dumps({'model': MODEL, 'target_deg': options.target,
+                                                        'control_rate_hz': options.control_rate,
+                                                        'scenarios': results}, indent=2))
+    table = fault_table(results)
+    (output_dir / 'faults.md').write_text(f'# Faults ({MODEL}, real time at {options.control_rate:g} Hz, '
+                                          f'elbow held at {options.target:g} deg)\n\n{table}\n')
+    print(table)
+    print(f'\n{output_dir / "faults.md"}, {output_dir / "faults.json"}')
+    sys.exit(status)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,39 @@
+"""Crash a controller node in a real-time run and restart it (aic_tools run_faults, the same scenarios as
+`make faults`, shortened): nothing else dies, the muscles end at T_bias with taut wires while the node is
+gone, and the graph takes control again after the restart.
+
+- The current controller: nobody commands the driver any more, so its watchdog puts every module in the
+  firmware's safe hold (status SAFE_HOLD) at T_bias.
+- The MSC: the current controller's targets go stale, so it regulates every muscle to T_bias itself (no
+  driver safe hold)."""
+
+import json
+import math
+import subprocess
+
+from graph_runs import ROOT
+
+RUN_FAULTS = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_faults'
+
+
+def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
+    command = [str(RUN_FAULTS), '--scenarios', 'motor_current_controller', 'muscle_stiffness_controller',
+               '--control-rate', '250', '--settle', '3', '--outage', '2.5', '--recover', '6',
+               '--output', str(tmp_path)]
+    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=240)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    scenarios = {s['killed']: s for s in json.loads((tmp_path / 'faults.json').read_text())['scenarios']}
+    for killed, scenario in scenarios.items():
+        report = f'{killed}: {scenario}'
+        assert scenario['others_alive'] and scenario['restarted_alive'], report
+        assert scenario['sim_rate_hz'] > 100.0, report                        # the sim kept publishing
+        assert scenario['safe_tension_after_s'] is not None, report           # every module reached T_bias
+        for tension in scenario['tension_end_of_outage_kgf']:
+            assert abs(tension - 2.0) < 0.3, report                          # ... and stayed there, taut
+        assert scenario['angle_before_kill_deg'] < -30.0, report              # held near -45 deg before
+        assert scenario['angle_end_of_outage_deg'] > -10.0, report            # limp: the forearm hangs
+        assert scenario['output_back_s'] is not None, report                  # the restarted node publishes
+        assert abs(math.degrees(scenario['final_angle']) + 45.0) < 12.0, report  # and controls again
+    assert scenarios['motor_current_controller']['driver_safe_hold'] is True
+    assert scenarios['muscle_stiffness_controller']['driver_safe_hold'] is False
+    assert '| motor_current_controller | jaic | yes |' in result.stdout
