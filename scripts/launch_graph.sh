@@ -1,33 +1,62 @@
 #!/usr/bin/env bash
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|maic|msc|jsc [--mode realtime|lockstep]
-#                           [--record FILE.mcap] [--sim-param name:=value ...]
+#                           [--record FILE.mcap] [--sim-param name:=value ...] [--nodes LIST]
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
-# motor_current_controller, and mcap_recorder with --record. Each runs from
+# motor_current_controller, and mcap_recorder with --record.
+# --nodes starts only part of the graph (the rest runs elsewhere, e.g. on another host): a comma-separated
+# list of node names and the groups sim (muscle_driver_sim) and controllers (every other node but the
+# recorder); mcap_recorder starts only with --record. Without it every node starts. --controller is not
+# needed when no controller-side node is selected (--nodes sim on the robot). Each runs from
 # $AIC_INSTALL_DIR/<pkg>/lib/<pkg>/<exe> (default aic_ws/install) with config/<node>.yaml; its output goes
 # to $AIC_LOG_DIR/<node>.log (default results/logs/<model>_<controller>_<time>).
 # On Ctrl-C / SIGTERM every node gets SIGINT, then SIGKILL after $AIC_STOP_TIMEOUT s (default 10); exit 0.
 # If a node exits on its own, the others are stopped the same way and the script exits 1 naming the node.
 set -uo pipefail
 
-usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
-model=elbow controller='' mode=realtime record='' sim_params=()
+model=elbow controller='' mode=realtime record='' sim_params=() nodes=''
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
         --controller) controller=${2:?--controller needs a value}; shift 2 ;;
         --mode) mode=${2:?--mode needs a value}; shift 2 ;;
         --record) record=${2:?--record needs a file}; shift 2 ;;
+        --nodes) nodes=${2:?--nodes needs a comma-separated list}; shift 2 ;;
         --sim-param) [[ ${2:-} == *:=* ]] || die "--sim-param needs name:=value, got '${2:-}'"
                      sim_params+=(-p "$2"); shift 2 ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac
 done
-case $controller in jaic|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, maic, msc or jsc" ;; esac
+controller_nodes=(joint_angle_ekf geometric_model_server antagonist_inhibition joint_space_controller
+                  muscle_stiffness_controller motor_current_controller)
+# The selected node names between commas (',a,b,'), for matching; empty: the whole graph.
+selected=''
+if [[ -n $nodes ]]; then
+    IFS=, read -r -a wanted <<<"$nodes"
+    for name in "${wanted[@]}"; do
+        case " sim controllers muscle_driver_sim mcap_recorder ${controller_nodes[*]} " in
+            *" $name "*) ;;
+            *) die "--nodes: unknown node or group '$name'" ;;
+        esac
+        case $name in
+            sim) selected+=,muscle_driver_sim ;;
+            controllers) selected+=$(printf ',%s' "${controller_nodes[@]}") ;;
+            *) selected+=,$name ;;
+        esac
+    done
+    selected+=,
+fi
+is_selected() { [[ -z $selected || $selected == *",$1,"* ]]; }
+needs_controller=0
+for name in "${controller_nodes[@]}"; do is_selected "$name" && needs_controller=1; done
+if ((needs_controller)) || [[ -n $controller ]]; then
+    case $controller in jaic|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, maic, msc or jsc" ;; esac
+fi
 case $mode in realtime) lockstep=false ;; lockstep) lockstep=true ;; *) die "--mode must be realtime or lockstep" ;; esac
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -35,7 +64,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 . "$here/env.sh"
 install_dir=${AIC_INSTALL_DIR:-$AIC_ROOT/aic_ws/install}
 config_dir=$AIC_ROOT/config
-log_dir=${AIC_LOG_DIR:-$AIC_ROOT/results/logs/${model}_${controller}_$(date +%Y%m%d_%H%M%S)}
+log_dir=${AIC_LOG_DIR:-$AIC_ROOT/results/logs/${model}_${controller:-sim}_$(date +%Y%m%d_%H%M%S)}
 stop_timeout=${AIC_STOP_TIMEOUT:-10}
 mkdir -p "$log_dir" || die "cannot create log dir $log_dir"
 polynomials=$config_dir/muscle_polynomials/$model.yaml
@@ -57,6 +86,12 @@ else
     specs+=("muscle_stiffness_controller|aic_msc|muscle_stiffness_controller|-p lockstep:=$lockstep")
 fi
 specs+=("motor_current_controller|aic_msc|motor_current_controller|-p lockstep:=$lockstep")
+
+all_specs=("${specs[@]}") specs=()
+for spec in "${all_specs[@]}"; do
+    is_selected "${spec%%|*}" && specs+=("$spec")
+done
+((${#specs[@]} > 0)) || die "--nodes '$nodes' selects no node of the ${controller:-} graph"
 
 missing=()
 for spec in "${specs[@]}"; do
@@ -86,7 +121,7 @@ for spec in "${specs[@]}"; do
     log_of_pid[$!]=$log
     echo "launch_graph: started $name (pid $!), log $log"
 done
-echo "launch_graph: $controller graph of $model in $mode mode running; Ctrl-C to stop"
+echo "launch_graph: ${controller:+$controller }graph of $model in $mode mode running${nodes:+ (nodes $nodes)}; Ctrl-C to stop"
 
 alive() { kill -0 "$1" 2>/dev/null; }
 
