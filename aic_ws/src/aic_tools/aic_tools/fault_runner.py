@@ -10,7 +10,8 @@ when one node dies):
 2. kill: SIGKILL to the node's process group (a crash: no clean-up, no last message);
 3. outage: ``--outage`` s without it;
 4. restart: the node again, with its own command line (the first line of its log, as launch_graph wrote it);
-5. recover: ``--recover`` s.
+5. recover: from the node's first output after the restart (at most ``--startup-timeout`` s), ``--recover``
+   s more.
 
 Measured from what this runner receives (/muscle_states, the killed node's output topic, the ground-truth
 elbow angle): whether every other node still runs, the sim's tick rate during the outage, when every module
@@ -174,6 +175,13 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         with open(log_dir / f'{killed}.restarted.log', 'w') as log:
             restarted = subprocess.Popen(restart_command, stdout=log, stderr=subprocess.STDOUT,
                                          start_new_session=True)
+        # A restart takes as long as the node's start-up (imports, description, DDS discovery): several
+        # seconds on a busy machine. Wait for its first output, then watch the recovery for --recover s.
+        deadline = restart_time + options.startup_timeout
+        while not any(t >= restart_time for t in observer.output_times[-50:]):
+            if time.monotonic() > deadline or restarted.poll() is not None:
+                break
+            spin_for(node, 0.1, check_launcher)
         spin_for(node, options.recover, check_launcher)
         end_time = time.monotonic()
         restarted_alive = restarted.poll() is None
@@ -258,7 +266,7 @@ def build_parser():
                         help='elbow within this of the target (deg) counts as recovered')
     parser.add_argument('--settle', type=float, default=4.0, help='s before the kill')
     parser.add_argument('--outage', type=float, default=3.0, help='s between the kill and the restart')
-    parser.add_argument('--recover', type=float, default=8.0, help='s after the restart')
+    parser.add_argument('--recover', type=float, default=6.0, help='s after the restarted node\'s first output')
     parser.add_argument('--startup-timeout', type=float, default=60.0, help='s for the graph to come up')
     return parser
 
