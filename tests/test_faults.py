@@ -8,7 +8,6 @@ gone, and the graph takes control again after the restart.
   driver safe hold)."""
 
 import json
-import math
 import subprocess
 
 from graph_runs import ROOT
@@ -30,10 +29,11 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
         assert scenario['safe_tension_after_s'] is not None, report           # every module reached T_bias
         for tension in scenario['tension_end_of_outage_kgf']:
             assert abs(tension - 2.0) < 0.3, report                          # ... and stayed there, taut
-        assert scenario['angle_before_kill_deg'] < -30.0, report              # held near -45 deg before
-        assert scenario['angle_end_of_outage_deg'] > -10.0, report            # limp: the forearm hangs
+        assert scenario['angle_before_kill_deg'] < -35.0, report              # held near -45 deg before
+        # Limp: the forearm fell towards hanging (how far depends on how much sim time the outage took).
+        assert scenario['angle_end_of_outage_deg'] > scenario['angle_before_kill_deg'] + 10.0, report
         assert scenario['output_back_s'] is not None, report                  # the restarted node publishes
-        assert abs(math.degrees(scenario['final_angle']) + 45.0) < 12.0, report  # and controls again
+        assert scenario['posture_back_s'] is not None, report                 # and the elbow is lifted back
     assert scenarios['motor_current_controller']['driver_safe_hold'] is True
     assert scenarios['muscle_stiffness_controller']['driver_safe_hold'] is False
     assert '| motor_current_controller | jaic | yes |' in result.stdout

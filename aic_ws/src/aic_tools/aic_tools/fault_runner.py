@@ -6,7 +6,8 @@ muscle modules did and how long the graph took to recover. `make faults` runs ev
 Each scenario is a fresh real-time elbow graph (scripts/launch_graph.sh --keep-going, so the others run on
 when one node dies):
 
-1. settle: the elbow is commanded to ``--target`` deg and held for ``--settle`` s;
+1. settle: the elbow is commanded to ``--target`` deg; once within ``--tolerance`` of it, held for
+   ``--settle`` s;
 2. kill: SIGKILL to the node's process group (a crash: no clean-up, no last message);
 3. outage: ``--outage`` s without it;
 4. restart: the node again, with its own command line (the first line of its log, as launch_graph wrote it);
@@ -161,6 +162,15 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         message.name = [JOINT]
         message.position = [target]
         publisher.publish(message)          # zero stamp: apply now
+        # The controller needs the target's muscle lengths and ramps K up over t_k: wait until the elbow
+        # is there, then hold it for --settle s.
+        deadline = time.monotonic() + options.startup_timeout
+        tolerance = math.radians(options.tolerance)
+        while not (observer.angle and abs(observer.angle[-1][1][0] - target) <= tolerance):
+            if time.monotonic() > deadline:
+                raise ScenarioError(f'{killed}: the elbow did not reach {options.target:g} deg within '
+                                    f'{options.startup_timeout:.0f} s; logs in {log_dir}')
+            spin_for(node, 0.1, check_launcher)
         spin_for(node, options.settle, check_launcher)
 
         pids = node_pids(launcher_log)

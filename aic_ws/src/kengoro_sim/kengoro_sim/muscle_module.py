@@ -65,7 +65,10 @@ terms on the tension error), run every physics substep. The loop's gains are dim
 1/s. Against a fixed path, proportional gain g scales the wire mode's stiffness and damping by (1 + g), so
 its damping ratio grows by sqrt(1 + g) (the default g = 1: 0.3 -> 0.42): the loop is as stable as the open
 module. The elbow's wire mode coupled to the forearm is faster than the module's alone (reduced mass) but
-still far below 1/dt. A module entering safe hold under load does not drop to ``T_hold`` at once: its
+still far below 1/dt. Like the motor current controller (aic_msc current_law, same default gains), the
+loop damps the wire speed (``hold_damping``, 3 A/(m/s)) and brakes winding in faster than 0.1 m/s
+(``hold_winding_brake``, 10 A/(m/s)): without them a limp elbow dragging the modules' 28 kg of reflected
+inertia swung between its stops with 0-55 kgf snaps. A module entering safe hold under load does not drop to ``T_hold`` at once: its
 reference starts at the tension the wire has and moves to ``T_hold`` at ``hold_ramp_rate`` (N/s). A step
 from 300 N to 20 N let the motor pay out so fast that the wires went slack and then snapped taut again at
 ~20 kgf; ramped at 1000 N/s they stay taut.
@@ -93,7 +96,9 @@ class MuscleModules:
     """
 
     def __init__(self, spec, rest_lengths, calibration_lengths, seed: int = 0, hold_gain: float = 1.0,
-                 hold_integral_gain: float = 20.0, limiter_gain: float = 1.0, hold_ramp_rate: float = 1000.0):
+                 hold_integral_gain: float = 20.0, limiter_gain: float = 1.0, hold_ramp_rate: float = 1000.0,
+                 hold_damping: float = 3.0, hold_winding_brake: float = 10.0, hold_winding_speed: float = 0.1,
+                 hold_integral_limit: float = 50.0):
         self.spec = spec
         self.rest_lengths = np.array(rest_lengths, dtype=float)
         self.calibration_lengths = np.array(calibration_lengths, dtype=float)
@@ -119,6 +124,13 @@ class MuscleModules:
         self.hold_integral_gain = float(hold_integral_gain)
         self.limiter_gain = float(limiter_gain)
         self.hold_ramp_rate = float(hold_ramp_rate)
+        self.hold_damping = float(hold_damping)
+        """A/(m/s): current per wire speed (positive paying out) in safe hold: damps the module inertia."""
+        self.hold_winding_brake = float(hold_winding_brake)
+        """A/(m/s): braking of winding in faster than ``hold_winding_speed`` (m/s) in safe hold."""
+        self.hold_winding_speed = float(hold_winding_speed)
+        self.hold_integral_limit = float(hold_integral_limit)
+        """N: bound of the safe-hold integral (it only corrects the feed-forward's few percent)."""
         """N/s: rate at which the safe-hold reference moves from the tension at entry to ``hold_tension``."""
         """Dimensionless: the tension limiter's current cut per N over the limit, in units of 1/tension_per_current."""
         seeds = np.random.SeedSequence(int(seed)).spawn(2)
@@ -270,11 +282,15 @@ class MuscleModules:
         reference = self.hold_reference
         reference += np.clip(self.hold_tension - reference, -step, step)
         error = reference - measured
-        # Anti-windup: the integral alone never asks for more than the driver can give.
+        # Anti-windup: a tension spike (a limp joint hitting its stop) must not wind the integral so far
+        # that the loop pays the wire out slack for seconds afterwards.
         integral = np.clip(self.hold_integral + dt * self.hold_integral_gain * error,
-                           -self.max_tension, self.max_tension)
+                           -self.hold_integral_limit, self.hold_integral_limit)
         self.hold_integral[hold] = integral[hold]
         wanted = (reference + self.hold_gain * error + self.hold_integral) / self.tension_per_current
+        velocity = self.paid_out_rate
+        wanted += self.hold_damping * velocity
+        wanted += self.hold_winding_brake * np.minimum(0.0, velocity + self.hold_winding_speed)
         np.clip(wanted, -spec.max_current, spec.max_current, out=wanted)
         np.copyto(self.applied_current, wanted, where=hold)
 

@@ -85,3 +85,21 @@ def test_step_rounds_to_substeps(description):
     sim.step(None, 0.002)
     assert sim.substeps_done == 8
     assert sim.time_ns == 4_000_000
+
+
+def test_safe_hold_of_a_moving_loaded_elbow_goes_limp_without_snaps(description):
+    """The controller dies while the elbow flexes under a 2-3 A co-contraction (200-300 N per wire): in
+    safe hold the forearm falls limp onto its +5 deg stop and the wires end at 2 kgf. The firmware damps
+    the modules' reflected inertia and brakes fast winding-in: without that (measured) the forearm swung
+    between its stops with wire tensions up to 144 kgf and stayed flexed at -109 deg."""
+    sim = MuscleRobotSim(description)
+    for _ in range(150):                     # 0.3 s flexing
+        sim.step(np.array([2.0, 3.0, 3.0]), TICK)
+    assert sim.joint_positions[0] < -0.3
+    peak = 0.0
+    for _ in range(1500):                    # 3 s of safe hold
+        sim.step(None, TICK)
+        peak = max(peak, sim.true_tension.max())
+    assert peak < 35 * KGF                   # measured 27.6 kgf: the fall's end on the stop
+    assert sim.joint_positions[0] == pytest.approx(description.joints[0].range[1], abs=0.03)
+    np.testing.assert_allclose(sim.true_tension, 2 * KGF, atol=2.0)
