@@ -1,9 +1,82 @@
-"""Validation of incoming named arrays. No rclpy. Every function returns an error string (why the input is
-refused) or None; callers log the error (throttled), count it and drop the input."""
+"""Validation of incoming messages. No rclpy. Every check returns an error string (why the input is refused,
+naming the field, the entry and the value) or None; callers log the error (throttled), count it and drop the
+input (``aic_common.node_utils.RejectCounter``): bad input is never stored or applied, not even in part.
+
+Messages are duck-typed (``name``, the arrays, ``header.stamp`` with ``sec`` and ``nanosec``), so the checks
+run on plain stand-in objects without ROS.
+
+Documented ranges (docs/architecture.md, "Bad input"), all bounds inclusive unless said otherwise:
+
+- muscle length and target length (m): in (0, ``MAX_MUSCLE_LENGTH``];
+- wire tension, measured or target (N): in [0, load-cell limit];
+- module temperature (degC): in ``TEMPERATURE_RANGE``;
+- motor current, measured or commanded (A): in [-max_current, +max_current];
+- muscle stiffness (N/m): >= 0 and finite;
+- muscle velocity (m/s), antagonist value s, joint velocity (rad/s): finite only;
+- estimated joint angle (rad): in the description's joint range widened by ``JOINT_RANGE_MARGIN``;
+- target joint angle (rad): in the joint range itself (a target outside it is a posture the robot cannot
+  take);
+- status (bitmask per module): empty or one entry per name, no flags beyond ``KNOWN_STATUS_FLAGS``;
+- stamps: ``sec >= 0``, ``0 <= nanosec < 1e9``; per topic never older than the newest accepted (equal is a
+  lockstep re-send and allowed).
+"""
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
+
+from .sync import stamp_to_ns
+
+MAX_MUSCLE_LENGTH = 2.0
+"""Upper bound (m) of a plausible muscle length. Kengoro's wires are 0.03 to 0.54 m long over the whole joint
+range (models/arm.yaml); no wire of a human-sized robot reaches 2 m, so a longer reading is an encoder or
+calibration fault, not a posture."""
+
+TEMPERATURE_RANGE = (-40.0, 150.0)
+"""Plausible module temperature (degC): the operating range of the modules' temperature sensing
+electronics. The driver derates its current from 60 degC and reaches the safe-hold current at 80 degC, so a
+working module stays well inside; a reading outside is a broken or disconnected sensor."""
+
+JOINT_RANGE_MARGIN = 0.1
+"""Margin (rad, about 5.7 deg) by which an estimated joint angle may leave the description's joint range.
+Our EKF clips into the range; the margin leaves room for an estimator that overshoots a stop slightly, while
+an angle further out means the estimate is broken."""
+
+STALE_AFTER = 1.0
+"""Sim time (s) by which a rejected old stamp lies behind the newest one of its topic for the error to call it
+stale (a replay or a restarted publisher) rather than out of order (a late delivery). Both are rejected; in
+lockstep nothing arrives late at all, and in real time a sample is at most a few ticks (ms) late."""
+
+KNOWN_STATUS_FLAGS = 0b111
+"""Every flag of aic_interfaces/MuscleState.status: STATUS_SAFE_HOLD | STATUS_TENSION_LIMITED |
+STATUS_DERATED (1 | 2 | 4). A bit beyond them is a driver of another protocol version or a corrupt message."""
+
+MUSCLE_STATE_FIELDS = ('length', 'velocity', 'tension', 'temperature', 'current')
+"""The arrays of aic_interfaces/MuscleState that run parallel to ``name``."""
+
+MUSCLE_STIFFNESS_FIELDS = ('stiffness', 'target_length', 's')
+"""The arrays of aic_interfaces/MuscleStiffness that run parallel to ``name``."""
+
+
+@dataclass(frozen=True)
+class MuscleLimits:
+    """Documented ranges of the per-muscle values of one robot (see the module docstring)."""
+
+    load_cell_limit: float
+    """Rated load (N) of the load cell: the largest tension it can report, and the largest target tension."""
+    max_current: float
+    """Driver current limit (A), either sign."""
+    max_length: float = MAX_MUSCLE_LENGTH
+    """Largest plausible muscle length (m); lengths must also be > 0."""
+    temperature_range: tuple = TEMPERATURE_RANGE
+    """Plausible module temperature (degC), (lowest, highest)."""
+
+    @classmethod
+    def from_module(cls, module) -> 'MuscleLimits':
+        """The limits of a muscle module spec (kengoro_description ModuleSpec: load_cell_limit in N,
+        max_current in A)."""
+        return cls(load_cell_limit=float(module.load_cell_limit), max_current=float(module.max_current))
 
 
 def check_names(names, expected=None, allow_subset=False) -> str:
@@ -21,7 +94,8 @@ def check_names(names, expected=None, allow_subset=False) -> str:
         return None
     expected = list(expected)
     if allow_subset:
-        unknown = [n for n in names if n not in set(expected)]
+        known = set(expected)
+        unknown = [n for n in names if n not in known]
         return f'unknown names: {unknown}' if unknown else None
     if names != expected:
         unknown = sorted(set(names) - set(expected))
@@ -51,8 +125,21 @@ def check_range(names, values, lower, upper, what='value') -> str:
     return None
 
 
-MUSCLE_STATE_FIELDS = ('length', 'velocity', 'tension', 'temperature', 'current')
-"""The arrays of aic_interfaces/MuscleState that run parallel to ``name``."""
+def check_interval(names, values, lower, upper, what, unit, lower_open=False) -> str:
+    """Each value must lie in [lower, upper], or (lower, upper] with ``lower_open``; bounds are scalars or
+    arrays aligned with ``names``; NaN is always outside. The error names the first entry outside, its value
+    and the interval, in ``unit``."""
+    values = np.asarray(values, dtype=float)
+    lower = np.broadcast_to(np.asarray(lower, dtype=float), values.shape)
+    upper = np.broadcast_to(np.asarray(upper, dtype=float), values.shape)
+    above_lower = values > lower if lower_open else values >= lower
+    outside = ~(above_lower & (values <= upper))
+    if not outside.any():
+        return None
+    i = int(np.argmax(outside))
+    opening = '(' if lower_open else '['
+    return (f'{what} of {names[i]} = {values[i]:.6g} {unit} outside '
+            f'{opening}{lower[i]:.6g}, {upper[i]:.6g}] {unit}')
 
 
 def check_named_message(msg, names, fields, nonnegative=()) -> str:
@@ -68,12 +155,150 @@ def check_named_message(msg, names, fields, nonnegative=()) -> str:
     return None
 
 
-def check_muscle_states(msg, muscle_names) -> str:
-    """A /muscle_states message: the description's muscles in order, every array sized and finite."""
-    return check_named_message(msg, muscle_names, MUSCLE_STATE_FIELDS)
+def check_status(names, status) -> str:
+    """MuscleState.status: empty (the driver reports none) or one bitmask per name, with no flag beyond
+    ``KNOWN_STATUS_FLAGS``."""
+    if isinstance(status, (bytes, bytearray)):
+        status = list(status)
+    status = np.asarray(status, dtype=np.int64)
+    if status.size == 0:
+        return None
+    if status.size != len(names):
+        return f'status has {status.size} entries for {len(names)} names'
+    unknown = (status < 0) | ((status & ~KNOWN_STATUS_FLAGS) != 0)
+    if unknown.any():
+        i = int(np.argmax(unknown))
+        return f'status of {names[i]} = {int(status[i])} has flags beyond the known {KNOWN_STATUS_FLAGS:#05b}'
+    return None
 
 
-def check_joint_states(msg, joint_names, fields=('position',)) -> str:
+def check_muscle_states(msg, muscle_names, limits: MuscleLimits = None) -> str:
+    """A /muscle_states message: the description's muscles in order, every array sized and finite, status
+    empty or sized with known flags, and with ``limits`` every value in its documented range: length (m) in
+    (0, max_length], tension (N) in [0, load_cell_limit], temperature (degC) in temperature_range, current
+    (A) in [-max_current, max_current]; velocity (m/s) finite only."""
+    error = check_named_message(msg, muscle_names, MUSCLE_STATE_FIELDS) or check_status(
+        muscle_names, getattr(msg, 'status', ()))
+    if error or limits is None:
+        return error
+    low_temperature, high_temperature = limits.temperature_range
+    return (check_interval(muscle_names, msg.length, 0.0, limits.max_length, 'length', 'm', lower_open=True)
+            or check_interval(muscle_names, msg.tension, 0.0, limits.load_cell_limit, 'tension', 'N')
+            or check_interval(muscle_names, msg.temperature, low_temperature, high_temperature, 'temperature',
+                              'degC')
+            or check_interval(muscle_names, msg.current, -limits.max_current, limits.max_current, 'current',
+                              'A'))
+
+
+def check_muscle_stiffness(msg, muscle_names, max_length: float = MAX_MUSCLE_LENGTH) -> str:
+    """A /muscle_stiffness message: the description's muscles in order, every array sized and finite,
+    stiffness (N/m) >= 0, target length (m) in (0, max_length]; s (m/rad or m) finite only."""
+    return (check_named_message(msg, muscle_names, MUSCLE_STIFFNESS_FIELDS)
+            or check_interval(muscle_names, msg.stiffness, 0.0, math.inf, 'stiffness', 'N/m')
+            or check_interval(muscle_names, msg.target_length, 0.0, max_length, 'target_length', 'm',
+                              lower_open=True))
+
+
+def check_muscle_tensions(msg, muscle_names, load_cell_limit: float = math.inf) -> str:
+    """A /muscle_tension_targets message: the description's muscles in order, tension (N) sized, finite and
+    in [0, load_cell_limit]: a wire can only pull, and a target above the load cell's rated load could never
+    be measured, let alone held."""
+    return (check_named_message(msg, muscle_names, ('tension',))
+            or check_interval(muscle_names, msg.tension, 0.0, load_cell_limit, 'tension', 'N'))
+
+
+def check_muscle_command(msg, muscle_names, max_current: float) -> str:
+    """A /muscle_commands message: the description's muscles in order, current (A) sized, finite and in
+    [-max_current, max_current] (the driver's limit)."""
+    return (check_named_message(msg, muscle_names, ('current',))
+            or check_interval(muscle_names, msg.current, -max_current, max_current, 'current', 'A'))
+
+
+def check_joint_states(msg, joint_names, fields=('position',), lower=None, upper=None,
+                       margin: float = JOINT_RANGE_MARGIN) -> str:
     """A sensor_msgs/JointState naming exactly ``joint_names``, in order, with ``fields`` sized and
-    finite."""
-    return check_named_message(msg, joint_names, fields)
+    finite; with ``lower`` and ``upper`` (rad, joint order) each position must also lie in
+    [lower - margin, upper + margin]. Velocities (rad/s) are checked for finiteness only."""
+    error = check_named_message(msg, joint_names, fields)
+    if error or lower is None or 'position' not in fields:
+        return error
+    return check_interval(joint_names, msg.position, np.asarray(lower, dtype=float) - margin,
+                          np.asarray(upper, dtype=float) + margin, 'position', 'rad')
+
+
+def check_posture(names, positions, joint_names, lower, upper) -> str:
+    """A target posture (a /target_posture message or a service request): names unique and known (a subset
+    of ``joint_names``), one position per name, each finite and inside the joint range [lower, upper] (rad,
+    in ``joint_names`` order)."""
+    names, positions = list(names), list(positions)
+    if len(names) != len(positions):
+        return f'{len(names)} names but {len(positions)} positions'
+    if len(set(names)) != len(names):
+        duplicates = sorted({n for n in names if names.count(n) > 1})
+        return f'duplicate joint names: {duplicates}'
+    index = {name: i for i, name in enumerate(joint_names)}
+    unknown = [n for n in names if n not in index]
+    if unknown:
+        return f'unknown joint names: {unknown}'
+    for name, value in zip(names, positions):
+        value = float(value)
+        if not math.isfinite(value):
+            return f'position of {name} is not finite ({value})'
+        i = index[name]
+        if not lower[i] <= value <= upper[i]:
+            return (f'position of {name} = {value:.6g} rad outside the joint range '
+                    f'[{lower[i]:.6g}, {upper[i]:.6g}]')
+    return None
+
+
+def check_muscle_targets_answer(response, muscle_names, max_length: float = MAX_MUSCLE_LENGTH) -> str:
+    """An answer of /geometric_model/get_muscle_targets: success, the description's muscles in order, and
+    one finite target length (m) in (0, max_length] per muscle."""
+    if not response.success:
+        return f'refused: {response.message}'
+    names = list(response.muscle_name)
+    error = check_names(names, muscle_names) or check_arrays(len(muscle_names),
+                                                             target_length=response.target_length)
+    return error or check_interval(muscle_names, response.target_length, 0.0, max_length, 'target_length', 'm',
+                                   lower_open=True)
+
+
+def check_stamp(stamp) -> str:
+    """A builtin_interfaces/Time as ROS normalises it: ``sec >= 0`` (sim time starts at 0) and
+    ``0 <= nanosec < 1e9``."""
+    if stamp.sec < 0:
+        return f'negative stamp ({stamp.sec} s)'
+    if not 0 <= stamp.nanosec < 1_000_000_000:
+        return f'stamp nanosec {stamp.nanosec} outside [0, 1e9)'
+    return None
+
+
+def check_stamp_order(stamp_ns: int, newest_ns, stale_after: float = STALE_AFTER) -> str:
+    """A stamp (ns) must not be older than ``newest_ns``, the newest stamp accepted on its topic (None
+    before the first). The same stamp again is a lockstep re-send and passes. An older one is refused: as
+    *stale* when it lies more than ``stale_after`` s (sim time; None: never) behind, otherwise as *out of
+    order*."""
+    if newest_ns is None or stamp_ns >= newest_ns:
+        return None
+    behind = (newest_ns - stamp_ns) * 1e-9
+    kind = 'stale' if stale_after is not None and behind > stale_after else 'out-of-order'
+    return f'{kind} stamp {stamp_ns} ns: {behind:.6g} s older than the newest accepted {newest_ns} ns'
+
+
+class StampOrder:
+    """The newest accepted stamp of one topic. ``check(stamp)`` returns why a builtin_interfaces/Time is
+    refused (malformed, out of order or stale: ``check_stamp``, ``check_stamp_order``) or None;
+    ``accept(stamp)`` records a stamp once the whole message has passed."""
+
+    def __init__(self, stale_after: float = STALE_AFTER):
+        self.stale_after = stale_after
+        self.newest_ns = None
+
+    def check(self, stamp) -> str:
+        return check_stamp(stamp) or check_stamp_order(stamp_to_ns(stamp), self.newest_ns, self.stale_after)
+
+    def accept(self, stamp) -> None:
+        stamp_ns = stamp_to_ns(stamp)
+        if self.newest_ns is None or stamp_ns > self.newest_ns:
+            self.newest_ns = stamp_ns
+
