@@ -10,6 +10,13 @@ for the target muscle lengths of the exact geometric model. Determinism rule: a 
 processed in stamp order once the answer arrives. Zero-stamped targets apply from the first tick after their
 answer. Before the first target K = 0 (every muscle at T_bias), s = 0, and target_length is the geometric
 model's length at the calibration posture.
+
+Bad input (docs/architecture.md, "Bad input"): estimates must name the description's joints in order with
+finite angles inside the joint range widened by ``JOINT_RANGE_MARGIN``; /muscle_states must pass
+``check_muscle_states`` with the module's limits; on both a stamp older than the newest accepted is refused
+(the same stamp again is a lockstep re-send). Targets are validated by ``TargetSchedule.receive`` and service
+answers by ``check_muscle_targets_answer``. A refused input is dropped before it is paired or scheduled,
+logged (throttled) and counted in ``rejects``.
 """
 
 import time
@@ -21,7 +28,8 @@ from sensor_msgs.msg import JointState
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_joint_states, check_muscle_states
+from aic_common.validation import (MuscleLimits, StampOrder, check_joint_states, check_muscle_states,
+                                   check_muscle_targets_answer, check_stamp)
 from aic_interfaces.msg import MuscleState, MuscleStiffness
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel, load_description
@@ -69,6 +77,8 @@ class AntagonistInhibitionNode(Node):
         self.schedule = TargetSchedule(self.description)
         self.pairing = StampPairing(exact=lockstep)
         self.gate = TickGate()
+        self.limits = MuscleLimits.from_module(self.description.module)
+        self.order = {'/estimated_joint_states': StampOrder(), '/muscle_states': StampOrder()}
         self.rejects = RejectCounter(self)
         self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
         self.unsent = []  # targets waiting for their service answer, oldest first
@@ -89,8 +99,10 @@ class AntagonistInhibitionNode(Node):
 
     # --- callbacks: validate and store ------------------------------------------------------------
     def on_target(self, msg: JointState) -> None:
-        target, error = self.schedule.receive(msg.name, msg.position, stamp_to_ns(msg.header.stamp),
-                                              ready=False)
+        target, error = None, check_stamp(msg.header.stamp)
+        if error is None:
+            target, error = self.schedule.receive(msg.name, msg.position, stamp_to_ns(msg.header.stamp),
+                                                  ready=False)
         if error:
             self.rejects.reject('/target_posture', error)
             return
@@ -121,17 +133,12 @@ class AntagonistInhibitionNode(Node):
         self.unsent.pop(0)
         self.in_flight = None
         response = future.result()
-        error = None
-        if response is None:
-            error = 'no answer'
-        elif not response.success:
-            error = response.message
-        elif list(response.muscle_name) != self.muscle_names or len(response.target_length) != len(
-                self.muscle_names) or not np.all(np.isfinite(response.target_length)):
-            error = 'answer does not match the description'
+        error = 'no answer' if response is None else check_muscle_targets_answer(
+            response, self.muscle_names, self.limits.max_length)
         if error:
             self.schedule.drop(target)
-            self.rejects.reject('/target_posture', f'{SERVICE} refused target {target.posture}: {error}')
+            self.rejects.reject('/target_posture', f'no usable answer of {SERVICE} for target '
+                                                   f'{target.posture.tolist()} rad: {error}')
         else:
             target.data = np.asarray(response.target_length, dtype=float)
             target.ready = True
@@ -139,9 +146,10 @@ class AntagonistInhibitionNode(Node):
         self.process_ticks()
 
     def on_estimate(self, msg: JointState) -> None:
-        error = check_joint_states(msg, self.joint_names)
-        if error:
-            self.rejects.reject('/estimated_joint_states', error)
+        topic = '/estimated_joint_states'
+        error = check_joint_states(msg, self.joint_names, lower=self.description.joint_lower,
+                                   upper=self.description.joint_upper)
+        if not self.rejects.admit(topic, error, self.order[topic], msg.header.stamp):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
         if not self.gate.admit(stamp_ns, self.publisher.publish):
@@ -149,9 +157,9 @@ class AntagonistInhibitionNode(Node):
         self.queue(self.pairing.push_primary(stamp_ns, msg))
 
     def on_muscle_states(self, msg: MuscleState) -> None:
-        error = check_muscle_states(msg, self.muscle_names)
-        if error:
-            self.rejects.reject('/muscle_states', error)
+        topic = '/muscle_states'
+        if not self.rejects.admit(topic, check_muscle_states(msg, self.muscle_names, self.limits),
+                                  self.order[topic], msg.header.stamp):
             return
         self.queue(self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg))
 

@@ -3,17 +3,20 @@
 Answers the exact geometric model (straight segments, kengoro_description.GeometricModel, not the
 polynomial): muscle lengths (m) and the muscle Jacobian dl/dtheta (m/rad) at the requested posture.
 Joints not named take the calibration posture. A bad request (unknown or duplicate names, mismatched
-lengths, NaN/inf, outside the joint range) is answered success=false with the reason, and logged.
+lengths, NaN/inf, outside the joint range: ``aic_common.validation.check_posture``) is answered
+success=false with the reason, logged (throttled) and counted in ``rejects``; the model is not evaluated.
 """
 
 import numpy as np
 from rclpy.node import Node
 
-from aic_common.node_utils import declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel, load_description
 
 from .targets import merge_posture
+
+SERVICE = '/geometric_model/get_muscle_targets'
 
 
 def answer_request(description, geometric, joint_names, joint_positions, response):
@@ -42,8 +45,8 @@ class GeometricModelServer(Node):
         self.description = load_description(model)
         self.geometric = GeometricModel(self.description)
         self.requests = 0
-        self.refused = 0
-        self.create_service(GetMuscleTargets, '/geometric_model/get_muscle_targets', self.on_request)
+        self.rejects = RejectCounter(self)
+        self.create_service(GetMuscleTargets, SERVICE, self.on_request)
         self.get_logger().info(f'geometric model of {model}: {len(self.description.muscle_names)} muscles')
 
     def on_request(self, request, response):
@@ -51,8 +54,7 @@ class GeometricModelServer(Node):
         error = answer_request(self.description, self.geometric, request.joint_name, request.joint_position,
                                response)
         if error:
-            self.refused += 1
-            self.get_logger().error(f'refused get_muscle_targets: {error} ({self.refused} refused so far)')
+            self.rejects.reject(SERVICE, error)
         return response
 
 

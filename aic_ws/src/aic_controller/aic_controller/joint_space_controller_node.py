@@ -4,6 +4,11 @@
 antagonist_inhibition, no service needed) -> /muscle_tension_targets with the stamp of the tick. Before the
 first target every muscle gets T_bias. JSC uses only the estimate, so ``lockstep`` has no input to pair;
 it only chooses the subscription's QoS (aic_common.qos).
+
+Bad input (docs/architecture.md, "Bad input"): estimates must name the description's joints in order with
+finite angles inside the joint range widened by ``JOINT_RANGE_MARGIN`` and finite velocities, and a stamp not
+older than the newest accepted (the same stamp again is a lockstep re-send); targets are validated by
+``TargetSchedule.receive``. A refused input is dropped, logged (throttled) and counted in ``rejects``.
 """
 
 import numpy as np
@@ -13,7 +18,7 @@ from sensor_msgs.msg import JointState
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
-from aic_common.validation import check_joint_states
+from aic_common.validation import StampOrder, check_joint_states, check_stamp
 from aic_interfaces.msg import MuscleTension
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
@@ -31,21 +36,25 @@ class JointSpaceControllerNode(Node):
         polynomial_file = declare(self, 'polynomial_file', '',
                                   "muscle polynomial YAML; '' = fit from the geometric model at start-up",
                                   read_only=True)
+        self.description = load_description(model)
+        load_cell_limit = self.description.module.load_cell_limit
         kp = declare(self, 'kp', 20.0, 'joint stiffness gain Kp (N m/rad)', 0.0, 1e4, read_only=True)
         kd = declare(self, 'kd', 1.0, 'joint damping gain Kd (N m s/rad)', 0.0, 1e3, read_only=True)
+        # Both tensions at most the load cell's rated load: the current controller refuses target tensions
+        # above it (a target the cell could never report), so a larger limit fails here, at start-up.
         tension_bias = declare(self, 'tension_bias', 19.6133, 'minimum wire tension T_bias (N), 2 kgf',
-                               0.0, 1e4, read_only=True)
-        tension_limit = declare(self, 'tension_limit', 490.3, 'maximum target tension (N), 50 kgf',
-                                0.0, 1e4, read_only=True)
+                               0.0, load_cell_limit, read_only=True)
+        tension_limit = declare(self, 'tension_limit', 490.3, 'maximum target tension (N), 50 kgf; at most '
+                                'the load cell limit', 0.0, load_cell_limit, read_only=True)
         lockstep = declare(self, 'lockstep', True, 'lockstep run (chooses the input QoS)', read_only=True)
 
-        self.description = load_description(model)
         self.joint_names = self.description.joint_names
         self.muscle_names = self.description.muscle_names
         self.polynomial = load_or_fit(self.description, polynomial_file)
         self.controller = JointSpaceController(kp, kd, tension_bias, tension_limit)
         self.schedule = TargetSchedule(self.description)
         self.gate = TickGate()
+        self.estimate_order = StampOrder()
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
@@ -54,14 +63,16 @@ class JointSpaceControllerNode(Node):
         self.get_logger().info(f'joint_space_controller for {model}: kp={kp} N m/rad, kd={kd} N m s/rad')
 
     def on_target(self, msg: JointState) -> None:
-        _, error = self.schedule.receive(msg.name, msg.position, stamp_to_ns(msg.header.stamp))
+        error = check_stamp(msg.header.stamp)
+        if error is None:
+            _, error = self.schedule.receive(msg.name, msg.position, stamp_to_ns(msg.header.stamp))
         if error:
             self.rejects.reject('/target_posture', error)
 
     def on_estimate(self, msg: JointState) -> None:
-        error = check_joint_states(msg, self.joint_names, fields=('position', 'velocity'))
-        if error:
-            self.rejects.reject('/estimated_joint_states', error)
+        error = check_joint_states(msg, self.joint_names, fields=('position', 'velocity'),
+                                   lower=self.description.joint_lower, upper=self.description.joint_upper)
+        if not self.rejects.admit('/estimated_joint_states', error, self.estimate_order, msg.header.stamp):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
         if not self.gate.admit(stamp_ns, self.publisher.publish):

@@ -10,38 +10,23 @@ Stamp rule (docs/architecture.md): a target with header.stamp zero applies as so
 next tick); a non-zero stamp is the sim time from which it applies. Partial targets merge onto the
 previously *received* target, in receipt order, so a target's full posture is known when it arrives (the
 antagonist inhibition node asks the geometric model for its lengths right away); experiment files therefore
-send their targets in time order.
+send their targets in time order, and a non-zero stamp before the newest non-zero stamp received is rejected
+(out of order). A stamp equal to it passes (the newer target replaces the older at that time).
 """
 
-import math
-
 import numpy as np
+
+from aic_common.validation import check_posture, check_stamp_order
 
 APPLY_NOW = -1
 """``apply_ns`` of a zero-stamped target: applies at the first tick after it became usable."""
 
 
 def validate_posture(description, names, positions) -> str:
-    """Return why the posture is refused, or None when it is acceptable."""
-    names, positions = list(names), list(positions)
-    if len(names) != len(positions):
-        return f'{len(names)} names but {len(positions)} positions'
-    if len(set(names)) != len(names):
-        duplicates = sorted({n for n in names if names.count(n) > 1})
-        return f'duplicate joint names: {duplicates}'
-    index = description.joint_index()
-    unknown = [n for n in names if n not in index]
-    if unknown:
-        return f'unknown joint names: {unknown}'
-    lower, upper = description.joint_lower, description.joint_upper
-    for name, value in zip(names, positions):
-        value = float(value)
-        if not math.isfinite(value):
-            return f'position of {name} is not finite ({value})'
-        i = index[name]
-        if not lower[i] <= value <= upper[i]:
-            return f'position of {name} = {value:.6g} rad outside the joint range [{lower[i]:.6g}, {upper[i]:.6g}]'
-    return None
+    """Return why the posture is refused, or None when it is acceptable (``check_posture``: known, unique
+    names, one finite angle per name inside the joint range)."""
+    return check_posture(names, positions, description.joint_names, description.joint_lower,
+                         description.joint_upper)
 
 
 def merge_posture(description, previous, names, positions):
@@ -84,18 +69,36 @@ class TargetSchedule:
         self.last_received = description.calibration_vector()
         self.pending = []
         self.active = None
+        self.newest_stamp_ns = None
+        """The newest non-zero target stamp (ns) received, None before the first."""
         self._seq = 0
 
     def receive(self, names, positions, stamp_ns: int, ready=True, data=None):
+        error = self.check_stamp(stamp_ns)
+        if error:
+            return None, error
         posture, error = merge_posture(self.description, self.last_received, names, positions)
         if error:
             return None, error
         self.last_received = posture
         apply_ns = APPLY_NOW if stamp_ns == 0 else int(stamp_ns)
+        if apply_ns != APPLY_NOW:
+            self.newest_stamp_ns = max(self.newest_stamp_ns or 0, apply_ns)
         target = PendingTarget(self._seq, apply_ns, posture, ready, data)
         self._seq += 1
         self.pending.append(target)
         return target, None
+
+    def check_stamp(self, stamp_ns: int) -> str:
+        """Why a target stamp (ns) is refused, or None. Zero ("now") always passes; a non-zero stamp must
+        not be before the newest non-zero stamp received: partial targets merge in receipt order, so a
+        target sent out of time order would apply a posture merged from a future target."""
+        if stamp_ns < 0:
+            return f'negative stamp {stamp_ns} ns'
+        if stamp_ns == 0:
+            return None
+        error = check_stamp_order(stamp_ns, self.newest_stamp_ns, stale_after=None)
+        return f'target {error}: targets must be sent in time order' if error else None
 
     def drop(self, target) -> None:
         """Forget a pending target (its data could not be obtained)."""

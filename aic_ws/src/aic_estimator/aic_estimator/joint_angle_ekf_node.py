@@ -4,6 +4,11 @@ Thin wrapper of aic_estimator.ekf.JointAngleEKF. The estimate of tick k carries 
 /muscle_states of tick k; the filter's time step is the difference of consecutive stamps (sim time).
 The filter has a single input, so ``lockstep`` only chooses the subscription's QoS: queued and reliable in
 lockstep, newest-only in real time (aic_common.qos).
+
+Bad input (docs/architecture.md, "Bad input"): a /muscle_states message with the wrong muscles, mismatched
+arrays, NaN/inf, a value outside its documented range or a stamp older than the newest accepted is dropped
+before it reaches the filter, logged (throttled) and counted in ``rejects``. The same stamp again is a
+lockstep re-send and gets the cached estimate.
 """
 
 import numpy as np
@@ -13,7 +18,7 @@ from sensor_msgs.msg import JointState
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
-from aic_common.validation import check_muscle_states
+from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states
 from aic_interfaces.msg import MuscleState
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
@@ -51,7 +56,9 @@ class JointAngleEkfNode(Node):
         self.ekf = JointAngleEKF(polynomial, self.description.joint_lower, self.description.joint_upper,
                                  self.description.calibration_vector(), length_noise, velocity_noise,
                                  acceleration_noise, initial_angle_std, initial_velocity_std)
+        self.limits = MuscleLimits.from_module(self.description.module)
         self.gate = TickGate()
+        self.states_order = StampOrder()
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
         self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
@@ -61,14 +68,10 @@ class JointAngleEkfNode(Node):
                                f'{polynomial_file or "fitted at start-up"}')
 
     def on_muscle_states(self, msg: MuscleState) -> None:
-        error = check_muscle_states(msg, self.muscle_names)
-        if error:
-            self.rejects.reject('/muscle_states', error)
+        if not self.rejects.admit('/muscle_states', check_muscle_states(msg, self.muscle_names, self.limits),
+                                  self.states_order, msg.header.stamp):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        if self.gate.check(stamp_ns) == 'old':
-            self.rejects.reject('/muscle_states', f'stamp {stamp_ns} ns older than the last processed')
-            return
         if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         self.update(msg, stamp_ns)

@@ -1,11 +1,17 @@
 """Node motor_current_controller: /muscle_tension_targets (+ /muscle_states of the same stamp) ->
 /muscle_commands, by the current law (current_law.py). The command's stamp is the stamp of the
-/muscle_states tick it answers: in lockstep the sim waits for exactly that stamp."""
+/muscle_states tick it answers: in lockstep the sim waits for exactly that stamp.
+
+Bad input (docs/architecture.md, "Bad input"): target tensions must name the description's muscles in order,
+be finite and in [0, load-cell limit] N; /muscle_states must pass ``check_muscle_states`` with the module's
+limits; on either topic a stamp older than the newest accepted is refused (the same stamp again is a lockstep
+re-send). A refused message is dropped before the pairing (never stored or used), logged (throttled) and
+counted in ``rejects``."""
 
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_muscle_states, check_named_message
+from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_tensions
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
@@ -14,9 +20,10 @@ from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_KW, DEFAUL
                           DEFAULT_TARGET_TIME_CONSTANT, CurrentController, CurrentGains)
 
 
-def validate_targets(msg, muscle_names) -> str:
-    """Target tensions must be finite and >= 0: a wire can only pull."""
-    return check_named_message(msg, muscle_names, ('tension',), nonnegative=('tension',))
+def validate_targets(msg, muscle_names, load_cell_limit) -> str:
+    """Target tensions (N) must be finite and in [0, load_cell_limit]: a wire can only pull, and the load
+    cell cannot report more."""
+    return check_muscle_tensions(msg, muscle_names, load_cell_limit)
 
 
 class MotorCurrentController(Node):
@@ -58,6 +65,8 @@ class MotorCurrentController(Node):
         # however far behind the stiffness chain runs. In lockstep the pairing is exact either way.
         self.pairing = StampPairing(exact=self.lockstep)
         self.gate = TickGate()
+        self.limits = MuscleLimits.from_module(spec)
+        self.order = {'/muscle_tension_targets': StampOrder(), '/muscle_states': StampOrder()}
         self.rejects = RejectCounter(self)
         self.publisher = self.create_publisher(MuscleCommand, '/muscle_commands', CONTROL_QOS)
         self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets,
@@ -69,17 +78,17 @@ class MotorCurrentController(Node):
                                f'limit {current_limit} A')
 
     def on_targets(self, msg):
-        error = validate_targets(msg, self.muscle_names)
-        if error:
-            self.rejects.reject('/muscle_tension_targets', error)
+        topic = '/muscle_tension_targets'
+        if not self.rejects.admit(topic, validate_targets(msg, self.muscle_names, self.limits.load_cell_limit),
+                                  self.order[topic], msg.header.stamp):
             return
         for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
 
     def on_states(self, msg):
-        error = check_muscle_states(msg, self.muscle_names)
-        if error:
-            self.rejects.reject('/muscle_states', error)
+        topic = '/muscle_states'
+        if not self.rejects.admit(topic, check_muscle_states(msg, self.muscle_names, self.limits),
+                                  self.order[topic], msg.header.stamp):
             return
         for pair in self.pairing.push_primary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)

@@ -8,12 +8,17 @@ controller has stopped answering: every muscle is then commanded T_bias (all inh
 the arm goes limp) and a throttled warning is logged. In lockstep this cannot happen (the sim waits for every
 tick), and the node never answers a tick without its stiffness, or the sim would advance without the
 controller.
+
+Bad input (docs/architecture.md, "Bad input"): /muscle_stiffness must pass ``validate_stiffness``,
+/muscle_states ``check_muscle_states`` with the module's limits; on either topic a stamp older than the newest
+accepted is refused (the same stamp again is a lockstep re-send). A refused message is dropped before the
+pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 """
 
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import check_muscle_states, check_named_message
+from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
@@ -22,7 +27,8 @@ from .stiffness_law import DEFAULT_TENSION_BIAS, DEFAULT_TENSION_LIMIT, bias_ten
 
 
 def validate_stiffness(msg, muscle_names) -> str:
-    return check_named_message(msg, muscle_names, ('stiffness', 'target_length', 's'), nonnegative=('stiffness',))
+    """Stiffness (N/m) finite and >= 0, target length (m) in (0, MAX_MUSCLE_LENGTH], s finite."""
+    return check_muscle_stiffness(msg, muscle_names)
 
 
 class MuscleStiffnessController(Node):
@@ -48,6 +54,8 @@ class MuscleStiffnessController(Node):
                                 'Pair /muscle_stiffness with /muscle_states of the same stamp.', read_only=True)
         self.pairing = StampPairing(exact=self.lockstep)
         self.gate = TickGate()
+        self.limits = MuscleLimits.from_module(self.description.module)
+        self.order = {'/muscle_stiffness': StampOrder(), '/muscle_states': StampOrder()}
         self.rejects = RejectCounter(self)
         self.stale_ticks = 0
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
@@ -59,9 +67,9 @@ class MuscleStiffnessController(Node):
                                f'T_bias {self.tension_bias:.4g} N, limit {self.tension_limit:.4g} N')
 
     def on_stiffness(self, msg):
-        error = validate_stiffness(msg, self.muscle_names)
-        if error:
-            self.rejects.reject('/muscle_stiffness', error)
+        topic = '/muscle_stiffness'
+        if not self.rejects.admit(topic, validate_stiffness(msg, self.muscle_names), self.order[topic],
+                                  msg.header.stamp):
             return
         for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
@@ -70,9 +78,9 @@ class MuscleStiffnessController(Node):
         """/muscle_states drives the update: in real time each sensor tick is answered at once with the
         newest stiffness (the law needs the fresh length; the stiffness changes slowly). In lockstep the
         pairing is exact either way."""
-        error = check_muscle_states(msg, self.muscle_names)
-        if error:
-            self.rejects.reject('/muscle_states', error)
+        topic = '/muscle_states'
+        if not self.rejects.admit(topic, check_muscle_states(msg, self.muscle_names, self.limits),
+                                  self.order[topic], msg.header.stamp):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
         pairs = self.pairing.push_primary(stamp_ns, msg)

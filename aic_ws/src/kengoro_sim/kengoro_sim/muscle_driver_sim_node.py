@@ -2,7 +2,10 @@
 
 Publishes every tick ``/muscle_states`` (aic_interfaces/MuscleState, header.stamp = sim time),
 ``/ground_truth/joint_states`` (sensor_msgs/JointState, position and velocity; for evaluation only, no
-controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_interfaces/MuscleCommand).
+controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_interfaces/MuscleCommand): a
+command must name the description's muscles in order with one finite current within +-max_current (A) each
+and a well-formed stamp, and in real time a stamp not older than the newest applied; any other is dropped,
+logged (throttled) and counted in ``rejects``, and never applied.
 
 - ``mode: lockstep``: publish tick 0, then advance one control period with the command's currents only
   when a valid command whose stamp equals the current tick's arrives, and publish the next tick. While it
@@ -36,7 +39,7 @@ from std_srvs.srv import Trigger
 from aic_common.node_utils import RejectCounter, declare, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import ns_to_stamp, stamp_to_ns
-from aic_common.validation import check_arrays, check_names, check_range
+from aic_common.validation import StampOrder, check_muscle_command, check_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 from kengoro_description import load_description
 
@@ -85,8 +88,6 @@ class MuscleDriverSimNode(Node):
         self.muscle_names = list(self.description.muscle_names)
         self.max_current = self.description.module.max_current
         n = len(self.muscle_names)
-        self._lower = [-self.max_current] * n
-        self._upper = [self.max_current] * n
         self.sim = MuscleRobotSim(self.description, model_error_scale=model_error_scale,
                                   timestep=physics_timestep, initial_tension=initial_tension,
                                   sensor_seed=sensor_seed)
@@ -106,6 +107,8 @@ class MuscleDriverSimNode(Node):
                                  control_subscription_qos(self.mode == 'lockstep'))
         self.create_service(Trigger, '~/start', self._on_start)
         self.rejects = RejectCounter(self)
+        self.command_order = StampOrder()
+        """Real time: the newest stamp of an applied command; an older one is out of order."""
         self.ignored_stamps = 0
         """Valid commands whose stamp answered no pending tick (lockstep)."""
         self.ticks_published = 0
@@ -149,17 +152,14 @@ class MuscleDriverSimNode(Node):
 
     # --- inputs ---------------------------------------------------------------------------------------------
     def _validate(self, msg) -> str:
-        error = check_names(msg.name, self.muscle_names)
-        if error is None:
-            error = check_arrays(len(self.muscle_names), current=msg.current)
-        if error is None:
-            error = check_range(self.muscle_names, msg.current, self._lower, self._upper, 'current')
-        return error
+        return check_muscle_command(msg, self.muscle_names, self.max_current) or check_stamp(msg.header.stamp)
 
     def _on_command(self, msg: MuscleCommand) -> None:
-        error = self._validate(msg)
-        if error is not None:
-            self.rejects.reject(COMMAND_TOPIC, error)
+        # Real time applies the newest command every tick, so an older one arriving late must not replace
+        # it: out-of-order stamps are refused. Lockstep applies only the stamp of the tick it waits on and
+        # ignores any other (below), a late re-send included.
+        order = self.command_order if self.mode == 'realtime' else None
+        if not self.rejects.admit(COMMAND_TOPIC, self._validate(msg), order, msg.header.stamp):
             return
         if self.mode == 'realtime':
             now = time.monotonic()
