@@ -1,10 +1,13 @@
 """antagonist_inhibition, geometric_model_server and joint_space_controller in one process with a fake
 estimator/sim: the stamp rule of targets, the deferral of ticks while the service answer is out, the ramp,
-re-sent ticks and rejected targets."""
+re-sent ticks and rejected targets. Then the AIC and JSC nodes alone, their callbacks driven directly:
+bad estimates, muscle states and targets are counted and never paired, scheduled or applied."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
+import pytest
 import rclpy
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
@@ -131,4 +134,84 @@ def test_aic_and_jsc_nodes():
     finally:
         for n in nodes:
             n.destroy_node()
+        rclpy.try_shutdown()
+
+
+@pytest.fixture
+def controllers():
+    """The AIC and JSC nodes alone (no service, no DDS peers), their callbacks driven directly."""
+    rclpy.init()
+    aic, jsc = AntagonistInhibitionNode(), JointSpaceControllerNode()
+    for node in (aic, jsc):
+        node.published = []
+        node.publisher.publish = node.published.append
+    yield aic, jsc
+    aic.destroy_node()
+    jsc.destroy_node()
+    rclpy.try_shutdown()
+
+
+def test_controllers_drop_bad_estimates_states_and_targets(controllers):
+    aic, jsc = controllers
+    t1, t2 = 1_000_000_000, 1_010_000_000
+    for node in (aic, jsc):
+        node.on_estimate(estimate(t1, -0.5))
+    aic.on_muscle_states(muscle_states(t1, -0.5))
+    assert len(aic.published) == 1 and len(jsc.published) == 1
+
+    # elbow_pitch range [-2.5307, 0.0873] rad, widened by 0.1 rad for estimates
+    bad_estimates = [(estimate(t2, -2.64), 'position of elbow_pitch = -2.64 rad outside [-2.6307, 0.1873] rad'),
+                     (estimate(t2, 0.19), 'position of elbow_pitch = 0.19 rad outside'),
+                     (estimate(t2, math.nan), 'position has non-finite values'),
+                     (estimate(t1 - 10_000_000, -0.5), 'out-of-order stamp 990000000 ns')]
+    wrong_joint = estimate(t2, -0.5)
+    wrong_joint.name = ['shoulder_pitch']
+    bad_estimates.append((wrong_joint, "unknown ['shoulder_pitch'], missing ['elbow_pitch']"))
+    for node in (aic, jsc):
+        for count, (msg, fragment) in enumerate(bad_estimates, start=1):
+            node.on_estimate(msg)
+            assert node.rejects.counts['/estimated_joint_states'] == count
+            assert fragment in node.rejects.last_reason['/estimated_joint_states']
+    fast = estimate(t2, -0.5)
+    fast.velocity = [math.inf]
+    jsc.on_estimate(fast)     # JSC uses the velocity, AIC does not
+    assert jsc.rejects.last_reason['/estimated_joint_states'] == 'velocity has non-finite values'
+
+    slack = muscle_states(t2, -0.5)
+    slack.tension = [BIAS, -2.0, BIAS]
+    aic.on_muscle_states(slack)
+    assert aic.rejects.last_reason['/muscle_states'].startswith('tension of brachialis = -2 N outside')
+    aic.on_estimate(estimate(t2, -2.6))      # inside the widened range: valid, waits for its muscle states
+    assert len(aic.published) == 1           # the refused states of t2 were not paired
+    aic.on_muscle_states(muscle_states(t2, -0.5))
+    assert len(aic.published) == 2 and stamp_to_ns(aic.published[1].header.stamp) == t2
+    assert len(jsc.published) == 1
+
+    for node in (aic, jsc):
+        node.on_target(target(5 * 10**9, -1.0))
+        node.on_target(target(3 * 10**9, -0.5))
+        late = node.rejects.last_reason['/target_posture']
+        assert late.startswith('target out-of-order stamp 3000000000 ns') and 'time order' in late
+        malformed = target(4 * 10**9, -0.5)
+        malformed.header.stamp.nanosec = 2_000_000_000
+        node.on_target(malformed)
+        assert node.rejects.last_reason['/target_posture'] == 'stamp nanosec 2000000000 outside [0, 1e9)'
+        assert node.rejects.counts['/target_posture'] == 2
+        assert [t.posture[0] for t in node.schedule.pending] == [-1.0]
+
+
+def test_model_server_counts_refused_requests():
+    rclpy.init()
+    try:
+        server = GeometricModelServer()
+        for names, positions in [(['wrist'], [0.0]), (['elbow_pitch'], [math.inf])]:
+            request = SimpleNamespace(joint_name=names, joint_position=positions)
+            response = server.on_request(request, SimpleNamespace())
+            assert response.success is False
+        assert server.requests == 2
+        assert server.rejects.counts == {'/geometric_model/get_muscle_targets': 2}
+        assert server.rejects.last_reason['/geometric_model/get_muscle_targets'] == \
+            'position of elbow_pitch is not finite (inf)'
+        server.destroy_node()
+    finally:
         rclpy.try_shutdown()

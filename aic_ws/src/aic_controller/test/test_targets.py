@@ -102,3 +102,23 @@ def test_future_target_survives_a_later_immediate_one(elbow):
     now, _ = schedule.receive(['elbow_pitch'], [-0.3], 0)
     assert schedule.activate(10**9) is now
     assert schedule.activate(5 * 10**9) is future
+
+
+def test_target_stamps_out_of_time_order_are_rejected(elbow):
+    """Targets merge in receipt order, so one stamped before an earlier-received one is refused; zero ("now")
+    and an equal stamp pass."""
+    schedule = TargetSchedule(elbow)
+    later, _ = schedule.receive(['elbow_pitch'], [-1.0], 5 * 10**9)
+    assert later is not None and schedule.newest_stamp_ns == 5 * 10**9
+    earlier, error = schedule.receive(['elbow_pitch'], [-0.3], 3 * 10**9)
+    assert earlier is None
+    assert error.startswith('target out-of-order stamp 3000000000 ns: 2 s older than the newest accepted')
+    np.testing.assert_array_equal(schedule.last_received, [-1.0])     # nothing merged
+    now, error = schedule.receive(['elbow_pitch'], [-0.3], 0)
+    assert error is None and now.apply_ns == APPLY_NOW
+    same, error = schedule.receive(['elbow_pitch'], [-0.4], 5 * 10**9)
+    assert error is None
+    _, error = schedule.receive(['elbow_pitch'], [-0.4], -1)
+    assert error == 'negative stamp -1 ns'
+    assert [t.posture[0] for t in schedule.pending] == [-1.0, -0.3, -0.4]
+    assert schedule.activate(5 * 10**9) is same

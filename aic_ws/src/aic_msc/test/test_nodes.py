@@ -1,10 +1,14 @@
 """Both nodes in one process with a fake sim and a fake AIC: /muscle_commands answers every /muscle_states
-stamp, a re-sent tick gets the cached command, and malformed input is dropped."""
+stamp, a re-sent tick gets the cached command, and malformed input is dropped. Then each node alone, its
+callbacks driven directly: bad input of every kind is counted and never paired or applied."""
 
+import math
+
+import pytest
 import rclpy
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
-from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness
+from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.executors import SingleThreadedExecutor
 
@@ -88,3 +92,109 @@ def test_nodes_answer_every_tick_with_its_stamp():
             n.destroy_node()
     finally:
         rclpy.try_shutdown()
+
+
+@pytest.fixture
+def current_node():
+    """The current controller alone (lockstep), its callbacks driven directly; commands go to ``published``."""
+    rclpy.init()
+    node = MotorCurrentController()
+    node.published = []
+    node.publisher.publish = node.published.append
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def tension_targets(ns, tension, names=None):
+    m = MuscleTension()
+    ns_to_stamp(ns, m.header.stamp)
+    m.name = list(names or NAMES)
+    m.tension = list(tension)
+    return m
+
+
+def test_current_controller_drops_bad_targets_and_states(current_node):
+    node = current_node
+    t1, t2, t0 = 1_000_000_000, 1_002_000_000, 998_000_000
+    held = [30.0, 20.0, 20.0]   # N, measured = target: the command is the feedforward current alone
+    node.on_states(states(t1, held))
+    node.on_targets(tension_targets(t1, held))
+    assert len(node.published) == 1
+    first = list(node.published[0].current)
+    assert first == pytest.approx([t / TPC for t in held])
+
+    bad_targets = [
+        (tension_targets(t2, [30.0, 600.0, 20.0]), 'tension of brachialis = 600 N outside [0, 539.3] N'),
+        (tension_targets(t2, [30.0, -1.0, 20.0]), 'tension of brachialis = -1 N outside [0, 539.3] N'),
+        (tension_targets(t2, [30.0, math.nan, 20.0]), 'tension has non-finite values'),
+        (tension_targets(t2, [30.0, 20.0]), 'tension has 2 entries for 3 names'),
+        (tension_targets(t2, [30.0, 20.0, 20.0], names=list(reversed(NAMES))), 'not in the description order'),
+        (tension_targets(t2, [30.0, 20.0, 20.0], names=[NAMES[0], NAMES[1], 'deltoid']), "unknown ['deltoid']"),
+        (tension_targets(t0, [30.0, 20.0, 20.0]), 'out-of-order stamp 998000000 ns'),
+    ]
+    for count, (msg, fragment) in enumerate(bad_targets, start=1):
+        node.on_targets(msg)
+        assert node.rejects.counts['/muscle_tension_targets'] == count
+        assert fragment in node.rejects.last_reason['/muscle_tension_targets']
+    # None of them was stored for pairing: the states of t2 find no targets, so nothing is commanded.
+    node.on_states(states(t2, held))
+    assert len(node.published) == 1
+
+    bad_states = [(states(t2, [20.0, 560.0, 20.0]), 'tension of brachialis = 560 N outside [0, 539.3] N'),
+                  (states(t2, [20.0, math.inf, 20.0]), 'tension has non-finite values'),
+                  (states(t0, [20.0] * 3), 'out-of-order stamp 998000000 ns')]
+    hot = states(t2, [20.0] * 3)
+    hot.temperature = [25.0, 25.0, 151.0]
+    bad_states.append((hot, 'temperature of biceps_brachii = 151 degC outside [-40, 150] degC'))
+    over_current = states(t2, [20.0] * 3)
+    over_current.current = [0.0, -10.5, 0.0]
+    bad_states.append((over_current, 'current of brachialis = -10.5 A outside [-10, 10] A'))
+    for count, (msg, fragment) in enumerate(bad_states, start=1):
+        node.on_states(msg)
+        assert node.rejects.counts['/muscle_states'] == count
+        assert fragment in node.rejects.last_reason['/muscle_states']
+    assert len(node.published) == 1
+
+    # Valid targets for t2 pair with the valid states of t2 (received before the bad ones): one command,
+    # computed from the valid numbers only. Nothing changed, so it is the first command again (a bad
+    # message reaching the integral or the target shaping would show here).
+    node.on_targets(tension_targets(t2, held))
+    assert len(node.published) == 2
+    assert stamp_to_ns(node.published[1].header.stamp) == t2
+    assert list(node.published[1].current) == pytest.approx(first, abs=1e-12)
+
+
+@pytest.fixture
+def stiffness_node():
+    rclpy.init()
+    node = MuscleStiffnessController()
+    node.published = []
+    node.publisher.publish = node.published.append
+    yield node
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+def test_stiffness_controller_drops_bad_stiffness(stiffness_node):
+    node = stiffness_node
+    t1, t2 = 1_000_000_000, 1_002_000_000
+    node.on_states(states(t1, [20.0] * 3))
+    node.on_stiffness(stiffness(t1, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
+    assert len(node.published) == 1
+    bad = [(stiffness(t2, [1000.0, -1.0, 0.0], [0.19, 0.21, 0.20]), 'stiffness of brachialis = -1 N/m outside'),
+           (stiffness(t2, [1000.0, math.inf, 0.0], [0.19, 0.21, 0.20]), 'stiffness has non-finite values'),
+           (stiffness(t2, [1000.0, 1000.0, 0.0], [0.19, 0.0, 0.20]),
+            'target_length of brachialis = 0 m outside (0, 2] m'),
+           (stiffness(t2, [1000.0, 1000.0, 0.0], [0.19, 0.21, 2.5]), 'target_length of biceps_brachii = 2.5 m'),
+           (stiffness(t1 - 2_000_000, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]), 'out-of-order stamp')]
+    for count, (msg, fragment) in enumerate(bad, start=1):
+        node.on_stiffness(msg)
+        assert node.rejects.counts['/muscle_stiffness'] == count
+        assert fragment in node.rejects.last_reason['/muscle_stiffness']
+    node.on_states(states(t2, [20.0] * 3))     # lockstep: no valid stiffness of t2 stored, so no answer
+    assert len(node.published) == 1
+    node.on_stiffness(stiffness(t2, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
+    assert len(node.published) == 2
+    # triceps 0.01 m longer than its 0.19 m target at K = 1000 N/m: T_bias + 10 N
+    assert list(node.published[1].tension) == pytest.approx([19.6133 + 10.0, 19.6133, 19.6133])

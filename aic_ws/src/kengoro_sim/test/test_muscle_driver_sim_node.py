@@ -119,3 +119,28 @@ def test_protection_flags_reach_muscle_states(realtime_node):
     assert status.tolist() == [MuscleState.STATUS_TENSION_LIMITED, 0, 0]
     assert tension[0] == pytest.approx(node.description.module.tension_limit, abs=25.0)
     assert node.safety_events['tension_limited'] == 1
+
+
+def test_realtime_refuses_a_command_older_than_the_newest_applied(realtime_node):
+    """Real time applies the newest command every tick: a late, older one must not replace it. The same
+    stamp again is accepted (a re-send), a malformed stamp is not."""
+    node = realtime_node
+    node._on_command(command(node, 40_000_000, [3.0, 3.0, 3.0]))
+    node._on_command(command(node, 38_000_000, [1.0, 1.0, 1.0]))     # answers an older tick: out of order
+    assert node.rejects.counts['/muscle_commands'] == 1
+    assert node.rejects.last_reason['/muscle_commands'].startswith('out-of-order stamp 38000000 ns')
+    malformed = command(node, 42_000_000, [1.0, 1.0, 1.0])
+    malformed.header.stamp.sec = -1
+    node._on_command(malformed)
+    assert node.rejects.counts['/muscle_commands'] == 2
+    assert node.rejects.last_reason['/muscle_commands'] == 'negative stamp (-1 s)'
+    np.testing.assert_array_equal(node._newest_currents, [3.0, 3.0, 3.0])
+    run_ticks(node, 0.15)
+    tension, status = node.published[-1]
+    assert status.tolist() == [0, 0, 0]
+    # The 3 A command (296 N static) is what pulls, not the refused 1 A (99 N).
+    assert tension.min() > 200.0
+    node._on_command(command(node, 40_000_000, [2.0, 2.0, 2.0]))     # the same stamp: accepted
+    node._on_command(command(node, 44_000_000, [2.0, 2.0, 2.0]))
+    assert node.rejects.counts['/muscle_commands'] == 2
+    np.testing.assert_array_equal(node._newest_currents, [2.0, 2.0, 2.0])
