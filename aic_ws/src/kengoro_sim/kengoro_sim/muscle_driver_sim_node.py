@@ -121,6 +121,8 @@ class MuscleDriverSimNode(Node):
         self.safety_events = {'tension_limited': 0, 'derated': 0}
         """Per protection, the times a module entered it."""
         self._previous_status = np.zeros(n, dtype=np.uint8)
+        # A child logger per protection, made once: rclpy throttles per logger (and call site).
+        self._protection_loggers = {key: self.get_logger().get_child(key) for key in self.safety_events}
         self.diagnostics = NodeDiagnostics(
             self, self.rejects, hardware_id=robot_model,
             events=lambda: {'watchdog_trips': self.watchdog_trips, **self.safety_events},
@@ -220,9 +222,8 @@ class MuscleDriverSimNode(Node):
             muscles = [name for name, bits in zip(self.muscle_names, entered) if bits & flag]
             if muscles:
                 self.safety_events[key] += len(muscles)
-                # A child logger per protection: rclpy throttles per logger and call site.
-                self.get_logger().get_child(key).warning(f'{key.replace("_", " ")}: {", ".join(muscles)}',
-                                                         throttle_duration_sec=1.0)
+                self._protection_loggers[key].warning(f'{key.replace("_", " ")}: {", ".join(muscles)}',
+                                                      throttle_duration_sec=1.0)
 
     def _publish_tick(self) -> None:
         sim = self.sim
