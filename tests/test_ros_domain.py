@@ -5,7 +5,7 @@ import os
 import subprocess
 import sys
 
-from ros_domain import DOMAIN_IDS, isolated_ros_environment, reserved_domain
+from aic_tools.ros_domain import DOMAIN_IDS, graph_domain, isolated_ros_environment, reserved_domain
 
 
 def test_each_test_runs_on_its_reserved_domain(ros_domain):
@@ -18,10 +18,9 @@ def test_reservations_exclude_each_other_across_processes(ros_domain):
     """Another process (another test run) cannot take the id this test holds, nor one held here."""
     with reserved_domain() as second:
         assert second != ros_domain
-        code = ('import sys; sys.path.insert(0, sys.argv[1]); from ros_domain import reserved_domain\n'
-                'with reserved_domain() as d: print(d)')
+        code = 'from aic_tools.ros_domain import reserved_domain\nwith reserved_domain() as d: print(d)'
         taken = {ros_domain, second}
-        other = int(subprocess.run([sys.executable, '-c', code, os.path.dirname(__file__)], check=True,
+        other = int(subprocess.run([sys.executable, '-c', code], check=True,
                                    capture_output=True, text=True).stdout)
         assert other not in taken
 
@@ -36,3 +35,16 @@ def test_a_released_id_is_free_again_and_the_environment_restored():
         with reserved_domain() as domain_id:
             ids.append(domain_id)
     assert len(set(ids)) == 1      # each reservation released the id for the next
+
+
+def test_a_tool_keeps_the_users_domain_and_reserves_one_otherwise(ros_domain):
+    """run_experiment and run_faults: a user's ROS_DOMAIN_ID is kept (to watch the graph from another
+    shell); without one the run gets a reserved id of its own, not everyone's default 0."""
+    environ = {'ROS_DOMAIN_ID': '42'}
+    with graph_domain(environ) as domain_id:
+        assert domain_id == 42 and environ == {'ROS_DOMAIN_ID': '42'}
+    environ = {}
+    with graph_domain(environ) as domain_id:
+        assert domain_id in DOMAIN_IDS and domain_id != ros_domain
+        assert environ == {'ROS_DOMAIN_ID': str(domain_id), 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST'}
+    assert environ == {}

@@ -33,7 +33,8 @@ limit, the integral does not grow upwards: a saturated reading says only "at lea
 positive error may be false.
 
 Time: dt is the difference of the stamps (sim time, s) of consecutive ticks. The first tick (and any tick
-with dt <= 0) has no integration; the reference filter starts at the first target (no transient).
+with dt <= 0) has no integration; the reference filter starts at the measured tension (bumpless: a
+controller started, or restarted, while the wires carry load ramps to its first target like to any other).
 """
 
 from dataclasses import dataclass
@@ -86,7 +87,7 @@ class CurrentController:
         self.integral = np.zeros(n)
         """Integral term (A) per muscle."""
         self.reference = None
-        """Shaped target tension (N) per muscle; None before the first tick."""
+        """Shaped target tension (N) per muscle; None before the first tick, which sets it to the measured one."""
         self.last_time = None
         """Time (s) of the last tick."""
 
@@ -104,8 +105,12 @@ class CurrentController:
         dt = None if self.last_time is None else time - self.last_time
         if dt is not None and dt <= 0.0:
             dt = None
-        if self.reference is None or g.target_time_constant <= 0.0:
+        if g.target_time_constant <= 0.0:
             self.reference = target.copy()
+        elif self.reference is None:
+            # Bumpless start: shape the first target from the tension the wires hold now. A controller
+            # restarted under load that stepped straight to its target snapped the biceps to the limiter.
+            self.reference = np.clip(measured, 0.0, g.load_cell_limit)
         elif dt is not None:
             # Exact discretisation of the first-order low-pass for this dt.
             alpha = 1.0 - np.exp(-dt / g.target_time_constant)

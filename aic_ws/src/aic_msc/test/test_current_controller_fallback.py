@@ -65,7 +65,9 @@ def test_stale_targets_fall_back_to_t_bias_and_fresh_ones_resume(controller):
     node.on_targets(targets(0, 200.0))
     run(1, 51)                                     # up to 0.1 s after the (only) target: still fresh
     assert node.stale_ticks == 0
-    np.testing.assert_allclose(node.commands[-1], 200.0 / TPC, rtol=0.01)
+    # 200 N's feed-forward, 2.03 A, give or take the integral the one-tick-late ramp up from the 19.6 N
+    # the wires held at the first tick left (0.035 A).
+    np.testing.assert_allclose(node.commands[-1], 200.0 / TPC, atol=0.05)
     run(51, 200)                                   # 0.3 s more without a new target
     assert node.stale_ticks == 149
     np.testing.assert_allclose(node.controller.reference, fallback, rtol=1e-6)
@@ -74,5 +76,5 @@ def test_stale_targets_fall_back_to_t_bias_and_fresh_ones_resume(controller):
     np.testing.assert_allclose(node.commands[-1], fallback / TPC, atol=0.05)
     node.on_targets(targets(200 * TICK_NS, 150.0))
     run(200, 240)                                  # within 0.1 s of the new target
-    np.testing.assert_allclose(node.commands[-1], 150.0 / TPC, rtol=0.01)
+    np.testing.assert_allclose(node.commands[-1], 150.0 / TPC, atol=0.05)   # as above, the integral
     assert node.stale_ticks == 149

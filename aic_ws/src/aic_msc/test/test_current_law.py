@@ -23,7 +23,7 @@ def test_tension_per_current_of_the_elbow_module():
 
 def test_feedforward_alone_gives_the_static_current():
     np.testing.assert_allclose(feedforward_current([98.6, 197.2, 0.0], TPC), [1.0, 2.0, 0.0])
-    c = CurrentController(2, gains(kp=0.0, ki=0.0, kv=0.0))
+    c = CurrentController(2, gains(kp=0.0, ki=0.0, kv=0.0, target_time_constant=0.0))
     np.testing.assert_allclose(c.update(0.0, [98.6, 49.3], [0.0, 0.0]), [1.0, 0.5])
 
 
@@ -144,6 +144,17 @@ def test_with_load_cell_noise_the_tension_stays_within_2_percent():
     times, tensions = simulate_step(seed=3, duration=0.4)
     late = times > 0.1
     assert np.max(np.abs(tensions[late] - 200.0)) < 0.02 * 180.0
+
+
+def test_a_controller_started_under_load_ramps_to_its_first_target():
+    """A current controller (re)started while the wire holds 20 N, with a 200 N target from its first
+    tick (the stiffness controller kept running while it was down): the shaped reference starts at the
+    measured tension, so the first target is a step like any other. Stepping the reference straight to
+    it overshoots like the bare loop (measured 38 %)."""
+    overshoot, settling = step_metrics(*simulate_step(step_time=0.0), step_time=0.0)
+    assert overshoot < 0.03 and settling < 0.06
+    unshaped = CurrentController(1, gains())
+    assert unshaped.update(0.0, [200.0], [20.0])[0] == pytest.approx(20.0 / TPC)   # holds what it reads
 
 
 def test_without_shaping_or_damping_a_feedforward_step_overshoots():

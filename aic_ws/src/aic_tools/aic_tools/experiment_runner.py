@@ -30,6 +30,7 @@ from aic_common.sync import ns_to_stamp
 
 from .analysis import run_analysis, summary_table
 from .experiment import CONTROLLERS, load_experiment
+from .ros_domain import graph_domain
 from .topics import DEFAULT_RECORDED_TOPICS
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
@@ -248,6 +249,26 @@ def build_parser():
     return parser
 
 
+def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
+    """Run ``work(node)`` with an rclpy node of its own; the exit status: 0, 1 when it raised one of
+    ``errors`` (printed), 130 when interrupted."""
+    rclpy.init(args=args)
+    node = rclpy.create_node(node_name)
+    try:
+        work(node)
+    except errors as error:
+        print(f'{node_name}: {error}', file=sys.stderr)
+        return 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        print(f'{node_name}: interrupted', file=sys.stderr)
+        return 130
+    finally:
+        if rclpy.ok():
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
 def main(args=None):
     options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
     root = Path(os.environ.get('AIC_ROOT', '.'))
@@ -256,24 +277,13 @@ def main(args=None):
     controllers = options.controllers or list(experiment.controllers)
     output_dir = Path(options.output or root / 'results' / experiment.name).resolve()
     output_dir.mkdir(parents=True, exist_ok=True)
-    print(f'{experiment.name}: {len(experiment.targets())} targets, {experiment.duration:.2f} s sim time, '
-          f'controllers {", ".join(controllers)}, results in {output_dir}', flush=True)
-    rclpy.init(args=args)
-    node = rclpy.create_node('experiment_runner')
-    status = 0
-    try:
-        for controller in controllers:
-            ControllerRun(experiment, controller, output_dir, options).run(node)
-    except GraphError as error:
-        print(f'run_experiment: {error}', file=sys.stderr)
-        status = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        print('run_experiment: interrupted', file=sys.stderr)
-        status = 130
-    finally:
-        if rclpy.ok():
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with graph_domain() as domain_id:
+        print(f'{experiment.name}: {len(experiment.targets())} targets, {experiment.duration:.2f} s sim time, '
+              f'controllers {", ".join(controllers)}, ROS_DOMAIN_ID={domain_id}, results in {output_dir}',
+              flush=True)
+        status = run_with_node('run_experiment', lambda node: [
+            ControllerRun(experiment, controller, output_dir, options).run(node) for controller in controllers],
+            (GraphError,), args)
     if status:
         sys.exit(status)
     summary = run_analysis(experiment, output_dir, controllers)

@@ -41,13 +41,13 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from aic_interfaces.msg import MuscleState
-from rclpy.executors import ExternalShutdownException
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
 
-from .experiment_runner import kill_session
+from .experiment_runner import kill_session, run_with_node
 from .fault_metrics import KGF, Series, outage_metrics, recovery_metrics
+from .ros_domain import graph_domain
 from .topics import TOPIC_TYPES, import_message_type
 
 SCENARIOS = {
@@ -74,17 +74,22 @@ class ScenarioError(RuntimeError):
 
 
 class Observer:
-    """What the runner receives during one scenario, stamped with its own wall clock."""
+    """What the runner receives during one scenario, stamped with its own wall clock on arrival.
+
+    Newest-only subscriptions (as a real-time controller's): the receive time is then the time the message
+    was sent, give or take the delivery. With the graph's deep reliable queues the runner, sharing two cores
+    with six nodes at 500 Hz, fell behind by up to 2.4 s and timed the outage by when it read the backlog."""
 
     def __init__(self, node, output_topic):
         self.tension, self.status, self.angle, self.output_times = [], [], [], []
         self.muscle_names = None
         self._node = node
         self._subscriptions = [
-            node.create_subscription(MuscleState, '/muscle_states', self._on_states, CONTROL_QOS),
-            node.create_subscription(JointState, '/ground_truth/joint_states', self._on_joints, CONTROL_QOS),
+            node.create_subscription(MuscleState, '/muscle_states', self._on_states, REALTIME_CONTROL_QOS),
+            node.create_subscription(JointState, '/ground_truth/joint_states', self._on_joints,
+                                     REALTIME_CONTROL_QOS),
             node.create_subscription(import_message_type(TOPIC_TYPES[output_topic]), output_topic,
-                                     lambda _: self.output_times.append(time.monotonic()), CONTROL_QOS),
+                                     lambda _: self.output_times.append(time.monotonic()), REALTIME_CONTROL_QOS),
         ]
 
     def _on_states(self, msg):
@@ -281,30 +286,25 @@ def build_parser():
     return parser
 
 
+def _run_scenarios(node, options, output_dir, results: list) -> None:
+    """Run the scenarios in turn, appending each result to ``results``."""
+    for killed in options.scenarios:
+        print(f'[faults] {killed}: settle {options.settle:g} s, kill, {options.outage:g} s outage, restart, '
+              f'{options.recover:g} s', flush=True)
+        results.append(run_scenario(node, killed, options, output_dir))
+
+
 def main(args=None):
     options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
     root = Path(os.environ.get('AIC_ROOT', '.'))
     options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
     output_dir = Path(options.output or root / 'results' / 'faults').resolve()
     output_dir.mkdir(parents=True, exist_ok=True)
-    rclpy.init(args=args)
-    node = rclpy.create_node('fault_runner')
-    results, status = [], 0
-    try:
-        for killed in options.scenarios:
-            print(f'[faults] {killed}: settle {options.settle:g} s, kill, {options.outage:g} s outage, restart, '
-                  f'{options.recover:g} s', flush=True)
-            results.append(run_scenario(node, killed, options, output_dir))
-    except ScenarioError as error:
-        print(f'run_faults: {error}', file=sys.stderr)
-        status = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        print('run_faults: interrupted', file=sys.stderr)
-        status = 130
-    finally:
-        if rclpy.ok():
-            node.destroy_node()
-        rclpy.try_shutdown()
+    results = []
+    with graph_domain() as domain_id:
+        print(f'[faults] ROS_DOMAIN_ID={domain_id}', flush=True)
+        status = run_with_node('run_faults', lambda node: _run_scenarios(node, options, output_dir, results),
+                               (ScenarioError,), args)
     (output_dir / 'faults.json').write_text(json.dumps({'model': MODEL, 'target_deg': options.target,
                                                         'control_rate_hz': options.control_rate,
                                                         'scenarios': results}, indent=2))

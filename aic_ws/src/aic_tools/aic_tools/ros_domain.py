@@ -1,5 +1,5 @@
-"""ROS domain ids reserved for one test at a time, so that tests, and two test runs on one machine, never
-cross-talk over DDS. A reservation is an exclusive lock (flock) on ``<tmp>/aic_ros_domains/<id>.lock``,
+"""ROS domain ids reserved for one graph at a time, so that tests, experiments and fault runs on one machine
+never cross-talk over DDS. A reservation is an exclusive lock (flock) on ``<tmp>/aic_ros_domains/<id>.lock``,
 held while the test runs and released by the kernel even if the process dies. Ids 1-101: the range whose
 DDS ports stay clear of Linux's ephemeral ports (0 is everyone's default, so never taken)."""
 
@@ -50,3 +50,15 @@ def isolated_ros_environment(environ=os.environ):
                     environ.pop(key, None)
                 else:
                     environ[key] = value
+
+
+@contextlib.contextmanager
+def graph_domain(environ=os.environ):
+    """The domain a tool that starts its own graph (run_experiment, run_faults) runs it on: the user's
+    ROS_DOMAIN_ID when set (to watch the graph from another shell), otherwise a reserved one with
+    discovery limited to this host, so that two runs on one machine never drive each other's nodes."""
+    if environ.get('ROS_DOMAIN_ID', '').strip():
+        yield int(environ['ROS_DOMAIN_ID'])
+        return
+    with isolated_ros_environment(environ) as domain_id:
+        yield domain_id
