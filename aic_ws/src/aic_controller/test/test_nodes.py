@@ -11,6 +11,7 @@ import pytest
 import rclpy
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
@@ -140,15 +141,8 @@ def test_aic_and_jsc_nodes():
 @pytest.fixture
 def controllers():
     """The AIC and JSC nodes alone (no service, no DDS peers), their callbacks driven directly."""
-    rclpy.init()
-    aic, jsc = AntagonistInhibitionNode(), JointSpaceControllerNode()
-    for node in (aic, jsc):
-        node.published = []
-        node.publisher.publish = node.published.append
-    yield aic, jsc
-    aic.destroy_node()
-    jsc.destroy_node()
-    rclpy.try_shutdown()
+    with nodes_alone(AntagonistInhibitionNode, JointSpaceControllerNode) as nodes:
+        yield nodes
 
 
 def test_controllers_drop_bad_estimates_states_and_targets(controllers):

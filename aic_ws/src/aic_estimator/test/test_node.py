@@ -7,6 +7,7 @@ import pytest
 import rclpy
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.testing import nodes_alone
 from aic_common.validation import KNOWN_STATUS_FLAGS
 from aic_interfaces.msg import MuscleState
 from rclpy.executors import SingleThreadedExecutor
@@ -74,13 +75,8 @@ def test_ekf_node():
 @pytest.fixture
 def ekf_node():
     """The node alone, its callback driven directly; what it publishes is collected in ``published``."""
-    rclpy.init()
-    node = JointAngleEkfNode()
-    node.published = []
-    node.publisher.publish = node.published.append
-    yield node
-    node.destroy_node()
-    rclpy.try_shutdown()
+    with nodes_alone(JointAngleEkfNode) as (node,):
+        yield node
 
 
 def corrupt(msg, field, index, value):

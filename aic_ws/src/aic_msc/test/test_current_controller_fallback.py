@@ -4,9 +4,9 @@ driven directly (no DDS delivery involved)."""
 
 import numpy as np
 import pytest
-import rclpy
 
 from aic_common.sync import ns_to_stamp
+from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleState, MuscleTension
 from aic_msc.motor_current_controller import MotorCurrentController
 from kengoro_description import load_description
@@ -37,15 +37,16 @@ def targets(ns, tension):
     return m
 
 
+def commands(node) -> list:
+    """The currents (A) of every command the node published, in order."""
+    return [np.array(msg.current) for msg in node.published]
+
+
 @pytest.fixture
 def controller():
-    rclpy.init(args=['--ros-args', '-p', 'lockstep:=false', '-p', 'target_timeout:=0.1'])
-    node = MotorCurrentController()
-    node.commands = []
-    node.publisher.publish = lambda msg: node.commands.append(np.array(msg.current))
-    yield node
-    node.destroy_node()
-    rclpy.try_shutdown()
+    with nodes_alone(MotorCurrentController,
+                     args=['--ros-args', '-p', 'lockstep:=false', '-p', 'target_timeout:=0.1']) as (node,):
+        yield node
 
 
 def test_stale_targets_fall_back_to_t_bias_and_fresh_ones_resume(controller):
@@ -61,20 +62,20 @@ def test_stale_targets_fall_back_to_t_bias_and_fresh_ones_resume(controller):
             node.on_states(states(k * TICK_NS, measured))
 
     run(0, 1)
-    assert node.commands == []                     # no target yet: nothing commanded, the driver holds
+    assert commands(node) == []                     # no target yet: nothing commanded, the driver holds
     node.on_targets(targets(0, 200.0))
     run(1, 51)                                     # up to 0.1 s after the (only) target: still fresh
     assert node.stale_ticks == 0
     # 200 N's feed-forward, 2.03 A, give or take the integral the one-tick-late ramp up from the 19.6 N
     # the wires held at the first tick left (0.035 A).
-    np.testing.assert_allclose(node.commands[-1], 200.0 / TPC, atol=0.05)
+    np.testing.assert_allclose(commands(node)[-1], 200.0 / TPC, atol=0.05)
     run(51, 200)                                   # 0.3 s more without a new target
     assert node.stale_ticks == 149
     np.testing.assert_allclose(node.controller.reference, fallback, rtol=1e-6)
     # 2.03 A before; now the fallback's feed-forward, 0.20 A, give or take the integral the one-tick-late
     # ramp down left (0.04 A).
-    np.testing.assert_allclose(node.commands[-1], fallback / TPC, atol=0.05)
+    np.testing.assert_allclose(commands(node)[-1], fallback / TPC, atol=0.05)
     node.on_targets(targets(200 * TICK_NS, 150.0))
     run(200, 240)                                  # within 0.1 s of the new target
-    np.testing.assert_allclose(node.commands[-1], 150.0 / TPC, atol=0.05)   # as above, the integral
+    np.testing.assert_allclose(commands(node)[-1], 150.0 / TPC, atol=0.05)   # as above, the integral
     assert node.stale_ticks == 149

@@ -8,6 +8,7 @@ import pytest
 import rclpy
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.executors import SingleThreadedExecutor
@@ -97,13 +98,8 @@ def test_nodes_answer_every_tick_with_its_stamp():
 @pytest.fixture
 def current_node():
     """The current controller alone (lockstep), its callbacks driven directly; commands go to ``published``."""
-    rclpy.init()
-    node = MotorCurrentController()
-    node.published = []
-    node.publisher.publish = node.published.append
-    yield node
-    node.destroy_node()
-    rclpy.try_shutdown()
+    with nodes_alone(MotorCurrentController) as (node,):
+        yield node
 
 
 def tension_targets(ns, tension, names=None):
@@ -167,13 +163,8 @@ def test_current_controller_drops_bad_targets_and_states(current_node):
 
 @pytest.fixture
 def stiffness_node():
-    rclpy.init()
-    node = MuscleStiffnessController()
-    node.published = []
-    node.publisher.publish = node.published.append
-    yield node
-    node.destroy_node()
-    rclpy.try_shutdown()
+    with nodes_alone(MuscleStiffnessController) as (node,):
+        yield node
 
 
 def test_stiffness_controller_drops_bad_stiffness(stiffness_node):

@@ -110,12 +110,25 @@ class Guide:
 
 
 @dataclass(frozen=True)
+class JointCentre:
+    """The actual robot turns ``joint`` about ``pos`` (m, in the frame of the joint's body) where the
+    geometric model turns it about the body's origin: a hinge that is not where the design put it (a
+    joint that slides as it turns, such as the scapula on the ribcage). At model_error_scale s the
+    centre is at ``s * pos``."""
+
+    joint: str
+    pos: np.ndarray
+
+
+@dataclass(frozen=True)
 class ActualRobot:
     """How the actual robot differs from the geometric model, at model_error_scale 1."""
 
     obstacles: tuple
     wraps: tuple
     guides: tuple
+    joint_centres: tuple
+    """JointCentre per joint whose actual hinge is off the model's."""
     attachment_offset_std: float
     """Standard deviation (m) of the per-axis offset of every route point."""
     attachment_seed: int
@@ -233,8 +246,9 @@ def _obstacle(o: dict) -> Obstacle:
                     radius=float(o['radius']), type=kind)
 
 
-def _check_actual_robot(actual: ActualRobot, muscles: dict, body_names: set) -> None:
-    """Wraps and guides name a known muscle, a segment of its route and known obstacles and bodies."""
+def _check_actual_robot(actual: ActualRobot, muscles: dict, body_names: set, joint_names: set) -> None:
+    """Wraps and guides name a known muscle, a segment of its route and known obstacles and bodies;
+    joint centres name a known joint, once."""
     obstacles = {o.name for o in actual.obstacles}
     for kind, items in (('wrap', actual.wraps), ('guide', actual.guides)):
         for item in items:
@@ -249,6 +263,12 @@ def _check_actual_robot(actual: ActualRobot, muscles: dict, body_names: set) -> 
             [w.side_body for w in actual.wraps if w.side_body]:
         if body not in body_names:
             raise ValueError(f'actual robot: unknown body {body!r}')
+    centred = [c.joint for c in actual.joint_centres]
+    for joint in centred:
+        if joint not in joint_names:
+            raise ValueError(f'joint centre of unknown joint {joint!r}')
+        if centred.count(joint) > 1:
+            raise ValueError(f'joint centre of {joint} given twice')
 
 
 def parse_description(data: dict) -> RobotDescription:
@@ -289,9 +309,10 @@ def parse_description(data: dict) -> RobotDescription:
                          side=_vec(w['side']), side_body=w.get('side_body')) for w in a.get('wraps', [])),
         guides=tuple(Guide(muscle=g['muscle'], segment=int(g['segment']), body=g['body'], pos=_vec(g['pos']))
                      for g in a.get('guides', [])),
+        joint_centres=tuple(JointCentre(joint=c['joint'], pos=_vec(c['pos'])) for c in a.get('joint_centres', [])),
         attachment_offset_std=float(a.get('attachment_offset_std', 0.0)),
         attachment_seed=int(a.get('attachment_seed', 0)))
-    _check_actual_robot(actual, {m.name: m for m in muscles}, body_names)
+    _check_actual_robot(actual, {m.name: m for m in muscles}, body_names, joint_names)
     module = ModuleSpec(**{k: float(v) for k, v in data['module'].items()})
     if not 0.0 < module.tension_limit <= module.load_cell_limit:
         raise ValueError(f'module tension_limit {module.tension_limit} N must be in (0, load_cell_limit '

@@ -4,9 +4,10 @@
   segments only. MuJoCo's tendon length of this model equals GeometricModel.muscle_lengths (a test).
 - ``actual``: the simulated actual robot. Wires wrap around the structure (cylinder or sphere wrapping
   geoms with a side site) where the model's straight line sinks into it, runs through guides the model
-  leaves out, and every attachment point is moved by a seeded offset of a few millimetres.
+  leaves out, turns some joints about a centre off the model's (``joint_centres``), and every attachment
+  point is moved by a seeded offset of a few millimetres.
   The wire slides over its route with ``module.route_friction`` (tendon frictionloss).
-  ``model_error_scale`` scales the wrap radii, the offsets and the friction; guides are there for any scale
+  ``model_error_scale`` scales the wrap radii, the joint-centre shifts, the offsets and the friction; guides are there for any scale
   above 0 (0 gives the geometric routes).
   The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
 
@@ -58,6 +59,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
     obstacles = {o.name: o for o in description.actual_robot.obstacles} if actual else {}
     wraps = _by_segment(description.actual_robot.wraps) if actual else {}
     guides = _by_segment(description.actual_robot.guides) if actual else {}
+    joint_centres = ({c.joint: c.pos * model_error_scale for c in description.actual_robot.joint_centres}
+                     if actual else {})
 
     sites_by_body, geoms_by_body = {}, {}
     for muscle in description.muscles:
@@ -93,7 +96,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
         lines.append(f'{pad}  <inertial pos="{_fmt(body.com)}" mass="{body.mass:.9g}" '
                      f'diaginertia="{_fmt(body.inertia)}"/>')
         for joint in body.joints:
-            lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge" axis="{_fmt(joint.axis)}" '
+            centre = f' pos="{_fmt(joint_centres[joint.name])}"' if joint.name in joint_centres else ''
+            lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge"{centre} axis="{_fmt(joint.axis)}" '
                          f'limited="true" range="{_fmt(joint.range)}" damping="{joint.damping:.9g}" '
                          f'armature="{joint.armature:.9g}"/>')
         for shape in body.shapes:

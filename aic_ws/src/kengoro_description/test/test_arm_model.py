@@ -214,7 +214,7 @@ def test_actual_robot_differs_from_the_model_over_the_humeral_head(arm):
 def test_model_error_grows_with_the_range_of_motion(arm):
     """The same seeded postures at 30 % of the way from the calibration posture (zero) towards them,
     i.e. sampled from the inner 30 % of each range about the calibration posture, against the full
-    ranges. Measured max over all muscles: 28.8 mm inner (infraspinatus), 51.3 mm full (triceps)."""
+    ranges. Measured max over all muscles: 27.9 mm inner (infraspinatus), 51.3 mm full (triceps)."""
     full = workspace_samples(arm, 2000)
     calibration = arm.calibration_vector()
     inner = calibration + 0.3 * (full - calibration)
@@ -227,11 +227,11 @@ def test_model_error_grows_with_the_range_of_motion(arm):
         assert error_full[i] > error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
                                                 f'{error_full[i] * 1e3:.2f} mm full')
     muscles = arm.muscle_index()
-    for name in HUMERAL_HEAD_MUSCLES:      # measured ratios 2.4 (deltoid_back) .. 36 (deltoid_middle)
+    for name in HUMERAL_HEAD_MUSCLES:      # measured ratios 2.5 (deltoid_back) .. 38 (deltoid_middle)
         i = muscles[name]
         assert error_full[i] > 2.0 * error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
                                                       f'{error_full[i] * 1e3:.2f} mm full')
-    for name in ('subscapularis', 'infraspinatus'):   # measured ratios 2.5 and 1.65 (guides under the head)
+    for name in ('subscapularis', 'infraspinatus'):   # measured ratios 2.6 and 1.7 (guides under the head)
         i = muscles[name]
         assert error_full[i] > 1.4 * error_inner[i], (f'{name}: {error_inner[i] * 1e3:.2f} mm inner, '
                                                       f'{error_full[i] * 1e3:.2f} mm full')
@@ -296,5 +296,40 @@ def test_route_friction_is_on_the_actual_wires_only(arm):
 def test_description_rejects_driver_protection_it_cannot_apply(change, message):
     data = arm_data()
     data['module'].update(change)
+    with pytest.raises(ValueError, match=message):
+        parse_description(data)
+
+
+def test_actual_scapula_turns_about_the_midpoint_of_its_centre_path(arm):
+    """The actual robot's upward-rotation hinge is halfway from the root of the scapular spine to the AC
+    joint (the path of the scapula's instantaneous centre), the model's at the scapula's centre. The shift
+    is what makes the girdle wires err: at 30 deg of upward rotation rhomboid, pectoralis_major and
+    trapezius_upper are longer than the model says (measured 19.5, 22.1 and 18.5 mm); without it the
+    attachment offsets alone leave them within 1 mm."""
+    centre = (np.array([-0.02, 0.04, 0.03]) + np.array([0.09, -0.06, 0.06])) / 2
+    for scale, expected in ((1.0, centre), (0.5, 0.5 * centre)):
+        model = mujoco.MjModel.from_xml_string(build_mjcf(arm, 'actual', model_error_scale=scale))
+        np.testing.assert_allclose(model.jnt_pos[model.joint('scapula_upward_rotation').id], expected)
+    geometric = mujoco.MjModel.from_xml_string(build_mjcf(arm, 'geometric'))
+    np.testing.assert_allclose(geometric.jnt_pos, 0.0)
+
+    rotated = np.array([posture(arm, scapula_upward_rotation=30.0)])
+    muscles = arm.muscle_index()
+    names = ('rhomboid', 'pectoralis_major', 'trapezius_upper')
+    error = calibrated_error(arm, rotated)[0, [muscles[n] for n in names]] * 1e3
+    assert np.all(error > 15.0), f'{names}: {np.round(error, 1)} mm'
+    fixed_centre = arm_data()
+    fixed_centre['actual_robot']['joint_centres'] = []
+    error = calibrated_error(parse_description(fixed_centre), rotated)[0, [muscles[n] for n in names]] * 1e3
+    assert np.all(np.abs(error) < 1.0), f'{names}: {np.round(error, 1)} mm'
+
+
+@pytest.mark.parametrize('centres, message', [
+    ([{'joint': 'scapula_tilt', 'pos': [0, 0, 0]}], 'unknown joint'),
+    ([{'joint': 'elbow_pitch', 'pos': [0, 0, 0]}] * 2, 'given twice'),
+])
+def test_description_rejects_a_joint_centre_it_cannot_place(centres, message):
+    data = arm_data()
+    data['actual_robot']['joint_centres'] = centres
     with pytest.raises(ValueError, match=message):
         parse_description(data)

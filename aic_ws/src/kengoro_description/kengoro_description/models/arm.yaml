@@ -230,6 +230,13 @@ actual_robot:
   guides:
     - {muscle: subscapularis, segment: 0, body: humerus, pos: [0.02, 0.03, -0.03]}     # front, below the head
     - {muscle: infraspinatus, segment: 0, body: humerus, pos: [-0.02, -0.01, -0.035]}  # back, below the head
+  # The scapula does not turn about a fixed point: it slides on the ribcage, and as it rotates upward its
+  # instantaneous centre moves from the root of the scapular spine (early) to the AC joint (late; human:
+  # Inman 1944, Bagg and Forrest 1988). The model turns it about the scapula's centre; the actual robot
+  # about one fixed point standing for that path, its midpoint: halfway from the root of the spine
+  # (-0.02, 0.04, 0.03) to the AC joint (0.09, -0.06, 0.06), 4.6 cm from the model's centre.
+  joint_centres:
+    - {joint: scapula_upward_rotation, pos: [0.035, -0.01, 0.045]}
   attachment_offset_std: 0.002
   attachment_seed: 11
 
