@@ -7,8 +7,8 @@
   leaves out, turns some joints about a centre off the model's (``joint_centres``), and every attachment
   point is moved by a seeded offset of a few millimetres.
   The wire slides over its route with ``module.route_friction`` (tendon frictionloss).
-  ``model_error_scale`` scales the wrap radii, the joint-centre shifts, the offsets and the friction; guides are there for any scale
-  above 0 (0 gives the geometric routes).
+  ``model_error_scale`` scales the wrap radii, the joint-centre shifts, the offsets and the friction;
+  guides are there for any scale above 0 (0 gives the geometric routes).
   The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
 
 Each muscle has a spatial tendon named after it and a ``general`` actuator of the same name acting on it
@@ -97,7 +97,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
                      f'diaginertia="{_fmt(body.inertia)}"/>')
         for joint in body.joints:
             centre = f' pos="{_fmt(joint_centres[joint.name])}"' if joint.name in joint_centres else ''
-            lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge"{centre} axis="{_fmt(joint.axis)}" '
+            lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge"{centre} '
+                         f'axis="{_fmt(joint.axis)}" '
                          f'limited="true" range="{_fmt(joint.range)}" damping="{joint.damping:.9g}" '
                          f'armature="{joint.armature:.9g}"/>')
         for shape in body.shapes:
