@@ -6,6 +6,9 @@ one DiagnosticStatus per node, published every ``period`` s of wall time, with
 - ``rejected <topic>``: inputs refused per topic (the node's RejectCounter), and ``rejected_total``;
 - ``safety <event>``: the node's safety events so far (watchdog trips, stale-input fallbacks, tension
   limiting, derating);
+- ``compute_ms p50|p99|max``: wall time of the node's update step per tick since start (ms), and
+  ``compute_ms p99 last period``; further duration statistics a node registers (the sim's command latency)
+  the same way;
 - the node's own counters (informational).
 
 Level: ERROR while the node reports a fault condition (for the sim: modules in safe hold after the command
@@ -18,6 +21,8 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from .timing import DurationHistogram, timed
+
 DIAGNOSTICS_TOPIC = '/diagnostics'
 DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE)
@@ -25,11 +30,12 @@ DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliabil
 
 
 def diagnostic_status(name: str, hardware_id: str, tick_rate_hz: float, ticks: int, rejected: dict,
-                      events: dict, counters: dict, new_events: int, fault: str = '') -> DiagnosticStatus:
+                      events: dict, counters: dict, new_events: int, fault: str = '',
+                      durations: dict = None) -> DiagnosticStatus:
     """One node's status. ``rejected``: topic -> inputs refused so far; ``events``: safety event -> times
     so far; ``counters``: name -> number (informational); ``new_events``: rejects and safety events since
     the previous status (they make the level WARN); ``fault``: a standing fault (level ERROR, the message
-    says what)."""
+    says what); ``durations``: name -> {'p50', 'p99', 'max', ...} in ms (duration statistics)."""
     status = DiagnosticStatus()
     status.name = name
     status.hardware_id = hardware_id
@@ -45,15 +51,18 @@ def diagnostic_status(name: str, hardware_id: str, tick_rate_hz: float, ticks: i
               ('rejected_total', str(total_rejected))]
     values += [(f'rejected {topic}', str(count)) for topic, count in sorted(rejected.items())]
     values += [(f'safety {event}', str(count)) for event, count in events.items()]
+    for duration, summary in (durations or {}).items():
+        values += [(f'{duration}_ms {statistic}', f'{value:.4f}') for statistic, value in summary.items()]
     values += [(key, str(value)) for key, value in counters.items()]
     status.values = [KeyValue(key=k, value=v) for k, v in values]
     return status
 
 
 class NodeDiagnostics:
-    """Publishes the node's status every ``period`` s of wall time. The node calls ``tick()`` once per
-    update; ``events`` and ``counters`` (callables returning name -> number) and ``fault`` (a callable
-    returning '' or a description of a standing fault) are read at each publication."""
+    """Publishes the node's status every ``period`` s of wall time. The node wraps its update step with
+    ``timed(update)`` (or calls ``tick()`` once per update when its cost is not of interest); ``events``
+    and ``counters`` (callables returning name -> number) and ``fault`` (a callable returning '' or a
+    description of a standing fault) are read at each publication."""
 
     def __init__(self, node, rejects=None, events=None, counters=None, fault=None, hardware_id: str = '',
                  period: float = 1.0):
@@ -67,11 +76,39 @@ class NodeDiagnostics:
         self._last_ticks = 0
         self._last_wall = time.monotonic()
         self._last_event_total = 0
+        self.compute = DurationHistogram()
+        """Wall time (s) of every update step since start (``timed``)."""
+        self._compute_period = DurationHistogram()
+        self._durations = {}
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS)
         self._timer = node.create_timer(period, self.publish)
 
     def tick(self) -> None:
         self.ticks += 1
+
+    def timed(self, update):
+        """``update`` wrapped to count a tick and time each call (compute_ms in the status)."""
+        timed_update = timed(update, self.compute, self._compute_period)
+
+        def counted(*args, **kwargs):
+            self.ticks += 1
+            return timed_update(*args, **kwargs)
+        return counted
+
+    def durations(self, name: str) -> DurationHistogram:
+        """A histogram of durations (s) the node fills itself, reported as ``<name>_ms p50|p99|max``."""
+        return self._durations.setdefault(name, DurationHistogram())
+
+    def _duration_summaries(self) -> dict:
+        summaries = {}
+        if self.compute.count:
+            summaries['compute'] = {**self.compute.summary_ms(),
+                                    'p99 last period': self._compute_period.percentile(99) * 1e3}
+            self._compute_period.reset()
+        for name, histogram in self._durations.items():
+            if histogram.count:
+                summaries[name] = histogram.summary_ms()
+        return summaries
 
     def status(self) -> DiagnosticStatus:
         now = time.monotonic()
@@ -83,7 +120,8 @@ class NodeDiagnostics:
         event_total = sum(rejected.values()) + sum(events.values())
         new_events, self._last_event_total = event_total - self._last_event_total, event_total
         return diagnostic_status(self._node.get_fully_qualified_name(), self._hardware_id, rate, self.ticks,
-                                 rejected, events, self._counters(), new_events, self._fault())
+                                 rejected, events, self._counters(), new_events, self._fault(),
+                                 self._duration_summaries())
 
     def publish(self) -> None:
         msg = DiagnosticArray()

@@ -33,3 +33,13 @@ def test_a_standing_fault_is_an_error_whatever_else():
                                fault='no valid /muscle_commands for 0.7 s: every module in safe hold')
     assert status.level == DiagnosticStatus.ERROR
     assert status.message.startswith('no valid /muscle_commands')
+
+
+def test_duration_statistics_are_listed_in_ms():
+    status = diagnostic_status('/muscle_driver_sim', 'arm', 500.0, 100, {}, {}, {}, new_events=0,
+                               durations={'compute': {'p50': 0.21, 'p99': 0.9, 'max': 3.25},
+                                          'command_latency': {'p50': 1.5, 'p99': 2.75, 'max': 7.0}})
+    v = values(status)
+    assert v['compute_ms p50'] == '0.2100' and v['compute_ms max'] == '3.2500'
+    assert v['command_latency_ms p99'] == '2.7500'
+    assert status.level == DiagnosticStatus.OK

@@ -83,6 +83,7 @@ class AntagonistInhibitionNode(Node):
         self.rejects = RejectCounter(self)
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
                                            counters=lambda: {'mode': self.inhibition.mode})
+        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
         self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
         self.unsent = []  # targets waiting for their service answer, oldest first
         self.in_flight = None  # the target whose request is out
@@ -202,7 +203,6 @@ class AntagonistInhibitionNode(Node):
         out.s = np.asarray(s, dtype=float).tolist()
         self.gate.done(stamp_ns, out)
         self.publisher.publish(out)
-        self.diagnostics.tick()
 
 
 def main(args=None):

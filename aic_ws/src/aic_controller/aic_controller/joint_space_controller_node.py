@@ -58,6 +58,7 @@ class JointSpaceControllerNode(Node):
         self.estimate_order = StampOrder()
         self.rejects = RejectCounter(self)
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
+        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
@@ -95,7 +96,6 @@ class JointSpaceControllerNode(Node):
         out.tension = np.asarray(tensions, dtype=float).tolist()
         self.gate.done(stamp_ns, out)
         self.publisher.publish(out)
-        self.diagnostics.tick()
 
 
 def main(args=None):

@@ -62,6 +62,7 @@ class JointAngleEkfNode(Node):
         self.states_order = StampOrder()
         self.rejects = RejectCounter(self)
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
+        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
         self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
         self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
                                  control_subscription_qos(lockstep))
@@ -87,7 +88,6 @@ class JointAngleEkfNode(Node):
         out.velocity = velocities.tolist()
         self.gate.done(stamp_ns, out)
         self.publisher.publish(out)
-        self.diagnostics.tick()
 
 
 def main(args=None):

@@ -89,6 +89,7 @@ class MotorCurrentController(Node):
         self.rejects = RejectCounter(self)
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
                                            events=lambda: {'stale_target_ticks': self.stale_ticks})
+        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
         self.publisher = self.create_publisher(MuscleCommand, '/muscle_commands', CONTROL_QOS)
         self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets,
                                  control_subscription_qos(self.lockstep))
@@ -139,7 +140,6 @@ class MotorCurrentController(Node):
         out.current = [float(c) for c in currents]
         self.publisher.publish(out)
         self.gate.done(stamp_ns, out)
-        self.diagnostics.tick()
 
 
 def main(args=None):

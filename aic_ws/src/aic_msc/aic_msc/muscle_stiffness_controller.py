@@ -61,6 +61,7 @@ class MuscleStiffnessController(Node):
         self.stale_ticks = 0
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
                                            events=lambda: {'stale_stiffness_ticks': self.stale_ticks})
+        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
         self.create_subscription(MuscleStiffness, '/muscle_stiffness', self.on_stiffness,
                                  control_subscription_qos(self.lockstep))
@@ -121,7 +122,6 @@ class MuscleStiffnessController(Node):
         out.tension = [float(t) for t in tensions]
         self.publisher.publish(out)
         self.gate.done(stamp_ns, out)
-        self.diagnostics.tick()
 
 
 def main(args=None):

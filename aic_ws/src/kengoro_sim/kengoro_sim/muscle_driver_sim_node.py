@@ -21,6 +21,9 @@ logged (throttled) and counted in ``rejects``, and never applied.
 - Driver protection (tension limiting, over-temperature derating; see ``muscle_module``) is the modules'
   own: ``status`` of /muscle_states carries its flags every tick, and the node warns (throttled) when a
   module starts limiting or derating.
+- Timing, in /diagnostics: ``compute_ms`` (one control period stepped, every substep and the modules, and
+  the tick published), ``command_latency_ms`` (a state published to the valid command answering it
+  received) and, in real time, ``missed_ticks`` (ticks at which that command had not arrived yet).
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
   It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
   to every published topic, or a subscription this node's graph shows is not yet matched to its
@@ -48,6 +51,8 @@ from .muscle_module import STATUS_DERATED, STATUS_TENSION_LIMITED
 from .simulation import KGF, MuscleRobotSim
 
 COMMAND_TOPIC = '/muscle_commands'
+_PUBLISH_TIMES_KEPT = 64
+"""Ticks whose publication time is kept for the command latency (128 ms at 500 Hz)."""
 
 
 class MuscleDriverSimNode(Node):
@@ -120,14 +125,26 @@ class MuscleDriverSimNode(Node):
         """Times the command watchdog put the modules in safe hold (real time)."""
         self.safety_events = {'tension_limited': 0, 'derated': 0}
         """Per protection, the times a module entered it."""
+        self.missed_ticks = 0
+        """Real time: control ticks at which no command answering the previous tick's state had arrived
+        (the loop through the controllers missed its deadline; the modules kept the newest command)."""
+        self._newest_command_stamp_ns = None
+        self._publish_wall = {}
+        """Stamp (ns) -> wall time (s, monotonic) the state was published, for the last few ticks."""
         self._previous_status = np.zeros(n, dtype=np.uint8)
         # A child logger per protection, made once: rclpy throttles per logger (and call site).
         self._protection_loggers = {key: self.get_logger().get_child(key) for key in self.safety_events}
         self.diagnostics = NodeDiagnostics(
             self, self.rejects, hardware_id=robot_model,
             events=lambda: {'watchdog_trips': self.watchdog_trips, **self.safety_events},
-            counters=lambda: {'ignored_stamps': self.ignored_stamps, 'sim_time_s': f'{self.sim.time:.3f}'},
+            counters=lambda: {'ignored_stamps': self.ignored_stamps, 'missed_ticks': self.missed_ticks,
+                              'sim_time_s': f'{self.sim.time:.3f}'},
             fault=self._standing_fault)
+        self.command_latency = self.diagnostics.durations('command_latency')
+        """Wall time (s) from publishing a state to receiving the valid command answering it."""
+        # A tick is a control period stepped (re-sends of an unanswered state are not); its compute time is
+        # the physics with every substep and the muscle modules, and publishing the tick.
+        self._advance = self.diagnostics.timed(self._advance)
         self._last_publish_wall = 0.0
         self._timer = None
         if autostart:
@@ -169,7 +186,12 @@ class MuscleDriverSimNode(Node):
         order = self.command_order if self.mode == 'realtime' else None
         if not self.rejects.admit(COMMAND_TOPIC, self._validate(msg), order, msg.header.stamp):
             return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        sent = self._publish_wall.pop(stamp_ns, None)
+        if sent is not None:
+            self.command_latency.add(time.monotonic() - sent)
         if self.mode == 'realtime':
+            self._newest_command_stamp_ns = stamp_ns
             now = time.monotonic()
             if self._newest_currents is None and self._last_command_wall is not None:
                 self.get_logger().info(f'valid commands again after {now - self._last_command_wall:.2f} s: '
@@ -177,7 +199,7 @@ class MuscleDriverSimNode(Node):
             self._newest_currents = np.asarray(msg.current, dtype=float)
             self._last_command_wall = now
             return
-        if not self.started or stamp_to_ns(msg.header.stamp) != self.sim.time_ns:
+        if not self.started or stamp_ns != self.sim.time_ns:
             # A re-sent answer to a tick already advanced past, or one from another run: not ours to answer.
             self.ignored_stamps += 1
             self.get_logger().debug(f'ignored a command with stamp {stamp_to_ns(msg.header.stamp)} ns '
@@ -194,6 +216,8 @@ class MuscleDriverSimNode(Node):
             self.get_logger().warning(
                 f'no valid {COMMAND_TOPIC} for {self.command_timeout:g} s: every module in safe hold at '
                 f'{self.sim.initial_tension:.1f} N')
+        if self._newest_command_stamp_ns != self.sim.time_ns:
+            self.missed_ticks += 1
         self._advance(self._newest_currents)
 
     def _on_resend_timer(self) -> None:
@@ -245,8 +269,10 @@ class MuscleDriverSimNode(Node):
         self.state_pub.publish(state)
         self.joint_pub.publish(joints)
         self.ticks_published += 1
-        self.diagnostics.tick()
         self._last_publish_wall = time.monotonic()
+        self._publish_wall.setdefault(stamp_ns, self._last_publish_wall)   # a re-send keeps the first time
+        if len(self._publish_wall) > _PUBLISH_TIMES_KEPT:
+            del self._publish_wall[next(iter(self._publish_wall))]   # the oldest: dicts keep insertion order
 
 
 def main(args=None):

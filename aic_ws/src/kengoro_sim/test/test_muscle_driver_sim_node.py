@@ -148,3 +148,34 @@ def test_realtime_refuses_a_command_older_than_the_newest_applied(realtime_node)
     node._on_command(command(node, 44_000_000, [2.0, 2.0, 2.0]))
     assert node.rejects.counts['/muscle_commands'] == 2
     np.testing.assert_array_equal(node._newest_currents, [2.0, 2.0, 2.0])
+
+
+def test_realtime_counts_missed_ticks_and_times_the_answers(realtime_node):
+    """Every control tick expects the command answering the state of the tick before. A controller that
+    answers each state 1.5 ms (wall) after it was published: latency 1.5 ms, no tick missed but the first
+    (nothing had been published yet). One that answers every other state: half the ticks missed."""
+    node = realtime_node
+
+    def tick(answer: bool, delay: float = 0.0015):
+        if answer:
+            node.wall += delay
+            node._on_command(command(node, node.sim.time_ns, [0.3, 0.3, 0.3]))
+            node.wall += node.control_period - delay
+        else:
+            node.wall += node.control_period
+        node._on_control_timer()
+
+    tick(answer=False)
+    for _ in range(100):
+        tick(answer=True)
+    assert node.missed_ticks == 1
+    latency = node.command_latency.summary_ms()
+    assert node.command_latency.count == 100
+    assert 1.5 * 0.999 <= latency['p50'] <= 1.5 * 1.05 and latency['max'] == pytest.approx(1.5)  # 4.7 % bins
+    for k in range(100):
+        tick(answer=k % 2 == 0)
+    assert node.missed_ticks == 1 + 50
+    values = {kv.key: kv.value for kv in node.diagnostics.status().values}
+    assert values['missed_ticks'] == '51'
+    assert float(values['command_latency_ms p50']) == pytest.approx(1.5, rel=0.05)
+    assert int(values['ticks']) == 201 and float(values['compute_ms p50']) > 0.0

@@ -1,0 +1,69 @@
+"""Duration statistics that a node can keep at its tick rate for hours: log-spaced histogram bins instead of
+the samples (a node at 500 Hz for 10 minutes makes 300 000), so percentiles cost O(bins) at any time and
+recording costs one index computation. No rclpy."""
+
+import functools
+import math
+import time
+
+import numpy as np
+
+
+class DurationHistogram:
+    """Durations (s) counted in log-spaced bins from ``low`` to ``high`` s, ``bins_per_decade`` per decade
+    (50: each bin is 4.7 % wide, the resolution of every percentile). Durations outside the range count in
+    the first or last bin; ``max`` is kept exactly."""
+
+    def __init__(self, low: float = 1e-6, high: float = 10.0, bins_per_decade: int = 50):
+        if not 0.0 < low < high:
+            raise ValueError('need 0 < low < high')
+        self.low = low
+        self.bins_per_decade = bins_per_decade
+        self.edges = low * 10.0 ** (np.arange(int(math.ceil(math.log10(high / low) * bins_per_decade)) + 1)
+                                    / bins_per_decade)
+        """Bin edges (s); bin i holds durations in [edges[i], edges[i + 1])."""
+        self.counts = np.zeros(len(self.edges) - 1, dtype=np.int64)
+        self.max = 0.0
+        """Longest duration recorded (s)."""
+
+    @property
+    def count(self) -> int:
+        return int(self.counts.sum())
+
+    def add(self, seconds: float) -> None:
+        index = int(math.log10(seconds / self.low) * self.bins_per_decade) if seconds > self.low else 0
+        self.counts[min(index, len(self.counts) - 1)] += 1
+        self.max = max(self.max, seconds)
+
+    def percentile(self, q: float) -> float:
+        """The q-th percentile (s, 0 < q <= 100): the upper edge of the bin in which it falls, never above
+        ``max``; NaN when nothing was recorded."""
+        total = self.count
+        if total == 0:
+            return float('nan')
+        index = min(int(np.searchsorted(np.cumsum(self.counts), q / 100.0 * total)), len(self.counts) - 1)
+        if index == len(self.counts) - 1:
+            return self.max          # the last bin also holds everything above ``high``
+        return min(float(self.edges[index + 1]), self.max)
+
+    def summary_ms(self) -> dict:
+        """{'p50', 'p99', 'max'} in ms."""
+        return {'p50': self.percentile(50) * 1e3, 'p99': self.percentile(99) * 1e3, 'max': self.max * 1e3}
+
+    def reset(self) -> None:
+        self.counts[:] = 0
+        self.max = 0.0
+
+
+def timed(function, *histograms: DurationHistogram):
+    """``function`` wrapped so that the wall time (s, perf_counter) of every call is added to each histogram."""
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        start = time.perf_counter()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            elapsed = time.perf_counter() - start
+            for histogram in histograms:
+                histogram.add(elapsed)
+    return wrapper
