@@ -4,7 +4,7 @@ EXP ?= elbow
 CONTROLLERS ?=
 RUN = source scripts/env.sh &&
 
-.PHONY: setup test demo experiment faults clean
+.PHONY: setup test demo experiment faults bench clean
 
 setup:
 	@scripts/setup_env.sh
@@ -22,6 +22,9 @@ experiment: setup
 
 faults: setup
 	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_faults --output results/faults
+
+bench: setup
+	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_bench --output results/bench $(BENCH_ARGS)
 
 clean:
 	rm -rf aic_ws/build aic_ws/install aic_ws/log

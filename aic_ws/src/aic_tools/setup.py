@@ -23,5 +23,6 @@ setup(
         'run_experiment = aic_tools.experiment_runner:main',
         'analyze_experiment = aic_tools.analysis:main',
         'run_faults = aic_tools.fault_runner:main',
+        'run_bench = aic_tools.bench:main',
     ]},
 )

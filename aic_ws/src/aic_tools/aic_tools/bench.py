@@ -1,0 +1,291 @@
+"""``make bench``: the graph's speed measured side by side with what the ROS 2 transport itself allows.
+
+1. Baseline: a bare lockstep relay chain of rclpy processes with the graph's number of hops, passing
+   MuscleState messages of each model's size (``relay_chain``).
+2. The graph in lockstep (sim, EKF, AIC in JAIC mode, MSC, current controller; no recorder), holding a
+   target posture: ticks per second, and the ratio graph / baseline.
+3. The graph in real time at ``--rate`` Hz for ``--realtime-seconds``: missed ticks (ticks at which the
+   command answering the previous state had not arrived) and the latency from a state's publication to
+   the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
+   start, so the first answers after start-up are in it).
+4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics.
+
+The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
+bench adds no per-tick subscriber to the graph. Writes ``bench.json`` (layout below, read by other tools),
+``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
+
+    {"machine": "...",
+     "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s"}],
+     "realtime": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks",
+                   "latency_ms": {"p50", "p99", "max"}}],
+     "node_cost_ms": [{"node", "muscles", "p50", "p99"}]}
+"""
+
+import argparse
+import json
+import math
+import os
+import platform
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import JointState
+
+from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
+from aic_common.qos import COMMAND_QOS
+from kengoro_description import load_description
+
+from .experiment_runner import kill_session, run_with_node
+from .relay_chain import measure_relay_chain
+from .ros_domain import graph_domain
+
+HOPS = 5
+"""DDS hops of one tick of the graph: sim -> EKF -> AIC -> MSC -> current controller -> sim."""
+SIM = '/muscle_driver_sim'
+TIMED_NODES = ('/muscle_driver_sim', '/joint_angle_ekf', '/antagonist_inhibition',
+               '/muscle_stiffness_controller', '/motor_current_controller')
+"""The nodes on the tick's path, whose update step is timed (compute_ms in their /diagnostics)."""
+HOLD_POSTURES = {'elbow': {'elbow_pitch': -45.0},
+                 'arm': {'shoulder_abduction': 30.0, 'elbow_pitch': -30.0}}
+"""deg: the posture each model holds while it is measured (the controllers do their whole update)."""
+
+
+class BenchError(RuntimeError):
+    """The graph did not come up or stopped during a measurement."""
+
+
+def machine_description() -> str:
+    """CPU model, cores and OS, e.g. 'Intel(R) Xeon(R) ... x 2 cores, Linux 6.1 x86_64, Python 3.11'."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                cpu = line.split(':', 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return (f'{cpu} x {os.cpu_count()} cores, {platform.system()} {platform.release()} {platform.machine()}, '
+            f'Python {platform.python_version()}')
+
+
+class DiagnosticsWatch:
+    """The newest /diagnostics status of every node, with the bench's wall time (s) of its arrival."""
+
+    def __init__(self, node):
+        self.latest = {}
+        """node name -> (arrival wall time s, {key: value})."""
+        self._subscription = node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_array,
+                                                      DIAGNOSTICS_QOS)
+        self._node = node
+
+    def _on_array(self, msg) -> None:
+        now = time.monotonic()
+        for status in msg.status:
+            self.latest[status.name] = (now, {kv.key: kv.value for kv in status.values})
+
+    def value(self, name: str, key: str) -> float:
+        return float(self.latest[name][1][key])
+
+    def close(self) -> None:
+        self._node.destroy_subscription(self._subscription)
+
+
+def spin_until(node, condition, timeout: float, what: str, launcher) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if launcher.poll() is not None:
+            raise BenchError(f'the graph stopped (status {launcher.returncode}) while waiting for {what}')
+        if time.monotonic() > deadline:
+            raise BenchError(f'no {what} within {timeout:.0f} s')
+        rclpy.spin_once(node, timeout_sec=0.05)
+
+
+def spin_for(node, seconds: float, launcher) -> None:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if launcher.poll() is not None:
+            raise BenchError(f'the graph stopped (status {launcher.returncode})')
+        rclpy.spin_once(node, timeout_sec=0.05)
+
+
+def stop_graph(launcher) -> None:
+    """SIGINT to the launcher (it stops its nodes), then SIGKILL whatever is left in its session."""
+    if launcher.poll() is None:
+        launcher.send_signal(signal.SIGINT)
+        try:
+            launcher.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            pass
+    kill_session(launcher.pid)
+    if launcher.poll() is None:
+        launcher.kill()
+        launcher.wait()
+
+
+def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: Path) -> dict:
+    """Run the JAIC graph of ``model`` in ``mode``, hold HOLD_POSTURES[model], and measure ``seconds`` of
+    wall time after a warm-up: the sim's ticks and missed ticks over the window (from two of its
+    diagnostics statuses), its command latency and every timed node's compute time (latest statuses)."""
+    log_dir.mkdir(parents=True, exist_ok=True)
+    command = [options.launcher, '--model', model, '--controller', 'jaic', '--mode', mode]
+    if mode == 'realtime':
+        command += ['--sim-param', f'control_rate:={options.rate}']
+    watch = DiagnosticsWatch(node)
+    publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+    with open(log_dir / 'launch_graph.log', 'w') as log:
+        launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                                    env=dict(os.environ, AIC_LOG_DIR=str(log_dir)))
+    try:
+        # Up: every timed node has reported at least one update.
+        def all_timed():
+            return all('compute_ms p50' in watch.latest.get(name, (0, {}))[1] for name in TIMED_NODES)
+        spin_until(node, all_timed, options.startup_timeout, 'diagnostics from every node on the tick path',
+                   launcher)
+        target = JointState()
+        target.name = list(HOLD_POSTURES[model])
+        target.position = [math.radians(v) for v in HOLD_POSTURES[model].values()]
+        publisher.publish(target)      # zero stamp: from now on
+        spin_for(node, options.warmup, launcher)
+        first = watch.latest[SIM]
+        spin_until(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
+        first = watch.latest[SIM]
+        spin_for(node, seconds, launcher)
+        spin_until(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
+                   'the last sim status', launcher)
+        last = watch.latest[SIM]
+    finally:
+        watch.close()
+        node.destroy_publisher(publisher)
+        stop_graph(launcher)
+    elapsed = last[0] - first[0]
+    ticks = float(last[1]['ticks']) - float(first[1]['ticks'])
+    missed = float(last[1]['missed_ticks']) - float(first[1]['missed_ticks'])
+    latency = {q: float(last[1][f'command_latency_ms {q}']) for q in ('p50', 'p99', 'max')}
+    costs = {name: {q: float(watch.latest[name][1][f'compute_ms {q}']) for q in ('p50', 'p99')}
+             for name in TIMED_NODES}
+    return {'elapsed_s': elapsed, 'ticks': int(ticks), 'missed_ticks': int(missed),
+            'ticks_per_s': ticks / elapsed, 'latency_ms': latency, 'node_cost_ms': costs}
+
+
+def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list) -> dict:
+    """The bench.json layout (see the module docstring)."""
+    return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost}
+
+
+def summary_table(bench: dict) -> str:
+    lines = ['| model | muscles | hops | lockstep ticks/s | baseline ticks/s | graph / baseline |',
+             '|---|---|---|---|---|---|']
+    for row in bench['lockstep']:
+        ratio = row['ticks_per_s'] / row['baseline_ticks_per_s']
+        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["hops"]} | {row["ticks_per_s"]:.0f} | '
+                     f'{row["baseline_ticks_per_s"]:.0f} | {ratio:.2f} |')
+    lines += ['', '| model | muscles | rate (Hz) | duration (s) | ticks | missed | missed (%) | '
+              'latency p50 / p99 / max (ms) |', '|---|---|---|---|---|---|---|---|']
+    for row in bench['realtime']:
+        latency = row['latency_ms']
+        missed_percent = 100.0 * row['missed_ticks'] / max(row['ticks'], 1)
+        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["rate_hz"]:g} | {row["duration_s"]:.0f} | '
+                     f'{row["ticks"]} | {row["missed_ticks"]} | {missed_percent:.2f} | '
+                     f'{latency["p50"]:.2f} / {latency["p99"]:.2f} / {latency["max"]:.1f} |')
+    lines += ['', '| node | muscles | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|']
+    for row in bench['node_cost_ms']:
+        lines.append(f'| {row["node"]} | {row["muscles"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
+    return '\n'.join(lines)
+
+
+def plot(bench: dict, path: Path) -> None:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, (rate_ax, cost_ax) = plt.subplots(1, 2, figsize=(12, 4.5))
+    rows = bench['lockstep']
+    x = range(len(rows))
+    rate_ax.bar([i - 0.2 for i in x], [r['baseline_ticks_per_s'] for r in rows], 0.4, label='bare relay chain')
+    rate_ax.bar([i + 0.2 for i in x], [r['ticks_per_s'] for r in rows], 0.4, label='AIC graph (JAIC)')
+    rate_ax.set_xticks(list(x), [f'{r["model"]}\n{r["muscles"]} muscles' for r in rows])
+    rate_ax.set_ylabel('lockstep ticks/s')
+    rate_ax.set_title(f'lockstep, {HOPS} hops')
+    rate_ax.legend()
+    for name in sorted({r['node'] for r in bench['node_cost_ms']}):
+        points = sorted((r['muscles'], r['p50'], r['p99']) for r in bench['node_cost_ms'] if r['node'] == name)
+        line, = cost_ax.plot([p[0] for p in points], [p[1] for p in points], 'o-', label=f'{name} p50')
+        cost_ax.plot([p[0] for p in points], [p[2] for p in points], 'x--', color=line.get_color())
+    cost_ax.set_xlabel('muscles')
+    cost_ax.set_ylabel('compute per tick (ms; o p50, x p99)')
+    cost_ax.set_yscale('log')
+    cost_ax.set_title('update step per tick')
+    cost_ax.legend(fontsize=7)
+    fig.suptitle(bench['machine'], fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def run(node, options, output_dir: Path) -> dict:
+    lockstep, realtime, node_cost = [], [], []
+    for model in options.models:
+        muscles = len(load_description(model).muscle_names)
+        print(f'[bench] {model}: relay chain, {HOPS} hops, {muscles} muscles', flush=True)
+        baseline = measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node)
+        print(f'[bench] {model}: graph in lockstep, {options.lockstep_seconds:g} s', flush=True)
+        window = graph_window(node, model, 'lockstep', options.lockstep_seconds, options,
+                              output_dir / 'logs' / f'{model}_lockstep')
+        lockstep.append({'model': model, 'muscles': muscles, 'hops': HOPS,
+                         'ticks_per_s': window['ticks_per_s'], 'baseline_ticks_per_s': baseline['ticks_per_s']})
+        node_cost += [{'node': name.lstrip('/'), 'muscles': muscles, **cost}
+                      for name, cost in window['node_cost_ms'].items()]
+        print(f'[bench] {model}: graph in real time at {options.rate:g} Hz, {options.realtime_seconds:g} s',
+              flush=True)
+        window = graph_window(node, model, 'realtime', options.realtime_seconds, options,
+                              output_dir / 'logs' / f'{model}_realtime')
+        realtime.append({'model': model, 'muscles': muscles, 'rate_hz': options.rate,
+                         'duration_s': window['elapsed_s'], 'ticks': window['ticks'],
+                         'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
+    return bench_json(machine_description(), lockstep, realtime, node_cost)
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog='run_bench', description=__doc__.split('\n\n')[0])
+    parser.add_argument('--models', nargs='+', default=['elbow', 'arm'])
+    parser.add_argument('--output', help='results directory (default results/bench)')
+    parser.add_argument('--lockstep-seconds', type=float, default=20.0,
+                        help='wall seconds measured in lockstep')
+    parser.add_argument('--realtime-seconds', type=float, default=60.0,
+                        help='wall seconds measured in real time (the issue\'s target is stated for 600)')
+    parser.add_argument('--rate', type=float, default=500.0, help='real-time control rate (Hz)')
+    parser.add_argument('--warmup', type=float, default=3.0,
+                        help='wall seconds after the target before measuring')
+    parser.add_argument('--baseline-ticks', type=int, default=3000, help='relay-chain ticks timed per model')
+    parser.add_argument('--startup-timeout', type=float, default=60.0)
+    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
+    return parser
+
+
+def main(args=None):
+    options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
+    root = Path(os.environ.get('AIC_ROOT', '.'))
+    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
+    output_dir = Path(options.output or root / 'results' / 'bench').resolve()
+    output_dir.mkdir(parents=True, exist_ok=True)
+    result = {}
+    with graph_domain() as domain_id:
+        print(f'[bench] ROS_DOMAIN_ID={domain_id}, results in {output_dir}', flush=True)
+        status = run_with_node('run_bench', lambda node: result.update(run(node, options, output_dir)),
+                               (RuntimeError,), args)
+    if status:
+        sys.exit(status)
+    (output_dir / 'bench.json').write_text(json.dumps(result, indent=2))
+    plot(result, output_dir / 'bench.png')
+    table = summary_table(result)
+    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]})\n\n{table}\n')
+    print(table)
+    print(f'\n{output_dir / "bench.json"}, {output_dir / "bench.png"}, {output_dir / "bench.md"}')
+
+
+if __name__ == '__main__':
+    main()
