@@ -5,7 +5,8 @@
 2. The graph in lockstep (sim, EKF, AIC in JAIC mode, MSC, current controller; no recorder), holding a
    target posture: ticks per second, and the ratio graph / baseline.
 3. The graph in real time at ``--rate`` Hz for ``--realtime-seconds``: missed ticks (ticks at which the
-   command answering the previous state had not arrived) and the latency from a state's publication to
+   command answering the previous state had not arrived, and ticks the sim's timer did not run at all
+   because it fell behind its rate) and the latency from a state's publication to
    the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
    start, so the first answers after start-up are in it).
 4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics.
@@ -165,6 +166,9 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     elapsed = last[0] - first[0]
     ticks = float(last[1]['ticks']) - float(first[1]['ticks'])
     missed = float(last[1]['missed_ticks']) - float(first[1]['missed_ticks'])
+    if mode == 'realtime':
+        # A tick the sim's timer did not run at all (the sim behind its rate) missed its deadline too.
+        missed += max(0.0, options.rate * elapsed - ticks)
     latency = {q: float(last[1][f'command_latency_ms {q}']) for q in ('p50', 'p99', 'max')}
     costs = {name: {q: float(watch.latest[name][1][f'compute_ms {q}']) for q in ('p50', 'p99')}
              for name in TIMED_NODES}

@@ -1,0 +1,35 @@
+"""``run_bench`` end to end on the elbow, short: the relay chain, the graph in lockstep and in real time, and
+the node costs all reach bench.json with the layout other tools read. No speed is asserted (a benchmark
+measures speed; tests do not)."""
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TIMED = {'muscle_driver_sim', 'joint_angle_ekf', 'antagonist_inhibition', 'muscle_stiffness_controller',
+         'motor_current_controller'}
+
+
+def test_bench_measures_every_part_on_the_elbow(tmp_path):
+    run_bench = ROOT / 'aic_ws' / 'install' / 'aic_tools' / 'lib' / 'aic_tools' / 'run_bench'
+    result = subprocess.run([str(run_bench), '--models', 'elbow', '--output', str(tmp_path),
+                             '--lockstep-seconds', '3', '--realtime-seconds', '3', '--warmup', '1',
+                             '--baseline-ticks', '300'], capture_output=True, text=True, timeout=240,
+                            env=dict(os.environ, AIC_ROOT=str(ROOT)))
+    assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
+    bench = json.loads((tmp_path / 'bench.json').read_text())
+    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms'] and bench['machine']
+    (lockstep,) = bench['lockstep']
+    assert lockstep['model'] == 'elbow' and lockstep['muscles'] == 3 and lockstep['hops'] == 5
+    assert lockstep['ticks_per_s'] > 0 and lockstep['baseline_ticks_per_s'] > 0
+    (realtime,) = bench['realtime']
+    assert realtime['rate_hz'] == 500.0 and realtime['duration_s'] > 2.5
+    # Every tick of the window is either run and answered, or counted missed; at most all of them are.
+    assert realtime['ticks'] > 0 and 0 <= realtime['missed_ticks'] <= realtime['rate_hz'] * realtime['duration_s'] + 1
+    latency = realtime['latency_ms']
+    assert 0 < latency['p50'] <= latency['p99'] <= latency['max']
+    assert {row['node'] for row in bench['node_cost_ms']} == TIMED
+    assert all(0 < row['p50'] <= row['p99'] for row in bench['node_cost_ms'])
+    assert (tmp_path / 'bench.png').exists() and '| elbow | 3 | 5 |' in (tmp_path / 'bench.md').read_text()
