@@ -23,5 +23,7 @@ setup(
         'run_experiment = aic_tools.experiment_runner:main',
         'analyze_experiment = aic_tools.analysis:main',
         'run_faults = aic_tools.fault_runner:main',
+        'bench_relay = aic_tools.relay_chain_node:main',
+        'relay_chain = aic_tools.relay_chain:main',
     ]},
 )

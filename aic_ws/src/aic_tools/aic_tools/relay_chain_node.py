@@ -1,0 +1,34 @@
+"""bench_relay: republish every MuscleState of ``input_topic`` unchanged on ``output_topic`` (CONTROL_QOS both
+ways). One hop of the bare relay chain that ``relay_chain`` measures as the transport's baseline for the
+graph's lockstep ticks per second: it costs what any node of the graph pays to receive and send a message in
+rclpy (deserialise, serialise, the executor's turn) and nothing else."""
+
+from rclpy.node import Node
+
+from aic_common.node_utils import declare, spin_node
+from aic_common.qos import CONTROL_QOS
+from aic_interfaces.msg import MuscleState
+
+
+class BenchRelay(Node):
+    def __init__(self):
+        super().__init__('bench_relay')
+        input_topic = declare(self, 'input_topic', '/bench/hop0', 'Topic the MuscleState messages come in on.',
+                              read_only=True)
+        output_topic = declare(self, 'output_topic', '/bench/hop1', 'Topic they are republished on.',
+                               read_only=True)
+        if input_topic == output_topic:
+            raise ValueError(f'input_topic and output_topic are both {input_topic}: the relay would feed itself')
+        self.publisher = self.create_publisher(MuscleState, output_topic, CONTROL_QOS)
+        # The publisher's own method as the callback: no Python frame of ours between take and publish, so the
+        # hop costs no more than rclpy itself does.
+        self.subscription = self.create_subscription(MuscleState, input_topic, self.publisher.publish,
+                                                     CONTROL_QOS)
+
+
+def main(args=None):
+    spin_node(BenchRelay, args)
+
+
+if __name__ == '__main__':
+    main()
