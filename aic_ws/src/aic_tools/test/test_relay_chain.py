@@ -1,0 +1,155 @@
+"""The relay chain baseline: real bench_relay processes from the install tree, driven in lockstep. Only that
+every tick comes back intact and that no relay outlives the call; never how fast (that is the benchmark's)."""
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+import rclpy
+
+from aic_tools import relay_chain
+from aic_tools.relay_chain import differences, measure_relay_chain, muscle_state, summarise
+
+TICKS = 300
+WARMUP = 20
+
+
+@pytest.fixture
+def started_relays(monkeypatch):
+    """The Popen objects of every relay the chain started, collected when it stops them."""
+    collected = []
+    stop = relay_chain._Relays.stop
+
+    def recording_stop(self, *args, **kwargs):
+        collected.extend(self.processes)
+        stop(self, *args, **kwargs)
+
+    monkeypatch.setattr(relay_chain._Relays, 'stop', recording_stop)
+    return collected
+
+
+def relay_children() -> list:
+    """Processes of this test's that run bench_relay, from /proc (zombies included: not reaped is not gone)."""
+    found = []
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            parent = int((entry / 'stat').read_text().rsplit(')', 1)[1].split()[1])
+            command = (entry / 'cmdline').read_bytes()
+        except (FileNotFoundError, ProcessLookupError, IndexError):
+            continue
+        if parent == os.getpid() and relay_chain.RELAY_EXECUTABLE.encode() in command:
+            found.append(int(entry.name))
+    return found
+
+
+def assert_relays_gone(processes, count):
+    assert len(processes) == count
+    assert all(process.returncode is not None for process in processes)
+    assert relay_children() == []
+
+
+@pytest.mark.parametrize('hops, muscles, callers_node', [(2, 3, False), (2, 116, True), (5, 3, True),
+                                                         (5, 116, False)])
+def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_node):
+    if callers_node:
+        rclpy.init()
+        node = rclpy.create_node('relay_chain_test')
+        try:
+            result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, node=node)
+            # The caller's context stays up, the driver's endpoints are gone from its node.
+            assert rclpy.ok()
+            endpoints = [e.topic_name for e in (*node.publishers, *node.subscriptions)]
+            assert [t for t in endpoints if t.startswith(relay_chain.TOPIC_PREFIX)] == []
+        finally:
+            node.destroy_node()
+            rclpy.shutdown()
+    else:
+        result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP)
+        assert not rclpy.ok()  # no default context left behind
+    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms'}
+    assert (result['hops'], result['muscles'], result['ticks']) == (hops, muscles, TICKS)
+    assert result['ticks_per_s'] > 0
+    trip = result['round_trip_ms']
+    assert 0 < trip['p50'] <= trip['p99'] <= trip['max']
+    assert_relays_gone(started_relays, hops - 1)
+
+
+def test_timeout_raises_and_stops_the_relays(started_relays):
+    with pytest.raises(RuntimeError, match='relay chain of 3 hops was not up'):
+        measure_relay_chain(3, 3, ticks=10, warmup=0, timeout=0.01)
+    assert_relays_gone(started_relays, 2)
+
+
+def fake_relay(install_dir: Path, script: str) -> None:
+    """An install tree under ``install_dir`` whose bench_relay is ``script``."""
+    executable = install_dir / 'aic_tools' / 'lib' / 'aic_tools' / 'bench_relay'
+    executable.parent.mkdir(parents=True)
+    executable.write_text(script)
+    executable.chmod(0o755)
+
+
+CUTTING_RELAY = f"""#!{sys.executable}
+# The real relay, but every MuscleState leaves it one name short.
+from rclpy.publisher import Publisher
+from aic_interfaces.msg import MuscleState
+from aic_tools import relay_chain_node
+
+publish = Publisher.publish
+
+
+def cut(self, message):
+    if isinstance(message, MuscleState):
+        message.name = message.name[:-1]
+    publish(self, message)
+
+
+Publisher.publish = cut
+relay_chain_node.main()
+"""
+
+
+def test_altered_message_is_reported(started_relays, monkeypatch, tmp_path):
+    fake_relay(tmp_path, CUTTING_RELAY)
+    monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
+    with pytest.raises(RuntimeError, match='tick 0 came back altered: name'):
+        measure_relay_chain(2, 3, ticks=10, warmup=5)
+    assert_relays_gone(started_relays, 1)
+
+
+def test_relay_that_exits_is_reported(started_relays, monkeypatch, tmp_path):
+    fake_relay(tmp_path, '#!/bin/sh\necho cannot start\nexit 3\n')
+    monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
+    with pytest.raises(RuntimeError, match=r'(?s)relay [12] \(/bench/hop[01] -> /bench/hop[12]\) exited with '
+                                           r'status 3.*cannot start'):
+        measure_relay_chain(3, 3, ticks=10, warmup=0, timeout=20.0)
+    assert_relays_gone(started_relays, 2)
+
+
+def test_unbuilt_relay_is_reported(monkeypatch, tmp_path):
+    monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
+    with pytest.raises(RuntimeError, match='is not built'):
+        measure_relay_chain(2, 3)
+
+
+def test_differences_names_every_altered_field():
+    sent = muscle_state(4)
+    assert differences(sent, muscle_state(4)) == []
+    assert len(sent.name) == 4 and all(len(getattr(sent, f)) == 4 for f in relay_chain.ARRAY_FIELDS)
+    assert sent.name[0] == 'muscle_000'
+    received = muscle_state(4)
+    received.name = received.name[:3]
+    received.tension[2] += 1.0
+    received.status = [0, 0, 0, 0]
+    received.header.stamp.nanosec = 7
+    assert differences(sent, received) == ['header', 'name', 'tension', 'status']
+
+
+def test_summarise_counts_and_percentiles():
+    result = summarise(5, 3, [0.001] * 99 + [0.011], elapsed=0.5)
+    assert result['ticks'] == 100 and result['ticks_per_s'] == pytest.approx(200.0)
+    assert result['round_trip_ms']['p50'] == pytest.approx(1.0)
+    assert result['round_trip_ms']['max'] == pytest.approx(11.0)
+    assert result['round_trip_ms']['p50'] <= result['round_trip_ms']['p99'] <= result['round_trip_ms']['max']
