@@ -24,5 +24,7 @@ setup(
         'analyze_experiment = aic_tools.analysis:main',
         'run_faults = aic_tools.fault_runner:main',
         'run_bench = aic_tools.bench:main',
+        'bench_relay = aic_tools.relay_chain_node:main',
+        'relay_chain = aic_tools.relay_chain:main',
     ]},
 )
