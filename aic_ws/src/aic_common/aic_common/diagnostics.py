@@ -6,7 +6,8 @@ one DiagnosticStatus per node, published every ``period`` s of wall time, with
 - ``rejected <topic>``: inputs refused per topic (the node's RejectCounter), and ``rejected_total``;
 - ``safety <event>``: the node's safety events so far (watchdog trips, stale-input fallbacks, tension
   limiting, derating);
-- ``compute_ms p50|p99|max``: wall time of the node's update step per tick since start (ms), and
+- ``compute_ms p50|p99|max``: CPU time of the node's update step per tick since start (ms; thread time:
+  what the node computes, publishing included, not the time it waited for a core), and
   ``compute_ms p99 last period``; further duration statistics a node registers (the sim's command latency)
   the same way;
 - the node's own counters (informational).
@@ -77,7 +78,7 @@ class NodeDiagnostics:
         self._last_wall = time.monotonic()
         self._last_event_total = 0
         self.compute = DurationHistogram()
-        """Wall time (s) of every update step since start (``timed``)."""
+        """CPU time (s) of every update step since start (``timed``)."""
         self._compute_period = DurationHistogram()
         self._durations = {}
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS)
@@ -88,7 +89,7 @@ class NodeDiagnostics:
 
     def timed(self, update):
         """``update`` wrapped to count a tick and time each call (compute_ms in the status)."""
-        timed_update = timed(update, self.compute, self._compute_period)
+        timed_update = timed(update, self.compute, self._compute_period, clock=time.thread_time)
 
         def counted(*args, **kwargs):
             self.ticks += 1

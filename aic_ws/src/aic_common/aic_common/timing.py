@@ -55,15 +55,16 @@ class DurationHistogram:
         self.max = 0.0
 
 
-def timed(function, *histograms: DurationHistogram):
-    """``function`` wrapped so that the wall time (s, perf_counter) of every call is added to each histogram."""
+def timed(function, *histograms: DurationHistogram, clock=time.perf_counter):
+    """``function`` wrapped so that the duration (s, by ``clock``: wall time by default, ``time.thread_time``
+    for the CPU time of the calling thread) of every call is added to each histogram."""
     @functools.wraps(function)
     def wrapper(*args, **kwargs):
-        start = time.perf_counter()
+        start = clock()
         try:
             return function(*args, **kwargs)
         finally:
-            elapsed = time.perf_counter() - start
+            elapsed = clock() - start
             for histogram in histograms:
                 histogram.add(elapsed)
     return wrapper

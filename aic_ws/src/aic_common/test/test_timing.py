@@ -49,3 +49,11 @@ def test_timed_records_every_call_and_keeps_the_function():
     with pytest.raises(ValueError):
         wrapped(-1)                                  # a failed update still took its time
     assert first.count == second.count == 2
+
+
+def test_timed_reads_the_clock_it_is_given():
+    """The nodes time their update step in CPU time (time.thread_time); a fake clock shows which is read."""
+    readings = iter([10.0, 10.25])
+    histogram = DurationHistogram()
+    timed(lambda: None, histogram, clock=lambda: next(readings))()
+    assert histogram.max == pytest.approx(0.25)

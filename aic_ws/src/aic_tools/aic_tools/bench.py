@@ -192,7 +192,7 @@ def summary_table(bench: dict) -> str:
               'latency p50 / p99 / max (ms) |', '|---|---|---|---|---|---|---|---|']
     for row in bench['realtime']:
         latency = row['latency_ms']
-        missed_percent = 100.0 * row['missed_ticks'] / max(row['ticks'], 1)
+        missed_percent = 100.0 * row['missed_ticks'] / max(row['rate_hz'] * row['duration_s'], 1.0)   # of due ticks
         lines.append(f'| {row["model"]} | {row["muscles"]} | {row["rate_hz"]:g} | {row["duration_s"]:.0f} | '
                      f'{row["ticks"]} | {row["missed_ticks"]} | {missed_percent:.2f} | '
                      f'{latency["p50"]:.2f} / {latency["p99"]:.2f} / {latency["max"]:.1f} |')

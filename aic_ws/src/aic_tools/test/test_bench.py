@@ -28,7 +28,7 @@ def test_table_shows_the_ratio_and_the_missed_share(tmp_path):
     table = summary_table(bench_json('m', LOCKSTEP, REALTIME, COSTS))
     assert '| elbow | 3 | 5 | 400 | 800 | 0.50 |' in table
     assert '| arm | 18 | 5 | 300 | 750 | 0.40 |' in table
-    assert '| elbow | 3 | 500 | 60 | 30000 | 30 | 0.10 | 1.20 / 2.50 / 9.0 |' in table
+    assert '| elbow | 3 | 500 | 60 | 30000 | 30 | 0.10 | 1.20 / 2.50 / 9.0 |' in table   # of 30 000 due
     assert '| joint_angle_ekf | 18 | 0.400 | 0.900 |' in table
     plot(bench_json('m', LOCKSTEP, REALTIME, COSTS), tmp_path / 'bench.png')
     assert (tmp_path / 'bench.png').stat().st_size > 10_000

@@ -21,8 +21,8 @@ logged (throttled) and counted in ``rejects``, and never applied.
 - Driver protection (tension limiting, over-temperature derating; see ``muscle_module``) is the modules'
   own: ``status`` of /muscle_states carries its flags every tick, and the node warns (throttled) when a
   module starts limiting or derating.
-- Timing, in /diagnostics: ``compute_ms`` (one control period stepped, every substep and the modules, and
-  the tick published), ``command_latency_ms`` (a state published to the valid command answering it
+- Timing, in /diagnostics: ``compute_ms`` (CPU time of one control period stepped, every substep and the
+  modules, and the tick published), ``command_latency_ms`` (a state published to the valid command answering it
   received) and, in real time, ``missed_ticks`` (ticks at which that command had not arrived yet).
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
   It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
