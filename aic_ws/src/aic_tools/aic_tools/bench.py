@@ -41,7 +41,7 @@ from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
 from aic_common.qos import COMMAND_QOS
 from kengoro_description import load_description
 
-from .experiment_runner import kill_session, run_with_node
+from .experiment_runner import kill_session, parse_graph_tool_options, run_with_node
 from .relay_chain import measure_relay_chain
 from .ros_domain import graph_domain
 
@@ -271,11 +271,8 @@ def build_parser():
 
 
 def main(args=None):
-    options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
-    root = Path(os.environ.get('AIC_ROOT', '.'))
-    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
-    output_dir = Path(options.output or root / 'results' / 'bench').resolve()
-    output_dir.mkdir(parents=True, exist_ok=True)
+    options = parse_graph_tool_options(build_parser(), args, 'bench')
+    output_dir = options.output_dir
     result = {}
     with graph_domain() as domain_id:
         print(f'[bench] ROS_DOMAIN_ID={domain_id}, results in {output_dir}', flush=True)

@@ -249,6 +249,17 @@ def build_parser():
     return parser
 
 
+def parse_graph_tool_options(parser, args, default_results: str):
+    """A graph tool's options (ROS arguments removed) with ``launcher`` resolved and ``output_dir`` made:
+    ``--output``, else ``$AIC_ROOT/results/<default_results>``."""
+    options = parser.parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
+    root = Path(os.environ.get('AIC_ROOT', '.'))
+    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
+    options.output_dir = Path(options.output or root / 'results' / default_results).resolve()
+    options.output_dir.mkdir(parents=True, exist_ok=True)
+    return options
+
+
 def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
     """Run ``work(node)`` with an rclpy node of its own; the exit status: 0, 1 when it raised one of
     ``errors`` (printed), 130 when interrupted."""

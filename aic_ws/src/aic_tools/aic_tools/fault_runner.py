@@ -45,7 +45,7 @@ from sensor_msgs.msg import JointState
 
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
 
-from .experiment_runner import kill_session, run_with_node
+from .experiment_runner import kill_session, parse_graph_tool_options, run_with_node
 from .fault_metrics import KGF, Series, outage_metrics, recovery_metrics
 from .ros_domain import graph_domain
 from .topics import TOPIC_TYPES, import_message_type
@@ -295,11 +295,8 @@ def _run_scenarios(node, options, output_dir, results: list) -> None:
 
 
 def main(args=None):
-    options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
-    root = Path(os.environ.get('AIC_ROOT', '.'))
-    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
-    output_dir = Path(options.output or root / 'results' / 'faults').resolve()
-    output_dir.mkdir(parents=True, exist_ok=True)
+    options = parse_graph_tool_options(build_parser(), args, 'faults')
+    output_dir = options.output_dir
     results = []
     with graph_domain() as domain_id:
         print(f'[faults] ROS_DOMAIN_ID={domain_id}', flush=True)
