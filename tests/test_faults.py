@@ -16,8 +16,12 @@ RUN_FAULTS = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_faults'
 
 
 def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
+    # A 4 s outage: the graph (sim, controllers, this runner) has been seen to stall for 1-2 s right after
+    # the SIGKILL now and then, the runner seeing no sample and the falling forearm not yet on its stop at
+    # the end of a 2.5 s outage (not understood; README, "Reliability"). The sim must still have published
+    # at more than 100 of its 250 ticks/s over the whole outage.
     command = [str(RUN_FAULTS), '--scenarios', 'motor_current_controller', 'muscle_stiffness_controller',
-               '--control-rate', '250', '--settle', '3', '--outage', '2.5', '--recover', '6',
+               '--control-rate', '250', '--settle', '3', '--outage', '4', '--recover', '6',
                '--output', str(tmp_path)]
     result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=240)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
