@@ -103,6 +103,34 @@ class _MusclePolynomial:
         return float(basis @ self.coefficients), self._gradient_matrix @ basis, self._hessian_matrix @ basis
 
 
+class _MuscleGroup:
+    """Muscles that cross the same joints with the same monomials (the rotator cuff and the deltoids over the
+    shoulder, the girdle muscles over the scapula, ...): one evaluation of their shared basis per tick,
+    then one matrix product per derivative for the whole group. The per-tick cost is then one basis per
+    group plus rows linear in the group's muscles, instead of one basis per muscle."""
+
+    def __init__(self, rows, members):
+        first = members[0]
+        self.rows = np.asarray(rows, dtype=int)
+        """The members' positions in muscle order."""
+        self.joint_indices = first.joint_indices
+        self.basis = first._basis
+        self.coefficients = np.stack([m.coefficients for m in members])           # (muscles, terms)
+        self.gradient = np.stack([m._gradient_matrix for m in members])           # (muscles, vars, terms)
+        self.hessian = np.stack([m._hessian_matrix for m in members])             # (muscles, vars, vars, terms)
+        self.jacobian_index = np.ix_(self.rows, self.joint_indices)
+        self.hessian_index = np.ix_(self.rows, self.joint_indices, self.joint_indices)
+
+
+def _groups(muscles) -> list:
+    """The muscles grouped by (crossed joints, monomials), in order of first appearance."""
+    grouped = {}
+    for row, m in enumerate(muscles):
+        key = (tuple(m.joint_indices), m.exponents.shape, m.exponents.tobytes())
+        grouped.setdefault(key, []).append((row, m))
+    return [_MuscleGroup([row for row, _ in members], [m for _, m in members]) for members in grouped.values()]
+
+
 class MusclePolynomialModel:
     """Muscle lengths (m), muscle Jacobian (m/rad) and its derivative from per-muscle polynomials.
 
@@ -127,6 +155,7 @@ class MusclePolynomialModel:
         for name, joints, e, c in zip(self.muscle_names, self.muscle_joints, exponents, coefficients):
             idx = [index[j] for j in joints]
             self._muscles.append(_MusclePolynomial(name, idx, e, c, 1.0 / self.half_range[idx]))
+        self._groups = _groups(self._muscles)
 
     # --- evaluation -------------------------------------------------------------------------------
     def _scaled(self, q) -> np.ndarray:
@@ -138,7 +167,10 @@ class MusclePolynomialModel:
     def lengths(self, q) -> np.ndarray:
         """Muscle lengths (m) at joint angles ``q`` (rad), muscle order."""
         x = self._scaled(q)
-        return np.array([m.value(x[m.joint_indices]) for m in self._muscles])
+        lengths = np.empty(len(self._muscles))
+        for g in self._groups:
+            lengths[g.rows] = g.coefficients @ g.basis(x[g.joint_indices])
+        return lengths
 
     def lengths_batch(self, q_samples) -> np.ndarray:
         """Muscle lengths (m) for samples (N, n_joints) -> (N, n_muscles)."""
@@ -151,8 +183,8 @@ class MusclePolynomialModel:
         columns of joints a muscle does not cross."""
         x = self._scaled(q)
         jac = np.zeros((len(self._muscles), len(self.joint_names)))
-        for i, m in enumerate(self._muscles):
-            jac[i, m.joint_indices] = m.gradient(x[m.joint_indices])
+        for g in self._groups:
+            jac[g.jacobian_index] = g.gradient @ g.basis(x[g.joint_indices])
         return jac
 
     def hessians(self, q) -> np.ndarray:
@@ -167,8 +199,11 @@ class MusclePolynomialModel:
         lengths = np.empty(len(self._muscles))
         jac = np.zeros((len(self._muscles), n))
         hess = np.zeros((len(self._muscles), n, n))
-        for i, m in enumerate(self._muscles):
-            lengths[i], jac[i, m.joint_indices], hess[i][m.hessian_index] = m.all_derivatives(x[m.joint_indices])
+        for g in self._groups:
+            basis = g.basis(x[g.joint_indices])
+            lengths[g.rows] = g.coefficients @ basis
+            jac[g.jacobian_index] = g.gradient @ basis
+            hess[g.hessian_index] = g.hessian @ basis
         return lengths, jac, hess
 
     # --- fitting ----------------------------------------------------------------------------------

@@ -125,3 +125,23 @@ def test_load_or_fit_checks_the_file_against_the_description(elbow, tmp_path):
     with pytest.raises(ValueError):
         load_or_fit(other, str(path))
     assert load_or_fit(other, '').muscle_names == ['mono', 'bi']
+
+
+def test_muscles_over_the_same_joints_are_evaluated_together_with_the_same_result():
+    """The arm's 18 polynomials fall into 5 groups by crossed joints (girdle 5, pectoralis major and
+    latissimus dorsi 2, shoulder 8, biceps 1, elbow 2): one basis per group per tick. Lengths, Jacobian
+    and Hessians equal each muscle's own polynomial at 200 random postures (to rounding, 1e-15 m)."""
+    arm = load_description('arm')
+    model = MusclePolynomialModel.fit(arm, degree=3, samples=400)
+    assert sorted(len(g.rows) for g in model._groups) == [1, 2, 2, 5, 8]
+    rng = np.random.default_rng(1)
+    for q in rng.uniform(arm.joint_lower, arm.joint_upper, size=(200, len(arm.joints))):
+        lengths, jacobian, hessians = model.evaluate(q)
+        x = model._scaled(q)
+        for i, muscle in enumerate(model._muscles):
+            value, gradient, hessian = muscle.all_derivatives(x[muscle.joint_indices])
+            assert lengths[i] == pytest.approx(value, abs=1e-13)
+            np.testing.assert_allclose(jacobian[i, muscle.joint_indices], gradient, atol=1e-13)
+            np.testing.assert_allclose(hessians[i][muscle.hessian_index], hessian, atol=1e-13)
+        np.testing.assert_allclose(model.lengths(q), lengths, atol=1e-13)
+        np.testing.assert_allclose(model.jacobian(q), jacobian, atol=1e-13)
