@@ -73,28 +73,28 @@ class NodeDiagnostics:
         self._counters = counters or (lambda: {})
         self._fault = fault or (lambda: '')
         self._hardware_id = hardware_id
-        self.ticks = 0
+        self._untimed_ticks = 0
         self._last_ticks = 0
         self._last_wall = time.monotonic()
         self._last_event_total = 0
         self.compute = DurationHistogram()
-        """CPU time (s) of every update step since start (``timed``)."""
-        self._compute_period = DurationHistogram()
+        """CPU time (s) of every update step since start (``timed``); its count is the timed ticks."""
+        self._compute_counts_at_status = self.compute.counts.copy()
         self._durations = {}
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS)
         self._timer = node.create_timer(period, self.publish)
 
+    @property
+    def ticks(self) -> int:
+        """Updates so far: the timed ones (``compute`` counts them) and those counted with ``tick()``."""
+        return self._untimed_ticks + self.compute.count
+
     def tick(self) -> None:
-        self.ticks += 1
+        self._untimed_ticks += 1
 
     def timed(self, update):
-        """``update`` wrapped to count a tick and time each call (compute_ms in the status)."""
-        timed_update = timed(update, self.compute, self._compute_period, clock=time.thread_time)
-
-        def counted(*args, **kwargs):
-            self.ticks += 1
-            return timed_update(*args, **kwargs)
-        return counted
+        """``update`` wrapped to time each call, a tick each (compute_ms in the status)."""
+        return timed(update, self.compute, clock=time.thread_time)
 
     def durations(self, name: str) -> DurationHistogram:
         """A histogram of durations (s) the node fills itself, reported as ``<name>_ms p50|p99|max``."""
@@ -103,9 +103,10 @@ class NodeDiagnostics:
     def _duration_summaries(self) -> dict:
         summaries = {}
         if self.compute.count:
-            summaries['compute'] = {**self.compute.summary_ms(),
-                                    'p99 last period': self._compute_period.percentile(99) * 1e3}
-            self._compute_period.reset()
+            # The last period's share from the counts then and now: the tick path fills one histogram only.
+            period = self.compute.since(self._compute_counts_at_status)
+            self._compute_counts_at_status = self.compute.counts.copy()
+            summaries['compute'] = {**self.compute.summary_ms(), 'p99 last period': period.percentile(99) * 1e3}
         for name, histogram in self._durations.items():
             if histogram.count:
                 summaries[name] = histogram.summary_ms()
@@ -114,13 +115,14 @@ class NodeDiagnostics:
     def status(self) -> DiagnosticStatus:
         now = time.monotonic()
         elapsed = max(now - self._last_wall, 1e-9)
-        rate = (self.ticks - self._last_ticks) / elapsed
-        self._last_ticks, self._last_wall = self.ticks, now
+        ticks = self.ticks
+        rate = (ticks - self._last_ticks) / elapsed
+        self._last_ticks, self._last_wall = ticks, now
         rejected = dict(self._rejects.counts) if self._rejects is not None else {}
         events = self._events()
         event_total = sum(rejected.values()) + sum(events.values())
         new_events, self._last_event_total = event_total - self._last_event_total, event_total
-        return diagnostic_status(self._node.get_fully_qualified_name(), self._hardware_id, rate, self.ticks,
+        return diagnostic_status(self._node.get_fully_qualified_name(), self._hardware_id, rate, ticks,
                                  rejected, events, self._counters(), new_events, self._fault(),
                                  self._duration_summaries())
 

@@ -50,6 +50,15 @@ class DurationHistogram:
         """{'p50', 'p99', 'max'} in ms."""
         return {'p50': self.percentile(50) * 1e3, 'p99': self.percentile(99) * 1e3, 'max': self.max * 1e3}
 
+    def since(self, earlier_counts: np.ndarray) -> 'DurationHistogram':
+        """The durations added since ``earlier_counts`` (a copy of ``counts`` taken then), as a histogram of
+        their own; its ``max`` is this one's (an upper bound: the longest of them is not kept)."""
+        part = DurationHistogram.__new__(DurationHistogram)
+        part.low, part.bins_per_decade, part.edges = self.low, self.bins_per_decade, self.edges
+        part.counts = self.counts - earlier_counts
+        part.max = self.max
+        return part
+
     def reset(self) -> None:
         self.counts[:] = 0
         self.max = 0.0

@@ -57,3 +57,17 @@ def test_timed_reads_the_clock_it_is_given():
     histogram = DurationHistogram()
     timed(lambda: None, histogram, clock=lambda: next(readings))()
     assert histogram.max == pytest.approx(0.25)
+
+
+def test_the_share_since_a_snapshot_is_a_histogram_of_its_own():
+    """How /diagnostics reports the last period without a second histogram on the tick path."""
+    histogram = DurationHistogram()
+    for value in (1e-4, 2e-4, 3e-4):
+        histogram.add(value)
+    then = histogram.counts.copy()
+    for value in (5e-3, 6e-3):
+        histogram.add(value)
+    period = histogram.since(then)
+    assert period.count == 2 and histogram.count == 5
+    assert 5e-3 <= period.percentile(50) <= 5e-3 * 1.05
+    assert math.isnan(histogram.since(histogram.counts.copy()).percentile(99))

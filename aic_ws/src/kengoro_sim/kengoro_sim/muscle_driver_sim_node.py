@@ -202,7 +202,7 @@ class MuscleDriverSimNode(Node):
         if not self.started or stamp_ns != self.sim.time_ns:
             # A re-sent answer to a tick already advanced past, or one from another run: not ours to answer.
             self.ignored_stamps += 1
-            self.get_logger().debug(f'ignored a command with stamp {stamp_to_ns(msg.header.stamp)} ns '
+            self.get_logger().debug(f'ignored a command with stamp {stamp_ns} ns '
                                     f'(waiting on {self.sim.time_ns} ns)', throttle_duration_sec=2.0)
             return
         self._advance(np.asarray(msg.current, dtype=float))
