@@ -27,13 +27,11 @@ import json
 import math
 import os
 import platform
-import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
@@ -41,7 +39,8 @@ from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
 from aic_common.qos import COMMAND_QOS
 from kengoro_description import load_description
 
-from .experiment_runner import kill_session, parse_graph_tool_options, run_with_node
+from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
+                                run_with_node, spin_for, spin_until, stop_launched)
 from .relay_chain import measure_relay_chain
 from .ros_domain import graph_domain
 
@@ -96,36 +95,17 @@ class DiagnosticsWatch:
         self._node.destroy_subscription(self._subscription)
 
 
-def spin_until(node, condition, timeout: float, what: str, launcher) -> None:
-    deadline = time.monotonic() + timeout
-    while not condition():
-        if launcher.poll() is not None:
-            raise BenchError(f'the graph stopped (status {launcher.returncode}) while waiting for {what}')
-        if time.monotonic() > deadline:
-            raise BenchError(f'no {what} within {timeout:.0f} s')
-        rclpy.spin_once(node, timeout_sec=0.05)
-
-
-def spin_for(node, seconds: float, launcher) -> None:
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
+def graph_running(launcher):
+    """A check for ``spin_until``: raise BenchError once the launcher has exited."""
+    def check():
         if launcher.poll() is not None:
             raise BenchError(f'the graph stopped (status {launcher.returncode})')
-        rclpy.spin_once(node, timeout_sec=0.05)
+    return check
 
 
-def stop_graph(launcher) -> None:
-    """SIGINT to the launcher (it stops its nodes), then SIGKILL whatever is left in its session."""
-    if launcher.poll() is None:
-        launcher.send_signal(signal.SIGINT)
-        try:
-            launcher.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            pass
-    kill_session(launcher.pid)
-    if launcher.poll() is None:
-        launcher.kill()
-        launcher.wait()
+def wait_for(node, condition, timeout: float, what: str, launcher) -> None:
+    if not spin_until(node, condition, timeout, graph_running(launcher)):
+        raise BenchError(f'no {what} within {timeout:.0f} s')
 
 
 def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: Path) -> dict:
@@ -145,24 +125,24 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         # Up: every timed node has reported at least one update.
         def all_timed():
             return all('compute_ms p50' in watch.latest.get(name, (0, {}))[1] for name in TIMED_NODES)
-        spin_until(node, all_timed, options.startup_timeout, 'diagnostics from every node on the tick path',
-                   launcher)
+        wait_for(node, all_timed, options.startup_timeout, 'diagnostics from every node on the tick path',
+                 launcher)
         target = JointState()
         target.name = list(HOLD_POSTURES[model])
         target.position = [math.radians(v) for v in HOLD_POSTURES[model].values()]
         publisher.publish(target)      # zero stamp: from now on
-        spin_for(node, options.warmup, launcher)
+        spin_for(node, options.warmup, graph_running(launcher))
         first = watch.latest[SIM]
-        spin_until(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
+        wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
-        spin_for(node, seconds, launcher)
-        spin_until(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
-                   'the last sim status', launcher)
+        spin_for(node, seconds, graph_running(launcher))
+        wait_for(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
+                 'the last sim status', launcher)
         last = watch.latest[SIM]
     finally:
         watch.close()
         node.destroy_publisher(publisher)
-        stop_graph(launcher)
+        stop_launched([launcher], timeout=20.0)
     elapsed = last[0] - first[0]
     ticks = float(last[1]['ticks']) - float(first[1]['ticks'])
     missed = float(last[1]['missed_ticks']) - float(first[1]['missed_ticks'])
@@ -256,7 +236,7 @@ def run(node, options, output_dir: Path) -> dict:
 def build_parser():
     parser = argparse.ArgumentParser(prog='run_bench', description=__doc__.split('\n\n')[0])
     parser.add_argument('--models', nargs='+', default=['elbow', 'arm'])
-    parser.add_argument('--output', help='results directory (default results/bench)')
+    add_graph_tool_arguments(parser, 'bench')
     parser.add_argument('--lockstep-seconds', type=float, default=20.0,
                         help='wall seconds measured in lockstep')
     parser.add_argument('--realtime-seconds', type=float, default=60.0,
@@ -265,14 +245,12 @@ def build_parser():
     parser.add_argument('--warmup', type=float, default=3.0,
                         help='wall seconds after the target before measuring')
     parser.add_argument('--baseline-ticks', type=int, default=3000, help='relay-chain ticks timed per model')
-    parser.add_argument('--startup-timeout', type=float, default=60.0)
-    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
     return parser
 
 
 def main(args=None):
-    options = parse_graph_tool_options(build_parser(), args, 'bench')
-    output_dir = options.output_dir
+    options = parse_graph_tool_options(build_parser(), args)
+    output_dir = results_dir(options, 'bench')
     result = {}
     with graph_domain() as domain_id:
         print(f'[bench] ROS_DOMAIN_ID={domain_id}, results in {output_dir}', flush=True)

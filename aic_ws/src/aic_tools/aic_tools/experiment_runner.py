@@ -107,13 +107,9 @@ class ControllerRun:
                              f'{_tail(self.launcher_log)}\nNode logs: {self.log_dir}')
 
     def _wait(self, node, condition, what: str, timeout: float):
-        deadline = time.monotonic() + timeout
-        while not condition():
-            self._check_launcher(f'while waiting for {what}')
-            if time.monotonic() > deadline:
-                raise GraphError(f'{self.controller}: timed out after {timeout:.0f} s waiting for {what}. '
-                                 f'Node logs: {self.log_dir}')
-            rclpy.spin_once(node, timeout_sec=POLL_PERIOD)
+        if not spin_until(node, condition, timeout, lambda: self._check_launcher(f'while waiting for {what}')):
+            raise GraphError(f'{self.controller}: timed out after {timeout:.0f} s waiting for {what}. '
+                             f'Node logs: {self.log_dir}')
 
     def _on_clock(self, message):
         self.sim_time = message.clock.sec + message.clock.nanosec * 1e-9
@@ -195,18 +191,13 @@ class ControllerRun:
         orphaned graph would drive the next controller's run)."""
         if self.launcher is None:
             return
-        if self.launcher.poll() is None:
-            self.launcher.send_signal(signal.SIGINT)
-            try:
-                self.launcher.wait(timeout=self.options.stop_timeout)
-            except subprocess.TimeoutExpired:
-                print(f'[{self.controller}] launch_graph did not stop in {self.options.stop_timeout:.0f} s; '
-                      'killing it and its nodes', file=sys.stderr)
-        leftover = kill_session(self.launcher.pid)
+        late, leftover = stop_launched([self.launcher], self.options.stop_timeout)
+        if late:
+            print(f'[{self.controller}] launch_graph did not stop in {self.options.stop_timeout:.0f} s; '
+                  'killed it and its nodes', file=sys.stderr)
         if leftover:
             print(f'[{self.controller}] killed {len(leftover)} process(es) left by launch_graph: '
                   f'{", ".join(leftover)}', file=sys.stderr)
-        self.launcher.wait()
         if self.launcher.returncode != 0:
             print(f'[{self.controller}] launch_graph exited with status {self.launcher.returncode}; see '
                   f'{self.launcher_log}', file=sys.stderr)
@@ -232,16 +223,52 @@ def kill_session(session_id: int) -> list:
     return killed
 
 
+def stop_launched(processes, timeout: float) -> tuple:
+    """Stop processes started in sessions of their own (a launcher and its nodes, a restarted node): SIGINT to
+    each still running (a launcher stops its nodes, the recorder finishes its bag), then, once it has exited
+    or after ``timeout`` s, SIGKILL to everything left in its session (the nodes run in process groups of
+    their own, so killing a group would orphan them), and reap it. Returns (the processes that did not stop
+    within the timeout, the command lines of the processes killed)."""
+    processes = [process for process in processes if process is not None]
+    for process in processes:
+        if process.poll() is None:
+            process.send_signal(signal.SIGINT)
+    late, killed = [], []
+    for process in processes:
+        try:
+            process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            late.append(process)
+        killed += kill_session(process.pid)
+        process.wait()
+    return late, killed
+
+
+def spin_until(node, condition, timeout: float, check=None, period: float = POLL_PERIOD) -> bool:
+    """Spin ``node`` until ``condition()`` holds (True) or ``timeout`` s of wall time pass (False); ``check()``
+    runs before every turn and raises to abort (the graph stopped)."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if check is not None:
+            check()
+        if time.monotonic() > deadline:
+            return False
+        rclpy.spin_once(node, timeout_sec=period)
+    return True
+
+
+def spin_for(node, seconds: float, check=None, period: float = POLL_PERIOD) -> None:
+    """Spin ``node`` for ``seconds`` of wall time, ``check()`` before every turn (see ``spin_until``)."""
+    spin_until(node, lambda: False, seconds, check, period)
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog='run_experiment', description=__doc__.split('\n\n')[0])
     parser.add_argument('--experiment', required=True, help='experiment YAML (config/experiments/...)')
     parser.add_argument('--controllers', nargs='+', choices=CONTROLLERS,
                         help='subset of the experiment\'s controllers (default: all of them)')
-    parser.add_argument('--output', help='results directory (default results/<experiment name>)')
+    add_graph_tool_arguments(parser, '<experiment name>')
     parser.add_argument('--mode', default='lockstep', choices=['lockstep', 'realtime'])
-    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
-    parser.add_argument('--startup-timeout', type=float, default=60.0,
-                        help='wall seconds to wait for the graph to come up')
     parser.add_argument('--stall-timeout', type=float, default=30.0,
                         help='wall seconds without sim-clock progress before giving up')
     parser.add_argument('--stop-timeout', type=float, default=30.0,
@@ -249,15 +276,31 @@ def build_parser():
     return parser
 
 
-def parse_graph_tool_options(parser, args, default_results: str):
-    """A graph tool's options (ROS arguments removed) with ``launcher`` resolved and ``output_dir`` made:
-    ``--output``, else ``$AIC_ROOT/results/<default_results>``."""
+def add_graph_tool_arguments(parser, results: str) -> None:
+    """The options every tool that starts its own graph has: --output (default results/``results``),
+    --launcher, --startup-timeout."""
+    parser.add_argument('--output', help=f'results directory (default results/{results})')
+    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
+    parser.add_argument('--startup-timeout', type=float, default=60.0,
+                        help='wall seconds to wait for the graph to come up')
+
+
+def parse_graph_tool_options(parser, args):
+    """A graph tool's options (ROS arguments removed) with ``launcher`` resolved."""
     options = parser.parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
-    root = Path(os.environ.get('AIC_ROOT', '.'))
-    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
-    options.output_dir = Path(options.output or root / 'results' / default_results).resolve()
-    options.output_dir.mkdir(parents=True, exist_ok=True)
+    options.launcher = options.launcher or str(aic_root() / 'scripts' / 'launch_graph.sh')
     return options
+
+
+def results_dir(options, name: str) -> Path:
+    """``--output``, else $AIC_ROOT/results/``name``; made if missing."""
+    path = Path(options.output or aic_root() / 'results' / name).resolve()
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def aic_root() -> Path:
+    return Path(os.environ.get('AIC_ROOT', '.'))
 
 
 def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
@@ -281,13 +324,10 @@ def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
 
 
 def main(args=None):
-    options = build_parser().parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
-    root = Path(os.environ.get('AIC_ROOT', '.'))
-    options.launcher = options.launcher or str(root / 'scripts' / 'launch_graph.sh')
+    options = parse_graph_tool_options(build_parser(), args)
     experiment = load_experiment(options.experiment)
     controllers = options.controllers or list(experiment.controllers)
-    output_dir = Path(options.output or root / 'results' / experiment.name).resolve()
-    output_dir.mkdir(parents=True, exist_ok=True)
+    output_dir = results_dir(options, experiment.name)
     with graph_domain() as domain_id:
         print(f'{experiment.name}: {len(experiment.targets())} targets, {experiment.duration:.2f} s sim time, '
               f'controllers {", ".join(controllers)}, ROS_DOMAIN_ID={domain_id}, results in {output_dir}',

@@ -39,13 +39,13 @@ import time
 from pathlib import Path
 
 import numpy as np
-import rclpy
 from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
 
-from .experiment_runner import kill_session, parse_graph_tool_options, run_with_node
+from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
+                                run_with_node, spin_for, stop_launched)
 from .fault_metrics import KGF, Series, outage_metrics, recovery_metrics
 from .ros_domain import graph_domain
 from .topics import TOPIC_TYPES, import_message_type
@@ -107,14 +107,6 @@ class Observer:
             self._node.destroy_subscription(subscription)
 
 
-def spin_for(node, seconds: float, check=None) -> None:
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=POLL)
-        if check is not None:
-            check()
-
-
 def node_pids(launcher_log: Path) -> dict:
     """node name -> pid, from launch_graph's 'started NAME (pid N)' lines."""
     pids = {}
@@ -162,7 +154,7 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
             if time.monotonic() > deadline:
                 raise ScenarioError(f'{killed}: no {output_topic} within {options.startup_timeout:.0f} s; '
                                     f'logs in {log_dir}')
-            spin_for(node, 0.1, check_launcher)
+            spin_for(node, 0.1, check_launcher, POLL)
         message = JointState()
         message.name = [JOINT]
         message.position = [target]
@@ -175,13 +167,13 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
             if time.monotonic() > deadline:
                 raise ScenarioError(f'{killed}: the elbow did not reach {options.target:g} deg within '
                                     f'{options.startup_timeout:.0f} s; logs in {log_dir}')
-            spin_for(node, 0.1, check_launcher)
-        spin_for(node, options.settle, check_launcher)
+            spin_for(node, 0.1, check_launcher, POLL)
+        spin_for(node, options.settle, check_launcher, POLL)
 
         pids = node_pids(launcher_log)
         kill_time = time.monotonic()
         os.killpg(pids[killed], signal.SIGKILL)
-        spin_for(node, options.outage, check_launcher)
+        spin_for(node, options.outage, check_launcher, POLL)
         others = {name: alive(pid) for name, pid in pids.items() if name != killed}
 
         node_log = log_dir / f'{killed}.log'
@@ -196,14 +188,14 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         while not any(t >= restart_time for t in observer.output_times[-50:]):
             if time.monotonic() > deadline or restarted.poll() is not None:
                 break
-            spin_for(node, 0.1, check_launcher)
-        spin_for(node, options.recover, check_launcher)
+            spin_for(node, 0.1, check_launcher, POLL)
+        spin_for(node, options.recover, check_launcher, POLL)
         end_time = time.monotonic()
         restarted_alive = restarted.poll() is None
     finally:
         observer.close()
         node.destroy_publisher(publisher)
-        stop(launcher, restarted)
+        stop_launched((restarted, launcher), timeout=15.0)
 
     width = len(observer.muscle_names or [])
     tension = Series.from_samples(observer.tension, width)
@@ -225,23 +217,6 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
     lowest = angle.between(kill_time, restart_time)
     result['angle_end_of_outage_deg'] = float(math.degrees(lowest.values[-1, 0])) if len(lowest.t) else None
     return result
-
-
-def stop(launcher, restarted) -> None:
-    """SIGINT to the launcher (it stops its nodes) and to the restarted node; then SIGKILL whatever is left
-    in either session."""
-    for process in (restarted, launcher):
-        if process is not None and process.poll() is None:
-            process.send_signal(signal.SIGINT)
-    for process in (restarted, launcher):
-        if process is None:
-            continue
-        try:
-            process.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            pass
-        kill_session(process.pid)
-        process.wait()
 
 
 def _fmt(value, digits=2, unit=''):
@@ -273,8 +248,7 @@ def build_parser():
     parser = argparse.ArgumentParser(prog='run_faults', description=__doc__.split('\n\n')[0])
     parser.add_argument('--scenarios', nargs='+', choices=list(SCENARIOS), default=list(SCENARIOS),
                         help='nodes to kill, one scenario each (default: all)')
-    parser.add_argument('--output', help='results directory (default results/faults)')
-    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
+    add_graph_tool_arguments(parser, 'faults')
     parser.add_argument('--control-rate', type=float, default=500.0, help='control rate of the sim (Hz)')
     parser.add_argument('--target', type=float, default=-45.0, help='elbow target (deg)')
     parser.add_argument('--tolerance', type=float, default=10.0,
@@ -282,7 +256,6 @@ def build_parser():
     parser.add_argument('--settle', type=float, default=4.0, help='s before the kill')
     parser.add_argument('--outage', type=float, default=3.0, help='s between the kill and the restart')
     parser.add_argument('--recover', type=float, default=6.0, help='s after the restarted node\'s first output')
-    parser.add_argument('--startup-timeout', type=float, default=60.0, help='s for the graph to come up')
     return parser
 
 
@@ -295,8 +268,8 @@ def _run_scenarios(node, options, output_dir, results: list) -> None:
 
 
 def main(args=None):
-    options = parse_graph_tool_options(build_parser(), args, 'faults')
-    output_dir = options.output_dir
+    options = parse_graph_tool_options(build_parser(), args)
+    output_dir = results_dir(options, 'faults')
     results = []
     with graph_domain() as domain_id:
         print(f'[faults] ROS_DOMAIN_ID={domain_id}', flush=True)
