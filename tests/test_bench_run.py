@@ -5,15 +5,15 @@ measures speed; tests do not)."""
 import json
 import os
 import subprocess
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from graph_runs import ROOT
+
 TIMED = {'muscle_driver_sim', 'joint_angle_ekf', 'antagonist_inhibition', 'muscle_stiffness_controller',
          'motor_current_controller'}
 
 
 def test_bench_measures_every_part_on_the_elbow(tmp_path):
-    run_bench = ROOT / 'aic_ws' / 'install' / 'aic_tools' / 'lib' / 'aic_tools' / 'run_bench'
+    run_bench = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_bench'
     result = subprocess.run([str(run_bench), '--models', 'elbow', '--output', str(tmp_path),
                              '--lockstep-seconds', '3', '--realtime-seconds', '3', '--warmup', '1',
                              '--baseline-ticks', '300'], capture_output=True, text=True, timeout=240,
