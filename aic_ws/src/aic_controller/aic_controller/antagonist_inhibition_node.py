@@ -74,7 +74,7 @@ class AntagonistInhibitionNode(Node):
         self.calibration_lengths = GeometricModel(self.description).muscle_lengths(
             self.description.calibration_vector())
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
-                                               deadband)
+                                               deadband, self.description.muscle_groups())
         self.schedule = TargetSchedule(self.description)
         self.pairing = StampPairing(exact=lockstep)
         self.gate = TickGate()

@@ -11,6 +11,11 @@ Deadband (JAIC): when |theta_target - theta| < ``deadband`` (rad) the direction 
 in the estimate would flip the decision every tick, so the previous s, and with it the previous decision, is
 kept. Before any decision s is 0.
 
+Groups: with ``groups`` (RobotDescription.muscle_groups: each arm, each leg, the trunk, the neck of the body)
+the direction, its norm and the deadband are taken per group, over the group's joints for the group's
+muscles: a leg at its target keeps its decision while an arm moves, and the arm's direction is not diluted
+by the legs'. Without groups (or with one) all joints form one direction, as in the paper.
+
 Ramp: each muscle's K moves linearly towards its K_target at the rate k / t_k (N/m per s), so 0 -> k and
 k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 """
@@ -59,11 +64,25 @@ class StiffnessRamp:
         return self.stiffness.copy()
 
 
+def grouped_joint_antagonist_value(groups, jacobian, theta, theta_target, deadband, previous_s):
+    """JAIC s (m/rad) per group of (joint indices, muscle indices): each group's muscles from the direction
+    of the group's joints (its own norm and deadband)."""
+    jacobian = np.asarray(jacobian, dtype=float)
+    theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
+    s = np.asarray(previous_s, dtype=float).copy()
+    for joints, muscles in groups:
+        s[muscles] = joint_antagonist_value(jacobian[np.ix_(muscles, joints)], theta[joints], theta_target[joints],
+                                            deadband, s[muscles])
+    return s
+
+
 class AntagonistInhibition:
     """State of the decision: the ramp and the last s. ``update`` runs one tick with a target;
-    ``no_target`` one tick before the first target (K = 0, s = 0)."""
+    ``no_target`` one tick before the first target (K = 0, s = 0). ``groups``: (joint indices, muscle
+    indices) per muscle group, None for one group of everything."""
 
-    def __init__(self, n_muscles, mode='jaic', k=9806.65, threshold=0.0, ramp_time=1.0, deadband=1e-3):
+    def __init__(self, n_muscles, mode='jaic', k=9806.65, threshold=0.0, ramp_time=1.0, deadband=1e-3,
+                 groups=None):
         if mode not in MODES:
             raise ValueError(f'mode {mode!r} must be one of {MODES}')
         self.mode = mode
@@ -73,6 +92,7 @@ class AntagonistInhibition:
         self.ramp = StiffnessRamp(n_muscles, k, ramp_time)
         self.s = np.zeros(n_muscles)
         self._joint_s = np.zeros(n_muscles)
+        self.groups = [(np.asarray(j), np.asarray(m)) for j, m in groups if len(m)] if groups else None
 
     def no_target(self):
         """(K, s) before any target: every muscle at K = 0 (T_bias), s = 0."""
@@ -82,7 +102,11 @@ class AntagonistInhibition:
     def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths):
         """One tick: dt (s) since the previous tick, G (m/rad) at theta (rad), the target posture (rad),
         measured and target muscle lengths (m). Returns (K N/m, s)."""
-        self._joint_s = joint_antagonist_value(jacobian, theta, theta_target, self.deadband, self._joint_s)
+        if self.groups and len(self.groups) > 1:
+            self._joint_s = grouped_joint_antagonist_value(self.groups, jacobian, theta, theta_target,
+                                                           self.deadband, self._joint_s)
+        else:
+            self._joint_s = joint_antagonist_value(jacobian, theta, theta_target, self.deadband, self._joint_s)
         if self.mode == 'maic':
             self.s = muscle_antagonist_value(target_lengths, lengths)
         else:

@@ -14,6 +14,10 @@ The filter time step is the difference of consecutive measurement stamps (sim ti
 measurement only updates (dt = 0). After each update the angle is clipped into the joint range and a
 velocity pointing further out of the range at a limit is set to zero, so the estimate never leaves the range
 (the joint cannot either); the covariance is left as the filter computed it.
+
+``GroupedJointAngleEKF`` runs one such filter per muscle group (RobotDescription.muscle_groups: each arm, each
+leg, the trunk, the neck of the body): no muscle couples two groups, so the filters are independent and the
+cost is the sum over the groups (a filter's update is cubic in its group's size, not in the whole body's).
 """
 
 import numpy as np
@@ -117,3 +121,43 @@ class JointAngleEKF:
         theta_dot[(at_lower & (theta_dot < 0)) | (at_upper & (theta_dot > 0))] = 0.0
         x[:self.n, 0] = np.clip(theta, self.lower, self.upper)
         x[self.n:, 0] = theta_dot
+
+
+class GroupedJointAngleEKF:
+    """One JointAngleEKF per muscle group, with the interface of JointAngleEKF over all joints and muscles.
+
+    ``groups``: (joint indices, muscle indices) per group, as RobotDescription.muscle_groups returns; the
+    other arguments as JointAngleEKF's, over all joints. A joint of a group without muscles keeps its
+    initial angle and zero velocity (nothing measures it).
+    """
+
+    def __init__(self, polynomial, lower, upper, initial_angles, groups, **noise):
+        lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        start = np.clip(np.asarray(initial_angles, dtype=float), lower, upper)
+        self.n, self.m = len(lower), len(polynomial.muscle_names)
+        self._angles, self._velocities = start.copy(), np.zeros(self.n)
+        self.filters = [(np.asarray(joints), np.asarray(muscles),
+                         JointAngleEKF(polynomial.subset(joints, muscles), lower[joints], upper[joints],
+                                       start[joints], **noise))
+                        for joints, muscles in groups if len(muscles)]
+
+    @property
+    def angles(self) -> np.ndarray:
+        """Estimated joint angles (rad)."""
+        return self._angles.copy()
+
+    @property
+    def velocities(self) -> np.ndarray:
+        """Estimated joint velocities (rad/s)."""
+        return self._velocities.copy()
+
+    def step(self, time_ns: int, lengths, velocities):
+        """As JointAngleEKF.step, every group's filter with its own muscles."""
+        lengths = np.asarray(lengths, dtype=float)
+        velocities = np.asarray(velocities, dtype=float)
+        if lengths.shape != (self.m,) or velocities.shape != (self.m,):
+            raise ValueError(f'expected {self.m} lengths and velocities')
+        for joints, muscles, ekf in self.filters:
+            self._angles[joints], self._velocities[joints] = ekf.step(time_ns, lengths[muscles],
+                                                                      velocities[muscles])
+        return self.angles, self.velocities

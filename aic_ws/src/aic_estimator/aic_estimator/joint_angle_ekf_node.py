@@ -1,7 +1,8 @@
 """Node joint_angle_ekf: /muscle_states -> /estimated_joint_states, one estimate per tick.
 
-Thin wrapper of aic_estimator.ekf.JointAngleEKF. The estimate of tick k carries the stamp of the
-/muscle_states of tick k; the filter's time step is the difference of consecutive stamps (sim time).
+Thin wrapper of aic_estimator.ekf.GroupedJointAngleEKF (one filter per muscle group). The estimate of tick
+k carries the stamp of the /muscle_states of tick k; the filter's time step is the difference of
+consecutive stamps (sim time).
 The filter has a single input, so ``lockstep`` only chooses the subscription's QoS: queued and reliable in
 lockstep, newest-only in real time (aic_common.qos).
 
@@ -24,7 +25,7 @@ from aic_interfaces.msg import MuscleState
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 
-from .ekf import JointAngleEKF
+from .ekf import GroupedJointAngleEKF
 
 
 class JointAngleEkfNode(Node):
@@ -54,9 +55,11 @@ class JointAngleEkfNode(Node):
         self.joint_names = self.description.joint_names
         self.muscle_names = self.description.muscle_names
         polynomial = load_or_fit(self.description, polynomial_file)
-        self.ekf = JointAngleEKF(polynomial, self.description.joint_lower, self.description.joint_upper,
-                                 self.description.calibration_vector(), length_noise, velocity_noise,
-                                 acceleration_noise, initial_angle_std, initial_velocity_std)
+        self.ekf = GroupedJointAngleEKF(
+            polynomial, self.description.joint_lower, self.description.joint_upper,
+            self.description.calibration_vector(), self.description.muscle_groups(), length_noise=length_noise,
+            velocity_noise=velocity_noise, acceleration_noise=acceleration_noise,
+            initial_angle_std=initial_angle_std, initial_velocity_std=initial_velocity_std)
         self.limits = MuscleLimits.from_module(self.description.module)
         self.gate = TickGate()
         self.states_order = StampOrder()
@@ -67,8 +70,8 @@ class JointAngleEkfNode(Node):
         self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
                                  control_subscription_qos(lockstep))
         self.get_logger().info(f'joint_angle_ekf for {model}: {len(self.joint_names)} joints from '
-                               f'{len(self.muscle_names)} muscles, polynomial '
-                               f'{polynomial_file or "fitted at start-up"}')
+                               f'{len(self.muscle_names)} muscles in {len(self.ekf.filters)} groups, '
+                               f'polynomial {polynomial_file or "fitted at start-up"}')
 
     def on_muscle_states(self, msg: MuscleState) -> None:
         if not self.rejects.admit('/muscle_states', check_muscle_states(msg, self.muscle_names, self.limits),

@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from .compose import expand
+
 
 @dataclass(frozen=True)
 class Joint:
@@ -48,6 +50,9 @@ class Body:
     com: np.ndarray
     inertia: np.ndarray
     shapes: tuple
+    floating: bool = False
+    """A free body (the root of a robot that is not bolted down): six unactuated degrees of freedom in the
+    simulation, not joints of the description (no muscle crosses them; the estimator leaves them out)."""
 
 
 @dataclass(frozen=True)
@@ -121,6 +126,17 @@ class JointCentre:
 
 
 @dataclass(frozen=True)
+class Grasp:
+    """A hand holding the world's bar: the point ``pos`` (m, in the frame of ``body``) is held where it is at
+    the calibration posture (a ball-joint grasp: the hand may turn on the bar, not slide along it or let go).
+    The simulation holds it by an equality constraint; the controllers know nothing of it."""
+
+    name: str
+    body: str
+    pos: np.ndarray
+
+
+@dataclass(frozen=True)
 class ActualRobot:
     """How the actual robot differs from the geometric model, at model_error_scale 1."""
 
@@ -179,6 +195,8 @@ class RobotDescription:
     actual_robot: ActualRobot
     module: ModuleSpec
     calibration_posture: dict = field(default_factory=dict)
+    grasps: tuple = ()
+    """Grasp per hand on the bar (empty: nothing held)."""
 
     @property
     def joint_names(self) -> list:
@@ -208,6 +226,32 @@ class RobotDescription:
         """Joint angles (rad) of the calibration posture, in joint order."""
         return np.array([self.calibration_posture.get(name, 0.0) for name in self.joint_names])
 
+    def muscle_groups(self) -> list:
+        """The description split into independent groups: the connected components of the joints, two joints
+        connected when a muscle crosses both. Each group is (joint indices, muscle indices), ascending, in
+        order of their first joint; no muscle crosses joints of two groups, so the estimator and the
+        controllers can work group by group (the body: each arm, each leg, trunk, neck). A joint that no
+        muscle crosses is a group of its own with no muscles."""
+        joint_index = self.joint_index()
+        group_of = list(range(len(self.joints)))
+
+        def root(i):
+            while group_of[i] != i:
+                group_of[i] = group_of[group_of[i]]
+                i = group_of[i]
+            return i
+
+        for m in self.muscles:
+            first = root(joint_index[m.joints[0]])
+            for name in m.joints[1:]:
+                group_of[root(joint_index[name])] = first
+        groups = {}
+        for i in range(len(self.joints)):
+            groups.setdefault(root(i), ([], []))[0].append(i)
+        for k, m in enumerate(self.muscles):
+            groups[root(joint_index[m.joints[0]])][1].append(k)
+        return [(np.array(j), np.array(mu, dtype=int)) for j, mu in sorted(groups.values(), key=lambda g: g[0][0])]
+
     def body(self, name: str) -> Body:
         for b in self.bodies:
             if b.name == name:
@@ -225,8 +269,9 @@ def available_models() -> list:
                   if p.name.endswith('.yaml'))
 
 
-def load_description(model: str) -> RobotDescription:
-    """Load a shipped model by name (``elbow``) or a description YAML file by path."""
+def load_raw(model: str) -> dict:
+    """The YAML data of a shipped model (by name, ``elbow``) or of a description file (by path), parts
+    not yet expanded."""
     if model.endswith('.yaml') or '/' in model:
         text = Path(model).read_text()
     else:
@@ -234,7 +279,12 @@ def load_description(model: str) -> RobotDescription:
         if not path.is_file():
             raise ValueError(f'unknown model {model!r}; available: {", ".join(available_models())}')
         text = path.read_text()
-    return parse_description(yaml.safe_load(text))
+    return yaml.safe_load(text)
+
+
+def load_description(model: str) -> RobotDescription:
+    """Load a shipped model by name (``elbow``) or a description YAML file by path."""
+    return parse_description(load_raw(model))
 
 
 def _obstacle(o: dict) -> Obstacle:
@@ -272,6 +322,9 @@ def _check_actual_robot(actual: ActualRobot, muscles: dict, body_names: set, joi
 
 
 def parse_description(data: dict) -> RobotDescription:
+    """A description from its YAML data; ``parts`` and ``symmetric_muscles`` are expanded first
+    (compose.py), shipped models for the parts."""
+    data = expand(data, load_raw)
     bodies, joints = [], []
     for b in data['bodies']:
         body_joints = []
@@ -287,9 +340,17 @@ def parse_description(data: dict) -> RobotDescription:
                              pos=tuple(s['pos']) if 'pos' in s else None) for s in b.get('shapes', []))
         bodies.append(Body(name=b['name'], parent=b['parent'], pos=_vec(b['pos']), joints=tuple(body_joints),
                            mass=float(b['mass']), com=_vec(b['com']), inertia=_vec(b['inertia']),
-                           shapes=shapes))
+                           shapes=shapes, floating=bool(b.get('floating', False))))
+        if bodies[-1].floating and (b['parent'] != 'world' or body_joints):
+            raise ValueError(f'floating body {b["name"]} must hang from the world and have no joints')
+    names = [b.name for b in bodies]
+    for name in set(names):
+        if names.count(name) > 1:
+            raise ValueError(f'body {name} given twice')
     body_names = {b.name for b in bodies} | {'world'}
     joint_names = {j.name for j in joints}
+    if len(joint_names) < len(joints):
+        raise ValueError('a joint name is given twice')
     muscles = []
     for m in data['muscles']:
         route = tuple(RoutePoint(body=p['body'], pos=_vec(p['pos'])) for p in m['route'])
@@ -302,6 +363,12 @@ def parse_description(data: dict) -> RobotDescription:
         if unknown:
             raise ValueError(f'muscle {m["name"]}: unknown joints {sorted(unknown)}')
         muscles.append(Muscle(name=m['name'], joints=tuple(m['joints']), route=route))
+    if len({m.name for m in muscles}) < len(muscles):
+        raise ValueError('a muscle name is given twice')
+    grasps = tuple(Grasp(name=g['name'], body=g['body'], pos=_vec(g['pos'])) for g in data.get('grasps', []))
+    for g in grasps:
+        if g.body not in body_names - {'world'}:
+            raise ValueError(f'grasp {g.name}: unknown body {g.body!r}')
     a = data.get('actual_robot', {})
     actual = ActualRobot(
         obstacles=tuple(_obstacle(o) for o in a.get('obstacles', [])),
@@ -324,4 +391,4 @@ def parse_description(data: dict) -> RobotDescription:
             raise ValueError(f'calibration posture names unknown joint {name!r}')
     return RobotDescription(name=data['name'], bodies=tuple(bodies), joints=tuple(joints),
                             muscles=tuple(muscles), actual_robot=actual, module=module,
-                            calibration_posture=dict(data.get('calibration_posture', {})))
+                            calibration_posture=dict(data.get('calibration_posture', {})), grasps=grasps)

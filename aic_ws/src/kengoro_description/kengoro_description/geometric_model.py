@@ -72,18 +72,21 @@ class GeometricModel:
             body_name = body.parent
         return joints
 
-    def route_points_world(self, q: np.ndarray, frames: dict = None) -> dict:
-        """World positions (m) of every muscle's route points: name -> (n_points, 3) array."""
+    def route_points_world(self, q: np.ndarray, frames: dict = None, muscles=None) -> dict:
+        """World positions (m) of the route points of every muscle (or of the muscles at indices
+        ``muscles``): name -> (n_points, 3) array."""
         frames = frames or self.body_frames(q)
+        chosen = self.description.muscles if muscles is None else [self.description.muscles[i] for i in muscles]
         points = {}
-        for muscle in self.description.muscles:
+        for muscle in chosen:
             points[muscle.name] = np.array([frames[p.body][1] + frames[p.body][0] @ p.pos for p in muscle.route])
         return points
 
-    def muscle_lengths(self, q: np.ndarray) -> np.ndarray:
-        """Length (m) of every muscle at joint angles ``q`` (rad)."""
-        points = self.route_points_world(q)
-        return np.array([np.linalg.norm(np.diff(points[m], axis=0), axis=1).sum() for m in self.muscle_names])
+    def muscle_lengths(self, q: np.ndarray, muscles=None) -> np.ndarray:
+        """Length (m) of every muscle (or of the muscles at indices ``muscles``, in that order) at joint
+        angles ``q`` (rad)."""
+        points = self.route_points_world(q, muscles=muscles)
+        return np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in points.values()])
 
     def muscle_jacobian(self, q: np.ndarray) -> np.ndarray:
         """dl/dtheta (m/rad), muscles x joints: the analytic derivative of the segment lengths."""

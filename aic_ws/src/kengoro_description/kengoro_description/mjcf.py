@@ -20,8 +20,11 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .description import RobotDescription
+from .geometric_model import GeometricModel
 
 _CYLINDER_HALF_LENGTH = 0.05  # m; wrapping treats the cylinder as infinite, this is only for display
+_BAR_RADIUS = 0.015  # m, the bar the hands hold (display only: it has no collision)
+_BAR_OVERHANG = 0.15  # m, the bar's length beyond the outermost grasp
 
 
 def _fmt(values) -> str:
@@ -86,6 +89,27 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
                 f'<site name={quoteattr(f"{muscle_name}_s{segment}_{w.obstacle}")} pos="{_fmt(w.side)}" '
                 f'size="0.002" group="3"/>')
 
+    equality, bar_points = [], []
+    if description.grasps:
+        frames = GeometricModel(description).body_frames(description.calibration_vector())
+        for g in description.grasps:
+            rotation, origin = frames[g.body]
+            bar_points.append(origin + rotation @ g.pos)
+            sites_by_body.setdefault(g.body, []).append(
+                f'<site name={quoteattr(f"grasp_{g.name}")} pos="{_fmt(g.pos)}" size="0.01"/>')
+            sites_by_body.setdefault('world', []).append(
+                f'<site name={quoteattr(f"bar_{g.name}")} pos="{_fmt(bar_points[-1])}" size="0.01"/>')
+            equality.append(f'    <connect name={quoteattr(f"grasp_{g.name}")} site1={quoteattr(f"grasp_{g.name}")} '
+                            f'site2={quoteattr(f"bar_{g.name}")}/>')
+        ends = np.array(bar_points)
+        span = ends[np.argmax(ends[:, 1])] - ends[np.argmin(ends[:, 1])]
+        direction = span / np.linalg.norm(span) if np.linalg.norm(span) > 0 else np.array([0.0, 1.0, 0.0])
+        fromto = np.concatenate([ends[np.argmin(ends[:, 1])] - _BAR_OVERHANG * direction,
+                                 ends[np.argmax(ends[:, 1])] + _BAR_OVERHANG * direction])
+        geoms_by_body.setdefault('world', []).append(
+            f'<geom name="bar" type="capsule" fromto="{_fmt(fromto)}" size="{_BAR_RADIUS}" contype="0" '
+            f'conaffinity="0" rgba="0.5 0.5 0.5 1"/>')
+
     children = {}
     for body in description.bodies:
         children.setdefault(body.parent, []).append(body)
@@ -95,6 +119,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
         lines = [f'{pad}<body name={quoteattr(body.name)} pos="{_fmt(body.pos)}">']
         lines.append(f'{pad}  <inertial pos="{_fmt(body.com)}" mass="{body.mass:.9g}" '
                      f'diaginertia="{_fmt(body.inertia)}"/>')
+        if body.floating:
+            lines.append(f'{pad}  <freejoint name={quoteattr(f"{body.name}_free")}/>')
         for joint in body.joints:
             centre = f' pos="{_fmt(joint_centres[joint.name])}"' if joint.name in joint_centres else ''
             lines.append(f'{pad}  <joint name={quoteattr(joint.name)} type="hinge"{centre} '
@@ -149,6 +175,7 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
         '  <actuator>',
         *actuators,
         '  </actuator>',
+        *(['  <equality>', *equality, '  </equality>'] if equality else []),
         '</mujoco>',
         '',
     ])

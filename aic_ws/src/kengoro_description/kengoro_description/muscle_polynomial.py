@@ -206,6 +206,24 @@ class MusclePolynomialModel:
             hess[g.hessian_index] = g.hessian @ basis
         return lengths, jac, hess
 
+    def subset(self, joint_indices, muscle_indices) -> 'MusclePolynomialModel':
+        """The model of some muscles over some joints (a muscle group: RobotDescription.muscle_groups), its
+        vectors in the order of the indices given. Every chosen muscle's joints must be among the chosen
+        joints."""
+        joint_indices, muscle_indices = list(joint_indices), list(muscle_indices)
+        joints = [self.joint_names[j] for j in joint_indices]
+        for i in muscle_indices:
+            missing = set(self.muscle_joints[i]) - set(joints)
+            if missing:
+                raise ValueError(f'{self.muscle_names[i]} crosses {sorted(missing)}, outside the subset')
+        chosen = [self._muscles[i] for i in muscle_indices]
+        report = {self.muscle_names[i]: self.fit_report[self.muscle_names[i]] for i in muscle_indices
+                  if self.muscle_names[i] in self.fit_report}
+        return MusclePolynomialModel(self.model_name, joints, [m.name for m in chosen],
+                                     [self.muscle_joints[i] for i in muscle_indices], [m.exponents for m in chosen],
+                                     [m.coefficients for m in chosen], self.centre[joint_indices],
+                                     self.half_range[joint_indices], self.degree, report)
+
     # --- fitting ----------------------------------------------------------------------------------
     @classmethod
     def fit(cls, description, degree: int = 4, samples: int = 2000, seed: int = 0,
@@ -213,45 +231,58 @@ class MusclePolynomialModel:
         """Least-squares fit to the straight-segment geometric model of ``description`` (a
         RobotDescription or a model name). Fit samples: ``samples`` uniform random postures inside the joint
         ranges (``numpy.random.default_rng(seed)``) plus the corners of the range box (when there are at
-        most 12 joints). ``held_out`` further random postures (default max(200, samples // 4)) measure the
-        error stored in ``fit_report``."""
+        most 12 joints), per muscle group (RobotDescription.muscle_groups). ``held_out`` further random
+        postures (default max(200, samples // 4)) measure the error stored in ``fit_report``."""
         if isinstance(description, str):
             description = load_description(description)
         if degree < 0:
             raise ValueError('degree must be >= 0')
         geometric = GeometricModel(description)
         lower, upper = description.joint_lower, description.joint_upper
-        n = len(lower)
-        rng = np.random.default_rng(seed)
-        q_fit = rng.uniform(lower, upper, size=(int(samples), n))
-        if n <= 12:
-            corners = np.array(list(itertools.product(*zip(lower, upper)))).reshape(-1, n)
-            q_fit = np.vstack([q_fit, corners])
-        held_out = max(200, int(samples) // 4) if held_out is None else int(held_out)
-        q_test = rng.uniform(lower, upper, size=(held_out, n))
-        l_fit = np.array([geometric.muscle_lengths(q) for q in q_fit])
-        l_test = np.array([geometric.muscle_lengths(q) for q in q_test])
-
         centre, half_range = (upper + lower) / 2.0, (upper - lower) / 2.0
         index = description.joint_index()
-        x_fit = (q_fit - centre) / half_range
-        muscle_joints, exponents, coefficients = [], [], []
-        for i, muscle in enumerate(description.muscles):
-            idx = [index[j] for j in muscle.joints]
-            e = monomial_exponents(len(idx), degree)
-            design = monomials(x_fit[:, idx], e)
-            if design.shape[0] < design.shape[1]:
-                raise ValueError(f'{muscle.name}: {design.shape[0]} samples for {design.shape[1]} terms')
-            c, *_ = np.linalg.lstsq(design, l_fit[:, i], rcond=None)
-            muscle_joints.append(list(muscle.joints))
-            exponents.append(e)
-            coefficients.append(c)
+        held_out = max(200, int(samples) // 4) if held_out is None else int(held_out)
+        exponents, coefficients = [None] * len(description.muscles), [None] * len(description.muscles)
+        errors = {}
+        # Each muscle group is sampled over its own joints only (the others do not change its muscles'
+        # lengths), with the corners of its range box, so that a group's fit does not depend on the size of
+        # the whole robot.
+        for joints, rows in description.muscle_groups():
+            if not len(rows):
+                continue
+            n = len(joints)
+            rng = np.random.default_rng(seed)
+            q_fit = rng.uniform(lower[joints], upper[joints], size=(int(samples), n))
+            if n <= 12:
+                corners = np.array(list(itertools.product(*zip(lower[joints], upper[joints])))).reshape(-1, n)
+                q_fit = np.vstack([q_fit, corners])
+            q_test = rng.uniform(lower[joints], upper[joints], size=(held_out, n))
+            posture = description.calibration_vector()
+
+            def group_lengths(q_group):
+                full = np.tile(posture, (len(q_group), 1))
+                full[:, joints] = q_group
+                return np.array([geometric.muscle_lengths(q, rows) for q in full])
+
+            l_fit, l_test = group_lengths(q_fit), group_lengths(q_test)
+            x_fit = (q_fit - centre[joints]) / half_range[joints]
+            x_test = (q_test - centre[joints]) / half_range[joints]
+            position = {j: k for k, j in enumerate(joints)}
+            for column, i in enumerate(rows):
+                muscle = description.muscles[i]
+                idx = [position[index[j]] for j in muscle.joints]
+                e = monomial_exponents(len(idx), degree)
+                design = monomials(x_fit[:, idx], e)
+                if design.shape[0] < design.shape[1]:
+                    raise ValueError(f'{muscle.name}: {design.shape[0]} samples for {design.shape[1]} terms')
+                c, *_ = np.linalg.lstsq(design, l_fit[:, column], rcond=None)
+                exponents[i], coefficients[i] = e, c
+                errors[muscle.name] = monomials(x_test[:, idx], e) @ c - l_test[:, column]
+        muscle_joints = [list(m.joints) for m in description.muscles]
         model = cls(description.name, description.joint_names, description.muscle_names, muscle_joints,
                     exponents, coefficients, centre, half_range, degree)
-        error = model.lengths_batch(q_test) - l_test
-        model.fit_report = {name: {'rms': float(np.sqrt(np.mean(error[:, i] ** 2))),
-                                   'max': float(np.max(np.abs(error[:, i])))}
-                            for i, name in enumerate(model.muscle_names)}
+        model.fit_report = {name: {'rms': float(np.sqrt(np.mean(errors[name] ** 2))),
+                                   'max': float(np.max(np.abs(errors[name])))} for name in model.muscle_names}
         model.fit_report['_held_out_samples'] = held_out
         return model
 
