@@ -10,6 +10,12 @@ muscle polynomial model (G = dl/dtheta from its analytic derivative). The Jacobi
 H = [[G, 0], [d(G theta_dot)/dtheta, G]], where d(G theta_dot)/dtheta [i, j] = sum_k d2l_i/dtheta_j dtheta_k
 theta_dot_k is taken *analytically* from the polynomial's second derivatives (nothing neglected).
 
+The update is done in information form, P+ = (P^-1 + H^T R^-1 H)^-1, x+ = x + P+ H^T R^-1 (z - h(x)): the
+same posterior as the gain form K = P H^T (H P H^T + R)^-1 (the matrix inversion lemma; R is diagonal),
+but it inverts only 2n x 2n matrices, so its cost is linear in the muscles (the gain form inverts the
+2m x 2m innovation covariance: cubic in the muscles, 0.3 ms of a 26-muscle leg's 0.4 ms). filterpy's
+ExtendedKalmanFilter holds the state and does the prediction.
+
 The filter time step is the difference of consecutive measurement stamps (sim time); the first
 measurement only updates (dt = 0). After each update the angle is clipped into the joint range and a
 velocity pointing further out of the range at a limit is set to zero, so the estimate never leaves the range
@@ -49,6 +55,8 @@ class JointAngleEKF:
         self._filter.x = x0.reshape(-1, 1)
         self._filter.P = np.diag([initial_angle_std ** 2] * self.n + [initial_velocity_std ** 2] * self.n)
         self._filter.R = np.diag([length_noise ** 2] * self.m + [velocity_noise ** 2] * self.m)
+        self._inverse_noise = 1.0 / np.diag(self._filter.R)
+        self._transition_cache = (None, None)
         self.last_time_ns = None
 
     @property
@@ -71,9 +79,12 @@ class JointAngleEKF:
         x = np.asarray(x, dtype=float).ravel()
         theta, theta_dot = x[:self.n], x[self.n:]
         lengths, jac, hessians = self.polynomial.evaluate(theta)
-        dgv = np.einsum('ijk,k->ij', hessians, theta_dot)
-        return (np.concatenate([lengths, jac @ theta_dot]).reshape(-1, 1),
-                np.block([[jac, np.zeros_like(jac)], [dgv, jac]]))
+        m, n = jac.shape
+        H = np.zeros((2 * m, 2 * n))
+        H[:m, :n] = jac
+        H[m:, :n] = hessians @ theta_dot                           # d(G theta_dot)/dtheta
+        H[m:, n:] = jac
+        return np.concatenate([lengths, jac @ theta_dot]).reshape(-1, 1), H
 
     def measurement(self, x: np.ndarray) -> np.ndarray:
         """h(x) = [l(theta), G(theta) theta_dot] as a column (2m, 1)."""
@@ -84,6 +95,12 @@ class JointAngleEKF:
         return self.linearise(x)[1]
 
     def _transition(self, dt: float):
+        # The step is the same tick after tick: build F and Q once per distinct dt.
+        if self._transition_cache[0] != dt:
+            self._transition_cache = (dt, self._build_transition(dt))
+        return self._transition_cache[1]
+
+    def _build_transition(self, dt: float):
         eye = np.eye(self.n)
         transition = np.block([[eye, dt * eye], [np.zeros_like(eye), eye]])
         q = self.acceleration_noise ** 2
@@ -108,11 +125,20 @@ class JointAngleEKF:
             self._filter.predict()
         self.last_time_ns = int(time_ns)
         z = np.concatenate([lengths, velocities]).reshape(-1, 1)
-        # filterpy evaluates h and H at the prior state: linearise once there.
         h, H = self.linearise(self._filter.x)
-        self._filter.update(z, lambda _x: H, lambda _x: h)
+        self._update(z, h, H)
         self._keep_in_range()
         return self.angles, self.velocities
+
+    def _update(self, z: np.ndarray, h: np.ndarray, H: np.ndarray) -> None:
+        """The EKF measurement update in information form (module docstring), linearised at the prior."""
+        f = self._filter
+        weighted = H.T * self._inverse_noise                      # H^T R^-1, (2n, 2m)
+        information = np.linalg.inv(f.P) + weighted @ H
+        posterior = np.linalg.inv(information)
+        posterior = (posterior + posterior.T) / 2.0               # symmetric against rounding
+        f.x = f.x + posterior @ (weighted @ (z - h))
+        f.P = posterior
 
     def _keep_in_range(self):
         x = self._filter.x
@@ -140,6 +166,11 @@ class GroupedJointAngleEKF:
                          JointAngleEKF(polynomial.subset(joints, muscles), lower[joints], upper[joints],
                                        start[joints], **noise))
                         for joints, muscles in groups if len(muscles)]
+
+    @property
+    def last_time_ns(self):
+        """Stamp (ns) of the last measurement, None before the first."""
+        return self.filters[0][2].last_time_ns if self.filters else None
 
     @property
     def angles(self) -> np.ndarray:

@@ -51,7 +51,9 @@ TIMED_NODES = ('/muscle_driver_sim', '/joint_angle_ekf', '/antagonist_inhibition
                '/muscle_stiffness_controller', '/motor_current_controller')
 """The nodes on the tick's path, whose update step is timed (compute_ms in their /diagnostics)."""
 HOLD_POSTURES = {'elbow': {'elbow_pitch': -45.0},
-                 'arm': {'shoulder_abduction': 30.0, 'elbow_pitch': -30.0}}
+                 'arm': {'shoulder_abduction': 30.0, 'elbow_pitch': -30.0},
+                 'body': {'right_elbow_pitch': -20.0, 'left_elbow_pitch': -20.0, 'right_hip_flexion': 30.0,
+                          'left_hip_flexion': 30.0}}
 """deg: the posture each model holds while it is measured (the controllers do their whole update)."""
 
 
@@ -235,7 +237,7 @@ def run(node, options, output_dir: Path) -> dict:
 
 def build_parser():
     parser = argparse.ArgumentParser(prog='run_bench', description=__doc__.split('\n\n')[0])
-    parser.add_argument('--models', nargs='+', default=['elbow', 'arm'])
+    parser.add_argument('--models', nargs='+', default=['elbow', 'arm', 'body'])
     add_graph_tool_arguments(parser, 'bench')
     parser.add_argument('--lockstep-seconds', type=float, default=20.0,
                         help='wall seconds measured in lockstep')

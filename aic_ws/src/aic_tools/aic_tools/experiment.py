@@ -2,7 +2,11 @@
 
 Timeline: [0, settle_time) no target; then per waypoint a move of ``move_time`` (target interpolated
 linearly from the previous posture, one stamped target every ``target_period``) and a rest of
-``rest_time`` (target held). Angles in the file are degrees; everything returned here is SI (s, rad)."""
+``rest_time`` (target held). Angles in the file are degrees; everything returned here is SI (s, rad).
+
+A waypoint is a mapping joint: degrees, or ``{posture: {joint: degrees}, move_time: s, rest_time: s,
+label: text}`` for a step with its own timing (defaults: the motion's) and a name the analysis reports it by
+(the dangling experiment's "pull-up 1", "pose: legs raised", ...)."""
 
 import math
 from dataclasses import dataclass, field
@@ -25,6 +29,8 @@ class Phase:
     """Joint angles (rad) at the start of the move."""
     goal: dict
     """Joint angles (rad) held during the rest."""
+    label: str = ''
+    """The waypoint's name in the experiment file ('' when it has none)."""
 
 
 @dataclass(frozen=True)
@@ -50,6 +56,11 @@ class Experiment:
     """Joint angles (rad) per step."""
     sim_parameters: dict = field(default_factory=dict)
     analysis: dict = field(default_factory=dict)
+    step_times: tuple = ()
+    """(move_time s, rest_time s, label) per waypoint; empty: the motion's move and rest times, no labels."""
+
+    def _step_times(self) -> list:
+        return list(self.step_times) or [(self.move_time, self.rest_time, '')] * len(self.waypoints)
 
     @property
     def joint_names(self) -> list:
@@ -61,26 +72,27 @@ class Experiment:
     @property
     def duration(self) -> float:
         """Sim time (s) at which the experiment ends (the end of the last rest)."""
-        return self.settle_time + len(self.waypoints) * (self.move_time + self.rest_time)
+        return self.settle_time + sum(move + rest for move, rest, _ in self._step_times())
 
     def phases(self) -> list:
         phases, posture, t = [], dict(self.start), self.settle_time
-        for waypoint in self.waypoints:
+        for waypoint, (move, rest, label) in zip(self.waypoints, self._step_times()):
             goal = {**posture, **waypoint}
-            phases.append(Phase(move_start=t, move_end=t + self.move_time,
-                                rest_end=t + self.move_time + self.rest_time, start=dict(posture), goal=goal))
-            posture, t = goal, t + self.move_time + self.rest_time
+            phases.append(Phase(move_start=t, move_end=t + move, rest_end=t + move + rest, start=dict(posture),
+                                goal=goal, label=label))
+            posture, t = goal, t + move + rest
         return phases
 
     def targets(self) -> list:
         """Every stamped target of the experiment, in stamp order."""
         result = []
         for phase in self.phases():
-            steps = max(1, int(math.ceil(self.move_time / self.target_period - 1e-9)))
+            move_time = phase.move_end - phase.move_start
+            steps = max(1, int(math.ceil(move_time / self.target_period - 1e-9)))
             for k in range(steps + 1):
                 # The last step lands exactly on the goal at move_end.
                 t = min(phase.move_start + k * self.target_period, phase.move_end)
-                fraction = (t - phase.move_start) / self.move_time
+                fraction = (t - phase.move_start) / move_time
                 positions = {j: phase.start[j] + fraction * (phase.goal[j] - phase.start[j])
                              for j in phase.goal}
                 if result and abs(result[-1].stamp - t) < 1e-12:
@@ -131,14 +143,23 @@ def parse_experiment(data: dict) -> Experiment:
         raise ValueError('settle_time must be > 0 s')
     if not (period > 0.0 and move > 0.0 and rest >= 0.0):
         raise ValueError('target_period and move_time must be > 0 s, rest_time >= 0 s')
-    waypoints = tuple(_degrees_to_rad(w, f'waypoint {i}') for i, w in enumerate(motion['waypoints']))
+    waypoints, step_times = [], []
+    for i, w in enumerate(motion['waypoints']):
+        timed = isinstance(w, dict) and 'posture' in w
+        waypoints.append(_degrees_to_rad(w['posture'] if timed else w, f'waypoint {i}'))
+        step_move = float(w.get('move_time', move)) if timed else move
+        step_rest = float(w.get('rest_time', rest)) if timed else rest
+        if not (step_move > 0.0 and step_rest >= 0.0):
+            raise ValueError(f'waypoint {i}: move_time must be > 0 s, rest_time >= 0 s')
+        step_times.append((step_move, step_rest, str(w.get('label', '')) if timed else ''))
     if not waypoints:
         raise ValueError('motion.waypoints is empty')
+    waypoints = tuple(waypoints)
     return Experiment(name=str(data['name']), robot_model=str(data['robot_model']), controllers=controllers,
                       settle_time=settle, target_period=period, move_time=move, rest_time=rest,
                       start=_degrees_to_rad(motion['start'], 'motion.start'), waypoints=waypoints,
                       sim_parameters=dict(data.get('sim_parameters') or {}),
-                      analysis=dict(data.get('analysis') or {}))
+                      analysis=dict(data.get('analysis') or {}), step_times=tuple(step_times))
 
 
 def load_experiment(path) -> Experiment:
