@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|maic|msc|jsc [--mode realtime|lockstep]
-#                           [--record FILE.mcap] [--sim-param name:=value ...] [--nodes LIST] [--keep-going]
+#                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
+#                           [--nodes LIST] [--keep-going]
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record.
@@ -20,7 +21,7 @@ set -uo pipefail
 usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
-model=elbow controller='' mode=realtime record='' sim_params=() nodes='' keep_going=0
+model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() nodes='' keep_going=0
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -30,6 +31,8 @@ while (($#)); do
         --nodes) nodes=${2:?--nodes needs a comma-separated list}; shift 2 ;;
         --sim-param) [[ ${2:-} == *:=* ]] || die "--sim-param needs name:=value, got '${2:-}'"
                      sim_params+=(-p "$2"); shift 2 ;;
+        --recorder-param) [[ ${2:-} == *:=* ]] || die "--recorder-param needs name:=value, got '${2:-}'"
+                          recorder_params+=(-p "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
@@ -78,7 +81,7 @@ fi
 
 # name|package|executable|extra arguments (one word each)
 specs=()
-[[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p output:=$record")
+[[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p output:=$record ${recorder_params[*]}")
 specs+=("muscle_driver_sim|kengoro_sim|muscle_driver_sim|-p mode:=$mode ${sim_params[*]}")
 specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
 specs+=("geometric_model_server|aic_controller|geometric_model_server|-p lockstep:=$lockstep")

@@ -14,7 +14,14 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
 - EKF error: /estimated_joint_states minus ground truth per joint after the settle time, RMS and max
   (deg), ground truth taken at the estimate's stamp;
 - JAIC roles: while moving (after role_check_margin s into each move), the fraction of ticks with s < 0
-  for each agonist and s > 0 for each antagonist; "kept" when every judged tick has the expected sign.
+  for each agonist and s > 0 for each antagonist; "kept" when every judged tick has the expected sign;
+- temperature: the peak module temperature and which muscle; the heating within the exertion phases
+  (waypoints whose label starts with one of ``exertion_labels``, the dangling experiment's pull-ups) and
+  within the other labelled phases: the largest rise of any muscle's temperature from the start of such a
+  phase to any time in it (K); the muscles whose driver derated (STATUS_DERATED) or limited the tension
+  (STATUS_TENSION_LIMITED) on a recorded tick (a recorder keeping every N-th tick sees those ticks only);
+- poses: per labelled waypoint, whether it was held: every commanded joint within ``pose_tolerance_deg`` of
+  its target at the end of the rest.
 Muscle and joint names come from the bag; only the antagonist pair and the roles come from the
 experiment file.
 """
@@ -143,6 +150,62 @@ def role_check(t, names, s, experiment, roles, margin) -> dict:
             'kept': bool(judged) and all(f == 1.0 for f in judged)}
 
 
+STATUS_TENSION_LIMITED = 2
+STATUS_DERATED = 4
+"""Flags of /muscle_states.status (aic_interfaces/MuscleState)."""
+
+
+def _is_exertion(label: str, exertion_labels) -> bool:
+    return any(label.startswith(prefix) for prefix in exertion_labels)
+
+
+def temperature_metrics(t, names, temperature, status, experiment, exertion_labels) -> dict:
+    """Peak temperature (degC), heating in and outside the exertion phases (K), derated and tension-limited
+    muscles, from /muscle_states temperatures (n, muscles) and status flags."""
+    temperature = np.asarray(temperature, dtype=float)
+    if temperature.size == 0:
+        return {}
+    flat = int(np.nanargmax(temperature))
+    row, col = divmod(flat, temperature.shape[1])
+    result = {'peak_temperature_c': float(temperature[row, col]), 'peak_temperature_muscle': names[col],
+              'peak_temperature_per_muscle_c': {n: float(np.max(temperature[:, i])) for i, n in enumerate(names)}}
+    heating = {'exertion': (0.0, None), 'other': (0.0, None)}
+    for phase in experiment.phases():
+        if not phase.label:
+            continue
+        inside = (t >= phase.move_start) & (t <= phase.rest_end)
+        if not np.any(inside):
+            continue
+        window = temperature[inside]
+        rise = window.max(axis=0) - window[0]
+        kind = 'exertion' if _is_exertion(phase.label, exertion_labels) else 'other'
+        i = int(np.argmax(rise))
+        if heating[kind][1] is None or rise[i] > heating[kind][0]:
+            heating[kind] = (float(rise[i]), f'{names[i]} in {phase.label}')
+    result['heating_in_exertion_k'], result['heating_in_exertion_where'] = heating['exertion']
+    result['heating_outside_exertion_k'], result['heating_outside_exertion_where'] = heating['other']
+    if status is not None and np.asarray(status).size:
+        status = np.asarray(status, dtype=int)
+        result['derated_muscles'] = [n for i, n in enumerate(names) if np.any(status[:, i] & STATUS_DERATED)]
+        result['tension_limited_muscles'] = [n for i, n in enumerate(names)
+                                             if np.any(status[:, i] & STATUS_TENSION_LIMITED)]
+    return result
+
+
+def pose_holding(tracking_error, experiment, tolerance_deg: float) -> list:
+    """Per labelled waypoint: held when every commanded joint is within ``tolerance_deg`` of its target at the
+    end of the rest; the worst joint and its error (deg)."""
+    poses = []
+    for phase, entry in zip(experiment.phases(), tracking_error):
+        if not phase.label:
+            continue
+        errors = {j: e for j, e in entry['error_deg'].items() if e is not None}
+        worst = max(errors, key=lambda j: abs(errors[j])) if errors else None
+        poses.append({'label': phase.label, 'held': bool(errors) and abs(errors[worst]) <= tolerance_deg,
+                      'worst_joint': worst, 'worst_error_deg': errors.get(worst)})
+    return poses
+
+
 def analyze_bag(bag, experiment, controller: str) -> dict:
     settings = experiment.analysis
     result = {'controller': controller, 'bag': str(bag.path), 'end_time': float(bag.end_time),
@@ -154,11 +217,18 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
                                       settings.get('antagonist_pair'),
                                       settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF),
                                       _load_cell_limit_kgf(experiment.robot_model)))
+        if 'temperature' in states.fields:
+            result.update(temperature_metrics(states.t, states.names, states.fields['temperature'],
+                                              states.fields.get('status'), experiment,
+                                              settings.get('exertion_labels', [])))
     if bag.has('/ground_truth/joint_states'):
         truth = bag['/ground_truth/joint_states']
         result['tracking_error'] = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
         finals = [abs(v) for e in result['tracking_error'] for v in e['error_deg'].values() if v is not None]
         result['max_final_tracking_error_deg'] = max(finals) if finals else None
+        if 'pose_tolerance_deg' in settings:
+            result['poses'] = pose_holding(result['tracking_error'], experiment,
+                                           float(settings['pose_tolerance_deg']))
         if bag.has('/estimated_joint_states'):
             estimate = bag['/estimated_joint_states']
             result['estimation_error'] = estimation_errors(
@@ -237,19 +307,45 @@ def joint_table(summary: dict) -> str:
     return '\n'.join(lines)
 
 
+def temperature_table(summary: dict) -> str:
+    """Per controller: peak temperature, heating in and outside the exertion phases, derated and
+    tension-limited muscles, poses held (Markdown); '' when no bag had temperatures."""
+    rows = [(c, r) for c, r in summary['controllers'].items() if 'peak_temperature_c' in r]
+    if not rows:
+        return ''
+    lines = ['| controller | peak temperature (degC) | muscle | heating in exertion (K) | heating outside (K) | '
+             'derated muscles | tension-limited muscles | poses held |',
+             '|---|---|---|---|---|---|---|---|']
+    for controller, r in rows:
+        poses = r.get('poses')
+        held = '-' if not poses else f'{sum(p["held"] for p in poses)} of {len(poses)}' + ''.join(
+            f'; not {p["label"]} ({p["worst_joint"]} {_fmt(p["worst_error_deg"])} deg)'
+            for p in poses if not p['held'])
+        where_in = r.get('heating_in_exertion_where')
+        where_out = r.get('heating_outside_exertion_where')
+        lines.append(
+            f'| {controller.upper()} | {_fmt(r["peak_temperature_c"])} | {r["peak_temperature_muscle"]} | '
+            f'{_fmt(r.get("heating_in_exertion_k"))}{f" ({where_in})" if where_in else ""} | '
+            f'{_fmt(r.get("heating_outside_exertion_k"))}{f" ({where_out})" if where_out else ""} | '
+            f'{", ".join(r.get("derated_muscles", [])) or "none"} | '
+            f'{", ".join(r.get("tension_limited_muscles", [])) or "none"} | {held} |')
+    return '\n'.join(lines)
+
+
 def summary_markdown(summary: dict) -> str:
     pair = summary.get('antagonist_pair') or {}
     definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time', '',
-        summary_table(summary), '', joint_table(summary), '',
+        summary_table(summary), '', joint_table(summary), '', temperature_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
         'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
         'load-cell limit, with at least one muscle reading the saturation. Final error = '
         'ground truth minus target at the end of each rest. EKF error: estimate minus ground truth after the '
         'settle time. JAIC roles: agonists s < 0, antagonists s > 0 '
-        'on every tick while moving.', ''])
+        'on every tick while moving. Heating: the largest rise of a module temperature within one labelled '
+        'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags.', ''])
 
 
 def plot_experiment(experiment, bags: dict, path) -> None:
@@ -323,6 +419,8 @@ def plot_experiment(experiment, bags: dict, path) -> None:
 
 
 PAPER_ROW_ORDER = ('msc', 'jaic', 'maic', 'jsc')
+LEGEND_MUSCLES = 20
+"""Muscles named in a tension plot's legend at most (the highest peaks)."""
 """Rows of the all-muscle figure: the paper puts MSC above AIC."""
 
 
@@ -347,16 +445,22 @@ def plot_all_muscles(experiment, bags: dict, path) -> None:
     colours = plt.get_cmap('tab20')
     for ax, controller in zip(axes, rows):
         states = bags[controller]['/muscle_states']
+        # With many muscles (the body's 116) only the ones that pull hardest get a legend entry.
+        peaks = np.max(states.fields['tension'], axis=0)
+        labelled = set(np.argsort(peaks)[-LEGEND_MUSCLES:]) if len(states.names) > LEGEND_MUSCLES else None
         for i, muscle in enumerate(states.names):
+            label = muscle if labelled is None or i in labelled else None
+            if labelled is not None and label:
+                label = f'{muscle} {peaks[i] / KGF:.0f} kgf'
             ax.plot(states.t, states.column('tension', muscle) / KGF, lw=0.9, color=colours(i % 20),
-                    label=muscle)
+                    label=label)
         ax.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8, ls=':')
         if limit is not None:
             ax.axhline(limit, color='red', lw=0.8, ls=':')
         ax.set_ylabel(f'{controller.upper()}\ntension (kgf)')
         ax.grid(alpha=0.3)
-    if rows:
-        axes[0].legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
+    for ax in axes[:len(rows)]:
+        ax.legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
     ax = axes[-1]
     styles = ['-', '--', '-.', ':']
     for j, joint in enumerate(moved):
@@ -378,6 +482,54 @@ def plot_all_muscles(experiment, bags: dict, path) -> None:
     plt.close(figure)
 
 
+def plot_dangling(experiment, bags: dict, path) -> None:
+    """The paper's dangling figure, one column per controller (MSC first): above, the temperature (degC) of
+    every muscle over the whole run, the exertion phases shaded; below, the tension (kgf) of every muscle
+    during the first exertion phase (a pull-up)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    settings = experiment.analysis
+    columns = [c for c in PAPER_ROW_ORDER if c in bags and bags[c].has('/muscle_states')]
+    exertions = [p for p in experiment.phases() if p.label and _is_exertion(p.label, settings.get('exertion_labels', []))]
+    pull = (exertions[0].move_start, exertions[0].rest_end) if exertions else (0.0, experiment.duration)
+    figure, axes = plt.subplots(2, max(1, len(columns)), figsize=(8 * max(1, len(columns)), 9),
+                                constrained_layout=True, squeeze=False)
+    colours = plt.get_cmap('tab20')
+    limit = _load_cell_limit_kgf(experiment.robot_model)
+    for k, controller in enumerate(columns):
+        states = bags[controller]['/muscle_states']
+        top, bottom = axes[0, k], axes[1, k]
+        window = (states.t >= pull[0] - 1.0) & (states.t <= pull[1] + 1.0)
+        for i, muscle in enumerate(states.names):
+            top.plot(states.t, states.column('temperature', muscle), lw=0.7, color=colours(i % 20))
+            bottom.plot(states.t[window], states.column('tension', muscle)[window] / KGF, lw=0.7,
+                        color=colours(i % 20))
+        for phase in exertions:
+            top.axvspan(phase.move_start, phase.rest_end, color='orange', alpha=0.15, lw=0)
+        top.set_title(f'{controller.upper()}: muscle temperature (all {len(states.names)} muscles)')
+        top.set_xlabel('time (s)')
+        top.set_ylabel('temperature (degC)')
+        top.set_xlim(0.0, experiment.duration)
+        top.grid(alpha=0.3)
+        bottom.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8, ls=':')
+        if limit is not None:
+            bottom.axhline(limit, color='red', lw=0.8, ls=':')
+        bottom.set_title(f'{controller.upper()}: muscle tension during {exertions[0].label if exertions else "the run"}')
+        bottom.set_xlabel('time (s)')
+        bottom.set_ylabel('tension (kgf)')
+        bottom.grid(alpha=0.3)
+        peak = np.max(states.fields['tension'][window], axis=0)
+        for i in np.argsort(peak)[-6:]:   # the paper labels the few high muscles, not all of them
+            bottom.plot([], [], color=colours(i % 20), label=f'{states.names[i]} {peak[i] / KGF:.0f} kgf')
+        bottom.legend(fontsize='x-small', loc='upper right')
+    figure.suptitle(f'{experiment.name} ({experiment.robot_model}): temperature over the run, tension in a pull-up')
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
 def run_analysis(experiment, results_dir, controllers=None) -> dict:
     """Read results_dir/<controller>.mcap for each controller that has one, write summary.md,
     summary.json and <name>.png into results_dir; return the summary."""
@@ -394,6 +546,9 @@ def run_analysis(experiment, results_dir, controllers=None) -> dict:
     (results_dir / 'summary.md').write_text(summary_markdown(summary))
     if experiment.analysis.get('figure') == 'all_muscles':
         plot_all_muscles(experiment, bags, results_dir / f'{experiment.name}.png')
+    elif experiment.analysis.get('figure') == 'dangling':
+        plot_all_muscles(experiment, bags, results_dir / f'{experiment.name}.png')
+        plot_dangling(experiment, bags, results_dir / f'{experiment.name}_temperature.png')
     else:
         plot_experiment(experiment, bags, results_dir / f'{experiment.name}.png')
     return summary

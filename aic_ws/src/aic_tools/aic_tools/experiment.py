@@ -56,6 +56,8 @@ class Experiment:
     """Joint angles (rad) per step."""
     sim_parameters: dict = field(default_factory=dict)
     analysis: dict = field(default_factory=dict)
+    recorder_parameters: dict = field(default_factory=dict)
+    """Parameters of the mcap_recorder for this experiment (``keep_every`` for long runs)."""
     step_times: tuple = ()
     """(move_time s, rest_time s, label) per waypoint; empty: the motion's move and rest times, no labels."""
 
@@ -159,7 +161,8 @@ def parse_experiment(data: dict) -> Experiment:
                       settle_time=settle, target_period=period, move_time=move, rest_time=rest,
                       start=_degrees_to_rad(motion['start'], 'motion.start'), waypoints=waypoints,
                       sim_parameters=dict(data.get('sim_parameters') or {}),
-                      analysis=dict(data.get('analysis') or {}), step_times=tuple(step_times))
+                      analysis=dict(data.get('analysis') or {}),
+                      recorder_parameters=dict(data.get('recorder_parameters') or {}), step_times=tuple(step_times))
 
 
 def load_experiment(path) -> Experiment:

@@ -92,6 +92,8 @@ class ControllerRun:
                    '--sim-param', 'autostart:=false', '--sim-param', f'start_wait_for:={RECORDER_NODE}']
         for name, value in self.experiment.sim_parameters.items():
             command += ['--sim-param', f'{name}:={value}']
+        for name, value in self.experiment.recorder_parameters.items():
+            command += ['--recorder-param', f'{name}:={value}']
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
         with open(self.launcher_log, 'w') as log:
             # Its own process group: a Ctrl-C on the terminal reaches only this runner, which stops the

@@ -3,14 +3,17 @@
 Subscriptions are raw (serialized CDR bytes, no deserialisation cost). On Ctrl-C / SIGTERM the recorder
 first takes every message already queued in its subscriptions (``drain``: until none arrives for
 DRAIN_IDLE s, at most DRAIN_TIMEOUT s), then finishes the file (summary written) when the node is
-destroyed: a recorder stopped together with the graph still holds every message sent before the stop."""
+destroyed: a recorder stopped together with the graph still holds every message sent before the stop.
+
+``keep_every`` N > 1 records only every N-th message of each per-tick topic (all but the latched targets and
+/diagnostics): a 14-minute run of the 116-muscle body at 500 Hz would otherwise write some 10 GB."""
 
 import time
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
-from aic_common.diagnostics import NodeDiagnostics
+from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
 from aic_common.node_utils import declare, spin_node
 from aic_common.qos import COMMAND_QOS, RECORDER_QOS
 
@@ -43,6 +46,9 @@ class McapRecorder(Node):
                               choices=['zstd', 'lz4', 'none'])
         declare(self, 'robot_model', 'elbow', 'Robot description name (unused; every node takes it).',
                 read_only=True)
+        self.keep_every = declare(self, 'keep_every', 1, 'Record every N-th message of the per-tick topics '
+                                  '(not of the latched targets and /diagnostics); 1 records all.', 1, 100000,
+                                  read_only=True)
         unknown = [t for t in self.topics if t not in TOPIC_TYPES]
         if unknown:
             raise ValueError(f'unknown topics {unknown}; known: {sorted(TOPIC_TYPES)}')
@@ -58,7 +64,13 @@ class McapRecorder(Node):
         self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
 
     def _callback_for(self, topic: str):
+        every = 1 if topic in LATCHED_TOPICS or topic == DIAGNOSTICS_TOPIC else self.keep_every
+        received = [0]
+
         def callback(data: bytes):
+            received[0] += 1
+            if (received[0] - 1) % every:
+                return
             # Receive time on the wall clock, as rosbag2 records; analysis uses the header stamps.
             self.bag.write(topic, data, time.time_ns())
             self.diagnostics.tick()

@@ -151,11 +151,11 @@ symmetric_muscles:
     route:
       - {body: thorax, pos: [0.06, -0.05, 0.40]}       # first rib
       - {body: head, pos: [0.02, -0.025, 0.08]}        # transverse processes C3-C6
-  - name: longus_colli
+  - name: longissimus_capitis
     joints: [neck_flexion, neck_lateral, neck_rotation]
     route:
-      - {body: thorax, pos: [0.01, -0.01, 0.36]}       # vertebral bodies T1-T3
-      - {body: head, pos: [0.03, -0.01, 0.10]}         # atlas, anterior tubercle
+      - {body: thorax, pos: [-0.04, -0.04, 0.36]}      # transverse processes T1-T5
+      - {body: head, pos: [-0.03, -0.05, 0.17]}        # mastoid process, back
   - name: splenius_cervicis
     joints: [neck_flexion, neck_lateral, neck_rotation]
     route:

@@ -118,28 +118,23 @@ muscles:
     joints: [hip_flexion, hip_abduction, hip_rotation]
     route:
       - {body: pelvis, pos: [-0.11, -0.05, 0.10]}      # posterior ilium
-      - {body: thigh, pos: [-0.04, -0.08, -0.04]}      # relay: behind the greater trochanter
-      - {body: thigh, pos: [-0.03, -0.04, -0.10]}      # gluteal tuberosity
+      - {body: thigh, pos: [-0.035, -0.065, -0.05]}    # relay: behind the greater trochanter
+      - {body: thigh, pos: [-0.025, -0.035, -0.10]}    # gluteal tuberosity
   - name: gluteus_maximus_lower
     joints: [hip_flexion, hip_abduction, hip_rotation]
     route:
       - {body: pelvis, pos: [-0.12, -0.01, 0.0]}       # sacrum and coccyx
       - {body: thigh, pos: [-0.03, -0.035, -0.13]}     # gluteal tuberosity
-  - name: gluteus_medius_front
+  - name: gluteus_medius
     joints: [hip_flexion, hip_abduction, hip_rotation]
     route:
-      - {body: pelvis, pos: [0.02, -0.13, 0.12]}       # iliac crest, front
-      - {body: thigh, pos: [0.01, -0.075, -0.02]}      # greater trochanter
-  - name: gluteus_medius_back
+      - {body: pelvis, pos: [-0.02, -0.13, 0.12]}      # iliac crest, outer lip
+      - {body: thigh, pos: [0.02, -0.075, -0.02]}      # greater trochanter
+  - name: gluteus_minimus
     joints: [hip_flexion, hip_abduction, hip_rotation]
     route:
-      - {body: pelvis, pos: [-0.06, -0.12, 0.11]}      # iliac crest, back
-      - {body: thigh, pos: [-0.01, -0.075, -0.02]}     # greater trochanter, back
-  - name: piriformis
-    joints: [hip_flexion, hip_abduction, hip_rotation]
-    route:
-      - {body: pelvis, pos: [-0.09, -0.02, 0.05]}      # anterior sacrum
-      - {body: thigh, pos: [-0.005, -0.07, 0.0]}       # greater trochanter, top
+      - {body: pelvis, pos: [0.03, -0.12, 0.08]}       # outer ilium, front and low
+      - {body: thigh, pos: [0.035, -0.065, -0.01]}     # greater trochanter, front
   - name: adductor_longus
     joints: [hip_flexion, hip_abduction, hip_rotation]
     route:
@@ -216,6 +211,12 @@ muscles:
       - {body: shank, pos: [0.03, -0.02, -0.12]}       # lateral tibia, front
       - {body: shank, pos: [0.04, 0.005, -0.36]}       # relay: the extensor retinaculum
       - {body: foot, pos: [0.05, 0.03, -0.03]}         # medial cuneiform
+  - name: extensor_digitorum_longus
+    joints: [ankle_dorsiflexion, ankle_inversion]
+    route:
+      - {body: shank, pos: [0.02, -0.035, -0.10]}      # lateral tibial condyle, fibula front
+      - {body: shank, pos: [0.04, -0.01, -0.365]}      # relay: the extensor retinaculum
+      - {body: foot, pos: [0.14, -0.02, -0.05]}        # toes 2-5 (the toes are part of the foot here)
   - name: tibialis_posterior
     joints: [ankle_dorsiflexion, ankle_inversion]
     route:

@@ -1,0 +1,57 @@
+# The paper's last experiment (Sec. 5, "Achievement of long time dangling and pull-up"): the full body holds
+# a bar and dangles for 14 minutes: three pull-ups, then poses while hanging (legs raised, knees bent, a
+# stride, a twist, a side bend, a tuck, looking around). Paper (real Kengoro, AIC): the muscles did not heat
+# except during the pull-ups; the elbow could not bend fully in the pull-ups because the brachialis reached
+# its maximum tension. The run starts hanging (the grasp holds from the first tick; the paper's lifting of
+# the bar while raising the arms is not simulated). Both controllers, lockstep, about 45 min each here.
+name: dangling
+robot_model: body
+controllers: [jaic, msc]
+settle_time: 0.1
+target_period: 0.05
+motion:
+  start: {right_scapula_upward_rotation: 50.0, right_shoulder_abduction: 110.0, right_elbow_pitch: 0.0,
+          left_scapula_upward_rotation: 50.0, left_shoulder_abduction: 110.0, left_elbow_pitch: 0.0,
+          right_hip_flexion: 0.0, left_hip_flexion: 0.0, right_knee_flexion: 0.0, left_knee_flexion: 0.0,
+          right_hip_abduction: 0.0, left_hip_abduction: 0.0, lumbar_flexion: 0.0, lumbar_lateral: 0.0,
+          lumbar_rotation: 0.0, neck_flexion: 0.0, neck_lateral: 0.0, neck_rotation: 0.0}
+  move_time: 5.0
+  rest_time: 80.0
+  waypoints:
+    - {label: hang, move_time: 1.0, rest_time: 20.0, posture: {right_elbow_pitch: 0.0, left_elbow_pitch: 0.0}}
+    - &pull {label: pull-up 1, move_time: 3.0, rest_time: 2.0, posture: &pulled {
+        right_elbow_pitch: -90.0, left_elbow_pitch: -90.0, right_shoulder_abduction: 60.0,
+        left_shoulder_abduction: 60.0, right_scapula_upward_rotation: 20.0, left_scapula_upward_rotation: 20.0}}
+    - &down {label: pull-up 1 down, move_time: 3.0, rest_time: 7.0, posture: &hanging {
+        right_elbow_pitch: 0.0, left_elbow_pitch: 0.0, right_shoulder_abduction: 110.0,
+        left_shoulder_abduction: 110.0, right_scapula_upward_rotation: 50.0, left_scapula_upward_rotation: 50.0}}
+    - {<<: *pull, label: pull-up 2}
+    - {<<: *down, label: pull-up 2 down}
+    - {<<: *pull, label: pull-up 3}
+    - {<<: *down, label: pull-up 3 down}
+    - {label: legs raised, posture: {right_hip_flexion: 70.0, left_hip_flexion: 70.0}}
+    - {label: knees bent, posture: {right_hip_flexion: 0.0, left_hip_flexion: 0.0, right_knee_flexion: 90.0,
+                                    left_knee_flexion: 90.0}}
+    - {label: straight, rest_time: 60.0, posture: {right_knee_flexion: 0.0, left_knee_flexion: 0.0}}
+    - {label: stride, posture: {right_hip_flexion: 40.0, left_hip_flexion: -20.0, right_knee_flexion: 30.0,
+                                left_knee_flexion: 30.0}}
+    - {label: twist, posture: {right_hip_flexion: 0.0, left_hip_flexion: 0.0, right_knee_flexion: 0.0,
+                               left_knee_flexion: 0.0, lumbar_rotation: 20.0, neck_rotation: 40.0}}
+    - {label: side bend, posture: {lumbar_rotation: 0.0, neck_rotation: 0.0, lumbar_lateral: 15.0,
+                                   neck_lateral: 15.0, right_hip_abduction: 20.0, left_hip_abduction: 20.0}}
+    - {label: tuck, posture: {lumbar_lateral: 0.0, neck_lateral: 0.0, right_hip_abduction: 0.0,
+                              left_hip_abduction: 0.0, right_hip_flexion: 90.0, left_hip_flexion: 90.0,
+                              right_knee_flexion: 110.0, left_knee_flexion: 110.0, lumbar_flexion: 20.0}}
+    - {label: look around, posture: {right_hip_flexion: 0.0, left_hip_flexion: 0.0, right_knee_flexion: 0.0,
+                                     left_knee_flexion: 0.0, lumbar_flexion: 0.0, neck_rotation: -40.0,
+                                     neck_flexion: 20.0}}
+    - {label: straight hang, rest_time: 108.9, posture: {neck_rotation: 0.0, neck_flexion: 0.0}}
+sim_parameters:
+  model_error_scale: 1.0
+recorder_parameters:
+  keep_every: 10              # 50 Hz of the 500 Hz ticks: ~0.5 GB per controller instead of ~10 GB
+analysis:
+  heat_threshold_kgf: 30.0
+  figure: dangling
+  exertion_labels: [pull-up]
+  pose_tolerance_deg: 15.0
