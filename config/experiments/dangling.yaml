@@ -3,7 +3,7 @@
 # stride, a twist, a side bend, a tuck, looking around). Paper (real Kengoro, AIC): the muscles did not heat
 # except during the pull-ups; the elbow could not bend fully in the pull-ups because the brachialis reached
 # its maximum tension. The run starts hanging (the grasp holds from the first tick; the paper's lifting of
-# the bar while raising the arms is not simulated). Both controllers, lockstep, about 45 min each here.
+# the bar while raising the arms is not simulated). Both controllers, lockstep.
 name: dangling
 robot_model: body
 controllers: [jaic, msc]
@@ -48,8 +48,17 @@ motion:
     - {label: straight hang, rest_time: 108.9, posture: {neck_rotation: 0.0, neck_flexion: 0.0}}
 sim_parameters:
   model_error_scale: 1.0
+  # 250 Hz (4 ms ticks) instead of 500: the 14 minutes take half the ticks, about 35 min of wall time per
+  # controller on 2 cores; the short test version at both rates gave the same postures and peaks (35.0
+  # against 37.7 kgf, the latissimus dorsi in the pull-up).
+  control_rate: 250.0
 recorder_parameters:
   keep_every: 10              # 50 Hz of the 500 Hz ticks: ~0.5 GB per controller instead of ~10 GB
+  # What the analysis reads (and /clock, which the sim waits for the recorder on); the per-tick tension
+  # targets and currents are left out: the recorder receives every message of a recorded topic, and on 2
+  # cores it slowed the 116-muscle graph.
+  topics: [/muscle_states, /ground_truth/joint_states, /estimated_joint_states, /target_posture,
+           /muscle_stiffness, /clock, /diagnostics]
 analysis:
   heat_threshold_kgf: 30.0
   figure: dangling

@@ -25,8 +25,14 @@ motion:
     - {label: straight, rest_time: 6.9, posture: {right_knee_flexion: 0.0, left_knee_flexion: 0.0}}
 sim_parameters:
   model_error_scale: 1.0
+  control_rate: 250.0
 recorder_parameters:
   keep_every: 10
+  # What the analysis reads (and /clock, which the sim waits for the recorder on); the per-tick tension
+  # targets and currents are left out: the recorder receives every message of a recorded topic, and on 2
+  # cores it slowed the 116-muscle graph.
+  topics: [/muscle_states, /ground_truth/joint_states, /estimated_joint_states, /target_posture,
+           /muscle_stiffness, /clock, /diagnostics]
 analysis:
   heat_threshold_kgf: 30.0
   figure: dangling

@@ -1,12 +1,18 @@
 """Thin rclpy helpers shared by the nodes: parameter declaration with descriptors and ranges, throttled
 rejection logging, and the Jazzy spin/shutdown idiom."""
 
+import os
 import signal
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
+
+EXECUTOR_VARIABLE = 'AIC_EXECUTOR'
+"""Environment variable choosing every node's executor: ``events`` (rclpy.experimental.EventsExecutor, in
+C++: no wait set rebuilt in Python per callback) or ``single`` (rclpy's SingleThreadedExecutor)."""
+DEFAULT_EXECUTOR = 'single'
 
 WAKE_PERIOD = 0.1
 """Wall time (s) an idle node waits at most before it looks at a stop request (Ctrl-C, SIGTERM)."""
@@ -110,6 +116,17 @@ class StopRequest:
             signal.signal(signum, self)
 
 
+def make_executor(kind: str = None):
+    """The executor named by ``kind`` or $AIC_EXECUTOR (``single`` or ``events``)."""
+    kind = kind or os.environ.get(EXECUTOR_VARIABLE, '').strip() or DEFAULT_EXECUTOR
+    if kind == 'single':
+        return SingleThreadedExecutor()
+    if kind == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    raise ValueError(f'{EXECUTOR_VARIABLE} must be single or events, not {kind!r}')
+
+
 def spin_node(node_class, args=None, drain=False) -> None:
     """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom).
 
@@ -122,7 +139,7 @@ def spin_node(node_class, args=None, drain=False) -> None:
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = StopRequest()
     stop.install()
-    executor = SingleThreadedExecutor()
+    executor = make_executor()
     node = None
     try:
         node = node_class()

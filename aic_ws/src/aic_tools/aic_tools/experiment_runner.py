@@ -93,7 +93,9 @@ class ControllerRun:
         for name, value in self.experiment.sim_parameters.items():
             command += ['--sim-param', f'{name}:={value}']
         for name, value in self.experiment.recorder_parameters.items():
-            command += ['--recorder-param', f'{name}:={value}']
+            # A list goes as one word (the launcher passes each parameter as one argument).
+            text = '[' + ','.join(str(v) for v in value) + ']' if isinstance(value, (list, tuple)) else value
+            command += ['--recorder-param', f'{name}:={text}']
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
         with open(self.launcher_log, 'w') as log:
             # Its own process group: a Ctrl-C on the terminal reaches only this runner, which stops the
@@ -139,8 +141,9 @@ class ControllerRun:
         timeout = self.options.startup_timeout
         self._wait(node, lambda: bool(self._subscribers(node, '/target_posture') & set(TARGET_SUBSCRIBERS)),
                    'the controller to subscribe to /target_posture', timeout)
-        self._wait(node, lambda: all(RECORDER_NODE in self._subscribers(node, t) for t in DEFAULT_RECORDED_TOPICS),
-                   'the recorder to subscribe to every topic', timeout)
+        recorded = self.experiment.recorder_parameters.get('topics') or DEFAULT_RECORDED_TOPICS
+        self._wait(node, lambda: all(RECORDER_NODE in self._subscribers(node, t) for t in recorded),
+                   'the recorder to subscribe to every recorded topic', timeout)
         if not publisher.wait_for_all_acked(Duration(seconds=timeout)):
             raise GraphError(f'{self.controller}: the targets were not acknowledged within {timeout:.0f} s')
         client = node.create_client(Trigger, START_SERVICE)

@@ -20,7 +20,6 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .description import RobotDescription
-from .geometric_model import GeometricModel
 
 _CYLINDER_HALF_LENGTH = 0.05  # m; wrapping treats the cylinder as infinite, this is only for display
 _BAR_RADIUS = 0.015  # m, the bar the hands hold (display only: it has no collision)
@@ -50,9 +49,26 @@ def _by_segment(items) -> dict:
     return grouped
 
 
+def _grasp_points(description, variant, model_error_scale, timestep) -> list:
+    """World positions (m) of the grasp points at the calibration posture in this variant's own kinematics
+    (the actual robot's shifted joint centres move its hands): where its bar must be for the hands to hold
+    it without a jolt at the first step."""
+    import mujoco   # only for descriptions with grasps
+
+    text = build_mjcf(description, variant, model_error_scale, timestep, grasp_points=[np.zeros(3)] * len(
+        description.grasps))
+    model = mujoco.MjModel.from_xml_string(text)
+    data = mujoco.MjData(model)
+    data.qpos[[model.joint(n).qposadr[0] for n in description.joint_names]] = description.calibration_vector()
+    mujoco.mj_kinematics(model, data)
+    return [data.site(f'grasp_{g.name}').xpos.copy() for g in description.grasps]
+
+
 def build_mjcf(description: RobotDescription, variant: str = 'actual', model_error_scale: float = 1.0,
-               timestep: float = 0.0005) -> str:
-    """MJCF text of ``variant`` ('geometric' or 'actual'); ``timestep`` is the physics step (s)."""
+               timestep: float = 0.0005, grasp_points=None) -> str:
+    """MJCF text of ``variant`` ('geometric' or 'actual'); ``timestep`` is the physics step (s).
+    ``grasp_points``: the bar's points (m, world) the grasps hold, by default where the hands are at the
+    calibration posture in this variant."""
     if variant not in ('geometric', 'actual'):
         raise ValueError(f'variant must be geometric or actual, not {variant!r}')
     if model_error_scale < 0.0:
@@ -89,16 +105,15 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
                 f'<site name={quoteattr(f"{muscle_name}_s{segment}_{w.obstacle}")} pos="{_fmt(w.side)}" '
                 f'size="0.002" group="3"/>')
 
-    equality, bar_points = [], []
+    equality = []
     if description.grasps:
-        frames = GeometricModel(description).body_frames(description.calibration_vector())
         for g in description.grasps:
-            rotation, origin = frames[g.body]
-            bar_points.append(origin + rotation @ g.pos)
             sites_by_body.setdefault(g.body, []).append(
                 f'<site name={quoteattr(f"grasp_{g.name}")} pos="{_fmt(g.pos)}" size="0.01"/>')
+        bar_points = grasp_points or _grasp_points(description, variant, model_error_scale, timestep)
+        for g, point in zip(description.grasps, bar_points):
             sites_by_body.setdefault('world', []).append(
-                f'<site name={quoteattr(f"bar_{g.name}")} pos="{_fmt(bar_points[-1])}" size="0.01"/>')
+                f'<site name={quoteattr(f"bar_{g.name}")} pos="{_fmt(point)}" size="0.01"/>')
             equality.append(f'    <connect name={quoteattr(f"grasp_{g.name}")} site1={quoteattr(f"grasp_{g.name}")} '
                             f'site2={quoteattr(f"bar_{g.name}")}/>')
         ends = np.array(bar_points)

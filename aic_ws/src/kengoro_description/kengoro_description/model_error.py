@@ -27,8 +27,11 @@ def actual_lengths(description: RobotDescription, postures: np.ndarray, model_er
     model = mujoco.MjModel.from_xml_string(build_mjcf(description, 'actual', model_error_scale))
     data = mujoco.MjData(model)
     out = np.empty((len(postures), model.ntendon))
+    # The joints' own addresses: a floating root (the body's pelvis) has 7 more positions, left at qpos0.
+    address = [model.joint(name).qposadr[0] for name in description.joint_names]
     for row, q in enumerate(postures):
-        data.qpos[:] = q
+        data.qpos[:] = model.qpos0
+        data.qpos[address] = q
         mujoco.mj_kinematics(model, data)
         mujoco.mj_tendon(model, data)
         out[row] = data.ten_length
