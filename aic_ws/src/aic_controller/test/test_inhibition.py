@@ -108,3 +108,26 @@ def test_overshoot_reverses_signs(elbow):
 def test_bad_mode():
     with pytest.raises(ValueError):
         AntagonistInhibition(3, 'xyz')
+
+
+def test_grouped_direction_keeps_a_still_group_out_of_a_moving_one():
+    """On the body JAIC takes the direction per muscle group: the right leg, 0.5 mrad from its target (inside
+    the deadband), keeps its previous s while the right elbow flexes; taken over all joints at once the
+    elbow's move would have given the leg an s of 0 (its joints' share of the direction)."""
+    body = load_description('body')
+    polynomial = MusclePolynomialModel.fit(body, degree=2, samples=300)
+    index, muscles = body.joint_index(), body.muscle_index()
+    theta = body.calibration_vector()
+    target = theta.copy()
+    target[index['right_elbow_pitch']] -= 0.5
+    target[index['right_knee_flexion']] += 5e-4
+    previous = np.full(116, 0.123)
+    jacobian = polynomial.jacobian(theta)
+    inhibition = AntagonistInhibition(116, 'jaic', K, 0.0, 1.0, deadband=0.01, groups=body.muscle_groups())
+    inhibition._joint_s = previous.copy()
+    _, s = inhibition.update(0.002, jacobian, theta, target, None, None)
+    assert s[muscles['right_vastus_lateralis']] == 0.123                 # leg: kept
+    assert s[muscles['right_brachialis']] < -0.01                          # arm: flexor, agonist
+    assert s[muscles['right_triceps_brachii']] > 0.01
+    whole = joint_antagonist_value(jacobian, theta, target, 0.01, previous)
+    assert abs(whole[muscles['right_vastus_lateralis']]) < 1e-3

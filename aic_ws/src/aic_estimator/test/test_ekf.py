@@ -92,3 +92,59 @@ def test_rejects_bad_time_and_input(elbow):
         ekf.step(2 * DT_NS, lengths * np.nan, np.zeros(3))
     with pytest.raises(ValueError):
         ekf.step(2 * DT_NS, lengths[:2], np.zeros(2))
+
+
+def test_information_form_update_equals_the_kalman_gain_form(elbow):
+    """The update in information form gives filterpy's gain-form posterior (state and covariance)."""
+    from filterpy.kalman import ExtendedKalmanFilter
+
+    description, geometric, polynomial = elbow
+    ekf = make_filter(description, polynomial, length_noise=5e-4, velocity_noise=5e-3)
+    reference = ExtendedKalmanFilter(dim_x=2, dim_z=6)
+    reference.x, reference.P, reference.R = ekf._filter.x.copy(), ekf._filter.P.copy(), ekf._filter.R.copy()
+    q, q_dot = np.array([-0.9]), np.array([0.4])
+    lengths = geometric.muscle_lengths(q)
+    velocities = geometric.muscle_jacobian(q) @ q_dot
+    h, H = ekf.linearise(reference.x)
+    reference.update(np.concatenate([lengths, velocities]).reshape(-1, 1), lambda _x: H, lambda _x: h)
+    ekf.step(0, lengths, velocities)
+    np.testing.assert_allclose(ekf._filter.x, reference.x, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(ekf._filter.P, reference.P, rtol=1e-7, atol=1e-14)
+
+
+def test_grouped_filter_is_one_filter_per_independent_group():
+    """On the body each group's filter sees only its own muscles: the estimate of a leg is the same whether
+    or not an arm moves, and with one group the grouped filter is the plain one."""
+    from aic_estimator.ekf import GroupedJointAngleEKF
+
+    body = load_description('body')
+    polynomial = MusclePolynomialModel.fit(body, degree=2, samples=300)
+    index = body.joint_index()
+
+    def estimate(arm_angle):
+        ekf = GroupedJointAngleEKF(polynomial, body.joint_lower, body.joint_upper, body.calibration_vector(),
+                                   body.muscle_groups())
+        q = body.calibration_vector()
+        q[index['right_knee_flexion']] = 0.6
+        q[index['right_elbow_pitch']] = arm_angle
+        for k in range(30):
+            result = ekf.step(k * DT_NS, polynomial.lengths(q), np.zeros(116))
+        return ekf, result[0]
+
+    ekf, still = estimate(0.0)
+    _, moved = estimate(-1.0)
+    assert len(ekf.filters) == 6
+    leg = [index[j] for j in body.joint_names if j.startswith('right_') and
+           j.split('_', 1)[1] in ('hip_flexion', 'knee_flexion', 'ankle_dorsiflexion')]
+    np.testing.assert_array_equal(still[leg], moved[leg])
+    assert still[index['right_knee_flexion']] == pytest.approx(0.6, abs=0.02)
+    assert moved[index['right_elbow_pitch']] == pytest.approx(-1.0, abs=0.05)
+
+    description, elbow_polynomial = load_description('elbow'), MusclePolynomialModel.fit('elbow')
+    plain = make_filter(description, elbow_polynomial)
+    grouped = GroupedJointAngleEKF(elbow_polynomial, description.joint_lower, description.joint_upper,
+                                   description.calibration_vector(), description.muscle_groups())
+    lengths = GeometricModel(description).muscle_lengths(np.array([-0.5]))
+    for k in range(5):
+        np.testing.assert_array_equal(plain.step(k * DT_NS, lengths, np.zeros(3))[0],
+                                      grouped.step(k * DT_NS, lengths, np.zeros(3))[0])

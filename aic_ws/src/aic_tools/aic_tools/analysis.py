@@ -193,13 +193,14 @@ def temperature_metrics(t, names, temperature, status, experiment, exertion_labe
 
 
 def pose_holding(tracking_error, experiment, tolerance_deg: float) -> list:
-    """Per labelled waypoint: held when every commanded joint is within ``tolerance_deg`` of its target at the
-    end of the rest; the worst joint and its error (deg)."""
+    """Per labelled waypoint: held when every joint the waypoint itself commands is within ``tolerance_deg``
+    of its target at the end of the rest; the worst of them and its error (deg). (The joints it leaves as
+    they were are judged by the waypoints that set them.)"""
     poses = []
-    for phase, entry in zip(experiment.phases(), tracking_error):
+    for phase, waypoint, entry in zip(experiment.phases(), experiment.waypoints, tracking_error):
         if not phase.label:
             continue
-        errors = {j: e for j, e in entry['error_deg'].items() if e is not None}
+        errors = {j: e for j, e in entry['error_deg'].items() if e is not None and j in waypoint}
         worst = max(errors, key=lambda j: abs(errors[j])) if errors else None
         poses.append({'label': phase.label, 'held': bool(errors) and abs(errors[worst]) <= tolerance_deg,
                       'worst_joint': worst, 'worst_error_deg': errors.get(worst)})
@@ -265,6 +266,10 @@ def _fmt(value, digits=1):
     return f'{value:.{digits}f}'
 
 
+MAX_JOINTS_LISTED = 4
+"""Above this many joints per step the summary table gives each step's worst |error| only."""
+
+
 def summary_table(summary: dict) -> str:
     """The per-controller table (Markdown)."""
     thresholds = {r.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF)
@@ -275,7 +280,13 @@ def summary_table(summary: dict) -> str:
              'JAIC roles kept |',
              '|---|---|---|---|---|---|---|---|']
     for controller, r in summary['controllers'].items():
-        errors = ' / '.join(_fmt(v, 2) for e in r.get('tracking_error', []) for v in e['error_deg'].values())
+        steps = r.get('tracking_error', [])
+        if any(len(e['error_deg']) > MAX_JOINTS_LISTED for e in steps):
+            # Many joints (the body): the worst joint of each step; all of them are in the joint table.
+            errors = ' / '.join(_fmt(max((abs(v) for v in e['error_deg'].values() if v is not None), default=None), 1)
+                                for e in steps)
+        else:
+            errors = ' / '.join(_fmt(v, 2) for e in steps for v in e['error_deg'].values())
         roles = r.get('jaic_roles')
         roles_text = '-' if roles is None else ('yes' if roles['kept'] else 'no: ' + ', '.join(
             f'{m} {_fmt(100 * f if f is not None else None, 0)}%'
@@ -342,7 +353,8 @@ def summary_markdown(summary: dict) -> str:
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
         'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
         'load-cell limit, with at least one muscle reading the saturation. Final error = '
-        'ground truth minus target at the end of each rest. EKF error: estimate minus ground truth after the '
+        'ground truth minus target at the end of each rest (with more than '
+        f'{MAX_JOINTS_LISTED} joints, the largest |error| of each rest). EKF error: estimate minus ground truth after the '
         'settle time. JAIC roles: agonists s < 0, antagonists s > 0 '
         'on every tick while moving. Heating: the largest rise of a module temperature within one labelled '
         'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags.', ''])

@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aic_tools.analysis import analyze_bag, run_analysis, summary_table, tension_metrics
+from aic_tools.analysis import (analyze_bag, pose_holding, run_analysis, summary_table, temperature_metrics,
+                                 tension_metrics)
 from aic_tools.bag import read_bag
 from aic_tools.experiment import load_experiment
 
@@ -134,3 +135,39 @@ def test_all_muscle_figure_and_joint_table(tmp_path, experiment):
     # One row per controller and joint, with the largest final error over the rests (1.5 deg here).
     assert '| JAIC | elbow_pitch | 1.50 |' in table and '| MSC | elbow_pitch | 1.50 |' in table
     assert table in (tmp_path / 'summary.md').read_text()
+
+
+def _labelled_experiment():
+    from aic_tools.experiment import parse_experiment
+    return parse_experiment({
+        'name': 'd', 'robot_model': 'elbow', 'controllers': ['jaic'], 'settle_time': 1.0, 'target_period': 0.5,
+        'motion': {'start': {'a': 0.0, 'b': 0.0}, 'move_time': 1.0, 'rest_time': 9.0, 'waypoints': [
+            {'label': 'pull-up 1', 'posture': {'a': 30.0}},
+            {'label': 'pose', 'posture': {'b': 20.0}}]}})
+
+
+def test_temperature_heating_in_and_outside_the_exertion():
+    """Heating is the rise within a labelled phase: the pull-up heats muscle m1 by 4 K; during the pose it
+    cools and m2 rises by 0.5 K; m1 was derated and m2 tension-limited on one tick."""
+    experiment = _labelled_experiment()
+    t = np.arange(0.0, 21.0, 0.1)
+    m1 = np.where(t < 1.0, 25.0, np.where(t < 11.0, 25.0 + 0.4 * (t - 1.0), 29.0 - 0.1 * (t - 11.0)))
+    m2 = np.where(t < 11.0, 25.0, 25.0 + 0.05 * (t - 11.0))
+    status = np.zeros((len(t), 2), dtype=int)
+    status[50, 0], status[150, 1] = 4, 2
+    result = temperature_metrics(t, ['m1', 'm2'], np.stack([m1, m2], axis=1), status, experiment, ['pull-up'])
+    assert result['peak_temperature_c'] == pytest.approx(29.0, abs=0.05)
+    assert result['peak_temperature_muscle'] == 'm1'
+    assert result['heating_in_exertion_k'] == pytest.approx(4.0, abs=0.05)
+    assert result['heating_in_exertion_where'] == 'm1 in pull-up 1'
+    assert result['heating_outside_exertion_k'] == pytest.approx(0.5, abs=0.01)
+    assert result['derated_muscles'] == ['m1'] and result['tension_limited_muscles'] == ['m2']
+
+
+def test_pose_held_judges_the_joints_the_waypoint_commands():
+    experiment = _labelled_experiment()
+    errors = [{'step': 1, 'time': 11.0, 'error_deg': {'a': -20.0, 'b': 1.0}},
+              {'step': 2, 'time': 21.0, 'error_deg': {'a': -20.0, 'b': 3.0}}]
+    poses = pose_holding(errors, experiment, 15.0)
+    assert [(p['label'], p['held'], p['worst_joint']) for p in poses] == [('pull-up 1', False, 'a'),
+                                                                        ('pose', True, 'b')]

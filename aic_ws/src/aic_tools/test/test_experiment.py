@@ -64,3 +64,25 @@ def test_invalid_files_are_refused(change, message):
     data.update(change)
     with pytest.raises(ValueError, match=message):
         parse_experiment(data)
+
+
+def test_waypoints_with_their_own_timing_and_labels():
+    e = parse_experiment({
+        'name': 'x', 'robot_model': 'elbow', 'controllers': ['jaic'], 'settle_time': 0.5, 'target_period': 0.25,
+        'motion': {'start': {'j': 0.0}, 'move_time': 1.0, 'rest_time': 2.0, 'waypoints': [
+            {'j': 10.0},
+            {'label': 'pull', 'move_time': 0.5, 'rest_time': 0.0, 'posture': {'j': -20.0}},
+            {'label': 'hold', 'posture': {'j': 5.0}}]}})
+    phases = e.phases()
+    assert [p.label for p in phases] == ['', 'pull', 'hold']
+    assert [t for p in phases for t in (p.move_start, p.move_end, p.rest_end)] == pytest.approx(
+        [0.5, 1.5, 3.5, 3.5, 4.0, 4.0, 4.0, 5.0, 7.0])
+    assert e.duration == pytest.approx(7.0)
+    # The short move reaches its goal at its own end, in two target periods.
+    pull = [t for t in e.targets() if 3.5 < t.stamp <= 4.0]
+    assert [t.stamp for t in pull] == pytest.approx([3.75, 4.0])
+    assert math.degrees(pull[-1].positions['j']) == pytest.approx(-20.0)
+    with pytest.raises(ValueError, match='waypoint 0: move_time'):
+        parse_experiment({'name': 'x', 'robot_model': 'elbow', 'controllers': ['jaic'], 'settle_time': 0.5,
+                          'target_period': 0.25, 'motion': {'start': {'j': 0.0}, 'move_time': 1.0, 'rest_time': 1.0,
+                                                            'waypoints': [{'posture': {'j': 1.0}, 'move_time': 0}]}})

@@ -39,6 +39,7 @@ class GeometricModel:
                 placed.add(b.name)
                 pending.remove(b)
         self._order = order
+        self._build_tables()
 
     @property
     def joint_names(self) -> list:
@@ -72,35 +73,78 @@ class GeometricModel:
             body_name = body.parent
         return joints
 
+    def _build_tables(self) -> None:
+        """Index arrays over every route point and segment of every muscle, so that a posture's lengths and
+        Jacobian are a few vectorised operations instead of Python loops over muscles, segments and
+        joints (the service answers the 116-muscle body in well under a millisecond)."""
+        description = self.description
+        body_index = {b.name: i for i, b in enumerate(self._order)}
+        body_index['world'] = len(self._order)
+        self._point_body, self._point_pos, self._point_muscle = [], [], []
+        seg_from, seg_to, seg_muscle, pair_row, pair_point, pair_joint, pair_sign, pair_segment = ([] for _ in range(8))
+        for row, muscle in enumerate(description.muscles):
+            first = len(self._point_body)
+            for point in muscle.route:
+                self._point_body.append(body_index[point.body])
+                self._point_pos.append(point.pos)
+                self._point_muscle.append(row)
+            for k in range(len(muscle.route) - 1):
+                segment = len(seg_from)
+                seg_from.append(first + k)
+                seg_to.append(first + k + 1)
+                seg_muscle.append(row)
+                for end, sign in ((k + 1, 1.0), (k, -1.0)):
+                    for joint in self._ancestor_joints(muscle.route[end].body):
+                        pair_row.append(row)
+                        pair_point.append(first + end)
+                        pair_joint.append(self._joint_index[joint])
+                        pair_sign.append(sign)
+                        pair_segment.append(segment)
+        self._point_body = np.array(self._point_body, dtype=int)
+        self._point_pos = np.array(self._point_pos, dtype=float).reshape(-1, 3)
+        self._segments = (np.array(seg_from, dtype=int), np.array(seg_to, dtype=int), np.array(seg_muscle, dtype=int))
+        self._pairs = tuple(np.array(a, dtype=dtype) for a, dtype in (
+            (pair_row, int), (pair_point, int), (pair_joint, int), (pair_sign, float), (pair_segment, int)))
+        self._muscle_rows = {row: np.flatnonzero(np.array(self._point_muscle) == row)
+                             for row in range(len(description.muscles))}
+
+    def _points(self, frames: dict) -> np.ndarray:
+        """World positions (m) of every route point, (points, 3)."""
+        names = [b.name for b in self._order] + ['world']
+        rotations = np.stack([frames[n][0] for n in names])
+        origins = np.stack([frames[n][1] for n in names])
+        return origins[self._point_body] + np.einsum('pij,pj->pi', rotations[self._point_body], self._point_pos)
+
     def route_points_world(self, q: np.ndarray, frames: dict = None, muscles=None) -> dict:
         """World positions (m) of the route points of every muscle (or of the muscles at indices
         ``muscles``): name -> (n_points, 3) array."""
-        frames = frames or self.body_frames(q)
-        chosen = self.description.muscles if muscles is None else [self.description.muscles[i] for i in muscles]
-        points = {}
-        for muscle in chosen:
-            points[muscle.name] = np.array([frames[p.body][1] + frames[p.body][0] @ p.pos for p in muscle.route])
-        return points
+        points = self._points(frames or self.body_frames(q))
+        rows = range(len(self.description.muscles)) if muscles is None else muscles
+        return {self.description.muscles[r].name: points[self._muscle_rows[r]] for r in rows}
 
     def muscle_lengths(self, q: np.ndarray, muscles=None) -> np.ndarray:
         """Length (m) of every muscle (or of the muscles at indices ``muscles``, in that order) at joint
         angles ``q`` (rad)."""
-        points = self.route_points_world(q, muscles=muscles)
-        return np.array([np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in points.values()])
+        points = self._points(self.body_frames(q))
+        seg_from, seg_to, seg_muscle = self._segments
+        lengths = np.bincount(seg_muscle, weights=np.linalg.norm(points[seg_to] - points[seg_from], axis=1),
+                              minlength=len(self.description.muscles))
+        return lengths if muscles is None else lengths[np.asarray(muscles, dtype=int)]
 
     def muscle_jacobian(self, q: np.ndarray) -> np.ndarray:
-        """dl/dtheta (m/rad), muscles x joints: the analytic derivative of the segment lengths."""
+        """dl/dtheta (m/rad), muscles x joints: the analytic derivative of the segment lengths. Each end of
+        a segment moves with the joints between its body and the world: d|p1 - p0| = u . (dp1 - dp0), with
+        dp/dtheta_j = axis_j x (p - anchor_j)."""
         frames = self.body_frames(q)
-        points = self.route_points_world(q, frames)
+        points = self._points(frames)
+        seg_from, seg_to, _ = self._segments
+        segment = points[seg_to] - points[seg_from]
+        unit = segment / np.maximum(np.linalg.norm(segment, axis=1), 1e-12)[:, None]
+        axes = np.stack([frames['joint:' + name][0] for name in self.joint_names])
+        anchors = np.stack([frames['joint:' + name][1] for name in self.joint_names])
+        row, point, joint, sign, seg = self._pairs
+        velocity = np.cross(axes[joint], points[point] - anchors[joint])
+        contribution = sign * np.einsum('ij,ij->i', unit[seg], velocity)
         jacobian = np.zeros((len(self.muscle_names), len(self.joint_names)))
-        for i, muscle in enumerate(self.description.muscles):
-            p = points[muscle.name]
-            for k in range(len(muscle.route) - 1):
-                segment = p[k + 1] - p[k]
-                unit = segment / max(np.linalg.norm(segment), 1e-12)
-                for end, sign in ((k + 1, 1.0), (k, -1.0)):
-                    for joint in self._ancestor_joints(muscle.route[end].body):
-                        axis, anchor = frames['joint:' + joint]
-                        velocity = np.cross(axis, p[end] - anchor)
-                        jacobian[i, self._joint_index[joint]] += sign * unit @ velocity
+        np.add.at(jacobian, (row, joint), contribution)
         return jacobian
