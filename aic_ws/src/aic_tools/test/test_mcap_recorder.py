@@ -22,11 +22,13 @@ from sensor_msgs.msg import JointState
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
 
-def _start_recorder(output: Path, topics):
+def _start_recorder(output: Path, topics, *parameters):
     env = dict(os.environ)
     env['PYTHONPATH'] = f'{PACKAGE_DIR}:{env.get("PYTHONPATH", "")}'
     command = [sys.executable, '-m', 'aic_tools.mcap_recorder_node', '--ros-args', '-p', f'output:={output}',
                '-p', 'topics:=[' + ','.join(f'"{t}"' for t in topics) + ']']
+    for parameter in parameters:
+        command += ['-p', parameter]
     return subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
@@ -42,9 +44,9 @@ def _publisher_node(name):
 
 
 @contextlib.contextmanager
-def _recorder(output: Path, topics):
+def _recorder(output: Path, topics, *parameters):
     """The recorder subprocess; killed if the test left it running."""
-    recorder = _start_recorder(output, topics)
+    recorder = _start_recorder(output, topics, *parameters)
     try:
         yield recorder
     finally:
@@ -161,3 +163,32 @@ def test_stop_while_messages_stream_keeps_a_valid_file_with_every_message_before
     assert len(stamps) == summary.statistics.message_count
     assert stamps == list(range(len(stamps))), 'a message is missing or out of order'
     assert len(stamps) >= published_before_signal, (len(stamps), published_before_signal)
+
+
+def test_keep_every_records_every_nth_tick_message_and_every_target(tmp_path):
+    """keep_every 3: of 7 clock messages the 1st, 4th and 7th are recorded; the latched targets all."""
+    output = tmp_path / 'bag.mcap'
+    with _publisher_node('recorder_keep_every_publisher') as node:
+        target_pub = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        for k in range(2):
+            target = JointState(name=['elbow_pitch'], position=[-0.1 * k])
+            target.header.stamp.sec = k + 1
+            target_pub.publish(target)
+        with _recorder(output, ['/clock', '/target_posture'], 'keep_every:=3') as recorder:
+            clock_pub = node.create_publisher(Clock, '/clock', CONTROL_QOS)
+            _wait_matched(node, [clock_pub, target_pub], recorder)
+            time.sleep(0.5)
+            for k in range(7):
+                c = Clock()
+                c.clock.sec = k
+                clock_pub.publish(c)
+                rclpy.spin_once(node, timeout_sec=0.02)
+            time.sleep(1.0)
+            recorder.send_signal(signal.SIGINT)
+            out, _ = recorder.communicate(timeout=20)
+    assert recorder.returncode == 0, out
+    by_topic = {}
+    for m in read_ros2_messages(str(output)):
+        by_topic.setdefault(m.channel.topic, []).append(m.ros_msg)
+    assert [m.clock.sec for m in by_topic['/clock']] == [0, 3, 6]
+    assert [m.header.stamp.sec for m in by_topic['/target_posture']] == [1, 2]

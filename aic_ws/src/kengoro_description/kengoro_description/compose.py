@@ -10,9 +10,9 @@ A description may contain:
   everything the part fixes to them (child bodies, route points, obstacles, guides) is moved by ``offset``
   (m, in that body's frame): the part's frame of that body sits at ``offset`` in the whole's. The part's
   calibration posture and actual-robot deviations (obstacles, wraps, guides, joint centres) come along
-  renamed. ``mirror: true`` reflects the part in the sagittal plane (y -> -y): a
-  left limb from a right one. Positions flip y; hinge axes (pseudovectors) become (-x, y, -z), so that a
-  positive angle is the mirror image of the right side's motion (abduction on both sides positive).
+  renamed. ``mirror: true`` reflects the part in the sagittal plane (y -> -y): a left limb from a right
+  one. Positions flip y; hinge axes (pseudovectors) become (-x, y, -z), so that a positive angle is the
+  mirror image of the right side's motion (abduction on both sides positive).
   Without a ``module`` of its own the whole takes the first part's muscle module.
 - ``symmetric_muscles``: muscles of the midline joints (trunk, neck) written once for the right side;
   each becomes ``right_<name>`` and ``left_<name>``, the left one with every route point mirrored.
