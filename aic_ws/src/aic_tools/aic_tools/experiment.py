@@ -156,10 +156,16 @@ def parse_experiment(data: dict) -> Experiment:
         step_times.append((step_move, step_rest, str(w.get('label', '')) if timed else ''))
     if not waypoints:
         raise ValueError('motion.waypoints is empty')
+    start = _degrees_to_rad(motion['start'], 'motion.start')
+    for i, w in enumerate(waypoints):
+        unnamed = sorted(set(w) - set(start))
+        if unnamed:
+            # A move interpolates from the joint's previous target: the start must give it one.
+            raise ValueError(f'waypoint {i} moves {", ".join(unnamed)}, which motion.start does not name')
     waypoints = tuple(waypoints)
     return Experiment(name=str(data['name']), robot_model=str(data['robot_model']), controllers=controllers,
                       settle_time=settle, target_period=period, move_time=move, rest_time=rest,
-                      start=_degrees_to_rad(motion['start'], 'motion.start'), waypoints=waypoints,
+                      start=start, waypoints=waypoints,
                       sim_parameters=dict(data.get('sim_parameters') or {}),
                       analysis=dict(data.get('analysis') or {}),
                       recorder_parameters=dict(data.get('recorder_parameters') or {}), step_times=tuple(step_times))

@@ -86,3 +86,10 @@ def test_waypoints_with_their_own_timing_and_labels():
         parse_experiment({'name': 'x', 'robot_model': 'elbow', 'controllers': ['jaic'], 'settle_time': 0.5,
                           'target_period': 0.25, 'motion': {'start': {'j': 0.0}, 'move_time': 1.0, 'rest_time': 1.0,
                                                             'waypoints': [{'posture': {'j': 1.0}, 'move_time': 0}]}})
+
+
+def test_a_waypoint_may_only_move_joints_the_start_names():
+    with pytest.raises(ValueError, match='waypoint 1 moves k, which motion.start does not name'):
+        parse_experiment({'name': 'x', 'robot_model': 'elbow', 'controllers': ['jaic'], 'settle_time': 0.5,
+                          'target_period': 0.25, 'motion': {'start': {'j': 0.0}, 'move_time': 1.0, 'rest_time': 1.0,
+                                                            'waypoints': [{'j': 1.0}, {'k': 2.0}]}})
