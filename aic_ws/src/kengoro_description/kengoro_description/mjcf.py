@@ -11,6 +11,10 @@
   guides are there for any scale above 0 (0 gives the geometric routes).
   The wire's stretch under tension is part of the muscle module (kengoro_sim), not of the MJCF.
 
+A floating body (the body's pelvis) gets a free joint; each grasp a site on its hand, a site on the bar
+where that hand is at the calibration posture in the variant's own kinematics, and a connect constraint
+between the two (the hands hold the bar).
+
 Each muscle has a spatial tendon named after it and a ``general`` actuator of the same name acting on it
 with unit gain: the actuator's control is the tendon force, so a wire tension T (N) is applied as ctrl = -T.
 """
