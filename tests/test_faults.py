@@ -37,6 +37,7 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
         # Limp: the forearm fell towards hanging (how far depends on how much sim time the outage took).
         assert scenario['angle_end_of_outage_deg'] > scenario['angle_before_kill_deg'] + 10.0, report
         assert scenario['output_back_s'] is not None, report                  # the restarted node publishes
+        assert scenario['restart_attempts'] <= 3, report
         assert scenario['posture_back_s'] is not None, report                 # and the elbow is lifted back
     assert scenarios['motor_current_controller']['driver_safe_hold'] is True
     # With the MSC killed the current controller holds T_bias itself, and the driver's safe hold is not

@@ -10,7 +10,8 @@ when one node dies):
    ``--settle`` s;
 2. kill: SIGKILL to the node's process group (a crash: no clean-up, no last message);
 3. outage: ``--outage`` s without it;
-4. restart: the node again, with its own command line (the first line of its log, as launch_graph wrote it);
+4. restart: the node again, with its own command line (the first line of its log, as launch_graph wrote it),
+   and again if it has no output after ``--restart-retry`` s (``restart_attempts`` in the report);
 5. recover: from the node's first output after the restart (at most ``--startup-timeout`` s), ``--recover``
    s more.
 
@@ -179,15 +180,29 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         node_log = log_dir / f'{killed}.log'
         restart_command = node_log.read_text(errors='replace').splitlines()[0].split()
         restart_time = time.monotonic()
-        with open(log_dir / f'{killed}.restarted.log', 'w') as log:
-            restarted = subprocess.Popen(restart_command, stdout=log, stderr=subprocess.STDOUT,
-                                         start_new_session=True)
+
+        def restart(attempt):
+            with open(log_dir / f'{killed}.restarted.log', 'w' if attempt == 1 else 'a') as log:
+                log.write(f'--- restart attempt {attempt}\n')
+                log.flush()
+                return subprocess.Popen(restart_command, stdout=log, stderr=subprocess.STDOUT,
+                                        start_new_session=True)
+
+        restarted, attempts = restart(1), 1
         # A restart takes as long as the node's start-up (imports, description, DDS discovery): several
         # seconds on a busy machine. Wait for its first output, then watch the recovery for --recover s.
+        # A restarted node that is up but has no output after --restart-retry s is restarted again, as a
+        # supervisor would: now and then (1 run in about 10) a node restarted after a SIGKILL exchanged no
+        # data with the graph for a minute (Fast DDS over UDPv4; not understood, README "Reliability").
         deadline = restart_time + options.startup_timeout
+        retry_at = restart_time + options.restart_retry
         while not any(t >= restart_time for t in observer.output_times[-50:]):
-            if time.monotonic() > deadline or restarted.poll() is not None:
+            if time.monotonic() > deadline:
                 break
+            if restarted.poll() is not None or time.monotonic() > retry_at:
+                stop_launched((restarted,), timeout=5.0)
+                restarted, attempts = restart(attempts + 1), attempts + 1
+                retry_at = time.monotonic() + options.restart_retry
             spin_for(node, 0.1, check_launcher, POLL)
         spin_for(node, options.recover, check_launcher, POLL)
         end_time = time.monotonic()
@@ -206,7 +221,8 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
                         angle_t=angle.t, angle=angle.values, output_times=np.asarray(observer.output_times))
     result = {'killed': killed, 'controller': controller, 'others_alive': all(others.values()),
               'dead_others': sorted(name for name, ok in others.items() if not ok),
-              'restarted_alive': restarted_alive, 'outage_s': restart_time - kill_time,
+              'restarted_alive': restarted_alive, 'restart_attempts': attempts,
+              'outage_s': restart_time - kill_time,
               'recover_window_s': end_time - restart_time}
     result.update(outage_metrics(tension, status, kill_time, restart_time, SAFE_TENSION, SAFE_TOLERANCE,
                                  MuscleState.STATUS_SAFE_HOLD))
@@ -256,6 +272,8 @@ def build_parser():
     parser.add_argument('--settle', type=float, default=4.0, help='s before the kill')
     parser.add_argument('--outage', type=float, default=3.0, help='s between the kill and the restart')
     parser.add_argument('--recover', type=float, default=6.0, help='s after the restarted node\'s first output')
+    parser.add_argument('--restart-retry', type=float, default=20.0,
+                        help='s without output after which the restarted node is restarted again')
     return parser
 
 
