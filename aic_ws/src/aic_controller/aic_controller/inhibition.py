@@ -65,14 +65,14 @@ class StiffnessRamp:
 
 
 def grouped_joint_antagonist_value(groups, jacobian, theta, theta_target, deadband, previous_s):
-    """JAIC s (m/rad) per group of (joint indices, muscle indices): each group's muscles from the direction
-    of the group's joints (its own norm and deadband)."""
+    """JAIC s (m/rad) per group of (joint indices, muscle indices, ``np.ix_(muscles, joints)``): each group's
+    muscles from the direction of the group's joints (its own norm and deadband)."""
     jacobian = np.asarray(jacobian, dtype=float)
     theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
     s = np.asarray(previous_s, dtype=float).copy()
-    for joints, muscles in groups:
-        s[muscles] = joint_antagonist_value(jacobian[np.ix_(muscles, joints)], theta[joints], theta_target[joints],
-                                            deadband, s[muscles])
+    for joints, muscles, block in groups:
+        s[muscles] = joint_antagonist_value(jacobian[block], theta[joints], theta_target[joints], deadband,
+                                            s[muscles])
     return s
 
 
@@ -92,7 +92,9 @@ class AntagonistInhibition:
         self.ramp = StiffnessRamp(n_muscles, k, ramp_time)
         self.s = np.zeros(n_muscles)
         self._joint_s = np.zeros(n_muscles)
-        self.groups = [(np.asarray(j), np.asarray(m)) for j, m in groups if len(m)] if groups else None
+        # The Jacobian block of each group is indexed the same way every tick: its index is built once.
+        self.groups = [(np.asarray(j), np.asarray(m), np.ix_(np.asarray(m), np.asarray(j)))
+                       for j, m in groups if len(m)] if groups else None
 
     def no_target(self):
         """(K, s) before any target: every muscle at K = 0 (T_bias), s = 0."""
@@ -102,7 +104,7 @@ class AntagonistInhibition:
     def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths):
         """One tick: dt (s) since the previous tick, G (m/rad) at theta (rad), the target posture (rad),
         measured and target muscle lengths (m). Returns (K N/m, s)."""
-        if self.groups and len(self.groups) > 1:
+        if self.groups:
             self._joint_s = grouped_joint_antagonist_value(self.groups, jacobian, theta, theta_target,
                                                            self.deadband, self._joint_s)
         else:

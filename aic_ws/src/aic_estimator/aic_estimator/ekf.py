@@ -30,6 +30,20 @@ import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
 
+def check_measurement(m: int, last_time_ns, time_ns: int, lengths, velocities):
+    """(lengths, velocities) as float arrays; ValueError unless both have ``m`` finite values and
+    ``time_ns`` is after ``last_time_ns``."""
+    lengths = np.asarray(lengths, dtype=float)
+    velocities = np.asarray(velocities, dtype=float)
+    if lengths.shape != (m,) or velocities.shape != (m,):
+        raise ValueError(f'expected {m} lengths and velocities')
+    if not (np.all(np.isfinite(lengths)) and np.all(np.isfinite(velocities))):
+        raise ValueError('non-finite measurement')
+    if last_time_ns is not None and time_ns <= last_time_ns:
+        raise ValueError(f'time {time_ns} ns is not after the previous {last_time_ns} ns')
+    return lengths, velocities
+
+
 class JointAngleEKF:
     """EKF over joint angles and velocities, driven by muscle lengths (m) and velocities (m/s).
 
@@ -111,15 +125,14 @@ class JointAngleEKF:
         """Predict to ``time_ns`` (sim time, ns) and update with muscle lengths (m) and velocities (m/s),
         muscle order. Returns (angles rad, velocities rad/s). A time not after the previous one raises
         ValueError (the node's TickGate keeps repeats and old stamps away)."""
-        lengths = np.asarray(lengths, dtype=float)
-        velocities = np.asarray(velocities, dtype=float)
-        if lengths.shape != (self.m,) or velocities.shape != (self.m,):
-            raise ValueError(f'expected {self.m} lengths and velocities')
-        if not (np.all(np.isfinite(lengths)) and np.all(np.isfinite(velocities))):
-            raise ValueError('non-finite measurement')
+        lengths, velocities = check_measurement(self.m, self.last_time_ns, time_ns, lengths, velocities)
+        self.advance(time_ns, lengths, velocities)
+        return self.angles, self.velocities
+
+    def advance(self, time_ns: int, lengths: np.ndarray, velocities: np.ndarray) -> None:
+        """``step`` without the checks, for a caller that made them (GroupedJointAngleEKF, once for all
+        its groups)."""
         if self.last_time_ns is not None:
-            if time_ns <= self.last_time_ns:
-                raise ValueError(f'time {time_ns} ns is not after the previous {self.last_time_ns} ns')
             dt = (time_ns - self.last_time_ns) * 1e-9
             self._filter.F, self._filter.Q = self._transition(dt)
             self._filter.predict()
@@ -128,7 +141,6 @@ class JointAngleEKF:
         h, H = self.linearise(self._filter.x)
         self._update(z, h, H)
         self._keep_in_range()
-        return self.angles, self.velocities
 
     def _update(self, z: np.ndarray, h: np.ndarray, H: np.ndarray) -> None:
         """The EKF measurement update in information form (module docstring), linearised at the prior."""
@@ -183,12 +195,11 @@ class GroupedJointAngleEKF:
         return self._velocities.copy()
 
     def step(self, time_ns: int, lengths, velocities):
-        """As JointAngleEKF.step, every group's filter with its own muscles."""
-        lengths = np.asarray(lengths, dtype=float)
-        velocities = np.asarray(velocities, dtype=float)
-        if lengths.shape != (self.m,) or velocities.shape != (self.m,):
-            raise ValueError(f'expected {self.m} lengths and velocities')
+        """As JointAngleEKF.step, every group's filter with its own muscles; the measurement is checked once
+        for all of them."""
+        lengths, velocities = check_measurement(self.m, self.last_time_ns, time_ns, lengths, velocities)
         for joints, muscles, ekf in self.filters:
-            self._angles[joints], self._velocities[joints] = ekf.step(time_ns, lengths[muscles],
-                                                                      velocities[muscles])
+            ekf.advance(time_ns, lengths[muscles], velocities[muscles])
+            x = ekf._filter.x[:, 0]
+            self._angles[joints], self._velocities[joints] = x[:ekf.n], x[ekf.n:]
         return self.angles, self.velocities

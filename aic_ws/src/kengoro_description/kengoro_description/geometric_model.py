@@ -80,14 +80,15 @@ class GeometricModel:
         description = self.description
         body_index = {b.name: i for i, b in enumerate(self._order)}
         body_index['world'] = len(self._order)
-        self._point_body, self._point_pos, self._point_muscle = [], [], []
+        self._frame_names = [b.name for b in self._order] + ['world']
+        self._point_body, self._point_pos, self._muscle_rows = [], [], {}
         seg_from, seg_to, seg_muscle, pair_row, pair_point, pair_joint, pair_sign, pair_segment = ([] for _ in range(8))
         for row, muscle in enumerate(description.muscles):
             first = len(self._point_body)
             for point in muscle.route:
                 self._point_body.append(body_index[point.body])
                 self._point_pos.append(point.pos)
-                self._point_muscle.append(row)
+            self._muscle_rows[row] = np.arange(first, len(self._point_body))
             for k in range(len(muscle.route) - 1):
                 segment = len(seg_from)
                 seg_from.append(first + k)
@@ -105,14 +106,11 @@ class GeometricModel:
         self._segments = (np.array(seg_from, dtype=int), np.array(seg_to, dtype=int), np.array(seg_muscle, dtype=int))
         self._pairs = tuple(np.array(a, dtype=dtype) for a, dtype in (
             (pair_row, int), (pair_point, int), (pair_joint, int), (pair_sign, float), (pair_segment, int)))
-        self._muscle_rows = {row: np.flatnonzero(np.array(self._point_muscle) == row)
-                             for row in range(len(description.muscles))}
 
     def _points(self, frames: dict) -> np.ndarray:
         """World positions (m) of every route point, (points, 3)."""
-        names = [b.name for b in self._order] + ['world']
-        rotations = np.stack([frames[n][0] for n in names])
-        origins = np.stack([frames[n][1] for n in names])
+        rotations = np.stack([frames[n][0] for n in self._frame_names])
+        origins = np.stack([frames[n][1] for n in self._frame_names])
         return origins[self._point_body] + np.einsum('pij,pj->pi', rotations[self._point_body], self._point_pos)
 
     def route_points_world(self, q: np.ndarray, frames: dict = None, muscles=None) -> dict:
