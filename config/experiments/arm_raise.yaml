@@ -20,3 +20,5 @@ sim_parameters:
 analysis:
   heat_threshold_kgf: 30.0
   figure: all_muscles
+  # MSC stalls half-way up: compare the peaks also over the abduction every controller reached.
+  common_range_joint: shoulder_abduction

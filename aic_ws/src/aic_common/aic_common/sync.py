@@ -61,6 +61,54 @@ class StampPairing:
         return self._newest_secondary
 
 
+class PreviousTickPairing:
+    """Lockstep with one tick of pipelining: the primary input of tick k is paired with the secondary input
+    of tick k-1, the stamp of the primary that came before it; the first primary with the secondary of its
+    own stamp.
+
+    Deterministic like the exact pairing (which secondary a tick uses never depends on delivery order), but
+    the secondary's producers need not have finished tick k before tick k is answered: the muscle stiffness
+    controller answers the sim's state k with the stiffness of state k-1, so the EKF and the antagonist
+    inhibition of tick k run while the sim, the MSC and the current controller work on the loop of tick k.
+    Why the first tick waits for its own: the sim re-sends tick 0 until it is answered, and every node
+    re-publishes its answer to a re-sent tick, so an answer lost while the nodes were still discovering each
+    other is sent again; only the answers of the tick being re-sent are. Had tick 0 gone ahead without the
+    stiffness of tick 0, a stiffness lost to discovery would never come again and tick 1 would wait for
+    ever. Once tick 0 is through, every link has delivered and reliable delivery does the rest.
+    The push interface of StampPairing; a primary repeated with its stamp asks for the same secondary again.
+    """
+
+    def __init__(self, history: int = 64):
+        self.history = history
+        self._secondary = OrderedDict()
+        self._pending = OrderedDict()
+        """secondary stamp wanted -> (primary stamp, primary)."""
+        self._wanted = OrderedDict()
+        """primary stamp -> the secondary stamp it is paired with (its own for the first)."""
+
+    def _bound(self, table: OrderedDict) -> None:
+        while len(table) > self.history:
+            table.popitem(last=False)
+
+    def push_secondary(self, stamp_ns: int, message) -> list:
+        self._secondary[stamp_ns] = message
+        self._bound(self._secondary)
+        waiting = self._pending.pop(stamp_ns, None)
+        return [] if waiting is None else [(waiting[0], waiting[1], message)]
+
+    def push_primary(self, stamp_ns: int, message) -> list:
+        if stamp_ns not in self._wanted:
+            self._wanted[stamp_ns] = next(reversed(self._wanted)) if self._wanted else stamp_ns
+            self._bound(self._wanted)
+        wanted = self._wanted[stamp_ns]
+        secondary = self._secondary.get(wanted)
+        if secondary is not None:
+            return [(stamp_ns, message, secondary)]
+        self._pending[wanted] = (stamp_ns, message)
+        self._bound(self._pending)
+        return []
+
+
 class TickGate:
     """Once-per-tick rule. ``check(stamp_ns)`` returns:
 

@@ -1,4 +1,4 @@
-from aic_common.sync import StampPairing, TickGate, ns_to_stamp, stamp_to_ns
+from aic_common.sync import PreviousTickPairing, StampPairing, TickGate, ns_to_stamp, stamp_to_ns
 from aic_common.validation import check_arrays, check_names, check_range
 
 
@@ -28,6 +28,21 @@ def test_realtime_pairs_with_the_newest_secondary():
     pairing.push_secondary(3, 's3')
     pairing.push_secondary(4, 's4')
     assert pairing.push_primary(6, 'p6') == [(6, 'p6', 's4')]
+
+
+def test_pipelined_lockstep_pairs_each_tick_with_the_previous_ticks_secondary():
+    """Tick k is answered with the secondary of tick k-1 whichever arrives first; the first tick with its
+    own (so that the sim's re-sends of tick 0 cover discovery); a re-sent tick asks for the same again."""
+    pairing = PreviousTickPairing()
+    assert pairing.push_primary(0, 'p0') == []                      # tick 0 waits for its own secondary
+    assert pairing.push_primary(0, 'p0') == []                      # the sim re-sends tick 0
+    assert pairing.push_secondary(0, 's0') == [(0, 'p0', 's0')]
+    assert pairing.push_primary(0, 'p0') == [(0, 'p0', 's0')]
+    assert pairing.push_primary(2, 'p2') == [(2, 'p2', 's0')]       # tick 0's secondary already there
+    assert pairing.push_primary(4, 'p4') == []                      # tick 2's still in flight
+    assert pairing.push_secondary(4, 's4') == []                    # tick 4's own: not what tick 4 uses
+    assert pairing.push_secondary(2, 's2') == [(4, 'p4', 's2')]
+    assert pairing.push_primary(4, 'p4') == [(4, 'p4', 's2')]
 
 
 def test_pairing_history_is_bounded():

@@ -1,6 +1,14 @@
 """Node muscle_stiffness_controller: /muscle_states + /muscle_stiffness -> /muscle_tension_targets, by the
 MSC law (stiffness_law.py). Each /muscle_states tick is answered once, with its stamp: in lockstep with the
-stiffness of the same stamp, in real time with the newest stiffness.
+stiffness of the previous tick (``pipelined``, the default) or of the same tick, in real time with the
+newest stiffness.
+
+Pipelined lockstep: the EKF and the antagonist inhibition need the state of tick k before they can publish
+the stiffness of tick k, and the sim cannot step before the command of tick k; waiting for that stiffness
+puts all five nodes in series. Answering state k with the stiffness of tick k-1 (tick 0 with its own; still
+deterministic: the pairing never depends on delivery order, ``PreviousTickPairing``) lets the EKF and AIC of tick k run on the second core while the
+sim, the MSC and the current controller close the loop of tick k. The stiffness is then one tick old, as it
+always is in real time (K ramps over t_k = 1 s; the target lengths change with the 50 ms target period).
 
 Staleness (real time only, lockstep false): no stiffness yet, or a newest stiffness older than
 ``stiffness_timeout`` (s of sim time) relative to the /muscle_states tick, means the antagonist inhibition
@@ -18,7 +26,7 @@ pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
-from aic_common.sync import StampPairing, TickGate, stamp_to_ns
+from aic_common.sync import PreviousTickPairing, StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
@@ -52,8 +60,15 @@ class MuscleStiffnessController(Node):
             'Age (s, sim time) of the newest /muscle_stiffness relative to /muscle_states beyond which every '
             'muscle gets T_bias (real time only).', 0.0, 10.0)
         self.lockstep = declare(self, 'lockstep', True,
-                                'Pair /muscle_stiffness with /muscle_states of the same stamp.', read_only=True)
-        self.pairing = StampPairing(exact=self.lockstep)
+                                'Pair /muscle_stiffness with /muscle_states by stamp (see pipelined).',
+                                read_only=True)
+        self.pipelined = declare(
+            self, 'pipelined', True,
+            'Lockstep: answer the state of tick k with the stiffness of tick k-1, so the EKF and the '
+            'antagonist inhibition of a tick run while the rest of the loop does (false: of tick k).',
+            read_only=True)
+        self.pairing = (PreviousTickPairing() if self.lockstep and self.pipelined
+                        else StampPairing(exact=self.lockstep))
         self.gate = TickGate()
         self.limits = MuscleLimits.from_module(self.description.module)
         self.order = {'/muscle_stiffness': StampOrder(), '/muscle_states': StampOrder()}
@@ -102,7 +117,8 @@ class MuscleStiffnessController(Node):
 
     def update(self, stamp_ns, states_msg, stiffness_msg):
         """One tick, answering the /muscle_states of ``stamp_ns``; ``stiffness_msg`` is the stiffness of
-        the same stamp (lockstep) or the newest one (real time, None before the first)."""
+        the previous tick (pipelined lockstep; the first tick's own), of the same tick (lockstep, not
+        pipelined) or the newest one (real time, None before the first)."""
         if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
         if self.is_stale(stiffness_msg, states_msg):

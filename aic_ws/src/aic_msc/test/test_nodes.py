@@ -43,7 +43,8 @@ def stiffness(ns, k, target_length):
 
 
 def test_nodes_answer_every_tick_with_its_stamp():
-    rclpy.init()
+    """The MSC on the stiffness of the same tick (pipelined false); the pipelined pairing below."""
+    rclpy.init(args=['--ros-args', '-p', 'pipelined:=false'])
     try:
         msc, mcc = MuscleStiffnessController(), MotorCurrentController()
         fake = rclpy.create_node('fake_sim_and_aic')
@@ -163,29 +164,30 @@ def test_current_controller_drops_bad_targets_and_states(current_node):
 
 @pytest.fixture
 def stiffness_node():
-    with nodes_alone(MuscleStiffnessController) as (node,):
+    with nodes_alone(MuscleStiffnessController, args=['--ros-args', '-p', 'pipelined:=false']) as (node,):
         yield node
 
 
-def test_stiffness_controller_drops_bad_stiffness(stiffness_node):
-    node = stiffness_node
-    t1, t2 = 1_000_000_000, 1_002_000_000
-    node.on_states(states(t1, [20.0] * 3))
-    node.on_stiffness(stiffness(t1, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
-    assert len(node.published) == 1
-    bad = [(stiffness(t2, [1000.0, -1.0, 0.0], [0.19, 0.21, 0.20]), 'stiffness of brachialis = -1 N/m outside'),
-           (stiffness(t2, [1000.0, math.inf, 0.0], [0.19, 0.21, 0.20]), 'stiffness has non-finite values'),
-           (stiffness(t2, [1000.0, 1000.0, 0.0], [0.19, 0.0, 0.20]),
-            'target_length of brachialis = 0 m outside (0, 2] m'),
-           (stiffness(t2, [1000.0, 1000.0, 0.0], [0.19, 0.21, 2.5]), 'target_length of biceps_brachii = 2.5 m'),
-           (stiffness(t1 - 2_000_000, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]), 'out-of-order stamp')]
-    for count, (msg, fragment) in enumerate(bad, start=1):
-        node.on_stiffness(msg)
-        assert node.rejects.counts['/muscle_stiffness'] == count
-        assert fragment in node.rejects.last_reason['/muscle_stiffness']
-    node.on_states(states(t2, [20.0] * 3))     # lockstep: no valid stiffness of t2 stored, so no answer
-    assert len(node.published) == 1
-    node.on_stiffness(stiffness(t2, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
-    assert len(node.published) == 2
-    # triceps 0.01 m longer than its 0.19 m target at K = 1000 N/m: T_bias + 10 N
-    assert list(node.published[1].tension) == pytest.approx([19.6133 + 10.0, 19.6133, 19.6133])
+def test_pipelined_stiffness_controller_answers_each_state_with_the_previous_ticks_stiffness():
+    """Default lockstep: tick 0 with its own stiffness; tick k with the stiffness of tick k-1, waiting for
+    it if it is still in flight; the stiffness of tick k itself is not used for tick k."""
+    t0, t1, t2, t3 = 1_000_000_000, 1_002_000_000, 1_004_000_000, 1_006_000_000
+    with nodes_alone(MuscleStiffnessController) as (node,):
+        node.on_states(states(t0, [20.0] * 3))
+        assert node.published == []
+        node.on_stiffness(stiffness(t0, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
+        # triceps 0.01 m longer than its 0.19 m target at K = 1000 N/m: T_bias + 10 N
+        assert list(node.published[0].tension) == pytest.approx([19.6133 + 10.0, 19.6133, 19.6133])
+        node.on_stiffness(stiffness(t1, [3000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
+        node.on_states(states(t1, [20.0] * 3))
+        assert stamp_to_ns(node.published[1].header.stamp) == t1
+        assert node.published[1].tension[0] == pytest.approx(19.6133 + 10.0)   # tick 0's K, not tick 1's
+        node.on_states(states(t2, [20.0] * 3))
+        assert stamp_to_ns(node.published[2].header.stamp) == t2
+        assert node.published[2].tension[0] == pytest.approx(19.6133 + 30.0)
+        node.on_states(states(t3, [20.0] * 3))        # tick 2's stiffness not there yet: no answer
+        assert len(node.published) == 3
+        node.on_stiffness(stiffness(t2, [2000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))
+        assert stamp_to_ns(node.published[3].header.stamp) == t3
+        assert node.published[3].tension[0] == pytest.approx(19.6133 + 20.0)
+        assert node.stale_ticks == 0

@@ -21,7 +21,10 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
   phase to any time in it (K); the muscles whose driver derated (STATUS_DERATED) or limited the tension
   (STATUS_TENSION_LIMITED) on a recorded tick (a recorder keeping every N-th tick sees those ticks only);
 - poses: per labelled waypoint, whether it was held: every commanded joint within ``pose_tolerance_deg`` of
-  its target at the end of the rest.
+  its target at the end of the rest;
+- common range (``common_range_joint``, two or more controllers): the peak tension of each controller while
+  that joint is within the range every controller reached (a controller that stalls half-way is compared
+  over the half it did).
 Muscle and joint names come from the bag; only the antagonist pair and the roles come from the
 experiment file.
 """
@@ -252,12 +255,57 @@ def _load_cell_limit_kgf(robot_model: str):
         return None
 
 
+def common_range_peaks(runs: dict, joint: str) -> dict:
+    """Peak tension per controller over the range of ``joint`` that every controller reached.
+
+    A controller that stalls half-way never meets the tensions of the rest of the motion, so its whole-run
+    peak is not comparable with that of one that goes all the way; within the common range it is.
+    ``runs``: controller -> (truth_t (s), joint angle (rad) at truth_t, states_t (s), muscle names, tension
+    (N), an (n, muscles) array). The range is [largest minimum, smallest maximum] of the ground-truth angle;
+    a muscle-state sample counts while the angle (interpolated to its time) is inside it."""
+    reached = {c: (float(np.min(angle)), float(np.max(angle))) for c, (_, angle, *_rest) in runs.items()}
+    low, high = max(lo for lo, _ in reached.values()), min(hi for _, hi in reached.values())
+    peaks = {}
+    for controller, (truth_t, angle, states_t, names, tension) in runs.items():
+        at_states = np.interp(states_t, truth_t, angle)
+        inside = np.flatnonzero((at_states >= low) & (at_states <= high))
+        if low > high or len(inside) == 0:
+            peaks[controller] = None
+            continue
+        row, column = np.unravel_index(np.argmax(tension[inside]), (len(inside), tension.shape[1]))
+        peaks[controller] = {'kgf': float(tension[inside[row], column] / KGF), 'muscle': names[column],
+                             'time': float(states_t[inside[row]])}
+    return {'joint': joint, 'range_deg': [math.degrees(low), math.degrees(high)], 'peaks': peaks}
+
+
 def analyze_experiment(experiment, bags: dict) -> dict:
-    """``bags``: controller -> Bag. Returns the summary (JSON-ready)."""
-    return {'experiment': experiment.name, 'robot_model': experiment.robot_model,
-            'duration': experiment.duration,
-            'antagonist_pair': experiment.analysis.get('antagonist_pair'),
-            'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
+    """``bags``: controller -> Bag. Returns the summary (JSON-ready); with ``analysis.common_range_joint``
+    and two or more bags, also the peaks over that joint's common range (``common_range_peaks``)."""
+    summary = {'experiment': experiment.name, 'robot_model': experiment.robot_model,
+               'duration': experiment.duration,
+               'antagonist_pair': experiment.analysis.get('antagonist_pair'),
+               'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
+    joint = experiment.analysis.get('common_range_joint')
+    if not joint:
+        return summary
+    runs = {c: (b['/ground_truth/joint_states'].t, b['/ground_truth/joint_states'].column('position', joint),
+                b['/muscle_states'].t, b['/muscle_states'].names, b['/muscle_states'].fields['tension'])
+            for c, b in bags.items() if b.has('/ground_truth/joint_states') and b.has('/muscle_states')}
+    if len(runs) >= 2:
+        summary['common_range'] = common_range_peaks(runs, joint)
+    return summary
+
+
+def common_range_text(summary: dict) -> str:
+    """One Markdown line on the peaks over the common range, '' without one."""
+    common = summary.get('common_range')
+    if not common:
+        return ''
+    low, high = common['range_deg']
+    peaks = ', '.join(f'{c.upper()} ' + (f'{p["kgf"]:.1f} kgf ({p["muscle"]})' if p else '-')
+                      for c, p in common['peaks'].items())
+    return (f'Within {common["joint"]} {low:.0f} .. {high:.0f} deg, the range every controller reached: '
+            f'peak tension {peaks}.')
 
 
 def _fmt(value, digits=1):
@@ -343,12 +391,18 @@ def temperature_table(summary: dict) -> str:
     return '\n'.join(lines)
 
 
+def printed_summary(summary: dict) -> str:
+    """What the tools print at the end of a run: the table, and the common-range peaks if any."""
+    return '\n'.join(filter(None, [summary_table(summary), common_range_text(summary)]))
+
+
 def summary_markdown(summary: dict) -> str:
     pair = summary.get('antagonist_pair') or {}
     definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time', '',
-        summary_table(summary), '', joint_table(summary), '', temperature_table(summary), '',
+        summary_table(summary), '', common_range_text(summary), '', joint_table(summary), '',
+        temperature_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
         'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
@@ -575,7 +629,7 @@ def main(args=None):
     options = parser.parse_args(args)
     experiment = load_experiment(options.experiment)
     summary = run_analysis(experiment, options.results or f'results/{experiment.name}', options.controllers)
-    print(summary_table(summary))
+    print(printed_summary(summary))
 
 
 if __name__ == '__main__':

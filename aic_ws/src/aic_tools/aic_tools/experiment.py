@@ -163,11 +163,15 @@ def parse_experiment(data: dict) -> Experiment:
             # A move interpolates from the joint's previous target: the start must give it one.
             raise ValueError(f'waypoint {i} moves {", ".join(unnamed)}, which motion.start does not name')
     waypoints = tuple(waypoints)
+    analysis = dict(data.get('analysis') or {})
+    if 'common_range_joint' in analysis and analysis['common_range_joint'] not in start:
+        raise ValueError(f'analysis.common_range_joint {analysis["common_range_joint"]!r} is not a joint of '
+                         'motion.start')
     return Experiment(name=str(data['name']), robot_model=str(data['robot_model']), controllers=controllers,
                       settle_time=settle, target_period=period, move_time=move, rest_time=rest,
                       start=start, waypoints=waypoints,
                       sim_parameters=dict(data.get('sim_parameters') or {}),
-                      analysis=dict(data.get('analysis') or {}),
+                      analysis=analysis,
                       recorder_parameters=dict(data.get('recorder_parameters') or {}), step_times=tuple(step_times))
 
 

@@ -28,7 +28,7 @@ from std_srvs.srv import Trigger
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.sync import ns_to_stamp
 
-from .analysis import run_analysis, summary_table
+from .analysis import printed_summary, run_analysis
 from .experiment import CONTROLLERS, load_experiment
 from .ros_domain import graph_domain
 from .topics import DEFAULT_RECORDED_TOPICS
@@ -344,7 +344,7 @@ def main(args=None):
         sys.exit(status)
     summary = run_analysis(experiment, output_dir, controllers)
     print()
-    print(summary_table(summary))
+    print(printed_summary(summary))
     print(f'\nsummary: {output_dir / "summary.md"}, {output_dir / "summary.json"}; '
           f'figure: {output_dir / (experiment.name + ".png")}')
 

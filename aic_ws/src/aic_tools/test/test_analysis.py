@@ -171,3 +171,28 @@ def test_pose_held_judges_the_joints_the_waypoint_commands():
     poses = pose_holding(errors, experiment, 15.0)
     assert [(p['label'], p['held'], p['worst_joint']) for p in poses] == [('pull-up 1', False, 'a'),
                                                                         ('pose', True, 'b')]
+
+
+def test_common_range_compares_the_peaks_over_the_range_every_controller_reached():
+    """One controller raises the joint to 120 deg and meets 49 kgf at the top, 25 kgf below 52 deg; the
+    other stalls at 52 deg with 43 kgf: over 0 .. 52 deg the first peaks at 25, the second at 43."""
+    from aic_tools.analysis import common_range_peaks, common_range_text
+    t = np.linspace(0.0, 10.0, 1001)
+    full = np.radians(120.0) * np.sin(np.pi * t / 10.0)
+    stalled = np.radians(52.0) * np.sin(np.pi * t / 10.0)
+    kgf = 9.80665
+
+    def tensions(angle, peak_at_top, peak_below):
+        low = np.where(np.degrees(angle) <= 52.0, peak_below * np.degrees(angle) / 52.0, 0.0)
+        high = np.where(np.degrees(angle) > 52.0, peak_at_top * np.degrees(angle) / 120.0, 2.0)
+        return np.stack([low, high], axis=1) * kgf
+
+    runs = {'jaic': (t, full, t, ['m_low', 'm_high'], tensions(full, 49.0, 25.0)),
+            'msc': (t, stalled, t, ['m_low', 'm_high'], tensions(stalled, 0.0, 43.0))}
+    common = common_range_peaks(runs, 'shoulder_abduction')
+    assert common['range_deg'] == pytest.approx([0.0, 52.0], abs=0.01)
+    assert common['peaks']['jaic']['kgf'] == pytest.approx(25.0, abs=0.2)
+    assert common['peaks']['jaic']['muscle'] == 'm_low'
+    assert common['peaks']['msc']['kgf'] == pytest.approx(43.0, abs=0.1)
+    assert common['peaks']['msc']['time'] == pytest.approx(5.0, abs=0.01)
+    assert 'JAIC 24.9 kgf (m_low), MSC 43.0 kgf (m_low)' in common_range_text({'common_range': common})
