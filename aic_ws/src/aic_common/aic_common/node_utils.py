@@ -12,7 +12,11 @@ from rclpy.signals import SignalHandlerOptions
 EXECUTOR_VARIABLE = 'AIC_EXECUTOR'
 """Environment variable choosing every node's executor: ``events`` (rclpy.experimental.EventsExecutor, in
 C++: no wait set rebuilt in Python per callback) or ``single`` (rclpy's SingleThreadedExecutor)."""
-DEFAULT_EXECUTOR = 'single'
+DEFAULT_EXECUTOR = 'events'
+"""Measured 2026-12-15 (README, Performance): with every process on it the bare relay chain at 116 muscles
+runs 681 instead of 462 ticks/s, the elbow graph 456 instead of 242 in lockstep and misses 32 instead of 86 %
+of its ticks at 500 Hz; the test suite passes on either. ``AIC_EXECUTOR=single`` goes back to rclpy's
+default executor (the EventsExecutor is still in rclpy.experimental on Jazzy)."""
 
 WAKE_PERIOD = 0.1
 """Wall time (s) an idle node waits at most before it looks at a stop request (Ctrl-C, SIGTERM)."""
@@ -116,14 +120,15 @@ class StopRequest:
             signal.signal(signum, self)
 
 
-def make_executor(kind: str = None):
-    """The executor named by ``kind`` or $AIC_EXECUTOR (``single`` or ``events``)."""
+def make_executor(kind: str = None, context=None):
+    """The executor named by ``kind`` or $AIC_EXECUTOR (``single`` or ``events``), on ``context`` (None:
+    the default context)."""
     kind = kind or os.environ.get(EXECUTOR_VARIABLE, '').strip() or DEFAULT_EXECUTOR
     if kind == 'single':
-        return SingleThreadedExecutor()
+        return SingleThreadedExecutor(context=context)
     if kind == 'events':
         from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
+        return EventsExecutor(context=context)
     raise ValueError(f'{EXECUTOR_VARIABLE} must be single or events, not {kind!r}')
 
 

@@ -1,7 +1,8 @@
 """Node antagonist_inhibition: the AIC decision per tick.
 
-Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (secondary, paired by stamp
-in lockstep; its lengths are MAIC's l), /target_posture (latched commands). Output: /muscle_stiffness
+Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (MAIC only, whose s needs
+the lengths l: secondary, paired by stamp in lockstep; the other modes do not subscribe), /target_posture
+(latched commands). Output: /muscle_stiffness
 (K, target length, s per muscle) with the stamp of the tick.
 
 Each valid target is sent (asynchronously; callbacks never block) to /geometric_model/get_muscle_targets
@@ -94,8 +95,11 @@ class AntagonistInhibitionNode(Node):
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
                                  control_subscription_qos(lockstep))
-        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
-                                 control_subscription_qos(lockstep))
+        # Only MAIC's s reads the muscle lengths: in the other modes 116 arrays a tick not taken at all.
+        self.uses_lengths = mode == 'maic'
+        if self.uses_lengths:
+            self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
+                                     control_subscription_qos(lockstep))
         # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
         self.create_timer(0.2, self.send_unsent)
         self.get_logger().info(f'antagonist_inhibition ({mode}) for {model}: k={stiffness} N/m, C={threshold}, '
@@ -158,7 +162,7 @@ class AntagonistInhibitionNode(Node):
         stamp_ns = stamp_to_ns(msg.header.stamp)
         if not self.gate.admit(stamp_ns, self.publisher.publish):
             return
-        self.queue(self.pairing.push_primary(stamp_ns, msg))
+        self.queue(self.pairing.push_primary(stamp_ns, msg) if self.uses_lengths else [(stamp_ns, msg, None)])
 
     def on_muscle_states(self, msg: MuscleState) -> None:
         topic = '/muscle_states'
@@ -192,8 +196,9 @@ class AntagonistInhibitionNode(Node):
             target_lengths = self.calibration_lengths
         else:
             theta = np.asarray(estimate.position, dtype=float)
+            lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
             stiffness, s = self.inhibition.update(dt, self.polynomial.jacobian(theta), theta, target.posture,
-                                                  np.asarray(muscle_states.length, dtype=float), target.data)
+                                                  lengths, target.data)
             target_lengths = target.data
         out = MuscleStiffness()
         out.header.stamp = estimate.header.stamp

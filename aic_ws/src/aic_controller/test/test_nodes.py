@@ -81,8 +81,8 @@ def test_aic_and_jsc_nodes():
                 ex.spin_once(timeout_sec=0.01)
             return condition()
 
-        assert spin_until(lambda: pub_est.get_subscription_count() == 2 and pub_ms.get_subscription_count() == 1
-                          and pub_target.get_subscription_count() == 2
+        # JAIC (the default mode) does not take /muscle_states: only MAIC's s needs the lengths.
+        assert spin_until(lambda: pub_est.get_subscription_count() == 2 and pub_target.get_subscription_count() == 2
                           and fake.count_publishers('/muscle_stiffness') == 1
                           and fake.count_publishers('/muscle_tension_targets') == 1)
 
@@ -99,6 +99,7 @@ def test_aic_and_jsc_nodes():
         before = stiffness[t0 - 10_000_000][0]
         assert list(before.stiffness) == [0.0] * 3 and list(before.s) == [0.0] * 3   # no target yet
         assert list(tensions[t0 - 10_000_000][0].tension) == [BIAS] * 3
+        assert pub_ms.get_subscription_count() == 0
 
         # tick at the target's stamp: the service is not up, so the AIC tick is deferred; JSC needs no service
         tick(t0)
@@ -140,8 +141,10 @@ def test_aic_and_jsc_nodes():
 
 @pytest.fixture
 def controllers():
-    """The AIC and JSC nodes alone (no service, no DDS peers), their callbacks driven directly."""
-    with nodes_alone(AntagonistInhibitionNode, JointSpaceControllerNode) as nodes:
+    """The AIC (MAIC, the mode that pairs /muscle_states) and JSC nodes alone (no service, no DDS peers),
+    their callbacks driven directly."""
+    with nodes_alone(AntagonistInhibitionNode, JointSpaceControllerNode,
+                     args=['--ros-args', '-p', 'mode:=maic']) as nodes:
         yield nodes
 
 

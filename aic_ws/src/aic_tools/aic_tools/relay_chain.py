@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 
+from aic_common.node_utils import make_executor
 from aic_common.qos import CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_interfaces.msg import MuscleState
@@ -155,7 +155,7 @@ class _Driver:
         # An executor of our own with the node added once: rclpy.spin_once adds and removes the node on every
         # call, and rebuilding the wait set each time would be measured as the transport's.
         self.previous_executor = node.executor
-        self.executor = SingleThreadedExecutor(context=node.context)
+        self.executor = make_executor(context=node.context)
         self.executor.add_node(node)
 
     def _on_reply(self, message):
