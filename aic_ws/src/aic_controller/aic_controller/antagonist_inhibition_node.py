@@ -2,8 +2,7 @@
 
 Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (MAIC only, whose s needs
 the lengths l: secondary, paired by stamp in lockstep; the other modes do not subscribe), /target_posture
-(latched commands). Output: /muscle_stiffness
-(K, target length, s per muscle) with the stamp of the tick.
+(latched commands). Output: /muscle_stiffness (K, target length, s per muscle) with the stamp of the tick.
 
 Each valid target is sent (asynchronously; callbacks never block) to /geometric_model/get_muscle_targets
 for the target muscle lengths of the exact geometric model. Determinism rule: a tick whose stamp is >= the
@@ -95,7 +94,8 @@ class AntagonistInhibitionNode(Node):
         self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
                                  control_subscription_qos(lockstep))
-        # Only MAIC's s reads the muscle lengths: in the other modes 116 arrays a tick not taken at all.
+        # Only MAIC's s reads the muscle lengths; the other modes do not take /muscle_states at all (one
+        # 116-wide message a tick fewer to convert).
         self.uses_lengths = mode == 'maic'
         if self.uses_lengths:
             self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,

@@ -103,7 +103,8 @@ class AntagonistInhibition:
 
     def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths):
         """One tick: dt (s) since the previous tick, G (m/rad) at theta (rad), the target posture (rad),
-        measured (MAIC only; None will do in the other modes) and target muscle lengths (m). Returns (K N/m, s)."""
+        measured (MAIC only; None in the other modes will do) and target muscle lengths (m). Returns
+        (K N/m, s)."""
         if self.groups:
             self._joint_s = grouped_joint_antagonist_value(self.groups, jacobian, theta, theta_target,
                                                            self.deadband, self._joint_s)

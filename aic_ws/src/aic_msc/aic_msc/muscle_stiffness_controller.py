@@ -5,10 +5,11 @@ newest stiffness.
 
 Pipelined lockstep: the EKF and the antagonist inhibition need the state of tick k before they can publish
 the stiffness of tick k, and the sim cannot step before the command of tick k; waiting for that stiffness
-puts all five nodes in series. Answering state k with the stiffness of tick k-1 (tick 0 with its own; still
-deterministic: the pairing never depends on delivery order, ``PreviousTickPairing``) lets the EKF and AIC of tick k run on the second core while the
-sim, the MSC and the current controller close the loop of tick k. The stiffness is then one tick old, as it
-always is in real time (K ramps over t_k = 1 s; the target lengths change with the 50 ms target period).
+puts all five nodes in series. Answering state k with the stiffness of tick k-1 (tick 0 with its own;
+``PreviousTickPairing``, still deterministic: the pairing never depends on delivery order) lets the EKF and
+AIC of tick k run on the second core while the sim, the MSC and the current controller close the loop of
+tick k. The stiffness is then one tick old, as it always is in real time (K ramps over t_k = 1 s; the target
+lengths change with the 50 ms target period).
 
 Staleness (real time only, lockstep false): no stiffness yet, or a newest stiffness older than
 ``stiffness_timeout`` (s of sim time) relative to the /muscle_states tick, means the antagonist inhibition
