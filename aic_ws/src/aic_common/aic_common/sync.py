@@ -20,93 +20,74 @@ def ns_to_stamp(ns: int, stamp) -> None:
 
 
 class StampPairing:
-    """Pairs a primary input with the secondary input of the same stamp (``exact=True``, lockstep) or
-    with the newest secondary input (``exact=False``, real time).
+    """Pairs a primary input with the secondary input of the same stamp (``exact=True``, lockstep), of the
+    previous tick (``exact=True, previous_tick=True``, pipelined lockstep) or with the newest secondary input
+    (``exact=False``, real time).
 
     ``push_primary`` and ``push_secondary`` return the pairs that became complete, as a list of
     ``(stamp_ns, primary, secondary)``, oldest first.
+
+    Previous tick: the primary of tick k is paired with the secondary of tick k-1, the stamp of the primary
+    that came before it; the first primary with the secondary of its own stamp. Deterministic like the
+    same-stamp pairing (which secondary a tick uses never depends on delivery order), but the secondary's
+    producers need not have finished tick k before tick k is answered: the muscle stiffness controller
+    answers the sim's state k with the stiffness of state k-1, so the EKF and the antagonist inhibition of
+    tick k run while the sim, the MSC and the current controller work on the loop of tick k.
+    Why the first tick waits for its own: the sim re-sends tick 0 until it is answered, and every node
+    re-publishes its answer to a re-sent tick, so an answer lost while the nodes were still discovering each
+    other is sent again; only the answers of the tick being re-sent are. Had tick 0 gone ahead without the
+    stiffness of tick 0, a stiffness lost to discovery would never come again and tick 1 would wait for
+    ever. Once tick 0 is through, every link has delivered and reliable delivery does the rest. A primary
+    repeated with its stamp asks for the same secondary again.
     """
 
-    def __init__(self, exact: bool, history: int = 64):
+    def __init__(self, exact: bool, history: int = 64, previous_tick: bool = False):
+        if previous_tick and not exact:
+            raise ValueError('previous_tick pairing is a lockstep (exact) pairing')
         self.exact = exact
+        self.previous_tick = previous_tick
         self.history = history
         self._secondary = OrderedDict()
-        self._pending_primary = OrderedDict()
+        self._pending = OrderedDict()
+        """secondary stamp wanted -> (primary stamp, primary)."""
+        self._wanted = OrderedDict()
+        """previous_tick: primary stamp -> the secondary stamp it is paired with (its own for the first)."""
         self._newest_secondary = None
+
+    def _bound(self, table: OrderedDict) -> None:
+        while len(table) > self.history:
+            table.popitem(last=False)
+
+    def _wanted_stamp(self, stamp_ns: int) -> int:
+        if not self.previous_tick:
+            return stamp_ns
+        if stamp_ns not in self._wanted:
+            self._wanted[stamp_ns] = next(reversed(self._wanted)) if self._wanted else stamp_ns
+            self._bound(self._wanted)
+        return self._wanted[stamp_ns]
 
     def push_secondary(self, stamp_ns: int, message) -> list:
         self._secondary[stamp_ns] = message
         self._newest_secondary = message
-        while len(self._secondary) > self.history:
-            self._secondary.popitem(last=False)
-        if self.exact and stamp_ns in self._pending_primary:
-            primary = self._pending_primary.pop(stamp_ns)
-            return [(stamp_ns, primary, message)]
-        return []
+        self._bound(self._secondary)
+        waiting = self._pending.pop(stamp_ns, None) if self.exact else None
+        return [] if waiting is None else [(waiting[0], waiting[1], message)]
 
     def push_primary(self, stamp_ns: int, message) -> list:
         if not self.exact:
             if self._newest_secondary is None:
                 return []
             return [(stamp_ns, message, self._newest_secondary)]
-        secondary = self._secondary.get(stamp_ns)
-        if secondary is not None:
-            return [(stamp_ns, message, secondary)]
-        self._pending_primary[stamp_ns] = message
-        while len(self._pending_primary) > self.history:
-            self._pending_primary.popitem(last=False)
-        return []
-
-    def newest_secondary(self):
-        return self._newest_secondary
-
-
-class PreviousTickPairing:
-    """Lockstep with one tick of pipelining: the primary input of tick k is paired with the secondary input
-    of tick k-1, the stamp of the primary that came before it; the first primary with the secondary of its
-    own stamp.
-
-    Deterministic like the exact pairing (which secondary a tick uses never depends on delivery order), but
-    the secondary's producers need not have finished tick k before tick k is answered: the muscle stiffness
-    controller answers the sim's state k with the stiffness of state k-1, so the EKF and the antagonist
-    inhibition of tick k run while the sim, the MSC and the current controller work on the loop of tick k.
-    Why the first tick waits for its own: the sim re-sends tick 0 until it is answered, and every node
-    re-publishes its answer to a re-sent tick, so an answer lost while the nodes were still discovering each
-    other is sent again; only the answers of the tick being re-sent are. Had tick 0 gone ahead without the
-    stiffness of tick 0, a stiffness lost to discovery would never come again and tick 1 would wait for
-    ever. Once tick 0 is through, every link has delivered and reliable delivery does the rest.
-    The push interface of StampPairing; a primary repeated with its stamp asks for the same secondary again.
-    """
-
-    def __init__(self, history: int = 64):
-        self.history = history
-        self._secondary = OrderedDict()
-        self._pending = OrderedDict()
-        """secondary stamp wanted -> (primary stamp, primary)."""
-        self._wanted = OrderedDict()
-        """primary stamp -> the secondary stamp it is paired with (its own for the first)."""
-
-    def _bound(self, table: OrderedDict) -> None:
-        while len(table) > self.history:
-            table.popitem(last=False)
-
-    def push_secondary(self, stamp_ns: int, message) -> list:
-        self._secondary[stamp_ns] = message
-        self._bound(self._secondary)
-        waiting = self._pending.pop(stamp_ns, None)
-        return [] if waiting is None else [(waiting[0], waiting[1], message)]
-
-    def push_primary(self, stamp_ns: int, message) -> list:
-        if stamp_ns not in self._wanted:
-            self._wanted[stamp_ns] = next(reversed(self._wanted)) if self._wanted else stamp_ns
-            self._bound(self._wanted)
-        wanted = self._wanted[stamp_ns]
+        wanted = self._wanted_stamp(stamp_ns)
         secondary = self._secondary.get(wanted)
         if secondary is not None:
             return [(stamp_ns, message, secondary)]
         self._pending[wanted] = (stamp_ns, message)
         self._bound(self._pending)
         return []
+
+    def newest_secondary(self):
+        return self._newest_secondary
 
 
 class TickGate:

@@ -1,4 +1,4 @@
-from aic_common.sync import PreviousTickPairing, StampPairing, TickGate, ns_to_stamp, stamp_to_ns
+from aic_common.sync import StampPairing, TickGate, ns_to_stamp, stamp_to_ns
 from aic_common.validation import check_arrays, check_names, check_range
 
 
@@ -33,7 +33,7 @@ def test_realtime_pairs_with_the_newest_secondary():
 def test_pipelined_lockstep_pairs_each_tick_with_the_previous_ticks_secondary():
     """Tick k is answered with the secondary of tick k-1 whichever arrives first; the first tick with its
     own (so that the sim's re-sends of tick 0 cover discovery); a re-sent tick asks for the same again."""
-    pairing = PreviousTickPairing()
+    pairing = StampPairing(exact=True, previous_tick=True)
     assert pairing.push_primary(0, 'p0') == []                      # tick 0 waits for its own secondary
     assert pairing.push_primary(0, 'p0') == []                      # the sim re-sends tick 0
     assert pairing.push_secondary(0, 's0') == [(0, 'p0', 's0')]

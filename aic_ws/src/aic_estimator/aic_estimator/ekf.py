@@ -129,9 +129,9 @@ class JointAngleEKF:
         self.advance(time_ns, lengths, velocities)
         return self.angles, self.velocities
 
-    def advance(self, time_ns: int, lengths: np.ndarray, velocities: np.ndarray) -> None:
+    def advance(self, time_ns: int, lengths: np.ndarray, velocities: np.ndarray) -> np.ndarray:
         """``step`` without the checks, for a caller that made them (GroupedJointAngleEKF, once for all
-        its groups)."""
+        its groups). Returns the state (angles rad, then velocities rad/s) as a view: copy to keep it."""
         if self.last_time_ns is not None:
             dt = (time_ns - self.last_time_ns) * 1e-9
             self._filter.F, self._filter.Q = self._transition(dt)
@@ -141,6 +141,7 @@ class JointAngleEKF:
         h, H = self.linearise(self._filter.x)
         self._update(z, h, H)
         self._keep_in_range()
+        return self._filter.x[:, 0]
 
     def _update(self, z: np.ndarray, h: np.ndarray, H: np.ndarray) -> None:
         """The EKF measurement update in information form (module docstring), linearised at the prior."""
@@ -199,7 +200,6 @@ class GroupedJointAngleEKF:
         for all of them."""
         lengths, velocities = check_measurement(self.m, self.last_time_ns, time_ns, lengths, velocities)
         for joints, muscles, ekf in self.filters:
-            ekf.advance(time_ns, lengths[muscles], velocities[muscles])
-            x = ekf._filter.x[:, 0]
+            x = ekf.advance(time_ns, lengths[muscles], velocities[muscles])
             self._angles[joints], self._velocities[joints] = x[:ekf.n], x[ekf.n:]
         return self.angles, self.velocities

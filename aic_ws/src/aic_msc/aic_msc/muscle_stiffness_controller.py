@@ -6,7 +6,7 @@ newest stiffness.
 Pipelined lockstep: the EKF and the antagonist inhibition need the state of tick k before they can publish
 the stiffness of tick k, and the sim cannot step before the command of tick k; waiting for that stiffness
 puts all five nodes in series. Answering state k with the stiffness of tick k-1 (tick 0 with its own;
-``PreviousTickPairing``, still deterministic: the pairing never depends on delivery order) lets the EKF and
+``StampPairing(previous_tick=True)``, still deterministic: the pairing never depends on delivery order) lets the EKF and
 AIC of tick k run on the second core while the sim, the MSC and the current controller close the loop of
 tick k. The stiffness is then one tick old, as it always is in real time (K ramps over t_k = 1 s; the target
 lengths change with the 50 ms target period).
@@ -27,7 +27,7 @@ pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
-from aic_common.sync import PreviousTickPairing, StampPairing, TickGate, stamp_to_ns
+from aic_common.sync import StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
@@ -68,8 +68,7 @@ class MuscleStiffnessController(Node):
             'Lockstep: answer the state of tick k with the stiffness of tick k-1, so the EKF and the '
             'antagonist inhibition of a tick run while the rest of the loop does (false: of tick k).',
             read_only=True)
-        self.pairing = (PreviousTickPairing() if self.lockstep and self.pipelined
-                        else StampPairing(exact=self.lockstep))
+        self.pairing = StampPairing(exact=self.lockstep, previous_tick=self.lockstep and self.pipelined)
         self.gate = TickGate()
         self.limits = MuscleLimits.from_module(self.description.module)
         self.order = {'/muscle_stiffness': StampOrder(), '/muscle_states': StampOrder()}

@@ -263,8 +263,8 @@ def common_range_peaks(runs: dict, joint: str) -> dict:
     ``runs``: controller -> (truth_t (s), joint angle (rad) at truth_t, states_t (s), muscle names, tension
     (N), an (n, muscles) array). The range is [largest minimum, smallest maximum] of the ground-truth angle;
     a muscle-state sample counts while the angle (interpolated to its time) is inside it."""
-    reached = {c: (float(np.min(angle)), float(np.max(angle))) for c, (_, angle, *_rest) in runs.items()}
-    low, high = max(lo for lo, _ in reached.values()), min(hi for _, hi in reached.values())
+    angles = [run[1] for run in runs.values()]
+    low, high = max(float(np.min(a)) for a in angles), min(float(np.max(a)) for a in angles)
     peaks = {}
     for controller, (truth_t, angle, states_t, names, tension) in runs.items():
         at_states = np.interp(states_t, truth_t, angle)
