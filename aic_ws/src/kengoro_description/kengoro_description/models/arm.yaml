@@ -174,6 +174,7 @@ muscles:
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
     route:
       - {body: scapula, pos: [-0.01, 0.0, -0.02]}     # infraspinous fossa
+      - {body: humerus, pos: [-0.035, 0.0, 0.0]}       # relay: over the back of the humeral head
       - {body: humerus, pos: [-0.028, -0.02, 0.0]}     # greater tubercle, back
   - name: subscapularis               # 13
     joints: [shoulder_abduction, shoulder_flexion, shoulder_rotation]
