@@ -18,6 +18,8 @@ from .description import RobotDescription, load_description
 from .geometric_model import GeometricModel
 
 FORMAT_VERSION = 1
+STALE_FILE_MARGIN = 1e-3
+"""m: how far beyond twice its recorded fit error a loaded polynomial may be off the geometric model."""
 
 
 def monomial_exponents(n_vars: int, degree: int) -> np.ndarray:
@@ -286,9 +288,11 @@ class MusclePolynomialModel:
         model.fit_report['_held_out_samples'] = held_out
         return model
 
-    def check_matches(self, description: RobotDescription) -> None:
+    def check_matches(self, description: RobotDescription, postures: int = 64, seed: int = 0) -> None:
         """Raise ValueError unless this model's joints, muscles and per-muscle joints equal the
-        description's (a polynomial file must belong to the running robot model)."""
+        description's and its lengths agree with the geometric model at ``postures`` random postures
+        within twice the recorded fit error plus STALE_FILE_MARGIN (a polynomial file must belong to the
+        running robot model, and to its current routes)."""
         if self.joint_names != description.joint_names:
             raise ValueError(f'polynomial joints {self.joint_names} != description {description.joint_names}')
         if self.muscle_names != description.muscle_names:
@@ -296,6 +300,18 @@ class MusclePolynomialModel:
         for name, joints, muscle in zip(self.muscle_names, self.muscle_joints, description.muscles):
             if list(joints) != list(muscle.joints):
                 raise ValueError(f'{name}: polynomial joints {joints} != description {list(muscle.joints)}')
+        # A file fitted before a route changed still has the right names; its lengths give it away.
+        geometric = GeometricModel(description)
+        q = np.random.default_rng(seed).uniform(description.joint_lower, description.joint_upper,
+                                                size=(postures, len(self.joint_names)))
+        truth = np.array([geometric.muscle_lengths(posture) for posture in q])
+        error = np.abs(self.lengths_batch(q) - truth).max(axis=0)
+        for name, worst in zip(self.muscle_names, error):
+            fitted = self.fit_report.get(name, {}).get('max', 0.0)
+            if worst > 2.0 * fitted + STALE_FILE_MARGIN:
+                raise ValueError(f'{name}: the polynomial is {worst * 1e3:.1f} mm off the geometric model at a '
+                                 f'random posture (its fit: {fitted * 1e3:.1f} mm at most); the file is older '
+                                 'than the description: refit it with fit_muscle_polynomials')
 
     # --- files ------------------------------------------------------------------------------------
     def to_dict(self) -> dict:

@@ -127,6 +127,26 @@ def test_load_or_fit_checks_the_file_against_the_description(elbow, tmp_path):
     assert load_or_fit(other, '').muscle_names == ['mono', 'bi']
 
 
+def test_a_file_older_than_the_routes_is_refused(elbow, tmp_path):
+    """Same names and joints, but one insertion moved 1 cm since the fit (a route edited without
+    refitting): loading the file fails and says to refit; the file still loads for the unchanged model."""
+    import copy
+    from kengoro_description.description import load_raw
+    from kengoro_description.muscle_polynomial import load_or_fit
+    description, _, model = elbow
+    path = tmp_path / 'elbow.yaml'
+    model.save(path)
+    raw = copy.deepcopy(load_raw('elbow'))
+    moved = raw['muscles'][0]['route'][-1]
+    moved['pos'] = [moved['pos'][0] + 0.01] + list(moved['pos'][1:])
+    edited = parse_description(raw)
+    lengths = [GeometricModel(d).muscle_lengths(np.array([-1.0]))[0] for d in (description, edited)]
+    assert abs(lengths[1] - lengths[0]) > 2e-3
+    with pytest.raises(ValueError, match='refit'):
+        load_or_fit(edited, str(path))
+    load_or_fit(description, str(path))
+
+
 def test_muscles_over_the_same_joints_are_evaluated_together_with_the_same_result():
     """The arm's 18 polynomials fall into 5 groups by crossed joints (girdle 5, pectoralis major and
     latissimus dorsi 2, shoulder 8, biceps 1, elbow 2): one basis per group per tick. Lengths, Jacobian
