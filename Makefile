@@ -2,6 +2,8 @@
 SHELL := /bin/bash
 EXP ?= elbow
 CONTROLLERS ?=
+SIM_PARAMS ?=
+OUT ?= results/$(EXP)
 RUN = source scripts/env.sh &&
 
 .PHONY: setup test demo experiment faults bench clean
@@ -17,8 +19,8 @@ demo: setup
 
 experiment: setup
 	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_experiment \
-	  --experiment config/experiments/$(EXP).yaml --output results/$(EXP) \
-	  $(if $(CONTROLLERS),--controllers $(CONTROLLERS))
+	  --experiment config/experiments/$(EXP).yaml --output $(OUT) \
+	  $(if $(CONTROLLERS),--controllers $(CONTROLLERS)) $(foreach p,$(SIM_PARAMS),--sim-param $(p))
 
 faults: setup
 	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_faults --output results/faults

@@ -282,7 +282,7 @@ def analyze_experiment(experiment, bags: dict) -> dict:
     """``bags``: controller -> Bag. Returns the summary (JSON-ready); with ``analysis.common_range_joint``
     and two or more bags, also the peaks over that joint's common range (``common_range_peaks``)."""
     summary = {'experiment': experiment.name, 'robot_model': experiment.robot_model,
-               'duration': experiment.duration,
+               'duration': experiment.duration, 'sim_parameters': dict(experiment.sim_parameters),
                'antagonist_pair': experiment.analysis.get('antagonist_pair'),
                'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
     joint = experiment.analysis.get('common_range_joint')
@@ -399,8 +399,10 @@ def printed_summary(summary: dict) -> str:
 def summary_markdown(summary: dict) -> str:
     pair = summary.get('antagonist_pair') or {}
     definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
+    parameters = ', '.join(f'{k} {v}' for k, v in (summary.get('sim_parameters') or {}).items())
     return '\n'.join([
-        f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time', '',
+        f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
+        + (f'; sim: {parameters}' if parameters else ''), '',
         summary_table(summary), '', common_range_text(summary), '', joint_table(summary), '',
         temperature_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '

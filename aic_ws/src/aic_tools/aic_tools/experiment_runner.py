@@ -1,13 +1,16 @@
 """run_experiment: run an experiment with each controller, record it, analyse it.
 
     run_experiment --experiment config/experiments/elbow.yaml [--controllers jaic msc] [--output results/elbow]
+                   [--sim-param model_error_scale:=0.5 ...]
 
 Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
 own process group; publish every stamped target of the experiment up front on /target_posture (transient
 local, deep enough for all of them); wait until the controller and the recorder have subscribed; call the
 sim's start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
 its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
-analysis writes summary.md, summary.json and the figure, and the summary table is printed."""
+analysis writes summary.md, summary.json and the figure, and the summary table is printed. The experiment as
+run (the file with any --sim-param applied) is kept as experiment.yaml beside the bags, for
+``analyze_experiment --experiment <results>/experiment.yaml`` and as the record of what was run."""
 
 import argparse
 import os
@@ -18,6 +21,7 @@ import time
 from pathlib import Path
 
 import rclpy
+import yaml
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import QoSProfile
@@ -29,7 +33,7 @@ from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.sync import ns_to_stamp
 
 from .analysis import printed_summary, run_analysis
-from .experiment import CONTROLLERS, load_experiment
+from .experiment import CONTROLLERS, parse_experiment
 from .ros_domain import graph_domain
 from .topics import DEFAULT_RECORDED_TOPICS
 
@@ -272,6 +276,9 @@ def build_parser():
     parser.add_argument('--experiment', required=True, help='experiment YAML (config/experiments/...)')
     parser.add_argument('--controllers', nargs='+', choices=CONTROLLERS,
                         help='subset of the experiment\'s controllers (default: all of them)')
+    parser.add_argument('--sim-param', action='append', default=[], type=sim_parameter, metavar='NAME:=VALUE',
+                        help='set a sim parameter over the experiment\'s sim_parameters (repeatable), e.g. '
+                             'model_error_scale:=0.5 to run the same experiment on a robot nearer its model')
     add_graph_tool_arguments(parser, '<experiment name>')
     parser.add_argument('--mode', default='lockstep', choices=['lockstep', 'realtime'])
     parser.add_argument('--stall-timeout', type=float, default=30.0,
@@ -279,6 +286,21 @@ def build_parser():
     parser.add_argument('--stop-timeout', type=float, default=30.0,
                         help='wall seconds to wait for the launcher to stop the graph')
     return parser
+
+
+def sim_parameter(text: str) -> tuple:
+    """'name:=value' -> (name, value), the value read as YAML (0.5 -> float, true -> bool)."""
+    name, separator, value = text.partition(':=')
+    if not separator or not name:
+        raise argparse.ArgumentTypeError(f'expected name:=value, got {text!r}')
+    return name, yaml.safe_load(value)
+
+
+def experiment_as_run(path, sim_parameters) -> dict:
+    """The experiment file's contents with ``sim_parameters`` ((name, value) pairs) set over its own."""
+    data = yaml.safe_load(Path(path).read_text())
+    data['sim_parameters'] = {**(data.get('sim_parameters') or {}), **dict(sim_parameters)}
+    return data
 
 
 def add_graph_tool_arguments(parser, results: str) -> None:
@@ -330,9 +352,13 @@ def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
 
 def main(args=None):
     options = parse_graph_tool_options(build_parser(), args)
-    experiment = load_experiment(options.experiment)
+    data = experiment_as_run(options.experiment, options.sim_param)
+    experiment = parse_experiment(data)
     controllers = options.controllers or list(experiment.controllers)
     output_dir = results_dir(options, experiment.name)
+    (output_dir / 'experiment.yaml').write_text(
+        f'# {experiment.name} as run_experiment ran it (from {options.experiment})\n'
+        + yaml.safe_dump(data, sort_keys=False))
     with graph_domain() as domain_id:
         print(f'{experiment.name}: {len(experiment.targets())} targets, {experiment.duration:.2f} s sim time, '
               f'controllers {", ".join(controllers)}, ROS_DOMAIN_ID={domain_id}, results in {output_dir}',

@@ -73,6 +73,29 @@ def test_run_experiment_records_and_analyses(tmp_path, fake_env):
     assert 'launch_graph: stopped' in (tmp_path / 'results' / 'logs' / 'jaic' / 'launch_graph.log').read_text()
 
 
+def test_run_experiment_sets_sim_parameters_over_the_file_and_keeps_what_it_ran(tmp_path, fake_env):
+    result = _run_experiment(tmp_path, fake_env, '--controllers', 'jaic', '--sim-param', 'model_error_scale:=0.25',
+                             '--sim-param', 'sensor_seed:=3')
+    assert result.returncode == 0, result.stdout + result.stderr
+    results = tmp_path / 'results'
+    command = (results / 'logs' / 'jaic' / 'muscle_driver_sim.log').read_text().splitlines()[0]
+    assert 'model_error_scale:=0.25' in command and 'model_error_scale:=1.0' not in command
+    assert 'sensor_seed:=3' in command
+    from aic_tools.experiment import load_experiment
+    kept = load_experiment(results / 'experiment.yaml')
+    assert kept.sim_parameters == {'model_error_scale': 0.25, 'sensor_seed': 3}
+    assert kept.waypoints == load_experiment(tmp_path / 'short.yaml').waypoints
+    summary = json.loads((results / 'summary.json').read_text())
+    assert summary['sim_parameters'] == {'model_error_scale': 0.25, 'sensor_seed': 3}
+    assert 'sim: model_error_scale 0.25, sensor_seed 3' in (results / 'summary.md').read_text()
+
+
+def test_run_experiment_refuses_a_malformed_sim_parameter(tmp_path, fake_env):
+    result = _run_experiment(tmp_path, fake_env, '--sim-param', 'model_error_scale=0.25')
+    assert result.returncode == 2
+    assert "expected name:=value, got 'model_error_scale=0.25'" in result.stderr
+
+
 def test_run_experiment_reports_a_dead_node(tmp_path, fake_env):
     fake_env.update(FAKE_EXIT_NODE='geometric_model_server', FAKE_EXIT_AFTER='0.05')
     result = _run_experiment(tmp_path, fake_env, '--controllers', 'msc')
