@@ -19,6 +19,7 @@ sim_parameters:
   model_error_scale: 1.0
 analysis:
   heat_threshold_kgf: 30.0
+  paper_peak_kgf: {msc: 55, aic: 45}   # real Kengoro (Sec. 5), set against ours in the summary
   figure: all_muscles
   # MSC stalls half-way up: compare the peaks also over the abduction every controller reached.
   common_range_joint: shoulder_abduction

@@ -20,4 +20,5 @@ sim_parameters:
   model_error_scale: 1.0
 analysis:
   heat_threshold_kgf: 30.0
+  paper_peak_kgf: {msc: 44, aic: 37}   # real Kengoro (Sec. 5), set against ours in the summary
   figure: all_muscles

@@ -18,4 +18,5 @@ sim_parameters:
   model_error_scale: 1.0
 analysis:
   heat_threshold_kgf: 30.0
+  paper_peak_kgf: {msc: 43, aic: 28}   # real Kengoro (Sec. 5), set against ours in the summary
   figure: all_muscles               # the paper's layout: every muscle's tension, MSC above AIC

@@ -285,6 +285,8 @@ def analyze_experiment(experiment, bags: dict) -> dict:
                'duration': experiment.duration, 'sim_parameters': dict(experiment.sim_parameters),
                'antagonist_pair': experiment.analysis.get('antagonist_pair'),
                'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
+    if experiment.analysis.get('paper_peak_kgf'):
+        summary['paper_peak_kgf'] = dict(experiment.analysis['paper_peak_kgf'])
     joint = experiment.analysis.get('common_range_joint')
     if not joint:
         return summary
@@ -306,6 +308,19 @@ def common_range_text(summary: dict) -> str:
                       for c, p in common['peaks'].items())
     return (f'Within {common["joint"]} {low:.0f} .. {high:.0f} deg, the range every controller reached: '
             f'peak tension {peaks}.')
+
+
+def paper_text(summary: dict) -> str:
+    """One Markdown line setting the peaks against the paper's (``analysis.paper_peak_kgf``), '' without
+    them or without a JAIC and an MSC run: whether JAIC (the paper's AIC in its section 5) came out below
+    MSC, as on Kengoro."""
+    paper, runs = summary.get('paper_peak_kgf'), summary['controllers']
+    if not paper or 'msc' not in runs or 'jaic' not in runs:
+        return ''
+    msc, jaic = runs['msc']['peak_tension_kgf'], runs['jaic']['peak_tension_kgf']
+    return (f'Paper (Kengoro): peak tension MSC {paper["msc"]:g} kgf, AIC {paper["aic"]:g} kgf. Here: MSC '
+            f'{msc:.1f} kgf, JAIC {jaic:.1f} kgf: ' + ('lower, as in the paper.' if jaic < msc else
+                                                     'not lower, unlike the paper.'))
 
 
 def _fmt(value, digits=1):
@@ -393,7 +408,7 @@ def temperature_table(summary: dict) -> str:
 
 def printed_summary(summary: dict) -> str:
     """What the tools print at the end of a run: the table, and the common-range peaks if any."""
-    return '\n'.join(filter(None, [summary_table(summary), common_range_text(summary)]))
+    return '\n'.join(filter(None, [summary_table(summary), common_range_text(summary), paper_text(summary)]))
 
 
 def summary_markdown(summary: dict) -> str:
@@ -403,7 +418,7 @@ def summary_markdown(summary: dict) -> str:
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
         + (f'; sim: {parameters}' if parameters else ''), '',
-        summary_table(summary), '', common_range_text(summary), '', joint_table(summary), '',
+        summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '', joint_table(summary), '',
         temperature_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '

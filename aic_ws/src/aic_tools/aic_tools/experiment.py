@@ -164,6 +164,10 @@ def parse_experiment(data: dict) -> Experiment:
             raise ValueError(f'waypoint {i} moves {", ".join(unnamed)}, which motion.start does not name')
     waypoints = tuple(waypoints)
     analysis = dict(data.get('analysis') or {})
+    paper = analysis.get('paper_peak_kgf')
+    if paper is not None and not (isinstance(paper, dict) and set(paper) == {'msc', 'aic'}
+                                  and all(isinstance(v, (int, float)) and v > 0 for v in paper.values())):
+        raise ValueError(f'analysis.paper_peak_kgf must give msc and aic, kgf > 0; got {paper!r}')
     if 'common_range_joint' in analysis and analysis['common_range_joint'] not in start:
         raise ValueError(f'analysis.common_range_joint {analysis["common_range_joint"]!r} is not a joint of '
                          'motion.start')

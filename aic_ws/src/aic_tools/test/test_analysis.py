@@ -196,3 +196,23 @@ def test_common_range_compares_the_peaks_over_the_range_every_controller_reached
     assert common['peaks']['msc']['kgf'] == pytest.approx(43.0, abs=0.1)
     assert common['peaks']['msc']['time'] == pytest.approx(5.0, abs=0.01)
     assert 'JAIC 24.9 kgf (m_low), MSC 43.0 kgf (m_low)' in common_range_text({'common_range': common})
+
+
+def test_paper_line_says_whether_jaic_came_out_below_msc():
+    from aic_tools.analysis import paper_text
+    summary = {'paper_peak_kgf': {'msc': 55, 'aic': 45},
+               'controllers': {'jaic': {'peak_tension_kgf': 40.1}, 'msc': {'peak_tension_kgf': 37.9}}}
+    assert paper_text(summary) == ('Paper (Kengoro): peak tension MSC 55 kgf, AIC 45 kgf. Here: MSC 37.9 kgf, '
+                                   'JAIC 40.1 kgf: not lower, unlike the paper.')
+    summary['controllers']['jaic']['peak_tension_kgf'] = 30.2
+    assert paper_text(summary).endswith('JAIC 30.2 kgf: lower, as in the paper.')
+    del summary['controllers']['msc']
+    assert paper_text(summary) == ''            # nothing to set JAIC against
+    assert paper_text({'controllers': {'msc': {'peak_tension_kgf': 1.0}}}) == ''
+
+
+def test_the_arm_experiments_carry_the_papers_peaks():
+    config = ELBOW.parent
+    assert {name: load_experiment(config / f'{name}.yaml').analysis['paper_peak_kgf']
+            for name in ('shoulder', 'scapula', 'arm_raise')} == {
+        'shoulder': {'msc': 43, 'aic': 28}, 'scapula': {'msc': 44, 'aic': 37}, 'arm_raise': {'msc': 55, 'aic': 45}}
