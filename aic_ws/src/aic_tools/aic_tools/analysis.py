@@ -407,7 +407,8 @@ def temperature_table(summary: dict) -> str:
 
 
 def printed_summary(summary: dict) -> str:
-    """What the tools print at the end of a run: the table, and the common-range peaks if any."""
+    """What the tools print at the end of a run: the table, then the common-range peaks and the paper's
+    peaks if the experiment has them."""
     return '\n'.join(filter(None, [summary_table(summary), common_range_text(summary), paper_text(summary)]))
 
 
@@ -418,8 +419,8 @@ def summary_markdown(summary: dict) -> str:
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
         + (f'; sim: {parameters}' if parameters else ''), '',
-        summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '', joint_table(summary), '',
-        temperature_table(summary), '',
+        summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '',
+        joint_table(summary), '', temperature_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
         'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
