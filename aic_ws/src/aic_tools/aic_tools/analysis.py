@@ -310,6 +310,11 @@ def common_range_text(summary: dict) -> str:
             f'peak tension {peaks}.')
 
 
+def sim_parameters_text(summary: dict) -> str:
+    """The sim parameters a run had, 'name value, ...' ('' for none)."""
+    return ', '.join(f'{k} {v}' for k, v in (summary.get('sim_parameters') or {}).items())
+
+
 def paper_text(summary: dict) -> str:
     """One Markdown line setting the peaks against the paper's (``analysis.paper_peak_kgf``), '' without
     them or without a JAIC and an MSC run: whether JAIC (the paper's AIC in its section 5) came out below
@@ -415,7 +420,7 @@ def printed_summary(summary: dict) -> str:
 def summary_markdown(summary: dict) -> str:
     pair = summary.get('antagonist_pair') or {}
     definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
-    parameters = ', '.join(f'{k} {v}' for k, v in (summary.get('sim_parameters') or {}).items())
+    parameters = sim_parameters_text(summary)
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
         + (f'; sim: {parameters}' if parameters else ''), '',

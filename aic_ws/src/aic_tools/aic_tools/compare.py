@@ -13,7 +13,7 @@ import json
 import sys
 from pathlib import Path
 
-from .analysis import _fmt
+from .analysis import _fmt, sim_parameters_text
 
 
 def load_summaries(directories) -> list:
@@ -33,7 +33,7 @@ def comparison_table(runs) -> str:
     lines = ['| run | sim parameters | controller | peak tension (kgf) | muscle | time above threshold (s) | '
              'common-range peak (kgf) |', '|---|---|---|---|---|---|---|']
     for name, summary in runs:
-        parameters = ', '.join(f'{k} {v}' for k, v in (summary.get('sim_parameters') or {}).items()) or '-'
+        parameters = sim_parameters_text(summary) or '-'
         common = (summary.get('common_range') or {}).get('peaks', {})
         for controller, r in summary['controllers'].items():
             peak = common.get(controller)
