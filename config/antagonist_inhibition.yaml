@@ -3,9 +3,8 @@
 antagonist_inhibition:
   ros__parameters:
     robot_model: elbow
-    mode: jaic                  # jaic | maic | msc
+    mode: jaic                  # jaic | jaic_intent | maic | msc
     stiffness: 9806.65          # N/m, k; 10 kgf/cm, our unit for the paper's k = 10
     threshold: 0.0              # C, unit of s (m/rad for jaic, m for maic)
     ramp_time: 1.0              # s, t_k of the linear K ramp
-    deadband: 0.0873            # rad (5 deg), JAIC keeps its previous decision below this |theta_target - theta|
     lockstep: true

@@ -29,7 +29,8 @@ def test_jaic_avoids_the_internal_tension_msc_builds(short_runs):
     assert jaic['peak_cocontraction_kgf'] < 5.0
     assert jaic['peak_tension_per_muscle_kgf']['triceps_brachii'] < 5.0
     assert msc['peak_tension_per_muscle_kgf']['triceps_brachii'] > 8.0
-    assert jaic['jaic_roles']['kept']
+    # The flexion's roles (the paper's rule for its direction) on most ticks of the move.
+    assert min(jaic['steps'][0]['role_share'].values()) > 0.8
     # JAIC reaches the target within a few degrees.
     assert abs(jaic['tracking_error'][-1]['error_deg']['elbow_pitch']) < 5.0
 

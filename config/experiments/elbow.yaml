@@ -2,7 +2,7 @@
 # elbow_pitch from 0 to -90 deg in -30 deg steps with each controller.
 name: elbow
 robot_model: elbow
-controllers: [jaic, maic, msc, jsc]
+controllers: [jaic, jaic_intent, maic, msc, jsc]
 
 # Sim time (s) with no target at the start: every muscle holds T_bias.
 settle_time: 1.0
@@ -31,10 +31,7 @@ analysis:
     side_b: [brachialis, biceps_brachii]    # flexors
   # Muscles drawn in the tension panels (the paper shows biceps and triceps).
   plot_muscles: [biceps_brachii, triceps_brachii]
-  # JAIC while moving: agonists must have s < 0, antagonists s > 0.
-  jaic_roles:
-    agonist: [brachialis, biceps_brachii]
-    antagonist: [triceps_brachii]
-  # Samples within this time (s) of the start of a move are not judged (the direction just changed).
+  # Roles are judged per move against its direction; ticks within this time (s) of the start of a move
+  # are not (the direction just changed).
   role_check_margin: 0.1
   heat_threshold_kgf: 30.0

@@ -18,8 +18,5 @@ analysis:
     side_a: [triceps_brachii]
     side_b: [brachialis, biceps_brachii]
   plot_muscles: [biceps_brachii, triceps_brachii]
-  jaic_roles:
-    agonist: [brachialis, biceps_brachii]
-    antagonist: [triceps_brachii]
   role_check_margin: 0.1
   heat_threshold_kgf: 30.0

@@ -25,6 +25,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
@@ -53,7 +54,8 @@ class AntagonistInhibitionNode(Node):
         polynomial_file = declare(self, 'polynomial_file', '',
                                   "muscle polynomial YAML; '' = fit from the geometric model at start-up",
                                   read_only=True)
-        mode = declare(self, 'mode', 'jaic', 'jaic: joint-based AIC, maic: muscle-based AIC, '
+        mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
+                       "the intended direction inside the estimate's uncertainty, maic: muscle-based AIC, "
                        'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
         stiffness = declare(self, 'stiffness', 9806.65,
                             "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
@@ -62,8 +64,11 @@ class AntagonistInhibitionNode(Node):
                             'for jaic/msc, m for maic)', -1.0, 1.0, read_only=True)
         ramp_time = declare(self, 'ramp_time', 1.0, 'time t_k (s) of the linear K ramp 0 -> k and k -> 0',
                             0.0, 60.0, read_only=True)
-        deadband = declare(self, 'deadband', 0.01, 'JAIC: below this |theta_target - theta| (rad) the '
-                           'previous decision is kept', 0.0, 1.0, read_only=True)
+        length_uncertainty = declare(
+            self, 'length_uncertainty', MUSCLE_LENGTH_UNCERTAINTY,
+            'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
+            "inside the estimate's uncertainty, and the target's last change gives the direction",
+            0.0, 0.1, read_only=True)
         lockstep = declare(self, 'lockstep', True, 'pair /muscle_states by equal stamp (lockstep) instead of '
                            'the newest', read_only=True)
 
@@ -74,7 +79,7 @@ class AntagonistInhibitionNode(Node):
         self.calibration_lengths = GeometricModel(self.description).muscle_lengths(
             self.description.calibration_vector())
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
-                                               deadband, self.description.muscle_groups())
+                                               length_uncertainty, self.description.muscle_groups())
         self.schedule = TargetSchedule(self.description)
         self.pairing = StampPairing(exact=lockstep)
         self.gate = TickGate()

@@ -1,37 +1,58 @@
 """The antagonist inhibition decision of the paper (section 3, eqs. for s and K_stiffness). No rclpy.
 
-Joint-based AIC (JAIC): s = G(theta) (theta_target - theta) / |theta_target - theta| (m/rad): the moment arm
-of each muscle in the intended direction; negative = the muscle shortens when moving there (agonist).
+Joint-based AIC (``jaic``, the paper's rule): s = G(theta) (theta_target - theta) / |theta_target - theta|
+(m/rad): the moment arm of each muscle in the intended direction; negative = the muscle shortens when moving
+there (agonist). The direction is taken from the estimate however small it is; only a literal 0/0 (the
+estimate exactly on the target) keeps the previous s.
+
+JAIC with the intended direction (``jaic_intent``, ours, not the paper's): the same s, but where the error
+theta_target - theta is too small for the estimate to tell its sign, the direction is that of the target's
+last change (the intended motion) instead. "Too small": moving by the error would change no muscle length
+by more than the length measurement's uncertainty, |G (theta_target - theta)| <= ``length_uncertainty``
+(m; the EKF's length_noise, aic_common.constants.MUSCLE_LENGTH_UNCERTAINTY). Outside that band it is the
+paper's rule, reversal on overshoot included. Why it exists: at a rest the literal rule decides on the sign
+of an error that is inside the estimate's own uncertainty, so it flips the load-carrying muscles' roles
+back and forth (README, "JAIC at rest").
+
 Muscle-based AIC (MAIC, section 4): s = l_target - l (m).
 Decision: K_target[i] = k if s[i] < C else 0 (an inhibited muscle holds T_bias in muscle stiffness control).
 MSC mode (plain muscle stiffness control, the paper's comparison): K_target = k for every muscle; s is still
 reported with the joint-based formula, for plots, but does not decide anything.
 
-Deadband (JAIC): when |theta_target - theta| < ``deadband`` (rad) the direction is undefined (0/0) and noise
-in the estimate would flip the decision every tick, so the previous s, and with it the previous decision, is
-kept. Before any decision s is 0.
-
 Groups: with ``groups`` (RobotDescription.muscle_groups: each arm, each leg, the trunk, the neck of the body)
-the direction, its norm and the deadband are taken per group, over the group's joints for the group's
-muscles: a leg at its target keeps its decision while an arm moves, and the arm's direction is not diluted
-by the legs'. Without groups (or with one) all joints form one direction, as in the paper.
+the direction, its norm, the band and the target's last change are taken per group, over the group's
+joints for the group's muscles: a leg at its target keeps its decision while an arm moves, and the arm's
+direction is not diluted by the legs'. Without groups all joints form one group, as in the paper.
 
 Ramp: each muscle's K moves linearly towards its K_target at the rate k / t_k (N/m per s), so 0 -> k and
 k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 """
 
 import numpy as np
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 
-MODES = ('jaic', 'maic', 'msc')
+MODES = ('jaic', 'jaic_intent', 'maic', 'msc')
+JOINT_MODES = ('jaic', 'jaic_intent')
+"""Modes whose s decides from a joint direction."""
 
 
-def joint_antagonist_value(jacobian, theta, theta_target, deadband, previous_s):
-    """JAIC s (m/rad, muscle order) from G (muscles x joints, m/rad) and angles (rad)."""
-    direction = np.asarray(theta_target, dtype=float) - np.asarray(theta, dtype=float)
+def joint_antagonist_value(jacobian, direction, previous_s):
+    """s = G d / |d| (m/rad, muscle order) from G (muscles x joints, m/rad) and a direction d (rad); the
+    previous s where d = 0 (the 0/0 of the paper's formula)."""
+    direction = np.asarray(direction, dtype=float)
     norm = np.linalg.norm(direction)
-    if norm < deadband or norm == 0.0:
+    if norm == 0.0:
         return np.asarray(previous_s, dtype=float).copy()
     return np.asarray(jacobian, dtype=float) @ (direction / norm)
+
+
+def intended_direction(jacobian, error, target_change, length_uncertainty):
+    """jaic_intent's direction (rad): ``error`` (theta_target - theta) where moving by it changes some
+    muscle's length by more than ``length_uncertainty`` (m), else ``target_change`` (the target's last
+    change, rad; zeros before any change)."""
+    if np.max(np.abs(np.asarray(jacobian, dtype=float) @ error), initial=0.0) > length_uncertainty:
+        return error
+    return target_change
 
 
 def muscle_antagonist_value(target_lengths, lengths):
@@ -64,56 +85,75 @@ class StiffnessRamp:
         return self.stiffness.copy()
 
 
-def grouped_joint_antagonist_value(groups, jacobian, theta, theta_target, deadband, previous_s):
-    """JAIC s (m/rad) per group of (joint indices, muscle indices, ``np.ix_(muscles, joints)``): each group's
-    muscles from the direction of the group's joints (its own norm and deadband)."""
-    jacobian = np.asarray(jacobian, dtype=float)
-    theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
-    s = np.asarray(previous_s, dtype=float).copy()
-    for joints, muscles, block in groups:
-        s[muscles] = joint_antagonist_value(jacobian[block], theta[joints], theta_target[joints], deadband,
-                                            s[muscles])
-    return s
-
-
 class AntagonistInhibition:
-    """State of the decision: the ramp and the last s. ``update`` runs one tick with a target;
-    ``no_target`` one tick before the first target (K = 0, s = 0). ``groups``: (joint indices, muscle
-    indices) per muscle group, None for one group of everything."""
+    """State of the decision: the ramp, the last s and, per group, the target's last change. ``update``
+    runs one tick with a target; ``no_target`` one tick before the first target (K = 0, s = 0).
+    ``groups``: (joint indices, muscle indices) per muscle group, None for one group of everything."""
 
-    def __init__(self, n_muscles, mode='jaic', k=9806.65, threshold=0.0, ramp_time=1.0, deadband=1e-3,
-                 groups=None):
+    def __init__(self, n_muscles, mode='jaic', k=9806.65, threshold=0.0, ramp_time=1.0,
+                 length_uncertainty=MUSCLE_LENGTH_UNCERTAINTY, groups=None):
         if mode not in MODES:
             raise ValueError(f'mode {mode!r} must be one of {MODES}')
+        if not length_uncertainty >= 0.0:
+            raise ValueError('length_uncertainty must be >= 0 m')
         self.mode = mode
         self.k = float(k)
         self.threshold = float(threshold)
-        self.deadband = float(deadband)
+        self.length_uncertainty = float(length_uncertainty)
         self.ramp = StiffnessRamp(n_muscles, k, ramp_time)
         self.s = np.zeros(n_muscles)
         self._joint_s = np.zeros(n_muscles)
+        self._groups = groups
+        self._blocks = None  # built at the first update, when the number of joints is known
+        self._last_target = None
+        self._target_change = None
+
+    def _group_blocks(self, n_joints):
+        groups = self._groups or [(range(n_joints), range(len(self.s)))]
         # The Jacobian block of each group is indexed the same way every tick: its index is built once.
-        self.groups = [(np.asarray(j), np.asarray(m), np.ix_(np.asarray(m), np.asarray(j)))
-                       for j, m in groups if len(m)] if groups else None
+        return [(np.asarray(j), np.asarray(m), np.ix_(np.asarray(m), np.asarray(j)))
+                for j, m in groups if len(m)]
 
     def no_target(self):
         """(K, s) before any target: every muscle at K = 0 (T_bias), s = 0."""
         n = len(self.s)
         return np.zeros(n), np.zeros(n)
 
+    def _track_target(self, theta_target):
+        """Remember, per group, the last change of the target posture (rad)."""
+        if self._last_target is None:
+            self._target_change = np.zeros(len(theta_target))
+        else:
+            change = theta_target - self._last_target
+            for joints, _, _ in self._blocks:
+                if np.any(change[joints] != 0.0):
+                    self._target_change[joints] = change[joints]
+        self._last_target = theta_target.copy()
+
+    def joint_s(self, jacobian, theta, theta_target):
+        """s (m/rad) of the joint modes, per group; updates the remembered target change."""
+        theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
+        jacobian = np.asarray(jacobian, dtype=float)
+        if self._blocks is None:
+            self._blocks = self._group_blocks(len(theta))
+        self._track_target(theta_target)
+        error = theta_target - theta
+        s = self._joint_s.copy()
+        for joints, muscles, block in self._blocks:
+            direction = error[joints]
+            if self.mode == 'jaic_intent':
+                direction = intended_direction(jacobian[block], direction, self._target_change[joints],
+                                               self.length_uncertainty)
+            s[muscles] = joint_antagonist_value(jacobian[block], direction, s[muscles])
+        self._joint_s = s
+        return s
+
     def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths):
         """One tick: dt (s) since the previous tick, G (m/rad) at theta (rad), the target posture (rad),
         measured (MAIC only; None in the other modes will do) and target muscle lengths (m). Returns
         (K N/m, s)."""
-        if self.groups:
-            self._joint_s = grouped_joint_antagonist_value(self.groups, jacobian, theta, theta_target,
-                                                           self.deadband, self._joint_s)
-        else:
-            self._joint_s = joint_antagonist_value(jacobian, theta, theta_target, self.deadband, self._joint_s)
-        if self.mode == 'maic':
-            self.s = muscle_antagonist_value(target_lengths, lengths)
-        else:
-            self.s = self._joint_s
+        joint_s = self.joint_s(jacobian, theta, theta_target)
+        self.s = muscle_antagonist_value(target_lengths, lengths) if self.mode == 'maic' else joint_s
         if self.mode == 'msc':
             target = np.full(len(self.s), self.k)
         else:

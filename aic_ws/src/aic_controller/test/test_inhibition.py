@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from aic_controller.inhibition import (AntagonistInhibition, StiffnessRamp, joint_antagonist_value,
-                                       muscle_antagonist_value, stiffness_targets)
+from aic_controller.inhibition import (AntagonistInhibition, StiffnessRamp, intended_direction,
+                                       joint_antagonist_value, muscle_antagonist_value, stiffness_targets)
 from kengoro_description import MusclePolynomialModel, load_description
 
 K = 9806.65
@@ -20,7 +20,7 @@ def test_jaic_sign_for_flexion_target(elbow):
     description, polynomial = elbow
     names = description.muscle_names
     theta, target = np.array([0.0]), np.array([-np.pi / 6])  # flex by 30 deg from straight
-    s = joint_antagonist_value(polynomial.jacobian(theta), theta, target, 1e-3, np.zeros(3))
+    s = joint_antagonist_value(polynomial.jacobian(theta), target - theta, np.zeros(3))
     assert s[names.index('brachialis')] < -0.01      # agonist: shortens while flexing
     assert s[names.index('biceps_brachii')] < -0.01  # agonist
     assert s[names.index('triceps_brachii')] > 0.03  # antagonist: lengthens
@@ -32,17 +32,74 @@ def test_jaic_sign_for_flexion_target(elbow):
 
 def test_jaic_formula_two_joints():
     jacobian = np.array([[0.02, -0.01], [-0.03, 0.04]])
-    s = joint_antagonist_value(jacobian, [0.0, 0.0], [0.3, 0.4], 1e-3, np.zeros(2))
+    s = joint_antagonist_value(jacobian, [0.3, 0.4], np.zeros(2))
     np.testing.assert_allclose(s, [0.02 * 0.6 - 0.01 * 0.8, -0.03 * 0.6 + 0.04 * 0.8])
 
 
-def test_deadband_keeps_previous_decision():
+def test_paper_rule_decides_on_any_nonzero_error_and_keeps_only_at_zero():
+    """The paper's rule: the direction comes from theta_target - theta however small; 0/0 keeps s."""
     jacobian = np.array([[0.02], [-0.03]])
     previous = np.array([-0.5, 0.5])
-    s = joint_antagonist_value(jacobian, [0.1], [0.1 + 5e-4], 1e-3, previous)
-    np.testing.assert_array_equal(s, previous)
-    s = joint_antagonist_value(jacobian, [0.1], [0.1 + 2e-3], 1e-3, previous)
-    np.testing.assert_allclose(s, [0.02, -0.03])
+    np.testing.assert_allclose(joint_antagonist_value(jacobian, [1e-9], previous), [0.02, -0.03])
+    np.testing.assert_allclose(joint_antagonist_value(jacobian, [-1e-9], previous), [-0.02, 0.03])
+    np.testing.assert_array_equal(joint_antagonist_value(jacobian, [0.0], previous), previous)
+
+
+def run_elbow(inhibition, polynomial, estimates, targets):
+    """s of every tick (n, 3) for estimates and targets (rad) of the elbow."""
+    rows = []
+    for theta, target in zip(estimates, targets):
+        theta, target = np.array([theta]), np.array([target])
+        rows.append(inhibition.update(0.002, polynomial.jacobian(theta), theta, target, None, None)[1])
+    return np.array(rows)
+
+
+def test_extension_flips_the_roles(elbow):
+    """Flex from 0 to -90 deg, then extend back to -30 (the estimate 1 deg behind the moving target):
+    the flexors are agonists of the flexion and antagonists of the extension, the triceps the reverse,
+    in both joint modes."""
+    description, polynomial = elbow
+    names = description.muscle_names
+    flex = np.radians(np.linspace(0, -90, 50))
+    extend = np.radians(np.linspace(-90, -30, 50))
+    lag = np.radians(1.0)
+    targets = np.concatenate([flex, extend])
+    estimates = np.concatenate([flex + lag, extend - lag])
+    for mode in ('jaic', 'jaic_intent'):
+        s = run_elbow(AntagonistInhibition(3, mode, K, 0.0, 1.0), polynomial, estimates, targets)
+        flexors = [names.index('brachialis'), names.index('biceps_brachii')]
+        triceps = names.index('triceps_brachii')
+        assert np.all(s[1:50, flexors] < 0) and np.all(s[1:50, triceps] > 0), mode
+        assert np.all(s[51:, flexors] > 0) and np.all(s[51:, triceps] < 0), mode
+
+
+def test_intent_band_from_the_length_uncertainty(elbow):
+    """jaic_intent: an error whose length change |G e| is within the length uncertainty (1 mm) gives the
+    direction of the target's last change; a larger one is the paper's rule, reversal included."""
+    description, polynomial = elbow
+    theta = np.array([-np.pi / 2])
+    jacobian = polynomial.jacobian(theta)
+    largest_arm = np.max(np.abs(jacobian))       # m/rad: the band in angle is 1 mm / largest moment arm
+    band = 1e-3 / largest_arm
+    assert 0.5 < np.degrees(band) < 2.0          # about a degree at the elbow
+    flexing = np.array([-0.01])                  # the target's last change: flexion
+    inside, outside = np.array([0.9 * band]), np.array([1.1 * band])  # errors towards extension
+    np.testing.assert_array_equal(intended_direction(jacobian, inside, flexing, 1e-3), flexing)
+    np.testing.assert_array_equal(intended_direction(jacobian, outside, flexing, 1e-3), outside)
+    # A rest after a flexion: the estimate wanders inside the band around the target; roles stay put.
+    inhibition = AntagonistInhibition(3, 'jaic_intent', K, 0.0, 1.0)
+    target = -np.pi / 2
+    targets = [target + 0.01, target] + [target] * 40
+    estimates = [target + 0.02, target + 0.01] + list(target + 0.8 * band * np.sin(np.arange(40)))
+    s = run_elbow(inhibition, polynomial, estimates, targets)
+    brachialis = description.muscle_names.index('brachialis')
+    assert s[0, brachialis] == 0.0 and np.all(s[1:, brachialis] < 0)   # tick 0: no change yet, inside: 0/0
+    # The literal rule on the same rest flips with every sign of the error.
+    s_paper = run_elbow(AntagonistInhibition(3, 'jaic', K, 0.0, 1.0), polynomial, estimates, targets)
+    assert np.sum(np.diff(np.sign(s_paper[2:, brachialis])) != 0) > 10
+    # An overshoot beyond the band reverses the roles as in the paper.
+    s = run_elbow(inhibition, polynomial, [target - 1.5 * band], [target])
+    assert s[0, brachialis] > 0
 
 
 def test_maic_rule():
@@ -84,14 +141,14 @@ def test_controller_jaic_msc_maic_modes(elbow):
     jac = polynomial.jacobian(theta)
     lengths = polynomial.lengths(theta)
     target_lengths = polynomial.lengths(target)
-    jaic = AntagonistInhibition(3, 'jaic', K, 0.0, 1.0, 1e-3)
+    jaic = AntagonistInhibition(3, 'jaic', K, 0.0, 1.0)
     K_out, s = jaic.update(0.5, jac, theta, target, lengths, target_lengths)
     np.testing.assert_allclose(K_out, [0.0, K / 2, K / 2])
-    msc = AntagonistInhibition(3, 'msc', K, 0.0, 1.0, 1e-3)
+    msc = AntagonistInhibition(3, 'msc', K, 0.0, 1.0)
     K_out, s_msc = msc.update(1.0, jac, theta, target, lengths, target_lengths)
     np.testing.assert_allclose(K_out, [K, K, K])
     np.testing.assert_allclose(s_msc, s)  # reported with the joint formula
-    maic = AntagonistInhibition(3, 'maic', K, 0.0, 0.0, 1e-3)
+    maic = AntagonistInhibition(3, 'maic', K, 0.0, 0.0)
     K_out, s_m = maic.update(0.01, jac, theta, target, lengths, target_lengths)
     np.testing.assert_allclose(s_m, target_lengths - lengths)
     np.testing.assert_array_equal(K_out, [0.0, K, K])  # triceps lengthens, flexors shorten
@@ -101,7 +158,7 @@ def test_controller_jaic_msc_maic_modes(elbow):
 def test_overshoot_reverses_signs(elbow):
     description, polynomial = elbow
     theta, target = np.array([-1.7]), np.array([-np.pi / 2])  # past the target: must extend back
-    s = joint_antagonist_value(polynomial.jacobian(theta), theta, target, 1e-3, np.zeros(3))
+    s = joint_antagonist_value(polynomial.jacobian(theta), target - theta, np.zeros(3))
     assert s[0] < 0 and s[1] > 0 and s[2] > 0
 
 
@@ -111,23 +168,29 @@ def test_bad_mode():
 
 
 def test_grouped_direction_keeps_a_still_group_out_of_a_moving_one():
-    """On the body JAIC takes the direction per muscle group: the right leg, 0.5 mrad from its target (inside
-    the deadband), keeps its previous s while the right elbow flexes; taken over all joints at once the
-    elbow's move would have given the leg an s of 0 (its joints' share of the direction)."""
+    """On the body JAIC takes the direction per muscle group. The right leg exactly at its target (0/0)
+    keeps its previous s while the right elbow flexes; taken over all joints at once the elbow's move would
+    have given the leg an s of 0 (its joints' share of the direction). With jaic_intent a leg 0.5 mrad off
+    its target (inside the band, its target never changed) keeps its s too; the paper's rule decides it."""
     body = load_description('body')
     polynomial = MusclePolynomialModel.fit(body, degree=2, samples=300)
     index, muscles = body.joint_index(), body.muscle_index()
     theta = body.calibration_vector()
     target = theta.copy()
     target[index['right_elbow_pitch']] -= 0.5
-    target[index['right_knee_flexion']] += 5e-4
     previous = np.full(116, 0.123)
     jacobian = polynomial.jacobian(theta)
-    inhibition = AntagonistInhibition(116, 'jaic', K, 0.0, 1.0, deadband=0.01, groups=body.muscle_groups())
+    inhibition = AntagonistInhibition(116, 'jaic', K, 0.0, 1.0, groups=body.muscle_groups())
     inhibition._joint_s = previous.copy()
     _, s = inhibition.update(0.002, jacobian, theta, target, None, None)
     assert s[muscles['right_vastus_lateralis']] == 0.123                 # leg: kept
     assert s[muscles['right_brachialis']] < -0.01                          # arm: flexor, agonist
     assert s[muscles['right_triceps_brachii']] > 0.01
-    whole = joint_antagonist_value(jacobian, theta, target, 0.01, previous)
+    whole = joint_antagonist_value(jacobian, target - theta, previous)
     assert abs(whole[muscles['right_vastus_lateralis']]) < 1e-3
+    target[index['right_knee_flexion']] += 5e-4
+    for mode, kept in (('jaic_intent', True), ('jaic', False)):
+        inhibition = AntagonistInhibition(116, mode, K, 0.0, 1.0, groups=body.muscle_groups())
+        inhibition._joint_s = previous.copy()
+        _, s = inhibition.update(0.002, jacobian, theta, target, None, None)
+        assert (s[muscles['right_vastus_lateralis']] == 0.123) == kept, mode

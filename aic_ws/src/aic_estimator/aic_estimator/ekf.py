@@ -27,6 +27,7 @@ cost is the sum over the groups (a filter's update is cubic in its group's size,
 """
 
 import numpy as np
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from filterpy.kalman import ExtendedKalmanFilter
 
 
@@ -53,8 +54,8 @@ class JointAngleEKF:
     uncertainty.
     """
 
-    def __init__(self, polynomial, lower, upper, initial_angles, length_noise=1e-3, velocity_noise=1e-2,
-                 acceleration_noise=50.0, initial_angle_std=1.0, initial_velocity_std=1.0):
+    def __init__(self, polynomial, lower, upper, initial_angles, length_noise=MUSCLE_LENGTH_UNCERTAINTY,
+                 velocity_noise=1e-2, acceleration_noise=50.0, initial_angle_std=1.0, initial_velocity_std=1.0):
         self.polynomial = polynomial
         self.lower = np.asarray(lower, dtype=float)
         self.upper = np.asarray(upper, dtype=float)

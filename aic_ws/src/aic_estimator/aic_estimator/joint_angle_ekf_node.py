@@ -16,6 +16,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
@@ -37,7 +38,8 @@ class JointAngleEkfNode(Node):
         polynomial_file = declare(self, 'polynomial_file', '',
                                   "muscle polynomial YAML; '' = fit from the geometric model at start-up",
                                   read_only=True)
-        length_noise = declare(self, 'length_noise', 1e-3, 'muscle length measurement noise std (m)',
+        length_noise = declare(self, 'length_noise', MUSCLE_LENGTH_UNCERTAINTY,
+                               'muscle length measurement noise std (m): encoder and model error',
                                1e-7, 1.0, read_only=True)
         velocity_noise = declare(self, 'velocity_noise', 1e-2, 'muscle velocity measurement noise std (m/s)',
                                  1e-6, 10.0, read_only=True)

@@ -33,7 +33,8 @@ from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
 
-from .stiffness_law import DEFAULT_TENSION_BIAS, DEFAULT_TENSION_LIMIT, bias_tensions, target_tensions
+from .stiffness_law import (DEFAULT_DAMPING_TIME, DEFAULT_TENSION_BIAS, DEFAULT_TENSION_LIMIT, bias_tensions,
+                            target_tensions)
 
 
 def validate_stiffness(msg, muscle_names) -> str:
@@ -60,6 +61,10 @@ class MuscleStiffnessController(Node):
             self, 'stiffness_timeout', 0.1,
             'Age (s, sim time) of the newest /muscle_stiffness relative to /muscle_states beyond which every '
             'muscle gets T_bias (real time only).', 0.0, 10.0)
+        self.damping_time = declare(
+            self, 'damping_time', DEFAULT_DAMPING_TIME,
+            'Time constant (s) of the velocity term K damping_time dl/dt of the stiffness law; 0 = the '
+            "paper's law without it (stiffness_law docstring).", 0.0, 1.0, read_only=True)
         self.lockstep = declare(self, 'lockstep', True,
                                 'Pair /muscle_stiffness with /muscle_states by stamp (see pipelined).',
                                 read_only=True)
@@ -130,7 +135,8 @@ class MuscleStiffnessController(Node):
             tensions = bias_tensions(len(self.muscle_names), self.tension_bias, self.tension_limit)
         else:
             tensions = target_tensions(states_msg.length, stiffness_msg.target_length, stiffness_msg.stiffness,
-                                       self.tension_bias, self.tension_limit)
+                                       self.tension_bias, self.tension_limit, states_msg.velocity,
+                                       self.damping_time)
         out = MuscleTension()
         out.header.stamp = states_msg.header.stamp
         out.header.frame_id = states_msg.header.frame_id

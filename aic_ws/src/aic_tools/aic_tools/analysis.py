@@ -13,8 +13,11 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
 - tracking error at the end of each rest: ground-truth angle minus the target held, per joint (deg);
 - EKF error: /estimated_joint_states minus ground truth per joint after the settle time, RMS and max
   (deg), ground truth taken at the estimate's stamp;
-- JAIC roles: while moving (after role_check_margin s into each move), the fraction of ticks with s < 0
-  for each agonist and s > 0 for each antagonist; "kept" when every judged tick has the expected sign;
+- per step (a move and its rest): the final error, the peak-to-peak oscillation of the ground truth over
+  the rest's last second, the pair's co-contraction, and for the modes whose s decides (JAIC, JAIC_INTENT,
+  MAIC) the share of the move's ticks (after role_check_margin s) on which each muscle had the role the
+  paper's rule gives it for that move's direction (from the geometric model's Jacobian along goal - start,
+  per muscle group): agonists of a flexion are antagonists of the extension;
 - temperature: the peak module temperature and which muscle; the heating within the exertion phases
   (waypoints whose label starts with one of ``exertion_labels``, the dangling experiment's pull-ups) and
   within the other labelled phases: the largest rise of any muscle's temperature from the start of such a
@@ -25,8 +28,7 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
 - common range (``common_range_joint``, two or more controllers): the peak tension of each controller while
   that joint is within the range every controller reached (a controller that stalls half-way is compared
   over the half it did).
-Muscle and joint names come from the bag; only the antagonist pair and the roles come from the
-experiment file.
+Muscle and joint names come from the bag; only the antagonist pair comes from the experiment file.
 """
 
 import argparse
@@ -134,23 +136,121 @@ def estimation_errors(estimate_t, estimate_names, estimate, truth_t, truth_names
     return result
 
 
-def role_check(t, names, s, experiment, roles, margin) -> dict:
-    """Fraction of moving ticks on which each muscle had the sign of its role (agonist s<0, antagonist
-    s>0), and whether every judged tick did."""
-    moving = np.zeros(len(t), dtype=bool)
-    for phase in experiment.phases():
-        moving |= (t >= phase.move_start + margin) & (t < phase.move_end)
-    fractions = {}
-    for role, sign in (('agonist', -1.0), ('antagonist', 1.0)):
-        for muscle in roles.get(role, []):
-            if muscle not in names or not np.any(moving):
-                fractions[muscle] = None
+ROLE_MODES = ('jaic', 'jaic_intent', 'maic')
+"""Controllers whose published s decides the roles (msc reports the jaic formula's s but decides nothing)."""
+
+
+def paper_roles(description, experiment, phase, postures) -> np.ndarray:
+    """The role the paper's rule gives each muscle on a move, at each of ``postures`` (target postures,
+    rad, (n, joints) in the description's order): -1 agonist (shortens along the move's direction
+    goal - start, s < 0), +1 antagonist, 0 no role (its group's joints do not move, or no moment arm).
+    The direction is taken per muscle group, as the controllers do; G from the geometric model."""
+    from kengoro_description import GeometricModel
+    model = GeometricModel(description)
+    index = description.joint_index()
+    direction = np.zeros(len(description.joint_names))
+    for joint, goal in phase.goal.items():
+        if joint in index:
+            direction[index[joint]] = goal - phase.start.get(joint, goal)
+    roles = np.zeros((len(postures), len(description.muscle_names)))
+    for row, posture in enumerate(postures):
+        jacobian = model.muscle_jacobian(posture)
+        for joints, muscles in description.muscle_groups():
+            d = direction[list(joints)]
+            if not np.any(d):
                 continue
-            values = s[moving, names.index(muscle)]
-            fractions[muscle] = float(np.mean(np.sign(values) == sign))
-    judged = [f for f in fractions.values() if f is not None]
-    return {'moving_ticks': int(np.sum(moving)), 'fraction_expected_sign': fractions,
-            'kept': bool(judged) and all(f == 1.0 for f in judged)}
+            value = jacobian[np.ix_(list(muscles), list(joints))] @ (d / np.linalg.norm(d))
+            roles[row, list(muscles)] = np.sign(value)
+    return roles
+
+
+def move_roles(t, names, s, experiment, margin) -> list:
+    """Per move: the share of its ticks (after ``margin`` s into the move, to its end) on which each muscle
+    had the role the paper's rule gives it for that move's direction (agonist s < 0, antagonist s >= 0:
+    the decision with C = 0). Muscles with no role in a move are left out."""
+    description = load_description(experiment.robot_model)
+    column = [names.index(m) for m in description.muscle_names]
+    result = []
+    for number, phase in enumerate(experiment.phases(), start=1):
+        moving = (t >= phase.move_start + margin) & (t < phase.move_end)
+        entry = {'move': number, 'label': phase.label or f'move {number}', 'ticks': int(np.sum(moving)),
+                 'share': {}}
+        if np.any(moving):
+            targets = experiment.target_at(t[moving])
+            postures = np.tile(description.calibration_vector(), (int(np.sum(moving)), 1))
+            for joint, values in targets.items():
+                if joint in description.joint_index():
+                    postures[:, description.joint_index()[joint]] = values
+            # The geometric model is evaluated once per distinct target posture, not per tick.
+            unique, inverse = np.unique(postures, axis=0, return_inverse=True)
+            roles = paper_roles(description, experiment, phase, unique)[inverse.reshape(-1)]
+            had = np.where(s[moving][:, column] < 0.0, -1.0, 1.0)
+            for i, muscle in enumerate(description.muscle_names):
+                judged = roles[:, i] != 0
+                if np.any(judged):
+                    entry['share'][muscle] = float(np.mean(had[judged, i] == roles[judged, i]))
+        result.append(entry)
+    return result
+
+
+def rest_oscillation(t, names, position, experiment, window=1.0) -> list:
+    """Per rest: the largest peak-to-peak swing (deg) of any commanded joint's ground truth over the last
+    ``window`` s of the rest, and which joint."""
+    result = []
+    for phase in experiment.phases():
+        inside = (t >= max(phase.move_end, phase.rest_end - window)) & (t <= phase.rest_end)
+        worst = (0.0, None)
+        for joint in phase.goal:
+            if joint in names and np.any(inside):
+                swing = float(np.degrees(np.ptp(position[inside, names.index(joint)])))
+                if swing > worst[0] or worst[1] is None:
+                    worst = (swing, joint)
+        result.append({'peak_to_peak_deg': worst[0] if worst[1] else None, 'joint': worst[1]})
+    return result
+
+
+def move_cocontraction(t, tension_n, names, pair, experiment) -> list:
+    """Per step (move and its rest): the peak co-contraction (kgf) of the antagonist pair."""
+    kgf = np.asarray(tension_n, dtype=float) / KGF
+    side_a = kgf[:, [names.index(n) for n in pair['side_a']]].sum(axis=1)
+    side_b = kgf[:, [names.index(n) for n in pair['side_b']]].sum(axis=1)
+    co = np.minimum(side_a, side_b)
+    result = []
+    for phase in experiment.phases():
+        inside = (t >= phase.move_start) & (t < phase.rest_end)
+        result.append(float(np.max(co[inside])) if np.any(inside) else None)
+    return result
+
+
+def lowest_role_share(step: dict):
+    """(share, muscle) of the muscle that had the paper's role least often in a step; (None, None)."""
+    share = step.get('role_share') or {}
+    if not share:
+        return None, None
+    muscle = min(share, key=share.get)
+    return share[muscle], muscle
+
+
+def step_table(summary: dict) -> str:
+    """Per step and controller (Markdown): the paper's role (the lowest share of any muscle), the pair's
+    co-contraction, the final error and the oscillation over the rest's last second; '' with no steps."""
+    runs = summary['controllers']
+    count = max((len(r.get('steps') or []) for r in runs.values()), default=0)
+    if not count:
+        return ''
+    lines = ["| step | controller | paper's role: lowest share (muscle) | co-contraction (kgf) | "
+             'final error (deg) | rest oscillation, last 1 s (deg p-p) |', '|---|---|---|---|---|---|']
+    for k in range(count):
+        for controller, r in runs.items():
+            steps = r.get('steps') or []
+            if k >= len(steps):
+                continue
+            step = steps[k]
+            share, muscle = lowest_role_share(step)
+            role = '-' if share is None else f'{100 * share:.0f} % ({muscle})'
+            lines.append(f'| {step["label"]} | {controller.upper()} | {role} | {_fmt(step.get("cocontraction_kgf"))} '
+                         f'| {_fmt(step.get("final_error_deg"), 2)} | {_fmt(step.get("rest_peak_to_peak_deg"), 2)} |')
+    return '\n'.join(lines)
 
 
 STATUS_TENSION_LIMITED = 2
@@ -238,11 +338,36 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
             result['estimation_error'] = estimation_errors(
                 estimate.t, estimate.names, estimate.fields['position'], truth.t, truth.names,
                 truth.fields['position'], experiment.settle_time)
-    if controller == 'jaic' and bag.has('/muscle_stiffness') and settings.get('jaic_roles'):
-        stiffness = bag['/muscle_stiffness']
-        result['jaic_roles'] = role_check(stiffness.t, stiffness.names, stiffness.fields['s'], experiment,
-                                          settings['jaic_roles'], float(settings.get('role_check_margin', 0.1)))
+    result['steps'] = step_metrics(bag, experiment, controller)
     return result
+
+
+def step_metrics(bag, experiment, controller) -> list:
+    """Per step (a move and its rest): label, final error (the largest |error| of its joints, deg), the
+    rest's oscillation, the pair's co-contraction and, for the deciding modes, the share of the paper's
+    role per muscle."""
+    settings = experiment.analysis
+    steps = [{'label': phase.label or f'step {k}'} for k, phase in enumerate(experiment.phases(), start=1)]
+    if bag.has('/ground_truth/joint_states'):
+        truth = bag['/ground_truth/joint_states']
+        errors = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
+        swings = rest_oscillation(truth.t, truth.names, truth.fields['position'], experiment)
+        for step, error, swing in zip(steps, errors, swings):
+            finals = [abs(v) for v in error['error_deg'].values() if v is not None]
+            step['final_error_deg'] = max(finals) if finals else None
+            step['rest_peak_to_peak_deg'] = swing['peak_to_peak_deg']
+    if bag.has('/muscle_states') and settings.get('antagonist_pair'):
+        states = bag['/muscle_states']
+        for step, co in zip(steps, move_cocontraction(states.t, states.fields['tension'], states.names,
+                                                      settings['antagonist_pair'], experiment)):
+            step['cocontraction_kgf'] = co
+    if controller in ROLE_MODES and bag.has('/muscle_stiffness'):
+        stiffness = bag['/muscle_stiffness']
+        roles = move_roles(stiffness.t, stiffness.names, stiffness.fields['s'], experiment,
+                           float(settings.get('role_check_margin', 0.1)))
+        for step, entry in zip(steps, roles):
+            step['role_share'] = entry['share']
+    return steps
 
 
 @functools.lru_cache(maxsize=None)
@@ -345,7 +470,7 @@ def summary_table(summary: dict) -> str:
     threshold = thresholds.pop() if len(thresholds) == 1 else DEFAULT_HEAT_THRESHOLD_KGF
     lines = ['| controller | peak tension (kgf) | muscle | peak co-contraction (kgf) | time > '
              f'{threshold:g} kgf (s) | time at load-cell limit (s) | final error per step (deg) | '
-             'JAIC roles kept |',
+             "paper's roles: lowest share |",
              '|---|---|---|---|---|---|---|---|']
     for controller, r in summary['controllers'].items():
         steps = r.get('tracking_error', [])
@@ -355,10 +480,10 @@ def summary_table(summary: dict) -> str:
                                 for e in steps)
         else:
             errors = ' / '.join(_fmt(v, 2) for e in steps for v in e['error_deg'].values())
-        roles = r.get('jaic_roles')
-        roles_text = '-' if roles is None else ('yes' if roles['kept'] else 'no: ' + ', '.join(
-            f'{m} {_fmt(100 * f if f is not None else None, 0)}%'
-            for m, f in roles['fraction_expected_sign'].items()))
+        lowest = [(share, muscle, step['label']) for step in r.get('steps') or []
+                  for share, muscle in [lowest_role_share(step)] if share is not None]
+        worst = min(lowest, default=None)
+        roles_text = '-' if worst is None else f'{100 * worst[0]:.0f} % ({worst[1]}, {worst[2]})'
         note = '' if r['complete'] else f' (incomplete: ends at {r["end_time"]:.2f} s)'
         lines.append(f'| {controller.upper()}{note} | {_fmt(r.get("peak_tension_kgf"))} | '
                      f'{r.get("peak_tension_muscle", "-")} | {_fmt(r.get("peak_cocontraction_kgf"))} | '
@@ -425,15 +550,18 @@ def summary_markdown(summary: dict) -> str:
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
         + (f'; sim: {parameters}' if parameters else ''), '',
         summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '',
-        joint_table(summary), '', temperature_table(summary), '',
+        step_table(summary), '', joint_table(summary), '', temperature_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
         'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
         'load-cell limit, with at least one muscle reading the saturation. Final error = '
         'ground truth minus target at the end of each rest (with more than '
         f'{MAX_JOINTS_LISTED} joints, the largest |error| of each rest). EKF error: estimate minus ground truth after the '
-        'settle time. JAIC roles: agonists s < 0, antagonists s > 0 '
-        'on every tick while moving. Heating: the largest rise of a module temperature within one labelled '
+        'settle time. Paper\'s roles (the modes whose s decides: JAIC, JAIC_INTENT, MAIC): per move, the share of '
+        'its ticks (after role_check_margin s) on which a muscle had the role the paper\'s rule gives it for the '
+        'move\'s direction (agonist s < 0 if the geometric model shortens it along goal - start, antagonist '
+        's >= 0 otherwise); the table gives the lowest share of any muscle. Rest oscillation: the largest '
+        'peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Heating: the largest rise of a module temperature within one labelled '
         'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags.', ''])
 
 

@@ -51,19 +51,44 @@ def test_metrics(tmp_path, experiment):
     errors = [e['error_deg']['elbow_pitch'] for e in result['tracking_error']]
     assert errors == pytest.approx(REST_OFFSET_DEG, abs=1e-6)
     assert result['max_final_tracking_error_deg'] == pytest.approx(1.5, abs=1e-6)
-    assert result['jaic_roles']['kept'] is True
-    assert result['jaic_roles']['fraction_expected_sign'] == {
-        'brachialis': 1.0, 'biceps_brachii': 1.0, 'triceps_brachii': 1.0}
+    # Every step of elbow.yaml flexes: the geometric model makes the flexors agonists and the triceps the
+    # antagonist, which is the synthetic s on every tick.
+    assert [step['role_share'] for step in result['steps']] == [
+        {'brachialis': 1.0, 'biceps_brachii': 1.0, 'triceps_brachii': 1.0}] * 3
+    assert [step['final_error_deg'] for step in result['steps']] == pytest.approx(
+        [abs(e) for e in REST_OFFSET_DEG], abs=1e-6)
+    # The synthetic truth is the target plus a constant offset at rest: no oscillation.
+    assert [step['rest_peak_to_peak_deg'] for step in result['steps']] == pytest.approx([0.0] * 3, abs=1e-9)
+    # Co-contraction per step: min(triceps, 13); the 35 kgf spike at 5.0 s is in the first step's rest.
+    assert [step['cocontraction_kgf'] for step in result['steps']] == pytest.approx([13.0, 10.0, 10.0])
 
 
 def test_role_violation_detected(tmp_path, experiment):
     path = tmp_path / 'jaic.mcap'
     wrong = write_synthetic_bag(path, experiment, wrong_triceps_sign_ticks=10)
-    roles = analyze_bag(read_bag(path), experiment, 'jaic')['jaic_roles']
+    steps = analyze_bag(read_bag(path), experiment, 'jaic')['steps']
     assert wrong == 10
-    assert roles['kept'] is False
-    assert roles['fraction_expected_sign']['triceps_brachii'] == pytest.approx(1 - 10 / roles['moving_ticks'])
-    assert roles['fraction_expected_sign']['biceps_brachii'] == 1.0
+    first = experiment.phases()[0]
+    judged = round((first.move_end - first.move_start - 0.1) / TICK)   # after role_check_margin
+    assert steps[0]['role_share']['triceps_brachii'] == pytest.approx(1 - 10 / judged, abs=1e-3)
+    assert steps[0]['role_share']['biceps_brachii'] == 1.0
+    assert steps[1]['role_share']['triceps_brachii'] == 1.0
+
+
+def test_roles_follow_the_direction_of_each_move(tmp_path):
+    """An extension after a flexion: the synthetic s (flexors agonists throughout) has the paper's role on
+    every tick of the flexion and on none of the extension, where the triceps is the agonist."""
+    text = ELBOW.read_text().replace('    - {elbow_pitch: -60.0}\n    - {elbow_pitch: -90.0}\n',
+                                     '    - {elbow_pitch: -60.0}\n    - {elbow_pitch: -20.0}\n')
+    assert '-20.0' in text
+    (tmp_path / 'flex_extend.yaml').write_text(text)
+    experiment = load_experiment(tmp_path / 'flex_extend.yaml')
+    write_synthetic_bag(tmp_path / 'jaic.mcap', experiment)
+    steps = analyze_bag(read_bag(tmp_path / 'jaic.mcap'), experiment, 'jaic')['steps']
+    assert steps[1]['role_share'] == {'brachialis': 1.0, 'biceps_brachii': 1.0, 'triceps_brachii': 1.0}
+    assert steps[2]['role_share'] == {'brachialis': 0.0, 'biceps_brachii': 0.0, 'triceps_brachii': 0.0}
+    # MSC's s decides nothing: no roles.
+    assert 'role_share' not in analyze_bag(read_bag(tmp_path / 'jaic.mcap'), experiment, 'msc')['steps'][0]
 
 
 def test_cocontraction_definition():
@@ -82,11 +107,12 @@ def test_run_analysis_writes_summary_and_figure(tmp_path, experiment):
     write_synthetic_bag(tmp_path / 'msc.mcap', experiment, wrong_triceps_sign_ticks=5)
     summary = run_analysis(experiment, tmp_path)
     assert set(summary['controllers']) == {'jaic', 'msc'}
-    assert 'jaic_roles' not in summary['controllers']['msc']
+    assert all('role_share' not in step for step in summary['controllers']['msc']['steps'])
     data = json.loads((tmp_path / 'summary.json').read_text())
     assert data['controllers']['jaic']['peak_tension_kgf'] == pytest.approx(35.0)
     markdown = (tmp_path / 'summary.md').read_text()
-    assert '| JAIC | 35.0 | triceps_brachii | 13.0 | 0.50 | 0.00 | 0.50 / -1.00 / 1.50 | yes |' in markdown
+    assert '| JAIC | 35.0 | triceps_brachii | 13.0 | 0.50 | 0.00 | 0.50 / -1.00 / 1.50 | 100 % (triceps_brachii, step 1) |' in markdown
+    assert '| step 1 | JAIC | 100 % (triceps_brachii) | 13.0 | 0.50 | 0.00 |' in markdown
     assert summary_table(summary) in markdown
     png = (tmp_path / 'elbow.png').read_bytes()
     assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 20000

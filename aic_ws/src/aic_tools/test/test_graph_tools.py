@@ -30,7 +30,6 @@ sim_parameters:
   model_error_scale: 1.0
 analysis:
   antagonist_pair: {joint: elbow_pitch, side_a: [triceps_brachii], side_b: [brachialis, biceps_brachii]}
-  jaic_roles: {agonist: [brachialis, biceps_brachii], antagonist: [triceps_brachii]}
   role_check_margin: 0.1
 """
 
@@ -62,7 +61,9 @@ def test_run_experiment_records_and_analyses(tmp_path, fake_env):
     assert [e['error_deg']['elbow_pitch'] for e in jaic['tracking_error']] == pytest.approx([0.0, 0.0], abs=1e-9)
     assert jaic['peak_tension_kgf'] == pytest.approx(10.0)
     assert jaic['peak_tension_muscle'] == 'triceps_brachii'
-    assert jaic['jaic_roles']['kept'] is True
+    # The fake AIC publishes the flexors' s < 0 and the triceps' s > 0: the paper's roles of both flexions.
+    assert [step['role_share'] for step in jaic['steps']] == [
+        {'triceps_brachii': 1.0, 'brachialis': 1.0, 'biceps_brachii': 1.0}] * 2
     assert summary['controllers']['jsc']['complete']
     assert '| JAIC | 10.0 | triceps_brachii |' in result.stdout
     assert (tmp_path / 'results' / 'short.png').is_file()
@@ -122,7 +123,7 @@ def test_launch_graph_stops_when_a_node_exits(tmp_path, fake_env):
 def test_launch_graph_rejects_bad_arguments(fake_env):
     result = subprocess.run([str(LAUNCHER), '--controller', 'pid'], env=fake_env, capture_output=True, text=True)
     assert result.returncode == 2
-    assert '--controller must be jaic, maic, msc or jsc' in result.stderr
+    assert '--controller must be jaic, jaic_intent, maic, msc or jsc' in result.stderr
 
 
 def test_stop_kills_nodes_that_outlive_the_launcher():

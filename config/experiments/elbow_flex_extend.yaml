@@ -1,0 +1,29 @@
+# The elbow flexed and extended back, at two speeds (issue: JAIC's roles must follow the direction of each
+# move, not the first one). Slow moves: 45-50 deg in 3 s (the paper's 30 deg in 3 s is 10 deg/s; these are
+# 15-17 deg/s); fast moves: 75 deg in 1 s. The flexed rests (-80, -110 deg) hold the forearm against
+# gravity; the extensions (to -35 deg) go the way gravity pulls.
+name: elbow_flex_extend
+robot_model: elbow
+controllers: [jaic, jaic_intent, maic, msc, jsc]
+settle_time: 1.0
+target_period: 0.05
+motion:
+  start: {elbow_pitch: 0.0}
+  move_time: 3.0
+  rest_time: 3.0
+  waypoints:
+    - {posture: {elbow_pitch: -80.0}, label: 'slow flexion to -80'}
+    - {posture: {elbow_pitch: -35.0}, label: 'slow extension to -35'}
+    - {posture: {elbow_pitch: -110.0}, move_time: 1.0, label: 'fast flexion to -110'}
+    - {posture: {elbow_pitch: -35.0}, move_time: 1.0, label: 'fast extension to -35'}
+    - {posture: {elbow_pitch: -80.0}, label: 'slow flexion to -80 again'}
+sim_parameters:
+  model_error_scale: 1.0
+analysis:
+  antagonist_pair:
+    joint: elbow_pitch
+    side_a: [triceps_brachii]
+    side_b: [brachialis, biceps_brachii]
+  plot_muscles: [biceps_brachii, triceps_brachii]
+  role_check_margin: 0.1
+  heat_threshold_kgf: 30.0
