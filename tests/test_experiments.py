@@ -60,3 +60,21 @@ def test_zero_model_error_builds_no_internal_tension(tmp_path):
         # T_bias is 2 kgf; with the nominal model error MSC reaches about 10 kgf on this move.
         assert result['peak_cocontraction_kgf'] < 4.0, controller
         assert abs(result['tracking_error'][-1]['error_deg']['elbow_pitch']) < 5.0, controller
+
+
+def test_jaic_roles_follow_an_extension(tmp_path):
+    """The paper's rule on a flexion and then an extension: the flexors are the agonists of the first move
+    and the triceps of the second (it was inhibited for the whole run while a 5 deg deadband froze the
+    decision of the first move). The rule keeps its reversal when the forearm gets ahead of the falling
+    target, so the extension's share is below the flexion's; a frozen decision would give 0 %."""
+    summary = run_experiment(ROOT / 'tests/experiments/short_elbow_extend.yaml', tmp_path)
+    flexion, extension = summary['controllers']['jaic']['steps']
+    assert min(flexion['role_share'].values()) > 0.8, flexion
+    assert extension['role_share']['triceps_brachii'] > 0.5, extension
+    bag = read_bag(tmp_path / 'jaic.mcap')
+    stiffness = bag['/muscle_stiffness']
+    triceps = stiffness.column('stiffness', 'triceps_brachii')
+    in_extension = (stiffness.t > 2.8) & (stiffness.t < 3.45)
+    assert np.max(triceps[in_extension]) > 0.3 * 9806.65   # the triceps' K ramps up as an agonist
+    assert np.max(triceps[(stiffness.t > 0.3) & (stiffness.t < 1.7)]) < 0.05 * 9806.65   # inhibited in the flexion
+    assert abs(extension['final_error_deg']) < 5.0
