@@ -209,6 +209,26 @@ def rest_oscillation(t, names, position, experiment, window=1.0) -> list:
     return result
 
 
+def step_motion(t, names, position, experiment) -> list:
+    """Per step, for the joint that moves the most (ground truth): its peak speed (deg/s) over the step
+    (move and rest) and its overshoot (deg): how far it went past the goal in the move's direction (0 if
+    never)."""
+    result = []
+    for phase in experiment.phases():
+        moves = {j: phase.goal[j] - phase.start.get(j, phase.goal[j]) for j in phase.goal if j in names}
+        joint = max(moves, key=lambda j: abs(moves[j]), default=None)
+        inside = (t >= phase.move_start) & (t <= phase.rest_end)
+        if joint is None or not moves[joint] or np.sum(inside) < 2:
+            result.append({'joint': joint, 'peak_speed_deg_s': None, 'overshoot_deg': None})
+            continue
+        angle = position[inside, names.index(joint)]
+        speed = np.abs(np.diff(angle) / np.diff(t[inside]))
+        past = (angle - phase.goal[joint]) * np.sign(moves[joint])
+        result.append({'joint': joint, 'peak_speed_deg_s': float(np.degrees(np.max(speed))),
+                       'overshoot_deg': float(np.degrees(max(0.0, np.max(past))))})
+    return result
+
+
 def move_cocontraction(t, tension_n, names, pair, experiment) -> list:
     """Per step (move and its rest): the peak co-contraction (kgf) of the antagonist pair."""
     kgf = np.asarray(tension_n, dtype=float) / KGF
@@ -239,7 +259,8 @@ def step_table(summary: dict) -> str:
     if not count:
         return ''
     lines = ["| step | controller | paper's role: lowest share (muscle) | co-contraction (kgf) | "
-             'final error (deg) | rest oscillation, last 1 s (deg p-p) |', '|---|---|---|---|---|---|']
+             'final error (deg) | rest oscillation, last 1 s (deg p-p) | peak speed (deg/s) | overshoot (deg) |',
+             '|---|---|---|---|---|---|---|---|']
     for k in range(count):
         for controller, r in runs.items():
             steps = r.get('steps') or []
@@ -249,7 +270,8 @@ def step_table(summary: dict) -> str:
             share, muscle = lowest_role_share(step)
             role = '-' if share is None else f'{100 * share:.0f} % ({muscle})'
             lines.append(f'| {step["label"]} | {controller.upper()} | {role} | {_fmt(step.get("cocontraction_kgf"))} '
-                         f'| {_fmt(step.get("final_error_deg"), 2)} | {_fmt(step.get("rest_peak_to_peak_deg"), 2)} |')
+                         f'| {_fmt(step.get("final_error_deg"), 2)} | {_fmt(step.get("rest_peak_to_peak_deg"), 2)} '
+                         f'| {_fmt(step.get("peak_speed_deg_s"), 0)} | {_fmt(step.get("overshoot_deg"), 1)} |')
     return '\n'.join(lines)
 
 
@@ -352,7 +374,11 @@ def step_metrics(bag, experiment, controller) -> list:
         truth = bag['/ground_truth/joint_states']
         errors = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
         swings = rest_oscillation(truth.t, truth.names, truth.fields['position'], experiment)
-        for step, error, swing in zip(steps, errors, swings):
+        motion = step_motion(truth.t, truth.names, truth.fields['position'], experiment)
+        for step, error, swing, moved in zip(steps, errors, swings, motion):
+            step['peak_speed_deg_s'] = moved['peak_speed_deg_s']
+            step['overshoot_deg'] = moved['overshoot_deg']
+            step['moving_joint'] = moved['joint']
             finals = [abs(v) for v in error['error_deg'].values() if v is not None]
             step['final_error_deg'] = max(finals) if finals else None
             step['rest_peak_to_peak_deg'] = swing['peak_to_peak_deg']
@@ -561,7 +587,8 @@ def summary_markdown(summary: dict) -> str:
         'its ticks (after role_check_margin s) on which a muscle had the role the paper\'s rule gives it for the '
         'move\'s direction (agonist s < 0 if the geometric model shortens it along goal - start, antagonist '
         's >= 0 otherwise); the table gives the lowest share of any muscle. Rest oscillation: the largest '
-        'peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Heating: the largest rise of a module temperature within one labelled '
+        'peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Peak speed and '
+        'overshoot (past the goal, in the move\'s direction) over the step, of the joint that moves most. Heating: the largest rise of a module temperature within one labelled '
         'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags.', ''])
 
 

@@ -59,6 +59,8 @@ def test_metrics(tmp_path, experiment):
         [abs(e) for e in REST_OFFSET_DEG], abs=1e-6)
     # The synthetic truth is the target plus a constant offset at rest: no oscillation.
     assert [step['rest_peak_to_peak_deg'] for step in result['steps']] == pytest.approx([0.0] * 3, abs=1e-9)
+    # Overshoot: past the goal in the move's direction (flexion, negative): only the -1.0 deg rest offset.
+    assert [step['overshoot_deg'] for step in result['steps']] == pytest.approx([0.0, 1.0, 0.0], abs=1e-6)
     # Co-contraction per step: min(triceps, 13); the 35 kgf spike at 5.0 s is in the first step's rest.
     assert [step['cocontraction_kgf'] for step in result['steps']] == pytest.approx([13.0, 10.0, 10.0])
 
