@@ -38,6 +38,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from kengoro_description import load_description
 
 from .bag import read_bag
@@ -143,7 +144,8 @@ ROLE_MODES = ('jaic', 'jaic_intent', 'maic')
 def paper_roles(description, experiment, phase, postures) -> np.ndarray:
     """The role the paper's rule gives each muscle on a move, at each of ``postures`` (target postures,
     rad, (n, joints) in the description's order): -1 agonist (shortens along the move's direction
-    goal - start, s < 0), +1 antagonist, 0 no role (its group's joints do not move, or no moment arm).
+    goal - start, s < 0), +1 antagonist, 0 no role (its group's joints do not move, or the whole move
+    changes its length by less than MUSCLE_LENGTH_UNCERTAINTY).
     The direction is taken per muscle group, as the controllers do; G from the geometric model."""
     from kengoro_description import GeometricModel
     model = GeometricModel(description)
@@ -160,6 +162,9 @@ def paper_roles(description, experiment, phase, postures) -> np.ndarray:
             if not np.any(d):
                 continue
             value = jacobian[np.ix_(list(muscles), list(joints))] @ (d / np.linalg.norm(d))
+            # A muscle the whole move would lengthen or shorten by less than a length reading's uncertainty
+            # has no role the rule could tell.
+            value[np.abs(value) * np.linalg.norm(d) < MUSCLE_LENGTH_UNCERTAINTY] = 0.0
             roles[row, list(muscles)] = np.sign(value)
     return roles
 
