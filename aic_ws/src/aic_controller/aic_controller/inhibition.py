@@ -12,7 +12,7 @@ by more than the length measurement's uncertainty, |G (theta_target - theta)| <=
 (m; the EKF's length_noise, aic_common.constants.MUSCLE_LENGTH_UNCERTAINTY). Outside that band it is the
 paper's rule, reversal on overshoot included. Why it exists: at a rest the literal rule decides on the sign
 of an error that is inside the estimate's own uncertainty, so it flips the load-carrying muscles' roles
-back and forth (README, "JAIC at rest").
+back and forth (docs/jaic_decision.md).
 
 Muscle-based AIC (MAIC, section 4): s = l_target - l (m).
 Decision: K_target[i] = k if s[i] < C else 0 (an inhibited muscle holds T_bias in muscle stiffness control).
@@ -32,8 +32,6 @@ import numpy as np
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 
 MODES = ('jaic', 'jaic_intent', 'maic', 'msc')
-JOINT_MODES = ('jaic', 'jaic_intent')
-"""Modes whose s decides from a joint direction."""
 
 
 def joint_antagonist_value(jacobian, direction, previous_s):
@@ -120,7 +118,7 @@ class AntagonistInhibition:
         return np.zeros(n), np.zeros(n)
 
     def _track_target(self, theta_target):
-        """Remember, per group, the last change of the target posture (rad)."""
+        """Remember, per group, the last change of the target posture (rad); only jaic_intent reads it."""
         if self._last_target is None:
             self._target_change = np.zeros(len(theta_target))
         else:
@@ -136,15 +134,18 @@ class AntagonistInhibition:
         jacobian = np.asarray(jacobian, dtype=float)
         if self._blocks is None:
             self._blocks = self._group_blocks(len(theta))
-        self._track_target(theta_target)
+        intent = self.mode == 'jaic_intent'
+        if intent:
+            self._track_target(theta_target)
         error = theta_target - theta
         s = self._joint_s.copy()
         for joints, muscles, block in self._blocks:
+            group_jacobian = jacobian[block]
             direction = error[joints]
-            if self.mode == 'jaic_intent':
-                direction = intended_direction(jacobian[block], direction, self._target_change[joints],
+            if intent:
+                direction = intended_direction(group_jacobian, direction, self._target_change[joints],
                                                self.length_uncertainty)
-            s[muscles] = joint_antagonist_value(jacobian[block], direction, s[muscles])
+            s[muscles] = joint_antagonist_value(group_jacobian, direction, s[muscles])
         self._joint_s = s
         return s
 

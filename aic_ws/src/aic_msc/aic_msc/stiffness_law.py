@@ -8,13 +8,13 @@ Why the damping term (ours, not in the paper's formula): the stiffness law alone
 module's tension follows its target with a lag (the current controller's 15 ms reference shaping, the
 tension loop, a tick of delay). A lagging spring feeds energy into the joint: measured on the elbow with
 K = k on every muscle (plain MSC), the forearm oscillated by 6-17 deg peak to peak at the flexed rests
-(-80, -110 deg; elbow_flex_extend), and JAIC flipped its roles every half period. The bearing's own damping gives the
-elbow's stiffness mode (K_joint = k sum G_i^2, 22-36 N m/rad at k = 10 kgf/cm) a damping ratio of only
-0.06-0.07. A muscle spindle reports the stretch velocity as well as the length (the paper's section 3), and
+(-80, -110 deg; elbow_flex_extend), and JAIC flipped its roles every half period. The bearing's own
+damping gives the elbow's stiffness mode (K_joint = k sum G_i^2, 22-36 N m/rad at k = 10 kgf/cm) a
+damping ratio of only 0.06-0.07. A muscle spindle reports the stretch velocity as well as the length (the paper's section 3), and
 the term is that velocity part: the same K times a time constant, so an inhibited muscle (K = 0) still
 holds exactly T_bias. ``DEFAULT_DAMPING_TIME`` (0.05 s) gives the elbow's mode a damping ratio of
 0.55-0.70 over -35..-110 deg (zeta = damping_time * omega / 2, omega = sqrt(K_joint / I) = 22-28 rad/s;
-docs/elbow_model.md); on the arm and body, with more inertia per joint, omega and so zeta are lower.
+docs/jaic_decision.md); on the arm and body, with more inertia per joint, omega and so zeta are lower.
 
 Why the max: a wire can only pull. A muscle longer than its target (l > l_target) is stretched like a spring
 of stiffness K and pulls back by K (l - l_target) on top of T_bias. A muscle shorter than its target would
@@ -43,14 +43,15 @@ DEFAULT_TENSION_LIMIT = 50.0 * KGF
 
 
 def target_tensions(length, target_length, stiffness, tension_bias=DEFAULT_TENSION_BIAS,
-                    tension_limit=DEFAULT_TENSION_LIMIT, velocity=None, damping_time=0.0) -> np.ndarray:
+                    tension_limit=DEFAULT_TENSION_LIMIT, velocity=None,
+                    damping_time=DEFAULT_DAMPING_TIME) -> np.ndarray:
     """Target tension (N) of every muscle.
 
     length, target_length: muscle lengths (m), one entry per muscle. stiffness: K (N/m) per muscle, >= 0.
     tension_bias: T_bias (N), scalar or per muscle. tension_limit: upper limit (N), scalar or per muscle.
-    velocity: dl/dt (m/s, positive lengthening) per muscle; damping_time (s), 0 (or no velocity) for the
-    paper's law. Returns T_bias + max(0, K (l - l_target + damping_time dl/dt)), limited to
-    [0, tension_limit].
+    velocity: dl/dt (m/s, positive lengthening) per muscle, or None for no velocity term; damping_time (s):
+    with 0 or no velocity it is the paper's law. Returns T_bias + max(0, K (l - l_target + damping_time dl/dt)),
+    limited to [0, tension_limit].
     """
     length = np.asarray(length, dtype=float)
     target_length = np.asarray(target_length, dtype=float)

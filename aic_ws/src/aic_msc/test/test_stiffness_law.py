@@ -31,3 +31,15 @@ def test_defaults_are_2_and_50_kgf():
     np.testing.assert_allclose(bias_tensions(3), [2 * KGF] * 3)
     t = target_tensions([1.0], [0.0], [1e6])
     assert abs(t[0] - 50 * KGF) < 1e-9
+
+
+def test_velocity_term_by_hand():
+    """K (l - l_target + damping_time dl/dt): lengthening adds tension, shortening takes it away down to
+    T_bias, an inhibited muscle holds T_bias at any speed, and without a velocity it is the paper's law."""
+    length, target, stiffness = [0.11, 0.11, 0.11], [0.10, 0.10, 0.10], [1000.0, 1000.0, 0.0]
+    velocity = [0.1, -0.4, 0.5]   # m/s
+    t = target_tensions(length, target, stiffness, tension_bias=20.0, velocity=velocity, damping_time=0.05)
+    # 1000 (0.01 + 0.005) = 15 N; 1000 (0.01 - 0.02) < 0 -> bias; K = 0 -> bias.
+    np.testing.assert_allclose(t, [35.0, 20.0, 20.0])
+    np.testing.assert_allclose(target_tensions(length, target, stiffness, tension_bias=20.0),
+                               [30.0, 30.0, 20.0])

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
-from kengoro_description import load_description
+from kengoro_description import GeometricModel, load_description
 
 from .bag import read_bag
 from .experiment import CONTROLLERS, load_experiment
@@ -71,6 +71,13 @@ LIMIT_MARGIN_KGF = 0.05
 """A reading within this of the load cell's limit counts as saturated (the reading is clipped there)."""
 
 
+def cocontraction_kgf(kgf, names, pair) -> np.ndarray:
+    """min(sum of side_a tensions, sum of side_b tensions) per tick, from tensions in kgf (n, muscles)."""
+    side_a = kgf[:, [names.index(n) for n in pair['side_a']]].sum(axis=1)
+    side_b = kgf[:, [names.index(n) for n in pair['side_b']]].sum(axis=1)
+    return np.minimum(side_a, side_b)
+
+
 def tension_metrics(t, names, tension_n, pair=None, heat_threshold_kgf=DEFAULT_HEAT_THRESHOLD_KGF,
                     load_cell_limit_kgf=None) -> dict:
     """Peak tension, co-contraction, time above the threshold and at the load-cell limit from tensions
@@ -98,9 +105,7 @@ def tension_metrics(t, names, tension_n, pair=None, heat_threshold_kgf=DEFAULT_H
         result['time_at_limit_per_muscle_s'] = {n: float(np.sum(durations[saturated[:, i]]))
                                                 for i, n in enumerate(names) if np.any(saturated[:, i])}
     if pair:
-        side_a = kgf[:, [names.index(n) for n in pair['side_a']]].sum(axis=1)
-        side_b = kgf[:, [names.index(n) for n in pair['side_b']]].sum(axis=1)
-        co = np.minimum(side_a, side_b)
+        co = cocontraction_kgf(kgf, names, pair)
         k = int(np.nanargmax(co))
         result['peak_cocontraction_kgf'] = float(co[k])
         result['peak_cocontraction_time'] = float(t[k])
@@ -141,31 +146,31 @@ ROLE_MODES = ('jaic', 'jaic_intent', 'maic')
 """Controllers whose published s decides the roles (msc reports the jaic formula's s but decides nothing)."""
 
 
-def paper_roles(description, experiment, phase, postures) -> np.ndarray:
+def paper_roles(model, groups, phase, postures) -> np.ndarray:
     """The role the paper's rule gives each muscle on a move, at each of ``postures`` (target postures,
     rad, (n, joints) in the description's order): -1 agonist (shortens along the move's direction
     goal - start, s < 0), +1 antagonist, 0 no role (its group's joints do not move, or the whole move
-    changes its length by less than MUSCLE_LENGTH_UNCERTAINTY).
-    The direction is taken per muscle group, as the controllers do; G from the geometric model."""
-    from kengoro_description import GeometricModel
-    model = GeometricModel(description)
-    index = description.joint_index()
-    direction = np.zeros(len(description.joint_names))
+    changes its length by less than MUSCLE_LENGTH_UNCERTAINTY). The direction is taken per muscle group
+    (``groups``: joint indices, muscle indices, their ``np.ix_``), as the controllers do; G from the
+    geometric ``model``, not from the controllers' polynomials."""
+    index = model.description.joint_index()
+    direction = np.zeros(len(model.joint_names))
     for joint, goal in phase.goal.items():
         if joint in index:
             direction[index[joint]] = goal - phase.start.get(joint, goal)
-    roles = np.zeros((len(postures), len(description.muscle_names)))
+    # Per group that moves: the unit direction and the move's size (rad).
+    moved_groups = [(muscles, block, direction[joints] / np.linalg.norm(direction[joints]),
+                     np.linalg.norm(direction[joints]))
+                    for joints, muscles, block in groups if np.any(direction[joints])]
+    roles = np.zeros((len(postures), len(model.muscle_names)))
     for row, posture in enumerate(postures):
         jacobian = model.muscle_jacobian(posture)
-        for joints, muscles in description.muscle_groups():
-            d = direction[list(joints)]
-            if not np.any(d):
-                continue
-            value = jacobian[np.ix_(list(muscles), list(joints))] @ (d / np.linalg.norm(d))
+        for muscles, block, unit, size in moved_groups:
+            value = jacobian[block] @ unit
             # A muscle the whole move would lengthen or shorten by less than a length reading's uncertainty
             # has no role the rule could tell.
-            value[np.abs(value) * np.linalg.norm(d) < MUSCLE_LENGTH_UNCERTAINTY] = 0.0
-            roles[row, list(muscles)] = np.sign(value)
+            value[np.abs(value) * size < MUSCLE_LENGTH_UNCERTAINTY] = 0.0
+            roles[row, muscles] = np.sign(value)
     return roles
 
 
@@ -174,7 +179,11 @@ def move_roles(t, names, s, experiment, margin) -> list:
     had the role the paper's rule gives it for that move's direction (agonist s < 0, antagonist s >= 0:
     the decision with C = 0). Muscles with no role in a move are left out."""
     description = load_description(experiment.robot_model)
+    model = GeometricModel(description)
+    groups = [(np.asarray(j), np.asarray(m), np.ix_(np.asarray(m), np.asarray(j)))
+              for j, m in description.muscle_groups()]
     column = [names.index(m) for m in description.muscle_names]
+    joint_index = description.joint_index()
     result = []
     for number, phase in enumerate(experiment.phases(), start=1):
         moving = (t >= phase.move_start + margin) & (t < phase.move_end)
@@ -184,11 +193,11 @@ def move_roles(t, names, s, experiment, margin) -> list:
             targets = experiment.target_at(t[moving])
             postures = np.tile(description.calibration_vector(), (int(np.sum(moving)), 1))
             for joint, values in targets.items():
-                if joint in description.joint_index():
-                    postures[:, description.joint_index()[joint]] = values
+                if joint in joint_index:
+                    postures[:, joint_index[joint]] = values
             # The geometric model is evaluated once per distinct target posture, not per tick.
             unique, inverse = np.unique(postures, axis=0, return_inverse=True)
-            roles = paper_roles(description, experiment, phase, unique)[inverse.reshape(-1)]
+            roles = paper_roles(model, groups, phase, unique)[inverse.reshape(-1)]
             had = np.where(s[moving][:, column] < 0.0, -1.0, 1.0)
             for i, muscle in enumerate(description.muscle_names):
                 judged = roles[:, i] != 0
@@ -236,10 +245,7 @@ def step_motion(t, names, position, experiment) -> list:
 
 def move_cocontraction(t, tension_n, names, pair, experiment) -> list:
     """Per step (move and its rest): the peak co-contraction (kgf) of the antagonist pair."""
-    kgf = np.asarray(tension_n, dtype=float) / KGF
-    side_a = kgf[:, [names.index(n) for n in pair['side_a']]].sum(axis=1)
-    side_b = kgf[:, [names.index(n) for n in pair['side_b']]].sum(axis=1)
-    co = np.minimum(side_a, side_b)
+    co = cocontraction_kgf(np.asarray(tension_n, dtype=float) / KGF, names, pair)
     result = []
     for phase in experiment.phases():
         inside = (t >= phase.move_start) & (t < phase.rest_end)
@@ -274,8 +280,8 @@ def step_table(summary: dict) -> str:
             step = steps[k]
             share, muscle = lowest_role_share(step)
             role = '-' if share is None else f'{100 * share:.0f} % ({muscle})'
-            lines.append(f'| {step["label"]} | {controller.upper()} | {role} | {_fmt(step.get("cocontraction_kgf"))} '
-                         f'| {_fmt(step.get("final_error_deg"), 2)} | {_fmt(step.get("rest_peak_to_peak_deg"), 2)} '
+            lines.append(f'| {step["label"]} | {controller.upper()} | {role} '
+                         f'| {_fmt(step.get("cocontraction_kgf"))} | {_fmt(step.get("final_error_deg"), 2)} | {_fmt(step.get("rest_peak_to_peak_deg"), 2)} '
                          f'| {_fmt(step.get("peak_speed_deg_s"), 0)} | {_fmt(step.get("overshoot_deg"), 1)} |')
     return '\n'.join(lines)
 
@@ -365,22 +371,21 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
             result['estimation_error'] = estimation_errors(
                 estimate.t, estimate.names, estimate.fields['position'], truth.t, truth.names,
                 truth.fields['position'], experiment.settle_time)
-    result['steps'] = step_metrics(bag, experiment, controller)
+    result['steps'] = step_metrics(bag, experiment, controller, result.get('tracking_error'))
     return result
 
 
-def step_metrics(bag, experiment, controller) -> list:
-    """Per step (a move and its rest): label, final error (the largest |error| of its joints, deg), the
-    rest's oscillation, the pair's co-contraction and, for the deciding modes, the share of the paper's
-    role per muscle."""
+def step_metrics(bag, experiment, controller, tracking_error) -> list:
+    """Per step (a move and its rest): label, final error (the largest |error| of its joints in
+    ``tracking_error``, deg), the rest's oscillation, peak speed and overshoot, the pair's co-contraction
+    and, for the deciding modes, the share of the paper's role per muscle."""
     settings = experiment.analysis
     steps = [{'label': phase.label or f'step {k}'} for k, phase in enumerate(experiment.phases(), start=1)]
     if bag.has('/ground_truth/joint_states'):
         truth = bag['/ground_truth/joint_states']
-        errors = tracking_errors(truth.t, truth.names, truth.fields['position'], experiment)
         swings = rest_oscillation(truth.t, truth.names, truth.fields['position'], experiment)
         motion = step_motion(truth.t, truth.names, truth.fields['position'], experiment)
-        for step, error, swing, moved in zip(steps, errors, swings, motion):
+        for step, error, swing, moved in zip(steps, tracking_error, swings, motion):
             step['peak_speed_deg_s'] = moved['peak_speed_deg_s']
             step['overshoot_deg'] = moved['overshoot_deg']
             step['moving_joint'] = moved['joint']
@@ -588,12 +593,13 @@ def summary_markdown(summary: dict) -> str:
         'load-cell limit, with at least one muscle reading the saturation. Final error = '
         'ground truth minus target at the end of each rest (with more than '
         f'{MAX_JOINTS_LISTED} joints, the largest |error| of each rest). EKF error: estimate minus ground truth after the '
-        'settle time. Paper\'s roles (the modes whose s decides: JAIC, JAIC_INTENT, MAIC): per move, the share of '
-        'its ticks (after role_check_margin s) on which a muscle had the role the paper\'s rule gives it for the '
-        'move\'s direction (agonist s < 0 if the geometric model shortens it along goal - start, antagonist '
-        's >= 0 otherwise); the table gives the lowest share of any muscle. Rest oscillation: the largest '
-        'peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Peak speed and '
-        'overshoot (past the goal, in the move\'s direction) over the step, of the joint that moves most. Heating: the largest rise of a module temperature within one labelled '
+        'settle time. Paper\'s roles (the modes whose s decides: JAIC, JAIC_INTENT, MAIC): per move, the '
+        'share of its ticks (after role_check_margin s) on which a muscle had the role the paper\'s rule gives '
+        'it for the move\'s direction (agonist s < 0 if the geometric model shortens it along goal - start, '
+        'antagonist s >= 0 otherwise); the table gives the lowest share of any muscle. Rest oscillation: the '
+        'largest peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Peak '
+        'speed and overshoot (past the goal, in the move\'s direction) over the step, of the joint that moves '
+        'most. Heating: the largest rise of a module temperature within one labelled '
         'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags.', ''])
 
 
