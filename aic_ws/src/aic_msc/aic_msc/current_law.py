@@ -52,6 +52,14 @@ DEFAULT_TARGET_TIME_CONSTANT = 0.015
 """s: time constant of the reference shaping."""
 DEFAULT_MAX_WINDING_SPEED = 0.1
 """m/s: winding-in speed above which the speed limit brakes (~3 rad/s of elbow at a 3 cm moment arm)."""
+FALLBACK_KP = 0.0
+"""A/N: the proportional gain while the node holds T_bias on its own (stale targets). The delayed
+proportional term is what makes the tension loop unstable when it is sampled slowly: against a locked
+joint (a limp forearm on its stop) the default kp limit-cycles between slack and 16-27 kgf at 250 Hz with
+2 ticks of delay and at 150 Hz with 1 (test_current_law's closed-loop model; seen in the fault runs, where
+the sim fell to 146 ticks/s). Feed-forward, integral and damping alone are stable in that model from 500 Hz
+down to 50 Hz with up to 4 ticks of delay. A fallback must be: the tension source may have stopped because
+the computer is overloaded."""
 DEFAULT_KW = 10.0
 """A/(m/s): braking gain of the speed limit, ~1000 N s/m in wire coordinates: a 28 ms time constant on the
 28 kg reflected inertia, slow enough next to one or two ticks of delay."""
@@ -96,10 +104,13 @@ class CurrentController:
         self.reference = None
         self.last_time = None
 
-    def update(self, time: float, target_tension, measured_tension, velocity=None) -> np.ndarray:
+    def update(self, time: float, target_tension, measured_tension, velocity=None, kp=None) -> np.ndarray:
         """One tick at ``time`` (s, sim time). target_tension, measured_tension in N, velocity (m/s, muscle
-        length rate) or None for no damping. Returns the current command (A) per muscle."""
+        length rate) or None for no damping; ``kp`` (A/N) replaces the gains' proportional gain for this
+        tick (the integral carries over: switching is bumpless). Returns the current command (A) per
+        muscle."""
         g = self.gains
+        kp = g.kp if kp is None else kp
         target = np.asarray(target_tension, dtype=float)
         measured = np.asarray(measured_tension, dtype=float)
         dt = None if self.last_time is None else time - self.last_time
@@ -116,7 +127,7 @@ class CurrentController:
             alpha = 1.0 - np.exp(-dt / g.target_time_constant)
             self.reference = self.reference + alpha * (target - self.reference)
         error = self.reference - measured
-        proportional = feedforward_current(self.reference, g.tension_per_current) + g.kp * error
+        proportional = feedforward_current(self.reference, g.tension_per_current) + kp * error
         if velocity is not None:
             velocity = np.asarray(velocity, dtype=float)
             proportional = (proportional + g.kv * velocity

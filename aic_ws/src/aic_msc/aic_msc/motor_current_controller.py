@@ -11,7 +11,8 @@ counted in ``rejects``.
 Staleness (real time only): no target tensions yet, or a newest target older than ``target_timeout`` (s of
 sim time) relative to the /muscle_states tick, means the tension source (MSC or JSC) has stopped answering.
 The node then keeps the tension loop closed on ``fallback_tension`` (T_bias) for every muscle, so the wires
-stay taut and the arm goes limp, and warns (throttled); fresh targets resume normal control. Before the first
+stay taut and the arm goes limp, and warns (throttled). The fallback runs without the proportional term
+(current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets resume normal control. Before the first
 target nothing is commanded at all, so the driver's firmware keeps its safe hold. If this node itself dies,
 the driver's command watchdog puts every module in safe hold (docs/architecture.md)."""
 
@@ -28,7 +29,7 @@ from kengoro_description import load_description
 from rclpy.node import Node
 
 from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_KW, DEFAULT_MAX_WINDING_SPEED,
-                          DEFAULT_TARGET_TIME_CONSTANT, CurrentController, CurrentGains)
+                          DEFAULT_TARGET_TIME_CONSTANT, FALLBACK_KP, CurrentController, CurrentGains)
 
 
 def validate_targets(msg, muscle_names, load_cell_limit) -> str:
@@ -130,9 +131,12 @@ class MotorCurrentController(Node):
                 f'/muscle_tension_targets older than {self.target_timeout} s: holding {self.fallback_tension:.4g} N '
                 f'on every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
             targets = np.full(len(self.muscle_names), self.fallback_tension)
+            kp = FALLBACK_KP
         else:
             targets = targets_msg.tension
-        currents = self.controller.update(states_ns * 1e-9, targets, states_msg.tension, states_msg.velocity)
+            kp = None
+        currents = self.controller.update(states_ns * 1e-9, targets, states_msg.tension, states_msg.velocity,
+                                          kp=kp)
         out = MuscleCommand()
         out.header.stamp = states_msg.header.stamp
         out.header.frame_id = states_msg.header.frame_id

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aic_msc.current_law import CurrentController, CurrentGains, feedforward_current
+from aic_msc.current_law import FALLBACK_KP, CurrentController, CurrentGains, feedforward_current
 from kengoro_description import load_description
 
 SPEC = load_description('elbow').module
@@ -79,12 +79,13 @@ def test_velocity_damping_sign():
 
 
 def simulate_step(k_wire=8e4, delay_ticks=1, t0=20.0, t1=200.0, control_period=0.002, substeps=20,
-                  duration=0.3, step_time=0.01, g=None, seed=None, slack=0.0):
+                  duration=0.3, step_time=0.01, g=None, seed=None, slack=0.0, tick_kp=None):
     """One module pulling a wire anchored to a fixed point (plain numpy). x (m) is the wire wound in
     (stretch of the wire), the reflected inertia m = rotor_inertia (gear/radius)^2 moves it with force
     tension_per_current * i against the wire tension k x + c xdot and the motor's viscous friction.
     The controller samples at 500 Hz and its command is applied ``delay_ticks`` ticks later, held (ZOH).
-    ``slack`` (m) starts the wire that much slack. Returns times (s), measured tension (N)."""
+    ``slack`` (m) starts the wire that much slack; ``tick_kp`` is passed to every update (the fallback's
+    proportional gain). Returns times (s), measured tension (N)."""
     m = SPEC.rotor_inertia * (SPEC.gear_ratio / SPEC.pulley_radius) ** 2
     b = SPEC.motor_viscous_friction * (SPEC.gear_ratio / SPEC.pulley_radius) ** 2
     c_wire = 2.0 * SPEC.wire_damping_ratio * np.sqrt(k_wire * m)
@@ -101,7 +102,7 @@ def simulate_step(k_wire=8e4, delay_ticks=1, t0=20.0, t1=200.0, control_period=0
         if rng is not None:
             reading += rng.normal(0.0, SPEC.load_cell_noise)
         target = t1 if t >= step_time - 1e-12 else t0
-        queue.append(ctrl.update(t, [target], [reading], velocity=[-v])[0])
+        queue.append(ctrl.update(t, [target], [reading], velocity=[-v], kp=tick_kp)[0])
         current = queue.pop(0)
         for _ in range(substeps):
             tension = max(0.0, k_wire * x + c_wire * v) if x > 0.0 else 0.0
@@ -186,3 +187,29 @@ def test_taking_up_slack_does_not_snap_the_wire(delay):
     _, unlimited = simulate_step(t0=2 * kgf, t1=2 * kgf, slack=0.03, duration=1.0, delay_ticks=delay,
                                  g=gains(kw=0.0))
     assert unlimited.max() > 1.5 * tensions.max()
+
+
+
+def on_a_locked_joint(rate_hz, delay, tick_kp=None):
+    """A limp forearm on its stop: the wire pulls on a fixed anchor (the stiff 1.6e5 N/m wire), its tension
+    disturbed to 0.5 kgf and then held at T_bias, sampled at ``rate_hz`` with ``delay`` ticks of delay.
+    Returns times (s), tensions (kgf)."""
+    kgf = 9.80665
+    times, tensions = simulate_step(k_wire=1.6e5, delay_ticks=delay, t0=0.5 * kgf, t1=2 * kgf,
+                                    control_period=1.0 / rate_hz, duration=3.0, step_time=0.05, tick_kp=tick_kp)
+    return times, tensions / kgf
+
+
+@pytest.mark.parametrize('rate_hz,delay', [(250, 2), (150, 1)])
+def test_the_default_gains_limit_cycle_when_sampled_slowly(rate_hz, delay):
+    # Why the fallback drops kp: sampled slowly and late, as in an overloaded real-time run, the delayed
+    # proportional term swings the wire between slack and tens of kgf.
+    times, tensions = on_a_locked_joint(rate_hz, delay)
+    assert tensions[times > 2.0].min() < 0.5 and tensions[times > 2.0].max() > 10.0
+
+
+@pytest.mark.parametrize('rate_hz,delay', [(500, 1), (250, 2), (150, 1), (150, 2), (100, 4), (50, 2)])
+def test_the_fallback_holds_t_bias_however_slowly_it_is_sampled(rate_hz, delay):
+    times, tensions = on_a_locked_joint(rate_hz, delay, tick_kp=FALLBACK_KP)
+    assert np.max(np.abs(tensions[times > 2.0] - 2.0)) < 0.05
+    assert tensions.max() < 3.5                    # a 1.5 kgf step overshoots by at most 1 kgf
