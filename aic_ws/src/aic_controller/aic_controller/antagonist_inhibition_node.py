@@ -55,7 +55,8 @@ class AntagonistInhibitionNode(Node):
                                   "muscle polynomial YAML; '' = fit from the geometric model at start-up",
                                   read_only=True)
         mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
-                       "the intended direction inside the estimate's uncertainty, maic: muscle-based AIC, "
+                       "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
+                       "from the joint torque the move needs, gravity included, maic: muscle-based AIC, "
                        'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
         stiffness = declare(self, 'stiffness', 9806.65,
                             "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
@@ -76,8 +77,10 @@ class AntagonistInhibitionNode(Node):
         self.joint_names = self.description.joint_names
         self.muscle_names = self.description.muscle_names
         self.polynomial = load_or_fit(self.description, polynomial_file)
-        self.calibration_lengths = GeometricModel(self.description).muscle_lengths(
-            self.description.calibration_vector())
+        geometric_model = GeometricModel(self.description)
+        self.calibration_lengths = geometric_model.muscle_lengths(self.description.calibration_vector())
+        # jaic_load's gravity: the model's link masses at the estimated posture.
+        self.holding_torque = geometric_model.holding_torque if mode == 'jaic_load' else lambda theta: None
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
                                                length_uncertainty, self.description.muscle_groups())
         self.schedule = TargetSchedule(self.description)
@@ -203,7 +206,7 @@ class AntagonistInhibitionNode(Node):
             theta = np.asarray(estimate.position, dtype=float)
             lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
             stiffness, s = self.inhibition.update(dt, self.polynomial.jacobian(theta), theta, target.posture,
-                                                  lengths, target.data)
+                                                  lengths, target.data, self.holding_torque(theta))
             target_lengths = target.data
         out = MuscleStiffness()
         out.header.stamp = estimate.header.stamp

@@ -14,6 +14,18 @@ paper's rule, reversal on overshoot included. Why it exists: at a rest the liter
 of an error that is inside the estimate's own uncertainty, so it flips the load-carrying muscles' roles
 back and forth (docs/jaic_decision.md).
 
+JAIC with the load (``jaic_load``, ours, not the paper's): the direction is the joint torque the move
+needs, gravity included, instead of the angle error: d = tau_hold(theta) + K_joint (theta_target - theta),
+where tau_hold (N m) holds the estimated posture still against gravity (GeometricModel.holding_torque, the
+model's link masses) and K_joint (N m/rad) = k sum_i G_ij^2 / n_joints, the joint stiffness that muscle
+stiffness k on every muscle gives (MSC's), averaged over the group's joints. A muscle pulls its joints the
+way that shortens it, so s = G d / |d| < 0 names the muscles that can supply d: the agonists. Without
+gravity it is the paper's rule. With gravity, the error outweighs the load where it exceeds tau_hold /
+K_joint, the sag that gravity alone gives under MSC: a slow move the way gravity pulls keeps the muscles
+that carry the load as agonists, paying out along their target lengths, where the paper's rule inhibits
+them and lets the limb fall (docs/jaic_decision.md); a fast one, or one against gravity, is the paper's
+rule. Why it exists: issue "the limb that moves with gravity".
+
 Muscle-based AIC (MAIC, section 4): s = l_target - l (m).
 Decision: K_target[i] = k if s[i] < C else 0 (an inhibited muscle holds T_bias in muscle stiffness control).
 MSC mode (plain muscle stiffness control, the paper's comparison): K_target = k for every muscle; s is still
@@ -31,7 +43,7 @@ k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 import numpy as np
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 
-MODES = ('jaic', 'jaic_intent', 'maic', 'msc')
+MODES = ('jaic', 'jaic_intent', 'jaic_load', 'maic', 'msc')
 
 
 def joint_antagonist_value(jacobian, direction, previous_s):
@@ -51,6 +63,15 @@ def intended_direction(jacobian, error, target_change, length_uncertainty):
     if np.max(np.abs(np.asarray(jacobian, dtype=float) @ error), initial=0.0) > length_uncertainty:
         return error
     return target_change
+
+
+def load_direction(jacobian, error, holding_torque, k):
+    """jaic_load's direction (N m): the holding torque (N m) plus the joint stiffness that muscle stiffness
+    ``k`` (N/m) on every muscle of ``jacobian`` (m/rad) gives, averaged over its joints, times ``error``
+    (theta_target - theta, rad)."""
+    jacobian = np.asarray(jacobian, dtype=float)
+    joint_stiffness = float(k) * np.sum(jacobian ** 2) / max(jacobian.shape[1], 1)
+    return np.asarray(holding_torque, dtype=float) + joint_stiffness * np.asarray(error, dtype=float)
 
 
 def muscle_antagonist_value(target_lengths, lengths):
@@ -128,13 +149,17 @@ class AntagonistInhibition:
                     self._target_change[joints] = change[joints]
         self._last_target = theta_target.copy()
 
-    def joint_s(self, jacobian, theta, theta_target):
-        """s (m/rad) of the joint modes, per group; updates the remembered target change."""
+    def joint_s(self, jacobian, theta, theta_target, holding_torque=None):
+        """s (m/rad) of the joint modes, per group; updates the remembered target change. ``holding_torque``
+        (N m at theta, joint order) is needed by jaic_load only."""
         theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
         jacobian = np.asarray(jacobian, dtype=float)
         if self._blocks is None:
             self._blocks = self._group_blocks(len(theta))
         intent = self.mode == 'jaic_intent'
+        load = self.mode == 'jaic_load'
+        if load and holding_torque is None:
+            raise ValueError('jaic_load needs the holding torque')
         if intent:
             self._track_target(theta_target)
         error = theta_target - theta
@@ -145,15 +170,17 @@ class AntagonistInhibition:
             if intent:
                 direction = intended_direction(group_jacobian, direction, self._target_change[joints],
                                                self.length_uncertainty)
+            elif load:
+                direction = load_direction(group_jacobian, direction, np.asarray(holding_torque)[joints], self.k)
             s[muscles] = joint_antagonist_value(group_jacobian, direction, s[muscles])
         self._joint_s = s
         return s
 
-    def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths):
+    def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths, holding_torque=None):
         """One tick: dt (s) since the previous tick, G (m/rad) at theta (rad), the target posture (rad),
-        measured (MAIC only; None in the other modes will do) and target muscle lengths (m). Returns
-        (K N/m, s)."""
-        joint_s = self.joint_s(jacobian, theta, theta_target)
+        measured (MAIC only; None in the other modes will do) and target muscle lengths (m), the holding
+        torque at theta (N m; jaic_load only). Returns (K N/m, s)."""
+        joint_s = self.joint_s(jacobian, theta, theta_target, holding_torque)
         self.s = muscle_antagonist_value(target_lengths, lengths) if self.mode == 'maic' else joint_s
         if self.mode == 'msc':
             target = np.full(len(self.s), self.k)

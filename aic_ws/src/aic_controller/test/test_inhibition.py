@@ -5,7 +5,7 @@ import pytest
 
 from aic_controller.inhibition import (AntagonistInhibition, StiffnessRamp, intended_direction,
                                        joint_antagonist_value, muscle_antagonist_value, stiffness_targets)
-from kengoro_description import MusclePolynomialModel, load_description
+from kengoro_description import GeometricModel, MusclePolynomialModel, load_description
 
 K = 9806.65
 
@@ -194,3 +194,54 @@ def test_grouped_direction_keeps_a_still_group_out_of_a_moving_one():
         inhibition._joint_s = previous.copy()
         _, s = inhibition.update(0.002, jacobian, theta, target, None, None)
         assert (s[muscles['right_vastus_lateralis']] == 0.123) == kept, mode
+
+
+def test_jaic_load_without_gravity_is_the_paper_rule():
+    rng = np.random.default_rng(7)
+    jacobian = rng.normal(0.0, 0.03, (6, 3))
+    for _ in range(20):
+        theta, target = rng.normal(0.0, 0.5, 3), rng.normal(0.0, 0.5, 3)
+        load = AntagonistInhibition(6, 'jaic_load', K, 0.0, 1.0)
+        s = load.update(0.002, jacobian, theta, target, None, None, holding_torque=np.zeros(3))[1]
+        error = target - theta
+        np.testing.assert_allclose(s, jacobian @ error / np.linalg.norm(error), atol=1e-15)
+
+
+def test_jaic_load_keeps_the_load_carriers_until_the_error_outweighs_the_load():
+    """One joint, two flexors (lengthen as the joint extends, theta up) and a triceps, holding torque -2 N m
+    (flexing) against gravity. Hand calculation: K_joint = k (0.03^2 + 0.02^2 + 0.025^2) = 18.88 N m/rad,
+    so an extension error outweighs the load beyond 2 / 18.88 = 0.106 rad."""
+    jacobian = np.array([[0.03], [0.02], [-0.025]])
+    hold = np.array([-2.0])
+    for error, agonists in ((0.09, [K, K, 0.0]), (0.12, [0.0, 0.0, K]), (-0.3, [K, K, 0.0])):
+        inhibition = AntagonistInhibition(3, 'jaic_load', K, 0.0, 0.0)
+        stiffness, s = inhibition.update(0.002, jacobian, np.zeros(1), np.array([error]), None, None, hold)
+        np.testing.assert_array_equal(stiffness, agonists)
+        np.testing.assert_allclose(np.abs(s), np.abs(jacobian[:, 0]))
+    with pytest.raises(ValueError):
+        AntagonistInhibition(3, 'jaic_load', K).update(0.002, jacobian, np.zeros(1), np.ones(1), None, None)
+
+
+def test_a_slow_extension_with_gravity_keeps_the_flexors_as_agonists(elbow):
+    """The elbow extending from -90 to -30 deg with the estimate 1 deg behind the target: the paper's rule
+    makes the triceps the agonist and inhibits the flexors that hold the forearm up; jaic_load keeps the
+    flexors, with the elbow model's own forearm weight (1.4-2.2 N m here; MSC's sag under it, where the
+    error takes over, is 1.9-3.6 deg). 20 deg behind (a fast move), it is the paper's."""
+    description, polynomial = elbow
+    names = description.muscle_names
+    flexors, triceps = [names.index('brachialis'), names.index('biceps_brachii')], names.index('triceps_brachii')
+    model = GeometricModel(description)
+    for lag_deg, flexors_agonist in ((1.0, True), (20.0, False)):
+        for target_deg in (-80.0, -60.0, -40.0):
+            theta, target = np.radians([target_deg - lag_deg]), np.radians([target_deg])
+            hold = model.holding_torque(theta)
+            assert hold[0] < -0.1                     # the forearm's weight extends the elbow
+            paper = AntagonistInhibition(3, 'jaic', K, 0.0, 0.0).update(
+                0.002, polynomial.jacobian(theta), theta, target, None, None)[0]
+            load = AntagonistInhibition(3, 'jaic_load', K, 0.0, 0.0).update(
+                0.002, polynomial.jacobian(theta), theta, target, None, None, hold)[0]
+            assert paper[triceps] == K and np.all(paper[flexors] == 0.0)
+            if flexors_agonist:
+                assert load[triceps] == 0.0 and np.all(load[flexors] == K), target_deg
+            else:
+                np.testing.assert_array_equal(load, paper)

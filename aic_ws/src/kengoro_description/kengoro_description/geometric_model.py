@@ -6,6 +6,9 @@ import numpy as np
 
 from .description import RobotDescription
 
+GRAVITY = np.array([0.0, 0.0, -9.81])
+"""m/s^2, world frame: MuJoCo's default, which the sim's MJCF (mjcf.py) keeps."""
+
 
 def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rotation matrix for ``angle`` (rad) about the unit vector ``axis`` (Rodrigues)."""
@@ -40,6 +43,10 @@ class GeometricModel:
                 pending.remove(b)
         self._order = order
         self._build_tables()
+        # (body, joint) for every joint between a body and the world: the joints whose torque holds it up.
+        pairs = [(i, self._joint_index[j]) for i, b in enumerate(order) for j in self._ancestor_joints(b.name)]
+        self._mass_pairs = tuple(np.array(a, dtype=int) for a in zip(*pairs)) if pairs else (
+            np.zeros(0, dtype=int), np.zeros(0, dtype=int))
 
     @property
     def joint_names(self) -> list:
@@ -128,6 +135,23 @@ class GeometricModel:
         lengths = np.bincount(seg_muscle, weights=np.linalg.norm(points[seg_to] - points[seg_from], axis=1),
                               minlength=len(self.description.muscles))
         return lengths if muscles is None else lengths[np.asarray(muscles, dtype=int)]
+
+    def holding_torque(self, q: np.ndarray) -> np.ndarray:
+        """Joint torque (N m, joint order) that holds posture ``q`` (rad) still against gravity: at each
+        joint, the moment of the weight of every body it carries, about its axis (MuJoCo's qfrc_bias at
+        zero velocity). A floating body's joints are counted from the floating body outwards, as if it were
+        held; contacts (a hand on a bar) are not modelled."""
+        frames = self.body_frames(q)
+        body, joint = self._mass_pairs
+        rotations = np.stack([frames[b.name][0] for b in self._order])
+        origins = np.stack([frames[b.name][1] for b in self._order])
+        masses = np.array([b.mass for b in self._order])
+        coms = origins + np.einsum('bij,bj->bi', rotations, np.stack([b.com for b in self._order]))
+        axes = np.stack([frames['joint:' + name][0] for name in self.joint_names])
+        anchors = np.stack([frames['joint:' + name][1] for name in self.joint_names])
+        weight_up = -masses[body, None] * GRAVITY
+        moments = np.einsum('ij,ij->i', axes[joint], np.cross(coms[body] - anchors[joint], weight_up))
+        return np.bincount(joint, weights=moments, minlength=len(self.joint_names))
 
     def muscle_jacobian(self, q: np.ndarray) -> np.ndarray:
         """dl/dtheta (m/rad), muscles x joints: the analytic derivative of the segment lengths. Each end of

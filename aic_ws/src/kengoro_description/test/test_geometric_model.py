@@ -29,6 +29,26 @@ def test_geometric_model_equals_mujoco_tendons_of_the_geometric_mjcf(elbow):
     assert np.max(np.abs(jac - moments)) < 1e-9
 
 
+@pytest.mark.parametrize('model', ['elbow', 'arm', 'body'])
+def test_holding_torque_is_mujocos_gravity_force(model):
+    # MuJoCo's qfrc_bias at zero velocity is the generalised force that cancels gravity.
+    description = load_description(model)
+    gm = GeometricModel(description)
+    mj = mujoco.MjModel.from_xml_string(build_mjcf(description, 'geometric'))
+    data = mujoco.MjData(mj)
+    addresses = [mj.jnt_dofadr[mj.joint(name).id] for name in description.joint_names]
+    qpos_addresses = [mj.jnt_qposadr[mj.joint(name).id] for name in description.joint_names]
+    rng = np.random.default_rng(4)
+    for q in rng.uniform(description.joint_lower, description.joint_upper, (20, len(addresses))):
+        data.qpos[:] = mj.qpos0
+        data.qpos[qpos_addresses] = q
+        data.qvel[:] = 0.0
+        mujoco.mj_forward(mj, data)
+        expected = data.qfrc_bias[addresses]
+        assert np.max(np.abs(gm.holding_torque(q) - expected)) < 1e-9 * max(1.0, np.max(np.abs(expected)))
+    assert np.max(np.abs(expected)) > 0.5                  # the robot's weight acts on its joints
+
+
 def test_jacobian_is_the_derivative_of_the_lengths(elbow):
     gm = GeometricModel(elbow)
     q = np.array([-0.7])
