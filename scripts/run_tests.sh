@@ -14,4 +14,4 @@ echo "[test] ROS_DOMAIN_ID=$ROS_DOMAIN_ID" >&2
 # Test directories hold helper modules next to the tests (pytest's importlib mode does not add them).
 for dir in aic_ws/src/*/test tests; do PYTHONPATH=$ROOT/$dir:$PYTHONPATH; done
 export PYTHONPATH
-exec python -m pytest -p no:cacheprovider --import-mode=importlib -q aic_ws/src/*/test tests "$@"
+exec python -m pytest -p no:cacheprovider --import-mode=importlib -q -rs aic_ws/src/*/test tests "$@"

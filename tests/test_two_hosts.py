@@ -11,7 +11,10 @@ import threading
 import time
 from pathlib import Path
 
+import shutil
+
 import numpy as np
+import pytest
 from mcap.reader import make_reader
 
 from aic_tools.bag import read_bag
@@ -25,6 +28,19 @@ PC_NODES = {'joint_angle_ekf', 'geometric_model_server', 'antagonist_inhibition'
             'motor_current_controller', 'mcap_recorder', 'run_experiment'}
 SIM_TOPICS = ('/muscle_states', '/ground_truth/joint_states', '/clock')
 """What the sim publishes: every sample of these the PC recorded came in through its eth0."""
+
+
+def missing_privileges():
+    """Why this machine cannot make network namespaces (scripts/two_hosts.sh needs root and iproute2), or
+    None."""
+    if os.geteuid() != 0:
+        return 'needs root for network namespaces (ip netns); run `make test` as root (CI does) to include it'
+    if shutil.which('ip') is None:
+        return 'needs iproute2 (the ip command) for network namespaces'
+    return None
+
+
+pytestmark = pytest.mark.skipif(missing_privileges() is not None, reason=str(missing_privileges()))
 
 
 def netns_inode(path) -> int:
