@@ -78,3 +78,20 @@ def test_jaic_roles_follow_an_extension(tmp_path):
     assert np.max(triceps[in_extension]) > 0.3 * 9806.65   # the triceps' K ramps up as an agonist
     assert np.max(triceps[(stiffness.t > 0.3) & (stiffness.t < 1.7)]) < 0.05 * 9806.65   # inhibited in the flexion
     assert abs(extension['final_error_deg']) < 5.0
+
+
+def test_jaic_load_lowers_the_forearm_on_its_flexors(tmp_path):
+    """A slow extension the way gravity pulls (-90 to -30 deg at 20 deg/s): the paper's rule inhibits the
+    flexors that hold the forearm up and makes the triceps the agonist; jaic_load keeps the flexors as its
+    agonists (the holding torque outweighs the small error), so they pay out along their target lengths and
+    the forearm follows the target instead of falling ahead of it."""
+    summary = run_experiment(ROOT / 'tests/experiments/short_elbow_lower.yaml', tmp_path)
+    jaic, load = (summary['controllers'][c]['steps'][1] for c in ('jaic', 'jaic_load'))
+    assert load['role_share']['triceps_brachii'] < 0.2 < jaic['role_share']['triceps_brachii']
+    assert load['peak_speed_deg_s'] < jaic['peak_speed_deg_s']
+    assert load['cocontraction_kgf'] <= jaic['cocontraction_kgf']
+    assert abs(load['final_error_deg']) < 5.0
+    stiffness = read_bag(tmp_path / 'jaic_load.mcap')['/muscle_stiffness']
+    lowering = (stiffness.t > 3.0) & (stiffness.t < 5.7)
+    assert np.min(stiffness.column('stiffness', 'brachialis')[lowering]) > 0.9 * 9806.65   # agonist throughout
+    assert np.max(stiffness.column('stiffness', 'triceps_brachii')[lowering]) < 0.1 * 9806.65   # inhibited

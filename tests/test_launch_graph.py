@@ -71,6 +71,23 @@ def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
         # speed limit, and still 43.5 kgf with two test suites sharing the two cores. The bound is the
         # stiffness controller's 50 kgf tension limit, with a margin.
         assert peak['kgf'] < 45.0, f'peak {peak["kgf"]:.1f} kgf: {peak["where"]}'
+
+        # Any ROS 2 client: rclpy's default publisher (reliable, volatile, depth 10), as `ros2 topic pub`,
+        # rqt or a user's node publish. Unstamped (apply now), then stamped 0.2 s ahead of the sim's clock.
+        client = node.create_publisher(JointState, '/target_posture', 10)
+        assert wait_for(node, lambda: client.get_subscription_count() >= 1, 30.0), 'no subscription matched'
+        for degrees, ahead in ((-20.0, None), (-60.0, 0.2)):
+            command = JointState(name=['elbow_pitch'], position=[math.radians(degrees)])
+            if ahead is not None:
+                now = latest['truth'].header.stamp
+                when = now.sec + now.nanosec * 1e-9 + ahead
+                command.header.stamp.sec, command.header.stamp.nanosec = int(when), int(when % 1.0 * 1e9)
+            client.publish(command)
+            target = math.radians(degrees)
+            outside['since'] = time.monotonic()
+            assert wait_for(node, settled_for_two_seconds, 60.0), \
+                f'commanded {degrees} deg by a default-QoS publisher, elbow at ' \
+                f'{math.degrees(latest["truth"].position[0]):.1f} deg'
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -25,8 +25,50 @@ def control_subscription_qos(lockstep: bool) -> QoSProfile:
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""/target_posture: latched, so targets sent before a controller starts still reach it; deep enough to
-hold a whole experiment's stamped targets published up front."""
+"""/target_posture as our tools publish it: latched, so targets sent before a controller starts (or
+restarts) still reach it; deep enough to hold a whole experiment's stamped targets published up front.
+Subscribers take it with ``create_command_subscription``, which also takes any client's volatile
+commands."""
+
+VOLATILE_COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+"""The second subscription of a command topic: a TRANSIENT_LOCAL reader does not match a VOLATILE writer
+(the messages are dropped), and rclpy's default publisher, `ros2 topic pub`, rqt and most users' nodes
+publish volatile. A volatile reader matches writers of both durabilities."""
+
+
+class DuplicateFilter:
+    """Admits each message once, by (source timestamp, publication sequence number) of its MessageInfo: a
+    latched writer's live messages reach both of a command topic's subscriptions. Remembers the last
+    ``capacity`` keys (the duplicate arrives within the same few callbacks)."""
+
+    def __init__(self, capacity: int = 4096):
+        self.capacity = capacity
+        self._keys = {}
+
+    def admit(self, source_timestamp: int, sequence_number: int) -> bool:
+        key = (source_timestamp, sequence_number)
+        if key in self._keys:
+            return False
+        self._keys[key] = None
+        if len(self._keys) > self.capacity:
+            del self._keys[next(iter(self._keys))]
+        return True
+
+
+def create_command_subscription(node, msg_type, topic: str, callback, depth: int = COMMAND_QOS.depth,
+                                raw: bool = False):
+    """Subscribe ``callback(msg)`` to a command topic with both durabilities (latched history from our
+    tools, live commands from any client), each message once. Returns the two subscriptions."""
+    duplicates = DuplicateFilter(capacity=max(4096, 4 * depth))
+
+    def on_message(msg, info):
+        if duplicates.admit(info['source_timestamp'], info['publication_sequence_number']):
+            callback(msg)
+    return [node.create_subscription(msg_type, topic, on_message,
+                                     QoSProfile(history=qos.history, depth=depth, reliability=qos.reliability,
+                                                durability=qos.durability), raw=raw)
+            for qos in (COMMAND_QOS, VOLATILE_COMMAND_QOS)]
 
 RECORDER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.VOLATILE)

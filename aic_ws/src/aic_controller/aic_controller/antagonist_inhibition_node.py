@@ -28,7 +28,7 @@ from sensor_msgs.msg import JointState
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
+from aic_common.qos import CONTROL_QOS, control_subscription_qos, create_command_subscription
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import (MuscleLimits, StampOrder, check_joint_states, check_muscle_states,
                                    check_muscle_targets_answer, check_stamp)
@@ -99,7 +99,7 @@ class AntagonistInhibitionNode(Node):
 
         self.client = self.create_client(GetMuscleTargets, SERVICE)
         self.publisher = self.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
-        self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
+        create_command_subscription(self, JointState, '/target_posture', self.on_target)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
                                  control_subscription_qos(lockstep))
         # Only MAIC's s reads the muscle lengths; the other modes do not take /muscle_states at all (one

@@ -17,7 +17,7 @@ from sensor_msgs.msg import JointState
 
 from aic_common.diagnostics import NodeDiagnostics
 from aic_common.node_utils import RejectCounter, declare, spin_node
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS, control_subscription_qos
+from aic_common.qos import CONTROL_QOS, control_subscription_qos, create_command_subscription
 from aic_common.sync import TickGate, stamp_to_ns
 from aic_common.validation import StampOrder, check_joint_states, check_stamp
 from aic_interfaces.msg import MuscleTension
@@ -60,7 +60,7 @@ class JointSpaceControllerNode(Node):
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
         self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
         self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
-        self.create_subscription(JointState, '/target_posture', self.on_target, COMMAND_QOS)
+        create_command_subscription(self, JointState, '/target_posture', self.on_target)
         self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
                                  control_subscription_qos(lockstep))
         self.get_logger().info(f'joint_space_controller for {model}: kp={kp} N m/rad, kd={kd} N m s/rad')

@@ -82,7 +82,8 @@ def test_aic_and_jsc_nodes():
             return condition()
 
         # JAIC (the default mode) does not take /muscle_states: only MAIC's s needs the lengths.
-        assert spin_until(lambda: pub_est.get_subscription_count() == 2 and pub_target.get_subscription_count() == 2
+        # Each node takes /target_posture twice (latched and volatile, create_command_subscription).
+        assert spin_until(lambda: pub_est.get_subscription_count() == 2 and pub_target.get_subscription_count() == 4
                           and fake.count_publishers('/muscle_stiffness') == 1
                           and fake.count_publishers('/muscle_tension_targets') == 1)
 

@@ -11,11 +11,10 @@ destroyed: a recorder stopped together with the graph still holds every message 
 import time
 
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
 from aic_common.node_utils import declare, spin_node
-from aic_common.qos import COMMAND_QOS, RECORDER_QOS
+from aic_common.qos import COMMAND_QOS, RECORDER_QOS, create_command_subscription
 
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, TOPIC_TYPES, import_message_type
@@ -25,13 +24,6 @@ DRAIN_IDLE = 0.2
 DRAIN_TIMEOUT = 5.0
 """Wall time (s) the drain may take at most (a publisher still running would keep it going)."""
 
-
-def _subscription_qos(topic: str) -> QoSProfile:
-    if topic in LATCHED_TOPICS:
-        # Transient local to receive the targets published before the recorder started.
-        return QoSProfile(history=RECORDER_QOS.history, depth=max(RECORDER_QOS.depth, COMMAND_QOS.depth),
-                          reliability=RECORDER_QOS.reliability, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    return RECORDER_QOS
 
 
 class McapRecorder(Node):
@@ -55,11 +47,18 @@ class McapRecorder(Node):
         self.bag = McapBagWriter(self.output, compression=compression)
         self._subscriptions_by_topic = {}
         for topic in self.topics:
-            qos = _subscription_qos(topic)
-            self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml(
-                'reliable', 'transient_local' if topic in LATCHED_TOPICS else 'volatile', qos.depth))
-            self._subscriptions_by_topic[topic] = self.create_subscription(
-                import_message_type(TOPIC_TYPES[topic]), topic, self._callback_for(topic), qos, raw=True)
+            message_type, callback = import_message_type(TOPIC_TYPES[topic]), self._callback_for(topic)
+            if topic in LATCHED_TOPICS:
+                # Both durabilities: the targets published before the recorder started, and any client's.
+                depth = max(RECORDER_QOS.depth, COMMAND_QOS.depth)
+                self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml('reliable', 'transient_local', depth))
+                self._subscriptions_by_topic[topic] = create_command_subscription(
+                    self, message_type, topic, callback, depth=depth, raw=True)
+            else:
+                self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml('reliable', 'volatile',
+                                                                                RECORDER_QOS.depth))
+                self._subscriptions_by_topic[topic] = [self.create_subscription(
+                    message_type, topic, callback, RECORDER_QOS, raw=True)]
         self.diagnostics = NodeDiagnostics(self, counters=lambda: dict(self.bag.message_counts))
         self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
 
