@@ -1,6 +1,9 @@
 """QoS profiles of the graph. Control topics are reliable so that lockstep never loses a tick."""
 
+import time
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 
 CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
@@ -37,39 +40,55 @@ VOLATILE_COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
 publish volatile. A volatile reader matches writers of both durabilities."""
 
 
-class DuplicateFilter:
-    """Admits each message once, by (source timestamp, publication sequence number) of its MessageInfo: a
-    latched writer's live messages reach both of a command topic's subscriptions. Remembers the last
-    ``capacity`` keys (the duplicate arrives within the same few callbacks)."""
+RECORDER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.VOLATILE)
+"""The recorder's subscriptions: deep, so a burst never drops a message."""
 
-    def __init__(self, capacity: int = 4096):
+
+class TwinFilter:
+    """Admits each message of a command topic once although a latched writer's live messages reach both of
+    its subscriptions. A message is a twin (dropped) when the same serialized bytes arrived on the *other*
+    subscription within ``window`` s and were not yet matched; repeats on one subscription are always
+    admitted (a client may send the same command twice). The MessageInfo's sequence numbers would be exact,
+    but the EventsExecutor of these wheels fails on callbacks that take it ("null argument to internal
+    routine"). A wrong match needs identical bytes, stamp included: the same command again, so dropping it
+    changes nothing."""
+
+    def __init__(self, window: float = 5.0, capacity: int = 4096):
+        self.window = window
         self.capacity = capacity
-        self._keys = {}
+        self._pending = ({}, {})   # per subscription: serialized bytes -> arrival times (s) not yet matched
 
-    def admit(self, source_timestamp: int, sequence_number: int) -> bool:
-        key = (source_timestamp, sequence_number)
-        if key in self._keys:
+    def admit(self, subscription: int, key: bytes, now: float) -> bool:
+        """``subscription`` 0 or 1, ``key`` the message's serialized bytes, ``now`` a monotonic time (s)."""
+        other = self._pending[1 - subscription].get(key)
+        while other and now - other[0] > self.window:
+            other.pop(0)
+        if other:
+            other.pop(0)
             return False
-        self._keys[key] = None
-        if len(self._keys) > self.capacity:
-            del self._keys[next(iter(self._keys))]
+        mine = self._pending[subscription]
+        mine.setdefault(key, []).append(now)
+        if len(mine) > self.capacity:
+            del mine[next(iter(mine))]
         return True
 
 
 def create_command_subscription(node, msg_type, topic: str, callback, depth: int = COMMAND_QOS.depth,
                                 raw: bool = False):
     """Subscribe ``callback(msg)`` to a command topic with both durabilities (latched history from our
-    tools, live commands from any client), each message once. Returns the two subscriptions."""
-    duplicates = DuplicateFilter(capacity=max(4096, 4 * depth))
+    tools, live commands from any client), each message once (``TwinFilter``). Both subscriptions take the
+    serialized bytes, which are the twins' key (rclpy's serialize_message of a received message appends
+    stray bytes, so a typed message is no key); ``raw`` False deserializes what is admitted. Returns the two
+    subscriptions."""
+    twins = TwinFilter(capacity=max(4096, 4 * depth))
 
-    def on_message(msg, info):
-        if duplicates.admit(info['source_timestamp'], info['publication_sequence_number']):
-            callback(msg)
-    return [node.create_subscription(msg_type, topic, on_message,
+    def on_message(subscription):
+        def deliver(data: bytes):
+            if twins.admit(subscription, data, time.monotonic()):
+                callback(data if raw else deserialize_message(data, msg_type))
+        return deliver
+    return [node.create_subscription(msg_type, topic, on_message(index),
                                      QoSProfile(history=qos.history, depth=depth, reliability=qos.reliability,
-                                                durability=qos.durability), raw=raw)
-            for qos in (COMMAND_QOS, VOLATILE_COMMAND_QOS)]
-
-RECORDER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.VOLATILE)
-"""The recorder's subscriptions: deep, so a burst never drops a message."""
+                                                durability=qos.durability), raw=True)
+            for index, qos in enumerate((COMMAND_QOS, VOLATILE_COMMAND_QOS))]

@@ -6,18 +6,22 @@ import rclpy
 from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import COMMAND_QOS, DuplicateFilter, create_command_subscription
+from aic_common.node_utils import make_executor
+from aic_common.qos import COMMAND_QOS, TwinFilter, create_command_subscription
 
 
-def test_duplicate_filter_admits_each_key_once_and_forgets_the_oldest():
-    duplicates = DuplicateFilter(capacity=3)
-    assert duplicates.admit(10, 1) and not duplicates.admit(10, 1)
-    assert duplicates.admit(10, 2) and duplicates.admit(11, 1)      # another sequence number, another time
-    assert duplicates.admit(12, 1)                                  # (10, 1) drops out of the memory
-    assert duplicates.admit(10, 1) and not duplicates.admit(12, 1)
+def test_a_message_on_both_subscriptions_is_admitted_once_and_repeats_on_one_always():
+    twins = TwinFilter(window=5.0)
+    assert twins.admit(0, b'a', 0.0) and not twins.admit(1, b'a', 0.1)     # a latched writer's twin
+    assert twins.admit(1, b'b', 0.2) and not twins.admit(0, b'b', 0.2)     # either order
+    assert twins.admit(1, b'c', 0.3) and twins.admit(1, b'c', 0.4)         # a client sending it twice
+    assert not twins.admit(0, b'c', 0.5) and not twins.admit(0, b'c', 0.5)  # ... each matched once
+    assert twins.admit(0, b'c', 0.6)
+    assert twins.admit(0, b'd', 0.0) and twins.admit(1, b'd', 6.0)         # older than the window: not a twin
 
 
 def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once():
+    """Spun by the nodes' own executor (the EventsExecutor by default)."""
     rclpy.init()
     try:
         node = rclpy.create_node('command_qos_test')
@@ -30,20 +34,25 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
         assert [s.qos_profile.durability for s in subscriptions] == [DurabilityPolicy.TRANSIENT_LOCAL,
                                                                      DurabilityPolicy.VOLATILE]
         default = node.create_publisher(JointState, '/target_posture', 10)   # rclpy's default QoS
+        executor = make_executor()
+        executor.add_node(node)
 
         def spin_until(condition, timeout=10.0):
             deadline = time.monotonic() + timeout
             while time.monotonic() < deadline and not condition():
-                rclpy.spin_once(node, timeout_sec=0.05)
+                executor.spin_once(timeout_sec=0.05)
             return condition()
         assert spin_until(lambda: latched.get_subscription_count() == 2 and default.get_subscription_count() == 1)
         assert spin_until(lambda: received == [-0.1])       # the latched history, once
         latched.publish(JointState(name=['elbow_pitch'], position=[-0.2]))
         default.publish(JointState(name=['elbow_pitch'], position=[-0.3]))
-        assert spin_until(lambda: len(received) >= 3)
+        default.publish(JointState(name=['elbow_pitch'], position=[-0.3]))
+        assert spin_until(lambda: len(received) >= 4)
         time.sleep(0.2)
         spin_until(lambda: False, timeout=0.3)
-        assert sorted(received) == [-0.3, -0.2, -0.1]       # each once, though the latched one matched twice
+        # Each once, though the latched writer matched both subscriptions; the client's repeat is kept.
+        assert sorted(received) == [-0.3, -0.3, -0.2, -0.1]
+        executor.shutdown()
         node.destroy_node()
     finally:
         rclpy.try_shutdown()
