@@ -7,4 +7,3 @@ antagonist_inhibition:
     stiffness: 9806.65          # N/m, k; 10 kgf/cm, our unit for the paper's k = 10
     threshold: 0.0              # C, unit of s (m/rad for jaic, m for maic)
     ramp_time: 1.0              # s, t_k of the linear K ramp
-    lockstep: true

@@ -8,4 +8,3 @@ joint_angle_ekf:
     acceleration_noise: 50.0    # rad/s^2, std of the white joint acceleration of the process model
     initial_angle_std: 0.05     # rad, start uncertainty (the robot starts at the calibration posture)
     initial_velocity_std: 0.1   # rad/s
-    lockstep: true

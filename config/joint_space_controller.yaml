@@ -5,6 +5,3 @@ joint_space_controller:
     robot_model: elbow
     kp: 20.0                    # N m/rad
     kd: 1.0                     # N m s/rad
-    tension_bias: 19.6133       # N, T_bias (2 kgf)
-    tension_limit: 490.3        # N (50 kgf)
-    lockstep: true

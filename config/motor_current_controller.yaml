@@ -9,5 +9,3 @@ motor_current_controller:
     max_winding_speed: 0.1      # m/s, slack take-up speed limit
     current_limit: 10.0         # A (driver limit of the elbow module)
     target_timeout: 0.1         # s of sim time (real time only): older targets -> fallback_tension
-    fallback_tension: 19.6133   # N (2 kgf, T_bias) held by every muscle while the targets are stale
-    lockstep: true

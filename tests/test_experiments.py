@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from aic_tools.bag import read_bag
+from aic_common.constants import KGF
 from graph_runs import ROOT, run_experiment, write_experiment
 
-KGF = 9.80665
 
 
 @pytest.fixture(scope='module')

@@ -13,9 +13,9 @@ from sensor_msgs.msg import JointState
 
 from aic_common.qos import CONTROL_QOS
 from aic_interfaces.msg import MuscleState
+from aic_common.constants import KGF
 from graph_runs import ROOT
 
-KGF = 9.80665
 
 
 def wait_for(node, predicate, timeout):

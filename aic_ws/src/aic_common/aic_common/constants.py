@@ -1,5 +1,15 @@
 """Constants that more than one node needs, each defined once. No rclpy."""
 
+KGF = 9.80665
+"""N per kilogram-force (standard gravity): the tensions of the paper and of the tables are in kgf."""
+
+LOCKSTEP_DEFAULT = False
+"""Every node's ``lockstep`` parameter (the sim's included): real time unless told otherwise, as a robot
+runs. Nodes started one by one from their config files (`ros2 run ... --params-file config/<node>.yaml`) then
+form one real-time graph whose stale-input fallbacks are on. Lockstep (the sim steps once per answered
+command; reproducible runs) is the experiment harness's choice: `scripts/launch_graph.sh --mode lockstep`
+and run_experiment set ``lockstep:=true`` on every node."""
+
 MUSCLE_LENGTH_UNCERTAINTY = 1e-3
 """m: standard deviation of a muscle length reading as the estimator sees it, the encoder together with
 the geometric model's error (the EKF's ``length_noise``). The same number sizes jaic_intent's band: an

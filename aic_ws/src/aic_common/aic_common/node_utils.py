@@ -9,6 +9,8 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
+from .constants import LOCKSTEP_DEFAULT
+
 EXECUTOR_VARIABLE = 'AIC_EXECUTOR'
 """Environment variable choosing every node's executor: ``events`` (rclpy.experimental.EventsExecutor, in
 C++: no wait set rebuilt in Python per callback) or ``single`` (rclpy's SingleThreadedExecutor)."""
@@ -40,6 +42,13 @@ def declare(node, name: str, default, description: str, lower=None, upper=None, 
     if choices is not None and value not in choices:
         raise ValueError(f'parameter {name}={value!r} must be one of {choices}')
     return value
+
+
+def declare_lockstep(node, what: str) -> bool:
+    """Declare the ``lockstep`` parameter every node has, with the one default
+    (aic_common.constants.LOCKSTEP_DEFAULT), read-only; ``what`` says what it changes in this node."""
+    return declare(node, 'lockstep', LOCKSTEP_DEFAULT, f'true: lockstep run ({what}); false: real time.',
+                   read_only=True)
 
 
 class RejectCounter:

@@ -27,7 +27,7 @@ from sensor_msgs.msg import JointState
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos, create_command_subscription
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import (MuscleLimits, StampOrder, check_joint_states, check_muscle_states,
@@ -70,8 +70,7 @@ class AntagonistInhibitionNode(Node):
             'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
             "inside the estimate's uncertainty, and the target's last change gives the direction",
             0.0, 0.1, read_only=True)
-        lockstep = declare(self, 'lockstep', True, 'pair /muscle_states by equal stamp (lockstep) instead of '
-                           'the newest', read_only=True)
+        lockstep = declare_lockstep(self, 'pair /muscle_states by equal stamp instead of the newest')
 
         self.description = load_description(model)
         self.joint_names = self.description.joint_names

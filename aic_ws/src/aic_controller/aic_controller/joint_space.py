@@ -25,7 +25,7 @@ def joint_torque_from_tensions(jacobian, tensions):
     return -np.asarray(jacobian, dtype=float).T @ np.asarray(tensions, dtype=float)
 
 
-def tensions_for_torque(jacobian, torque, tension_bias, tension_limit, regularization=1e-8):
+def tensions_for_torque(jacobian, torque, tension_bias, max_tension, regularization=1e-8):
     """Muscle tensions (N) >= T_bias whose torque -G^T T is the least-squares closest to ``torque``.
 
     ``regularization`` lambda (m^2, same unit as G^T G) weighs |x|^2 against the torque residual."""
@@ -37,24 +37,24 @@ def tensions_for_torque(jacobian, torque, tension_bias, tension_limit, regulariz
     a_reg = np.vstack([a, np.sqrt(regularization) * np.eye(n_muscles)])
     b_reg = np.concatenate([b, np.zeros(n_muscles)])
     increments, _ = nnls(a_reg, b_reg)
-    return np.minimum(bias + increments, tension_limit)
+    return np.minimum(bias + increments, max_tension)
 
 
 class JointSpaceController:
     """JSC with fixed gains and tension bounds (N)."""
 
-    def __init__(self, kp, kd, tension_bias=19.6133, tension_limit=490.3, regularization=1e-8):
-        if tension_limit < tension_bias:
-            raise ValueError('tension_limit must be >= tension_bias')
+    def __init__(self, kp, kd, tension_bias, max_tension, regularization=1e-8):
+        if max_tension < tension_bias:
+            raise ValueError('max_tension must be >= tension_bias')
         self.kp, self.kd = float(kp), float(kd)
         self.tension_bias = float(tension_bias)
-        self.tension_limit = float(tension_limit)
+        self.max_tension = float(max_tension)
         self.regularization = float(regularization)
 
     def tensions(self, jacobian, theta_target, theta, theta_dot):
         """Muscle tension targets (N, muscle order) for the estimated state (rad, rad/s)."""
         torque = pd_torque(theta_target, theta, theta_dot, self.kp, self.kd)
-        return tensions_for_torque(jacobian, torque, self.tension_bias, self.tension_limit, self.regularization)
+        return tensions_for_torque(jacobian, torque, self.tension_bias, self.max_tension, self.regularization)
 
     def idle(self, n_muscles):
         """Tensions before any target: T_bias everywhere."""

@@ -16,7 +16,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos, create_command_subscription
 from aic_common.sync import TickGate, stamp_to_ns
 from aic_common.validation import StampOrder, check_joint_states, check_stamp
@@ -38,21 +38,23 @@ class JointSpaceControllerNode(Node):
                                   "muscle polynomial YAML; '' = fit from the geometric model at start-up",
                                   read_only=True)
         self.description = load_description(model)
-        load_cell_limit = self.description.module.load_cell_limit
+        module = self.description.module
         kp = declare(self, 'kp', 20.0, 'joint stiffness gain Kp (N m/rad)', 0.0, 1e4, read_only=True)
         kd = declare(self, 'kd', 1.0, 'joint damping gain Kd (N m s/rad)', 0.0, 1e3, read_only=True)
         # Both tensions at most the load cell's rated load: the current controller refuses target tensions
         # above it (a target the cell could never report), so a larger limit fails here, at start-up.
-        tension_bias = declare(self, 'tension_bias', 19.6133, 'minimum wire tension T_bias (N), 2 kgf',
-                               0.0, load_cell_limit, read_only=True)
-        tension_limit = declare(self, 'tension_limit', 490.3, 'maximum target tension (N), 50 kgf; at most '
-                                'the load cell limit', 0.0, load_cell_limit, read_only=True)
-        lockstep = declare(self, 'lockstep', True, 'lockstep run (chooses the input QoS)', read_only=True)
+        tension_bias = declare(self, 'tension_bias', module.bias_tension, "minimum wire tension T_bias (N); the "
+                               "description's module.bias_tension by default", 0.0, module.load_cell_limit,
+                               read_only=True)
+        max_target_tension = declare(self, 'max_target_tension', module.tension_limit, "maximum target tension "
+                                     "(N); the description's module.tension_limit (the driver's limiter) by "
+                                     "default", 0.0, module.load_cell_limit, read_only=True)
+        lockstep = declare_lockstep(self, 'chooses the input QoS')
 
         self.joint_names = self.description.joint_names
         self.muscle_names = self.description.muscle_names
         self.polynomial = load_or_fit(self.description, polynomial_file)
-        self.controller = JointSpaceController(kp, kd, tension_bias, tension_limit)
+        self.controller = JointSpaceController(kp, kd, tension_bias, max_target_tension)
         self.schedule = TargetSchedule(self.description)
         self.gate = TickGate()
         self.estimate_order = StampOrder()

@@ -54,7 +54,7 @@ def target(ns, theta):
 
 
 def test_aic_and_jsc_nodes():
-    rclpy.init()
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=true'])   # the stamp rules under test are lockstep's
     nodes = []
     try:
         aic, jsc = AntagonistInhibitionNode(), JointSpaceControllerNode()
@@ -145,7 +145,7 @@ def controllers():
     """The AIC (MAIC, the mode that pairs /muscle_states) and JSC nodes alone (no service, no DDS peers),
     their callbacks driven directly."""
     with nodes_alone(AntagonistInhibitionNode, JointSpaceControllerNode,
-                     args=['--ros-args', '-p', 'mode:=maic']) as nodes:
+                     args=['--ros-args', '-p', 'mode:=maic', '-p', 'lockstep:=true']) as nodes:
         yield nodes
 
 
@@ -199,7 +199,7 @@ def test_controllers_drop_bad_estimates_states_and_targets(controllers):
 
 
 def test_model_server_counts_refused_requests():
-    rclpy.init()
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=true'])
     try:
         server = GeometricModelServer()
         for names, positions in [(['wrist'], [0.0]), (['elbow_pitch'], [math.inf])]:

@@ -18,7 +18,7 @@ from sensor_msgs.msg import JointState
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import TickGate, stamp_to_ns
 from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states
@@ -51,7 +51,7 @@ class JointAngleEkfNode(Node):
                                     'calibration posture', 1e-4, 10.0, read_only=True)
         initial_velocity_std = declare(self, 'initial_velocity_std', 0.1,
                                        'start uncertainty of the velocities (rad/s)', 1e-4, 100.0, read_only=True)
-        lockstep = declare(self, 'lockstep', True, 'lockstep run (chooses the input QoS)', read_only=True)
+        lockstep = declare_lockstep(self, 'chooses the input QoS')
 
         self.description = load_description(model)
         self.joint_names = self.description.joint_names

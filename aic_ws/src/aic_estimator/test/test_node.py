@@ -31,7 +31,7 @@ def states(ns, theta, names=None):
 
 
 def test_ekf_node():
-    rclpy.init()
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=true'])
     nodes = []
     try:
         ekf = JointAngleEkfNode()
@@ -75,7 +75,7 @@ def test_ekf_node():
 @pytest.fixture
 def ekf_node():
     """The node alone, its callback driven directly; what it publishes is collected in ``published``."""
-    with nodes_alone(JointAngleEkfNode) as (node,):
+    with nodes_alone(JointAngleEkfNode, args=['--ros-args', '-p', 'lockstep:=true']) as (node,):
         yield node
 
 

@@ -10,7 +10,7 @@ counted in ``rejects``.
 
 Staleness (real time only): no target tensions yet, or a newest target older than ``target_timeout`` (s of
 sim time) relative to the /muscle_states tick, means the tension source (MSC or JSC) has stopped answering.
-The node then keeps the tension loop closed on ``fallback_tension`` (T_bias) for every muscle, so the wires
+The node then keeps the tension loop closed on ``tension_bias`` (T_bias) for every muscle, so the wires
 stay taut and the arm goes limp, and warns (throttled). The fallback runs without the proportional term
 (current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets resume normal control. Before the first
 target nothing is commanded at all, so the driver's firmware keeps its safe hold. If this node itself dies,
@@ -20,7 +20,7 @@ import numpy as np
 
 
 from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_tensions
@@ -65,16 +65,15 @@ class MotorCurrentController(Node):
         current_limit = declare(self, 'current_limit', spec.max_current,
                                 'Current command limit (A), at most the driver limit.', 0.0, spec.max_current,
                                 read_only=True)
-        self.lockstep = declare(self, 'lockstep', True,
-                                'Pair /muscle_tension_targets with /muscle_states of the same stamp.',
-                                read_only=True)
+        self.lockstep = declare_lockstep(self, 'pair /muscle_tension_targets with /muscle_states of the same '
+                                         'stamp; real time also holds T_bias on stale targets')
         self.target_timeout = declare(
             self, 'target_timeout', 0.1, 'Age (s, sim time) of the newest /muscle_tension_targets relative to '
-            '/muscle_states beyond which every muscle is regulated to fallback_tension (real time only).',
-            0.0, 10.0)
-        self.fallback_tension = declare(
-            self, 'fallback_tension', 19.6133, 'Tension (N) held by every muscle while the targets are stale '
-            '(T_bias, 2 kgf).', 0.0, spec.load_cell_limit)
+            '/muscle_states beyond which every muscle is regulated to tension_bias (real time only).',
+            0.0, 10.0, read_only=True)
+        self.tension_bias = declare(
+            self, 'tension_bias', spec.bias_tension, "T_bias (N), held by every muscle while the targets are "
+            "stale; the description's module.bias_tension by default.", 0.0, spec.tension_limit, read_only=True)
         self.stale_ticks = 0
         self.controller = CurrentController(len(self.muscle_names), CurrentGains(
             tension_per_current=spec.tension_per_current(), current_limit=current_limit,
@@ -128,9 +127,9 @@ class MotorCurrentController(Node):
         if self.is_stale(targets_msg, states_msg):
             self.stale_ticks += 1
             self.get_logger().warning(
-                f'/muscle_tension_targets older than {self.target_timeout} s: holding {self.fallback_tension:.4g} N '
+                f'/muscle_tension_targets older than {self.target_timeout} s: holding {self.tension_bias:.4g} N '
                 f'on every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
-            targets = np.full(len(self.muscle_names), self.fallback_tension)
+            targets = np.full(len(self.muscle_names), self.tension_bias)
             kp = FALLBACK_KP
         else:
             targets = targets_msg.tension

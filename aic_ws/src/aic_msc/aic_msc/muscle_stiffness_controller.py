@@ -25,7 +25,7 @@ pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 """
 
 from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import StampPairing, TickGate, stamp_to_ns
 from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_stiffness
@@ -33,7 +33,7 @@ from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description
 from rclpy.node import Node
 
-from .stiffness_law import (DEFAULT_DAMPING_TIME, DEFAULT_TENSION_BIAS, DEFAULT_TENSION_LIMIT, bias_tensions,
+from .stiffness_law import (DEFAULT_DAMPING_TIME, bias_tensions,
                             target_tensions)
 
 
@@ -50,24 +50,25 @@ class MuscleStiffnessController(Node):
                         read_only=True)
         self.description = load_description(model)
         self.muscle_names = self.description.muscle_names
-        load_cell_limit = self.description.module.load_cell_limit
-        self.tension_limit = declare(
-            self, 'tension_limit', DEFAULT_TENSION_LIMIT,
-            'Upper limit of the target tension (N); below the load cell saturation.', 0.0, load_cell_limit)
-        self.tension_bias = declare(self, 'tension_bias', DEFAULT_TENSION_BIAS,
-                                    'T_bias (N): tension every muscle keeps so its wire never goes slack.',
-                                    0.0, self.tension_limit)
+        module = self.description.module
+        self.max_target_tension = declare(
+            self, 'max_target_tension', module.tension_limit, 'Upper limit of the target tension (N); the '
+            "description's module.tension_limit (the driver's limiter) by default.", 0.0, module.load_cell_limit,
+            read_only=True)
+        self.tension_bias = declare(self, 'tension_bias', module.bias_tension,
+                                    "T_bias (N): tension every muscle keeps so its wire never goes slack; the "
+                                    "description's module.bias_tension by default.", 0.0, self.max_target_tension,
+                                    read_only=True)
         self.stiffness_timeout = declare(
             self, 'stiffness_timeout', 0.1,
             'Age (s, sim time) of the newest /muscle_stiffness relative to /muscle_states beyond which every '
-            'muscle gets T_bias (real time only).', 0.0, 10.0)
+            'muscle gets T_bias (real time only).', 0.0, 10.0, read_only=True)
         self.damping_time = declare(
             self, 'damping_time', DEFAULT_DAMPING_TIME,
             'Time constant (s) of the velocity term K damping_time dl/dt of the stiffness law; 0 = the '
             "paper's law without it (stiffness_law docstring).", 0.0, 1.0, read_only=True)
-        self.lockstep = declare(self, 'lockstep', True,
-                                'Pair /muscle_stiffness with /muscle_states by stamp (see pipelined).',
-                                read_only=True)
+        self.lockstep = declare_lockstep(self, 'pair /muscle_stiffness with /muscle_states by stamp, see '
+                                         'pipelined')
         self.pipelined = declare(
             self, 'pipelined', True,
             'Lockstep: answer the state of tick k with the stiffness of tick k-1, so the EKF and the '
@@ -88,7 +89,7 @@ class MuscleStiffnessController(Node):
         self.create_subscription(MuscleState, '/muscle_states', self.on_states,
                                  control_subscription_qos(self.lockstep))
         self.get_logger().info(f'MSC for {len(self.muscle_names)} muscles of {model!r}, '
-                               f'T_bias {self.tension_bias:.4g} N, limit {self.tension_limit:.4g} N')
+                               f'T_bias {self.tension_bias:.4g} N, limit {self.max_target_tension:.4g} N')
 
     def on_stiffness(self, msg):
         topic = '/muscle_stiffness'
@@ -132,10 +133,10 @@ class MuscleStiffnessController(Node):
             self.get_logger().warn(
                 f'/muscle_stiffness missing or older than {self.stiffness_timeout} s: commanding T_bias '
                 f'to every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
-            tensions = bias_tensions(len(self.muscle_names), self.tension_bias, self.tension_limit)
+            tensions = bias_tensions(len(self.muscle_names), self.tension_bias, self.max_target_tension)
         else:
             tensions = target_tensions(states_msg.length, stiffness_msg.target_length, stiffness_msg.stiffness,
-                                       self.tension_bias, self.tension_limit, states_msg.velocity,
+                                       self.tension_bias, self.max_target_tension, states_msg.velocity,
                                        self.damping_time)
         out = MuscleTension()
         out.header.stamp = states_msg.header.stamp

@@ -2,7 +2,7 @@
 
     T_target = T_bias + max(0, K (l - l_target + damping_time dl/dt))     (per muscle)
 
-then limited to [0, tension_limit]. With ``damping_time`` 0 it is the paper's law.
+then limited to [0, max_tension]. With ``damping_time`` 0 it is the paper's law.
 
 Why the damping term (ours, not in the paper's formula): the stiffness law alone is a spring, and the
 module's tension follows its target with a lag (the current controller's 15 ms reference shaping, the
@@ -24,34 +24,23 @@ length reading's meaning and snaps when it is taken up again). An inhibited (ant
 and so holds T_bias whatever its length.
 
 Why the limit: the load cell saturates at its rated load (55 kgf on Kengoro); above it the tension feedback
-is blind, so targets stay below it (default 50 kgf).
+is blind, so targets stay below it (the node's max_target_tension: the driver's limiter, 50 kgf).
 """
 
 import numpy as np
 
-KGF = 9.80665
-"""Newtons per kilogram-force."""
-
-DEFAULT_TENSION_BIAS = 2.0 * KGF
-"""T_bias (N): 2 kgf, enough to keep a wire taut."""
-
 DEFAULT_DAMPING_TIME = 0.05
 """s: the time constant of the velocity term, K damping_time (N s/m) of damping per muscle (module docstring)."""
 
-DEFAULT_TENSION_LIMIT = 50.0 * KGF
-"""Upper limit of the target tension (N): 50 kgf, below the load cell's 55 kgf."""
-
-
-def target_tensions(length, target_length, stiffness, tension_bias=DEFAULT_TENSION_BIAS,
-                    tension_limit=DEFAULT_TENSION_LIMIT, velocity=None,
+def target_tensions(length, target_length, stiffness, tension_bias, max_tension, velocity=None,
                     damping_time=DEFAULT_DAMPING_TIME) -> np.ndarray:
     """Target tension (N) of every muscle.
 
     length, target_length: muscle lengths (m), one entry per muscle. stiffness: K (N/m) per muscle, >= 0.
-    tension_bias: T_bias (N), scalar or per muscle. tension_limit: upper limit (N), scalar or per muscle.
+    tension_bias: T_bias (N), scalar or per muscle. max_tension: upper limit (N), scalar or per muscle.
     velocity: dl/dt (m/s, positive lengthening) per muscle, or None for no velocity term; damping_time (s):
     with 0 or no velocity it is the paper's law. Returns T_bias + max(0, K (l - l_target + damping_time dl/dt)),
-    limited to [0, tension_limit].
+    limited to [0, max_tension].
     """
     length = np.asarray(length, dtype=float)
     target_length = np.asarray(target_length, dtype=float)
@@ -60,9 +49,9 @@ def target_tensions(length, target_length, stiffness, tension_bias=DEFAULT_TENSI
     if damping_time and velocity is not None:
         stretch = stretch + damping_time * np.asarray(velocity, dtype=float)
     stretch_tension = np.maximum(0.0, stiffness * stretch)
-    return np.clip(tension_bias + stretch_tension, 0.0, tension_limit)
+    return np.clip(tension_bias + stretch_tension, 0.0, max_tension)
 
 
-def bias_tensions(n: int, tension_bias=DEFAULT_TENSION_BIAS, tension_limit=DEFAULT_TENSION_LIMIT) -> np.ndarray:
+def bias_tensions(n: int, tension_bias, max_tension) -> np.ndarray:
     """The safe fallback: every muscle at T_bias (N), as if all were inhibited (K = 0)."""
-    return np.clip(np.broadcast_to(np.asarray(tension_bias, dtype=float), (n,)).copy(), 0.0, tension_limit)
+    return np.clip(np.broadcast_to(np.asarray(tension_bias, dtype=float), (n,)).copy(), 0.0, max_tension)

@@ -53,7 +53,7 @@ def test_stale_targets_fall_back_to_t_bias_and_fresh_ones_resume(controller):
     """The modules are modelled as tracking the controller's shaped reference one tick late (an ideal
     tension loop), so the command is the feed-forward of the tension the node regulates to."""
     node = controller
-    fallback = node.fallback_tension
+    fallback = node.tension_bias
     assert fallback == pytest.approx(2 * 9.80665)
 
     def run(first_tick, last_tick):

@@ -44,7 +44,7 @@ def stiffness(ns, k, target_length):
 
 def test_nodes_answer_every_tick_with_its_stamp():
     """The MSC on the stiffness of the same tick (pipelined false); the pipelined pairing below."""
-    rclpy.init(args=['--ros-args', '-p', 'pipelined:=false'])
+    rclpy.init(args=['--ros-args', '-p', 'pipelined:=false', '-p', 'lockstep:=true'])
     try:
         msc, mcc = MuscleStiffnessController(), MotorCurrentController()
         fake = rclpy.create_node('fake_sim_and_aic')
@@ -99,7 +99,7 @@ def test_nodes_answer_every_tick_with_its_stamp():
 @pytest.fixture
 def current_node():
     """The current controller alone (lockstep), its callbacks driven directly; commands go to ``published``."""
-    with nodes_alone(MotorCurrentController) as (node,):
+    with nodes_alone(MotorCurrentController, args=['--ros-args', '-p', 'lockstep:=true']) as (node,):
         yield node
 
 
@@ -164,7 +164,7 @@ def test_current_controller_drops_bad_targets_and_states(current_node):
 
 @pytest.fixture
 def stiffness_node():
-    with nodes_alone(MuscleStiffnessController, args=['--ros-args', '-p', 'pipelined:=false']) as (node,):
+    with nodes_alone(MuscleStiffnessController, args=['--ros-args', '-p', 'pipelined:=false', '-p', 'lockstep:=true']) as (node,):
         yield node
 
 
@@ -172,7 +172,7 @@ def test_pipelined_stiffness_controller_answers_each_state_with_the_previous_tic
     """Default lockstep: tick 0 with its own stiffness; tick k with the stiffness of tick k-1, waiting for
     it if it is still in flight; the stiffness of tick k itself is not used for tick k."""
     t0, t1, t2, t3 = 1_000_000_000, 1_002_000_000, 1_004_000_000, 1_006_000_000
-    with nodes_alone(MuscleStiffnessController) as (node,):
+    with nodes_alone(MuscleStiffnessController, args=['--ros-args', '-p', 'lockstep:=true']) as (node,):
         node.on_states(states(t0, [20.0] * 3))
         assert node.published == []
         node.on_stiffness(stiffness(t0, [1000.0, 1000.0, 0.0], [0.19, 0.21, 0.20]))

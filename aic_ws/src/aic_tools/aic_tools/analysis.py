@@ -38,14 +38,11 @@ import math
 from pathlib import Path
 
 import numpy as np
-from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
+from aic_common.constants import KGF, MUSCLE_LENGTH_UNCERTAINTY
 from kengoro_description import GeometricModel, load_description
 
 from .bag import read_bag
 from .experiment import CONTROLLERS, load_experiment
-
-KGF = 9.80665
-"""Newtons per kilogram-force."""
 
 DEFAULT_HEAT_THRESHOLD_KGF = 30.0
 

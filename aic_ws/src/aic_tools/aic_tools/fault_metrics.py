@@ -7,8 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-KGF = 9.80665
-"""N per kgf."""
+from aic_common.constants import KGF
 
 
 @dataclass

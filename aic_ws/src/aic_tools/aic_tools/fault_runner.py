@@ -44,10 +44,11 @@ from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
+from kengoro_description import load_description
 
 from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
                                 run_with_node, spin_for, stop_launched)
-from .fault_metrics import KGF, Series, outage_metrics, recovery_metrics
+from .fault_metrics import Series, outage_metrics, recovery_metrics
 from .ros_domain import graph_domain
 from .topics import TOPIC_TYPES, import_message_type
 
@@ -62,8 +63,8 @@ SCENARIOS = {
 """Every controller node that can be killed, the graph it is killed in and the topic it publishes."""
 MODEL = 'elbow'
 JOINT = 'elbow_pitch'
-SAFE_TENSION = 2.0 * KGF
-"""T_bias and the modules' safe-hold tension (N), as config/ sets them."""
+SAFE_TENSION = load_description(MODEL).module.bias_tension
+"""T_bias and the modules' safe-hold tension (N): the description's."""
 SAFE_TOLERANCE = 4.0
 """N: a module counts as at T_bias within this band (load-cell noise 0.5 N, the hold loop's ripple)."""
 POLL = 0.02

@@ -5,8 +5,11 @@ first takes every message already queued in its subscriptions (``drain``: until 
 DRAIN_IDLE s, at most DRAIN_TIMEOUT s), then finishes the file (summary written) when the node is
 destroyed: a recorder stopped together with the graph still holds every message sent before the stop.
 
-``keep_every`` N > 1 records only every N-th message of each per-tick topic (all but the latched targets and
-/diagnostics): a 14-minute run of the 116-muscle body at 500 Hz would otherwise write some 10 GB."""
+``keep_every`` N > 1 records only every N-th tick of each per-tick topic (all but the latched targets and
+/diagnostics): a 14-minute run of the 116-muscle body at 500 Hz would otherwise write some 10 GB. Ticks are
+told apart by their stamp (the header stamp, or /clock's time: the first field of every per-tick message),
+and a message with the stamp of the one before it is a lockstep re-send, not a tick: re-sends depend on wall
+time, so counting them made two identical lockstep runs keep different ticks. N = 1 records every message."""
 
 import time
 
@@ -19,6 +22,9 @@ from aic_common.qos import COMMAND_QOS, RECORDER_QOS, create_command_subscriptio
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, TOPIC_TYPES, import_message_type
 
+TIME_OFFSET = 4
+"""Byte offset of the first field (builtin_interfaces/Time: int32 sec, uint32 nanosec) in a serialized
+message: after the 4-byte CDR encapsulation header, with no padding before a 4-byte field."""
 DRAIN_IDLE = 0.2
 """Wall time (s) without a new message after which the queues count as drained."""
 DRAIN_TIMEOUT = 5.0
@@ -38,8 +44,9 @@ class McapRecorder(Node):
                               choices=['zstd', 'lz4', 'none'])
         declare(self, 'robot_model', 'elbow', 'Robot description name (unused; every node takes it).',
                 read_only=True)
-        self.keep_every = declare(self, 'keep_every', 1, 'Record every N-th message of the per-tick topics '
-                                  '(not of the latched targets and /diagnostics); 1 records all.', 1, 100000,
+        self.keep_every = declare(self, 'keep_every', 1, 'Record every N-th tick (by stamp; re-sends are not '
+                                  'ticks) of the per-tick topics (not of the latched targets and /diagnostics); 1 '
+                                  'records every message.', 1, 100000,
                                   read_only=True)
         unknown = [t for t in self.topics if t not in TOPIC_TYPES]
         if unknown:
@@ -64,12 +71,16 @@ class McapRecorder(Node):
 
     def _callback_for(self, topic: str):
         every = 1 if topic in LATCHED_TOPICS or topic == DIAGNOSTICS_TOPIC else self.keep_every
-        received = [0]
+        ticks = [0, None]   # distinct stamps seen, the last stamp's bytes
 
         def callback(data: bytes):
-            received[0] += 1
-            if (received[0] - 1) % every:
-                return
+            if every > 1:
+                stamp = bytes(data[TIME_OFFSET:TIME_OFFSET + 8])
+                if stamp == ticks[1]:
+                    return
+                ticks[0], ticks[1] = ticks[0] + 1, stamp
+                if (ticks[0] - 1) % every:
+                    return
             # Receive time on the wall clock, as rosbag2 records; analysis uses the header stamps.
             self.bag.write(topic, data, time.time_ns())
             self.diagnostics.tick()

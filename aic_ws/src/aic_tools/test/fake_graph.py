@@ -62,6 +62,11 @@ class FakeNode(Node):
         # As the real sim: refuse until every subscription it knows of is matched (the recorder's).
         unmatched = unmatched_subscriptions(self, (self.clock_pub, self.state_pub, self.truth_pub),
                                             self.start_wait_for)
+        # Unlike the real lockstep sim, this one runs on its own timer (a 2 s run in 0.4 s of wall time):
+        # started before the fake controller is subscribed, the run could end with no answer recorded.
+        answering = {info.node_name for info in self.get_subscriptions_info_by_topic('/muscle_states')}
+        if not answering & {'antagonist_inhibition', 'joint_space_controller'}:
+            unmatched = ', '.join(filter(None, [unmatched, '/muscle_states: no controller']))
         response.success = not unmatched
         response.message = f'subscriptions not yet matched: {unmatched}' if unmatched else 'started'
         self.running = self.running or response.success

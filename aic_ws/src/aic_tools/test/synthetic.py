@@ -10,7 +10,7 @@ from aic_tools.mcap_bag import McapBagWriter
 from aic_tools.msg_definition import full_definition
 from aic_tools.topics import TOPIC_TYPES, split_type_name
 
-KGF = 9.80665
+from aic_common.constants import KGF
 MUSCLES = ['triceps_brachii', 'brachialis', 'biceps_brachii']
 TICK = 0.02
 REST_OFFSET_DEG = [0.5, -1.0, 1.5]

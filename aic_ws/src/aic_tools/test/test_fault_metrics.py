@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from aic_tools.fault_metrics import KGF, Series, outage_metrics, recovery_metrics
+from aic_common.constants import KGF
+from aic_tools.fault_metrics import Series, outage_metrics, recovery_metrics
 
 SAFE = 2 * KGF
 HOLD = 1

@@ -165,8 +165,9 @@ def test_stop_while_messages_stream_keeps_a_valid_file_with_every_message_before
     assert len(stamps) >= published_before_signal, (len(stamps), published_before_signal)
 
 
-def test_keep_every_records_every_nth_tick_message_and_every_target(tmp_path):
-    """keep_every 3: of 7 clock messages the 1st, 4th and 7th are recorded; the latched targets all."""
+def test_keep_every_records_every_nth_tick_by_stamp_and_every_target(tmp_path):
+    """keep_every 3: of the 7 clock ticks 0..6, with ticks 1 and 3 re-sent (as the lockstep sim does when an
+    answer is late), ticks 0, 3 and 6 are recorded, each once; the latched targets all."""
     output = tmp_path / 'bag.mcap'
     with _publisher_node('recorder_keep_every_publisher') as node:
         target_pub = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
@@ -178,7 +179,7 @@ def test_keep_every_records_every_nth_tick_message_and_every_target(tmp_path):
             clock_pub = node.create_publisher(Clock, '/clock', CONTROL_QOS)
             _wait_matched(node, [clock_pub, target_pub], recorder)
             time.sleep(0.5)
-            for k in range(7):
+            for k in (0, 1, 1, 2, 3, 3, 4, 5, 6):
                 c = Clock()
                 c.clock.sec = k
                 clock_pub.publish(c)

@@ -170,12 +170,17 @@ class ModuleSpec:
     ambient_temperature: float
     thermal_resistance: float
     thermal_time_constant: float
+    bias_tension: float
+    """T_bias (N): the tension every wire keeps so that it never goes slack. The one value of it: the
+    stiffness and joint-space controllers' tension_bias, the current controller's fallback, the driver's
+    pre-tension at calibration and its safe hold all read it (2 kgf on Kengoro)."""
+    tension_limit: float
+    """Wire tension (N) above which the driver's firmware cuts the motor current (tension limiting), below
+    the load cell's saturation so that the limiter still sees the true tension (50 kgf on Kengoro). The
+    controllers' max_target_tension defaults to it: a higher target could not be reached."""
     route_friction: float = 0.0
     """Coulomb friction (N) of the wire sliding over its route (relay points, guides, covers) on the actual
     robot: MuJoCo tendon frictionloss, scaled by model_error_scale; the geometric model has none."""
-    tension_limit: float = 490.3
-    """Wire tension (N) above which the driver's firmware cuts the motor current (tension limiting), below
-    the load cell's saturation so that the limiter still sees the true tension. Default 50 kgf."""
     derating_start_temperature: float = 60.0
     """Module temperature (degC) at which the driver starts to lower its current limit (derating)."""
     derating_end_temperature: float = 80.0
@@ -381,6 +386,9 @@ def parse_description(data: dict) -> RobotDescription:
         attachment_seed=int(a.get('attachment_seed', 0)))
     _check_actual_robot(actual, {m.name: m for m in muscles}, body_names, joint_names)
     module = ModuleSpec(**{k: float(v) for k, v in data['module'].items()})
+    if not 0.0 < module.bias_tension < module.tension_limit:
+        raise ValueError(f'module bias_tension {module.bias_tension} N must be in (0, tension_limit '
+                         f'{module.tension_limit} N)')
     if not 0.0 < module.tension_limit <= module.load_cell_limit:
         raise ValueError(f'module tension_limit {module.tension_limit} N must be in (0, load_cell_limit '
                          f'{module.load_cell_limit} N]: above it the limiter reads a saturated load cell')

@@ -7,16 +7,17 @@ command must name the description's muscles in order with one finite current wit
 and a well-formed stamp, and in real time a stamp not older than the newest applied; any other is dropped,
 logged (throttled) and counted in ``rejects``, and never applied.
 
-- ``mode: lockstep``: publish tick 0, then advance one control period with the command's currents only
+- ``lockstep: true``: publish tick 0, then advance one control period with the command's currents only
   when a valid command whose stamp equals the current tick's arrives, and publish the next tick. While it
   waits, the current tick is re-published every ``lockstep_resend_period`` s of wall time (DDS discovery at
   start-up; the other nodes answer a repeated stamp from their cache). A command with any other stamp is
   ignored.
-- ``mode: realtime``: a wall-clock timer at ``control_rate`` steps with the newest valid command; until the
-  first one arrives the modules' firmware holds ``initial_tension`` (safe hold).
+- ``lockstep: false`` (real time): a wall-clock timer at ``control_rate`` steps with the newest valid
+  command; until the first one arrives the modules' firmware holds T_bias (safe hold; the description's
+  ``module.bias_tension``).
 - Command watchdog (real time): when no valid command has arrived for ``command_timeout`` s of wall time
-  (a crashed or stalled current controller), every module falls back to safe hold at ``initial_tension``
-  and the node says so (warning); it resumes current control with the next valid command (info). The last
+  (a crashed or stalled current controller), every module falls back to safe hold at T_bias and the node
+  says so (warning); it resumes current control with the next valid command (info). The last
   command is never replayed past the timeout: a stale current is a tension nobody asked for any more.
 - Driver protection (tension limiting, over-temperature derating; see ``muscle_module``) is the modules'
   own: ``status`` of /muscle_states carries its flags every tick, and the node warns (throttled) when a
@@ -40,7 +41,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node, unmatched_subscriptions
+from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.validation import StampOrder, check_muscle_command, check_stamp
@@ -48,7 +49,7 @@ from aic_interfaces.msg import MuscleCommand, MuscleState
 from kengoro_description import load_description
 
 from .muscle_module import STATUS_DERATED, STATUS_TENSION_LIMITED
-from .simulation import KGF, MuscleRobotSim
+from .simulation import MuscleRobotSim
 
 COMMAND_TOPIC = '/muscle_commands'
 _PUBLISH_TIMES_KEPT = 64
@@ -61,17 +62,16 @@ class MuscleDriverSimNode(Node):
         super().__init__('muscle_driver_sim')
         robot_model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
                               read_only=True)
-        self.mode = declare(self, 'mode', 'realtime', 'lockstep: advance one tick per answered command; '
-                            'realtime: step on the wall clock with the newest command.', read_only=True,
-                            choices=('lockstep', 'realtime'))
+        lockstep = declare_lockstep(self, 'advance one tick per answered command; real time steps on the wall '
+                                    'clock with the newest command')
+        self.mode = 'lockstep' if lockstep else 'realtime'
+        """'lockstep' or 'realtime', for the logs and the code below."""
         self.control_rate = declare(self, 'control_rate', 500.0, 'Control tick rate (Hz).', 1.0, 10000.0,
                                     read_only=True)
         physics_timestep = declare(self, 'physics_timestep', 0.0005, 'Physics substep (s).', 1e-5, 0.01,
                                    read_only=True)
         model_error_scale = declare(self, 'model_error_scale', 1.0, 'Scale of the actual robot\'s deviation '
                                     'from the geometric model (0 = identical).', 0.0, 10.0, read_only=True)
-        initial_tension = declare(self, 'initial_tension', 2.0 * KGF, 'Pre-tension at calibration and the '
-                                  'safe-hold tension (N).', 0.0, 539.3, read_only=True)
         sensor_seed = declare(self, 'sensor_seed', 0, 'Seed of the load-cell noise.', 0, 2**31 - 1,
                               read_only=True)
         self.resend_period = declare(self, 'lockstep_resend_period', 0.5, 'Wall time (s) after which '
@@ -95,7 +95,7 @@ class MuscleDriverSimNode(Node):
         self.max_current = self.description.module.max_current
         n = len(self.muscle_names)
         self.sim = MuscleRobotSim(self.description, model_error_scale=model_error_scale,
-                                  timestep=physics_timestep, initial_tension=initial_tension,
+                                  timestep=physics_timestep,
                                   sensor_seed=sensor_seed)
 
         # Messages are built once; each tick only writes stamps and numbers into them.
@@ -215,7 +215,7 @@ class MuscleDriverSimNode(Node):
             self.watchdog_trips += 1
             self.get_logger().warning(
                 f'no valid {COMMAND_TOPIC} for {self.command_timeout:g} s: every module in safe hold at '
-                f'{self.sim.initial_tension:.1f} N')
+                f'{self.sim.bias_tension:.1f} N')
         if self._newest_command_stamp_ns != self.sim.time_ns:
             self.missed_ticks += 1
         self._advance(self._newest_currents)

@@ -14,7 +14,6 @@ from kengoro_description import GeometricModel, build_mjcf
 
 from .muscle_module import MuscleModules
 
-KGF = 9.80665
 """N per kgf."""
 
 
@@ -22,18 +21,19 @@ class MuscleRobotSim:
     """The actual robot of ``description`` with its muscle modules.
 
     ``model_error_scale`` scales how far the actual robot's wire routes differ from the geometric model
-    (0 = identical); ``timestep`` is the physics step (s); ``initial_tension`` (N) pre-tensions every wire
-    at the calibration posture and is the tension the modules hold in safe hold; ``sensor_seed`` seeds the
+    (0 = identical); ``timestep`` is the physics step (s); every wire is pre-tensioned to T_bias
+    (``description.module.bias_tension``, N) at the calibration posture, the tension the modules also hold in
+    safe hold; ``sensor_seed`` seeds the
     load-cell noise.
     """
 
     def __init__(self, description, model_error_scale: float = 1.0, timestep: float = 0.0005,
-                 initial_tension: float = 2.0 * KGF, sensor_seed: int = 0):
+                 sensor_seed: int = 0):
         if timestep <= 0.0:
             raise ValueError('timestep must be > 0')
         self.description = description
         self.timestep = float(timestep)
-        self.initial_tension = float(initial_tension)
+        self.bias_tension = float(description.module.bias_tension)
         self.model = mujoco.MjModel.from_xml_string(build_mjcf(description, 'actual', model_error_scale,
                                                                timestep))
         self.data = mujoco.MjData(self.model)
@@ -54,7 +54,7 @@ class MuscleRobotSim:
         geometric = GeometricModel(description).muscle_lengths(description.calibration_vector())
         self.modules = MuscleModules(description.module, rest_lengths=path_length,
                                      calibration_lengths=geometric, seed=sensor_seed)
-        self.modules.calibrate(path_length, self.data.ten_velocity[self._tendon_ids], self.initial_tension)
+        self.modules.calibrate(path_length, self.data.ten_velocity[self._tendon_ids], self.bias_tension)
         self._ctrl = np.zeros(self.model.nu)
         self.substeps_done = 0
 
@@ -64,11 +64,11 @@ class MuscleRobotSim:
 
     def step(self, currents=None, duration: float = 0.002) -> None:
         """Advance by ``duration`` (s, rounded to whole physics steps). ``currents`` (A, muscle order)
-        commands every module's motor; None keeps or enters safe hold at ``initial_tension``."""
+        commands every module's motor; None keeps or enters safe hold at ``bias_tension``."""
         modules = self.modules
         if currents is None:
             if not modules.holding.all():
-                modules.hold(self.initial_tension)
+                modules.hold(self.bias_tension)
         else:
             modules.command_currents(currents)
         model, data, dt = self.model, self.data, self.timestep

@@ -10,12 +10,12 @@ from aic_common.sync import ns_to_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 from kengoro_sim import muscle_driver_sim_node as sim_node_module
 from kengoro_sim.muscle_driver_sim_node import MuscleDriverSimNode
-from kengoro_sim.simulation import KGF
+from aic_common.constants import KGF
 
 
 @pytest.fixture
 def node(request):
-    rclpy.init(args=['--ros-args', '-p', 'mode:=lockstep', '-p', 'autostart:=false'])
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=true', '-p', 'autostart:=false'])
     n = MuscleDriverSimNode()
     published = []
     n.state_pub.publish = lambda msg: published.append(
@@ -35,7 +35,7 @@ def command(node, stamp_ns, currents):
 
 
 def test_lockstep_advances_only_on_answers(node):
-    assert node.get_parameter('mode').value == 'lockstep'
+    assert node.get_parameter('lockstep').value is True and node.mode == 'lockstep'
     assert node.published == []                      # autostart false: nothing before ~/start
     node._on_command(command(node, 0, [0.2, 0.2, 0.2]))
     assert node.sim.substeps_done == 0               # not started: ignored
@@ -61,7 +61,7 @@ def test_lockstep_advances_only_on_answers(node):
 @pytest.fixture
 def realtime_node(monkeypatch):
     """A real-time node whose wall clock is ``node.wall`` (s), stepped by calling the control timer."""
-    rclpy.init(args=['--ros-args', '-p', 'mode:=realtime', '-p', 'autostart:=false',
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=false', '-p', 'autostart:=false',
                      '-p', 'command_timeout:=0.2'])
     n = MuscleDriverSimNode()
     n.wall = 1000.0

@@ -9,7 +9,7 @@ import pytest
 from kengoro_description import load_description
 from kengoro_sim.muscle_module import STATUS_DERATED, STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED, MuscleModules
 
-KGF = 9.80665
+from aic_common.constants import KGF
 DT = 0.0005
 
 

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from kengoro_description import GeometricModel, load_description
-from kengoro_sim.simulation import KGF, MuscleRobotSim
+from aic_common.constants import KGF
+from kengoro_sim.simulation import MuscleRobotSim
 
 TICK = 0.002
 
