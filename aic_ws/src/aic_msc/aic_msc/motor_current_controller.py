@@ -12,9 +12,10 @@ Staleness (real time only): no target tensions yet, or a newest target older tha
 sim time) relative to the /muscle_states tick, means the tension source (MSC or JSC) has stopped answering.
 The node then keeps the tension loop closed on ``tension_bias`` (T_bias) for every muscle, so the wires
 stay taut and the arm goes limp, and warns (throttled). The fallback runs without the proportional term
-(current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets resume normal control. Before the first
-target nothing is commanded at all, so the driver's firmware keeps its safe hold. If this node itself dies,
-the driver's command watchdog puts every module in safe hold (docs/architecture.md)."""
+(current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets resume normal
+control. Before the first target nothing is commanded at all, so the driver's firmware keeps its safe hold.
+If this node itself dies, the driver's command watchdog puts every module in safe hold
+(docs/architecture.md)."""
 
 import numpy as np
 
