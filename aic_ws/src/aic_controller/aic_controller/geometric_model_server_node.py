@@ -5,6 +5,12 @@ polynomial): muscle lengths (m) and the muscle Jacobian dl/dtheta (m/rad) at the
 Joints not named take the calibration posture. A bad request (unknown or duplicate names, mismatched
 lengths, NaN/inf, outside the joint range: ``aic_common.validation.check_posture``) is answered
 success=false with the reason, logged (throttled) and counted in ``rejects``; the model is not evaluated.
+
+Who reads what: the antagonist inhibition node takes the target lengths (one request per target; the
+service is their one source). No node of the graph reads the Jacobian at the target: the decision needs
+G at the *estimate*, every tick, which the AIC evaluates from its muscle polynomials (a service round
+trip per tick could not keep 500 Hz). It is in the answer for clients, a planner or a tool that wants the
+model's moment arms at a posture without loading the description.
 """
 
 import numpy as np
