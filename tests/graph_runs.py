@@ -4,13 +4,25 @@ import json
 import os
 import signal
 import subprocess
+import time
 from pathlib import Path
 
+import rclpy
 import yaml
 from aic_tools.ros_domain import isolated_ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN_EXPERIMENT = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_experiment'
+
+
+def wait_for(node, predicate, timeout: float) -> bool:
+    """Spin ``node`` until ``predicate()`` holds (True) or ``timeout`` s of wall time pass (False)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+        if predicate():
+            return True
+    return False
 
 
 def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300):

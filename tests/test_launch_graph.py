@@ -14,17 +14,8 @@ from sensor_msgs.msg import JointState
 from aic_common.qos import CONTROL_QOS
 from aic_interfaces.msg import MuscleState
 from aic_common.constants import KGF
-from graph_runs import ROOT
+from graph_runs import ROOT, wait_for
 
-
-
-def wait_for(node, predicate, timeout):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.05)
-        if predicate():
-            return True
-    return False
 
 
 def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):

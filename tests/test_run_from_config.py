@@ -16,7 +16,7 @@ from sensor_msgs.msg import JointState
 
 from aic_interfaces.msg import MuscleState
 from aic_common.constants import KGF
-from graph_runs import ROOT
+from graph_runs import ROOT, wait_for
 
 GRAPH = [('kengoro_sim', 'muscle_driver_sim'), ('aic_estimator', 'joint_angle_ekf'),
          ('aic_controller', 'geometric_model_server'), ('aic_controller', 'antagonist_inhibition'),
@@ -50,14 +50,6 @@ def test_nodes_started_from_their_config_files_close_the_loop_and_fall_back_to_t
                                      ('/diagnostics', DiagnosticArray, 'diagnostics')):
         node.create_subscription(message_type, topic, lambda m, key=key: latest.__setitem__(key, m), 10)
 
-    def wait_for(predicate, timeout):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.05)
-            if predicate():
-                return True
-        return False
-
     def held_for(condition, seconds):
         since = {'t': time.monotonic()}
 
@@ -67,21 +59,21 @@ def test_nodes_started_from_their_config_files_close_the_loop_and_fall_back_to_t
             return time.monotonic() - since['t'] > seconds
         return check
     try:
-        assert wait_for(lambda: 'truth' in latest, 60.0), 'the sim never published\n' + logs(tmp_path)
+        assert wait_for(node, lambda: 'truth' in latest, 60.0), 'the sim never published\n' + logs(tmp_path)
         client = node.create_publisher(JointState, '/target_posture', 10)      # rclpy's default QoS
-        assert wait_for(lambda: client.get_subscription_count() >= 1, 30.0), logs(tmp_path)
+        assert wait_for(node, lambda: client.get_subscription_count() >= 1, 30.0), logs(tmp_path)
         target = math.radians(-45.0)
         client.publish(JointState(name=['elbow_pitch'], position=[target]))
         near = held_for(lambda: abs(latest['truth'].position[0] - target) < math.radians(6.0), 2.0)
-        assert wait_for(near, 60.0), \
+        assert wait_for(node, near, 60.0), \
             f'elbow at {math.degrees(latest["truth"].position[0]):.1f} deg\n' + logs(tmp_path)
-        assert wait_for(lambda: {'estimate', 'diagnostics'} <= latest.keys(), 10.0), sorted(latest)
+        assert wait_for(node, lambda: {'estimate', 'diagnostics'} <= latest.keys(), 10.0), sorted(latest)
 
         processes['joint_angle_ekf'].send_signal(signal.SIGKILL)
         processes['joint_angle_ekf'].wait(timeout=10)
         at_bias = held_for(lambda: np.all(np.abs(np.asarray(latest['states'].tension) - 2.0 * KGF) < T_BIAS_BAND),
                            1.0)
-        assert wait_for(at_bias, 20.0), \
+        assert wait_for(node, at_bias, 20.0), \
             f'tensions {np.round(np.asarray(latest["states"].tension) / KGF, 2)} kgf\n' + logs(tmp_path)
         alive = {exe: p.poll() is None for exe, p in processes.items() if exe != 'joint_angle_ekf'}
         assert all(alive.values()), f'{alive}\n' + logs(tmp_path)
