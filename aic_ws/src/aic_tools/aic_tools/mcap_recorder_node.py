@@ -31,7 +31,6 @@ DRAIN_TIMEOUT = 5.0
 """Wall time (s) the drain may take at most (a publisher still running would keep it going)."""
 
 
-
 class McapRecorder(Node):
     def __init__(self):
         super().__init__('mcap_recorder')
@@ -58,7 +57,8 @@ class McapRecorder(Node):
             if topic in LATCHED_TOPICS:
                 # Both durabilities: the targets published before the recorder started, and any client's.
                 depth = max(RECORDER_QOS.depth, COMMAND_QOS.depth)
-                self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml('reliable', 'transient_local', depth))
+                self.bag.add_topic(topic, TOPIC_TYPES[topic],
+                                   qos_metadata_yaml('reliable', 'transient_local', depth))
                 self._subscriptions_by_topic[topic] = create_command_subscription(
                     self, message_type, topic, callback, depth=depth, raw=True)
             else:
