@@ -4,9 +4,11 @@ EXP ?= elbow
 CONTROLLERS ?=
 SIM_PARAMS ?=
 OUT ?= results/$(EXP)
+# The results directories docs/results.md is generated from (make results-doc).
+RESULTS ?= results/elbow results/elbow_flex_extend results/shoulder results/scapula results/arm_raise
 RUN = source scripts/env.sh &&
 
-.PHONY: setup test demo experiment faults bench clean
+.PHONY: setup test demo experiment faults bench results-doc clean
 
 setup:
 	@scripts/setup_env.sh
@@ -27,6 +29,9 @@ faults: setup
 
 bench: setup
 	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_bench --output results/bench $(BENCH_ARGS)
+
+results-doc: setup
+	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/results_doc $(RESULTS) --output docs/results.md
 
 clean:
 	rm -rf aic_ws/build aic_ws/install aic_ws/log

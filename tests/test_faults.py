@@ -30,7 +30,7 @@ def run_scenarios(output):
 def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
     # A 4 s outage: the graph (sim, controllers, this runner) has been seen to stall for 1-3 s right after
     # the SIGKILL now and then (about one suite run in six), the runner seeing no sample and the sim
-    # publishing 38-58 of its 250 ticks/s over the outage (not understood; README, "Reliability"). Such a
+    # publishing 38-58 of its 250 ticks/s over the outage (not understood; docs/notebook.md, "Reliability"). Such a
     # run is reported as a warning and run once more; every assertion below applies to the run kept, and a
     # second stall fails the test.
     result, scenarios = run_scenarios(tmp_path / 'first')
@@ -55,5 +55,5 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
     assert scenarios['motor_current_controller']['driver_safe_hold'] is True
     # With the MSC killed the current controller holds T_bias itself, and the driver's safe hold is not
     # needed; it is not asserted off: in one run of five the sim stalled for 1 s right after the SIGKILL
-    # (its watchdog then saw a 1 s old command and tripped, the fail-safe answer to a stall; README).
+    # (its watchdog then saw a 1 s old command and tripped, the fail-safe answer to a stall; docs/notebook.md).
     assert '| motor_current_controller | jaic | yes |' in result.stdout

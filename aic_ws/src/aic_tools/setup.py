@@ -23,6 +23,7 @@ setup(
         'run_experiment = aic_tools.experiment_runner:main',
         'analyze_experiment = aic_tools.analysis:main',
         'compare_results = aic_tools.compare:main',
+        'results_doc = aic_tools.results_doc:main',
         'run_faults = aic_tools.fault_runner:main',
         'run_bench = aic_tools.bench:main',
         'bench_relay = aic_tools.relay_chain_node:main',

@@ -15,7 +15,7 @@ EXECUTOR_VARIABLE = 'AIC_EXECUTOR'
 """Environment variable choosing every node's executor: ``events`` (rclpy.experimental.EventsExecutor, in
 C++: no wait set rebuilt in Python per callback) or ``single`` (rclpy's SingleThreadedExecutor)."""
 DEFAULT_EXECUTOR = 'events'
-"""Measured 2026-12-15 (README, Performance): with every process on it the bare relay chain at 116 muscles
+"""Measured 2026-12-15 (docs/notebook.md, Performance): with every process on it the bare relay chain at 116 muscles
 runs 681 instead of 462 ticks/s, the elbow graph 456 instead of 242 in lockstep and misses 32 instead of 86 %
 of its ticks at 500 Hz; the test suite passes on either. ``AIC_EXECUTOR=single`` goes back to rclpy's
 default executor (the EventsExecutor is still in rclpy.experimental on Jazzy)."""

@@ -194,7 +194,7 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         # seconds on a busy machine. Wait for its first output, then watch the recovery for --recover s.
         # A restarted node that is up but has no output after --restart-retry s is restarted again, as a
         # supervisor would: now and then (1 run in about 10) a node restarted after a SIGKILL exchanged no
-        # data with the graph for a minute (Fast DDS over UDPv4; not understood, README "Reliability").
+        # data with the graph for a minute (Fast DDS over UDPv4; not understood, docs/notebook.md "Reliability").
         deadline = restart_time + options.startup_timeout
         retry_at = restart_time + options.restart_retry
         while not any(t >= restart_time for t in observer.output_times[-50:]):
