@@ -40,6 +40,8 @@ def missing_privileges():
     return None
 
 
+# Issue 14 asks for this skip: `make test` must pass for a developer without root, and network namespaces
+# cannot be made without it. The reason is printed (run_tests.sh passes -rs); CI runs as root and runs it.
 pytestmark = pytest.mark.skipif(missing_privileges() is not None, reason=str(missing_privileges()))
 
 

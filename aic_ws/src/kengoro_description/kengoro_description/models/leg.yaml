@@ -281,7 +281,6 @@ module:
   ambient_temperature: 25.0
   thermal_resistance: 2.0
   thermal_time_constant: 300.0
-  bias_tension: 19.6133          # N, 2 kgf: T_bias, every wire keeps it to stay taut (also the safe hold)
   tension_limit: 490.3
   derating_start_temperature: 60.0
   derating_end_temperature: 80.0
