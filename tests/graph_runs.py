@@ -56,10 +56,11 @@ def _run(command, env, output: Path, timeout: float) -> dict:
     return json.loads((output / 'summary.json').read_text())
 
 
-def node_log_tails(output: Path, lines: int = 8) -> str:
-    """The last lines of every node log of a run (output/logs/<controller>/<node>.log)."""
+def node_log_tails(output: Path, lines: int = 8, pattern: str = 'logs/*/*.log') -> str:
+    """The last lines of every node log of a run (``pattern`` under ``output``: run_experiment's
+    logs/<controller>/<node>.log by default)."""
     parts = []
-    for log in sorted(output.glob('logs/*/*.log')):
+    for log in sorted(output.glob(pattern)):
         tail = log.read_text(errors='replace').splitlines()[-lines:]
         parts.append(f'--- {log.relative_to(output)}\n' + '\n'.join(tail))
     return '\n'.join(parts)

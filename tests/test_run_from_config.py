@@ -16,7 +16,7 @@ from sensor_msgs.msg import JointState
 
 from aic_interfaces.msg import MuscleState
 from aic_common.constants import KGF
-from graph_runs import ROOT, wait_for
+from graph_runs import ROOT, node_log_tails, wait_for
 
 GRAPH = [('kengoro_sim', 'muscle_driver_sim'), ('aic_estimator', 'joint_angle_ekf'),
          ('aic_controller', 'geometric_model_server'), ('aic_controller', 'antagonist_inhibition'),
@@ -34,8 +34,7 @@ def start(package, executable, log_dir):
 
 
 def logs(log_dir):
-    return '\n'.join(f'--- {p.name}\n' + ''.join(p.read_text(errors='replace').splitlines(True)[-8:])
-                     for p in sorted(log_dir.glob('*.log')))
+    return node_log_tails(log_dir, pattern='*.log')
 
 
 def test_nodes_started_from_their_config_files_close_the_loop_and_fall_back_to_t_bias(tmp_path):

@@ -158,8 +158,10 @@ class AntagonistInhibition:
             self._blocks = self._group_blocks(len(theta))
         intent = self.mode == 'jaic_intent'
         load = self.mode == 'jaic_load'
-        if load and holding_torque is None:
-            raise ValueError('jaic_load needs the holding torque')
+        if load:
+            if holding_torque is None:
+                raise ValueError('jaic_load needs the holding torque')
+            holding_torque = np.asarray(holding_torque, dtype=float)
         if intent:
             self._track_target(theta_target)
         error = theta_target - theta
@@ -171,7 +173,7 @@ class AntagonistInhibition:
                 direction = intended_direction(group_jacobian, direction, self._target_change[joints],
                                                self.length_uncertainty)
             elif load:
-                direction = load_direction(group_jacobian, direction, np.asarray(holding_torque)[joints], self.k)
+                direction = load_direction(group_jacobian, direction, holding_torque[joints], self.k)
             s[muscles] = joint_antagonist_value(group_jacobian, direction, s[muscles])
         self._joint_s = s
         return s

@@ -14,8 +14,8 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
 - EKF error: /estimated_joint_states minus ground truth per joint after the settle time, RMS and max
   (deg), ground truth taken at the estimate's stamp;
 - per step (a move and its rest): the final error, the peak-to-peak oscillation of the ground truth over
-  the rest's last second, the pair's co-contraction, and for the modes whose s decides (JAIC, JAIC_INTENT,
-  MAIC) the share of the move's ticks (after role_check_margin s) on which each muscle had the role the
+  the rest's last second, the pair's co-contraction, and for the modes whose s decides (``ROLE_MODES``) the
+  share of the move's ticks (after role_check_margin s) on which each muscle had the role the
   paper's rule gives it for that move's direction (from the geometric model's Jacobian along goal - start,
   per muscle group): agonists of a flexion are antagonists of the extension;
 - temperature: the peak module temperature and which muscle; the heating within the exertion phases
@@ -171,14 +171,22 @@ def paper_roles(model, groups, phase, postures) -> np.ndarray:
     return roles
 
 
+@functools.lru_cache(maxsize=None)
+def _role_model(robot_model: str):
+    """The geometric model of a robot and its muscle groups (joint indices, muscle indices, their
+    ``np.ix_``), built once per model, not per controller's bag."""
+    description = load_description(robot_model)
+    groups = [(np.asarray(j), np.asarray(m), np.ix_(np.asarray(m), np.asarray(j)))
+              for j, m in description.muscle_groups()]
+    return GeometricModel(description), groups
+
+
 def move_roles(t, names, s, experiment, margin) -> list:
     """Per move: the share of its ticks (after ``margin`` s into the move, to its end) on which each muscle
     had the role the paper's rule gives it for that move's direction (agonist s < 0, antagonist s >= 0:
     the decision with C = 0). Muscles with no role in a move are left out."""
-    description = load_description(experiment.robot_model)
-    model = GeometricModel(description)
-    groups = [(np.asarray(j), np.asarray(m), np.ix_(np.asarray(m), np.asarray(j)))
-              for j, m in description.muscle_groups()]
+    model, groups = _role_model(experiment.robot_model)
+    description = model.description
     column = [names.index(m) for m in description.muscle_names]
     joint_index = description.joint_index()
     result = []
@@ -278,7 +286,8 @@ def step_table(summary: dict) -> str:
             share, muscle = lowest_role_share(step)
             role = '-' if share is None else f'{100 * share:.0f} % ({muscle})'
             lines.append(f'| {step["label"]} | {controller.upper()} | {role} '
-                         f'| {_fmt(step.get("cocontraction_kgf"))} | {_fmt(step.get("final_error_deg"), 2)} | {_fmt(step.get("rest_peak_to_peak_deg"), 2)} '
+                         f'| {_fmt(step.get("cocontraction_kgf"))} | {_fmt(step.get("final_error_deg"), 2)} '
+                         f'| {_fmt(step.get("rest_peak_to_peak_deg"), 2)} '
                          f'| {_fmt(step.get("peak_speed_deg_s"), 0)} | {_fmt(step.get("overshoot_deg"), 1)} |')
     return '\n'.join(lines)
 
@@ -590,7 +599,8 @@ def summary_markdown(summary: dict) -> str:
         'load-cell limit, with at least one muscle reading the saturation. Final error = '
         'ground truth minus target at the end of each rest (with more than '
         f'{MAX_JOINTS_LISTED} joints, the largest |error| of each rest). EKF error: estimate minus ground truth after the '
-        'settle time. Paper\'s roles (the modes whose s decides: JAIC, JAIC_INTENT, MAIC): per move, the '
+        'settle time. Paper\'s roles (the modes whose s decides: '
+        f'{", ".join(m.upper() for m in ROLE_MODES)}): per move, the '
         'share of its ticks (after role_check_margin s) on which a muscle had the role the paper\'s rule gives '
         'it for the move\'s direction (agonist s < 0 if the geometric model shortens it along goal - start, '
         'antagonist s >= 0 otherwise); the table gives the lowest share of any muscle. Rest oscillation: the '

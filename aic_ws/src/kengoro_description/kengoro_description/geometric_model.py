@@ -47,6 +47,10 @@ class GeometricModel:
         pairs = [(i, self._joint_index[j]) for i, b in enumerate(order) for j in self._ancestor_joints(b.name)]
         self._mass_pairs = tuple(np.array(a, dtype=int) for a in zip(*pairs)) if pairs else (
             np.zeros(0, dtype=int), np.zeros(0, dtype=int))
+        # What holding_torque needs of the bodies, fixed: the weight (N, upwards) per pair, the local COMs.
+        masses = np.array([b.mass for b in order])
+        self._pair_weight_up = -masses[self._mass_pairs[0], None] * GRAVITY
+        self._local_coms = np.stack([b.com for b in order]) if order else np.zeros((0, 3))
 
     @property
     def joint_names(self) -> list:
@@ -145,12 +149,11 @@ class GeometricModel:
         body, joint = self._mass_pairs
         rotations = np.stack([frames[b.name][0] for b in self._order])
         origins = np.stack([frames[b.name][1] for b in self._order])
-        masses = np.array([b.mass for b in self._order])
-        coms = origins + np.einsum('bij,bj->bi', rotations, np.stack([b.com for b in self._order]))
+        coms = origins + np.einsum('bij,bj->bi', rotations, self._local_coms)
         axes = np.stack([frames['joint:' + name][0] for name in self.joint_names])
         anchors = np.stack([frames['joint:' + name][1] for name in self.joint_names])
-        weight_up = -masses[body, None] * GRAVITY
-        moments = np.einsum('ij,ij->i', axes[joint], np.cross(coms[body] - anchors[joint], weight_up))
+        moments = np.einsum('ij,ij->i', axes[joint],
+                            np.cross(coms[body] - anchors[joint], self._pair_weight_up))
         return np.bincount(joint, weights=moments, minlength=len(self.joint_names))
 
     def muscle_jacobian(self, q: np.ndarray) -> np.ndarray:

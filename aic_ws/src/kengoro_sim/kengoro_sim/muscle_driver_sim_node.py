@@ -58,14 +58,17 @@ _PUBLISH_TIMES_KEPT = 64
 
 class MuscleDriverSimNode(Node):
 
+    @property
+    def mode_name(self) -> str:
+        """'lockstep' or 'realtime', for the logs."""
+        return 'lockstep' if self.lockstep else 'realtime'
+
     def __init__(self):
         super().__init__('muscle_driver_sim')
         robot_model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
                               read_only=True)
-        lockstep = declare_lockstep(self, 'advance one tick per answered command; real time steps on the wall '
-                                    'clock with the newest command')
-        self.mode = 'lockstep' if lockstep else 'realtime'
-        """'lockstep' or 'realtime', for the logs and the code below."""
+        self.lockstep = declare_lockstep(self, 'advance one tick per answered command; real time steps on the '
+                                         'wall clock with the newest command')
         self.control_rate = declare(self, 'control_rate', 500.0, 'Control tick rate (Hz).', 1.0, 10000.0,
                                     read_only=True)
         physics_timestep = declare(self, 'physics_timestep', 0.0005, 'Physics substep (s).', 1e-5, 0.01,
@@ -110,7 +113,7 @@ class MuscleDriverSimNode(Node):
         self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
         self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
         self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command,
-                                 control_subscription_qos(self.mode == 'lockstep'))
+                                 control_subscription_qos(self.lockstep))
         self.create_service(Trigger, '~/start', self._on_start)
         self.rejects = RejectCounter(self)
         self.command_order = StampOrder()
@@ -162,17 +165,17 @@ class MuscleDriverSimNode(Node):
             response.success, response.message = False, f'subscriptions not yet matched: {unmatched}'
         else:
             self.start()
-            response.success, response.message = True, f'started in {self.mode} mode'
+            response.success, response.message = True, f'started in {self.mode_name} mode'
         return response
 
     def start(self) -> None:
         self.started = True
-        if self.mode == 'lockstep':
+        if self.lockstep:
             self._publish_tick()
             self._timer = self.create_timer(min(self.resend_period, 0.1), self._on_resend_timer)
         else:
             self._timer = self.create_timer(self.control_period, self._on_control_timer)
-        self.get_logger().info(f'started: {self.mode}, {self.control_rate:g} Hz, '
+        self.get_logger().info(f'started: {self.mode_name}, {self.control_rate:g} Hz, '
                                f'{self.sim.substeps_for(self.control_period)} substeps per tick')
 
     # --- inputs ---------------------------------------------------------------------------------------------
@@ -183,14 +186,14 @@ class MuscleDriverSimNode(Node):
         # Real time applies the newest command every tick, so an older one arriving late must not replace
         # it: out-of-order stamps are refused. Lockstep applies only the stamp of the tick it waits on and
         # ignores any other (below), a late re-send included.
-        order = self.command_order if self.mode == 'realtime' else None
+        order = None if self.lockstep else self.command_order
         if not self.rejects.admit(COMMAND_TOPIC, self._validate(msg), order, msg.header.stamp):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
         sent = self._publish_wall.pop(stamp_ns, None)
         if sent is not None:
             self.command_latency.add(time.monotonic() - sent)
-        if self.mode == 'realtime':
+        if not self.lockstep:
             self._newest_command_stamp_ns = stamp_ns
             now = time.monotonic()
             if self._newest_currents is None and self._last_command_wall is not None:
@@ -231,7 +234,7 @@ class MuscleDriverSimNode(Node):
         self._publish_tick()
 
     def _standing_fault(self) -> str:
-        if self.mode == 'realtime' and self._newest_currents is None and self._last_command_wall is not None:
+        if not self.lockstep and self._newest_currents is None and self._last_command_wall is not None:
             return (f'no valid {COMMAND_TOPIC} for {time.monotonic() - self._last_command_wall:.1f} s: every '
                     'module in safe hold')
         return ''

@@ -35,7 +35,7 @@ def command(node, stamp_ns, currents):
 
 
 def test_lockstep_advances_only_on_answers(node):
-    assert node.get_parameter('lockstep').value is True and node.mode == 'lockstep'
+    assert node.get_parameter('lockstep').value is True and node.lockstep
     assert node.published == []                      # autostart false: nothing before ~/start
     node._on_command(command(node, 0, [0.2, 0.2, 0.2]))
     assert node.sim.substeps_done == 0               # not started: ignored
