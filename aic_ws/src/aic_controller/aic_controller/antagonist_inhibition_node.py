@@ -22,38 +22,31 @@ logged (throttled) and counted in ``rejects``.
 import time
 
 import numpy as np
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
-from aic_common.qos import CONTROL_QOS, control_subscription_qos, create_command_subscription
-from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import (MuscleLimits, StampOrder, check_joint_states, check_muscle_states,
-                                   check_muscle_targets_answer, check_stamp)
+from aic_common.node_utils import declare, spin_node
+from aic_common.qos import create_command_subscription
+from aic_common.robot_node import TickNode
+from aic_common.sync import StampPairing, stamp_to_ns
+from aic_common.validation import (check_joint_states, check_muscle_states, check_muscle_targets_answer,
+                                   check_stamp)
 from aic_interfaces.msg import MuscleState, MuscleStiffness
 from aic_interfaces.srv import GetMuscleTargets
-from kengoro_description import GeometricModel, load_description
-from kengoro_description.muscle_polynomial import load_or_fit
+from kengoro_description import GeometricModel
 
+from .geometric_model_server_node import SERVICE
 from .inhibition import MODES, AntagonistInhibition
 from .targets import TargetSchedule
 
-SERVICE = '/geometric_model/get_muscle_targets'
 REQUEST_RETRY = 1.0
 """Wall time (s) after which an unanswered service request is sent again."""
 
 
-class AntagonistInhibitionNode(Node):
+class AntagonistInhibitionNode(TickNode):
 
     def __init__(self):
-        super().__init__('antagonist_inhibition')
-        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
-                        read_only=True)
-        polynomial_file = declare(self, 'polynomial_file', '',
-                                  "muscle polynomial YAML; '' = fit from the geometric model at start-up",
-                                  read_only=True)
+        super().__init__('antagonist_inhibition', 'pair /muscle_states by equal stamp instead of the newest')
         mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
                        "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
                        "from the joint torque the move needs, gravity included, maic: muscle-based AIC, "
@@ -70,12 +63,7 @@ class AntagonistInhibitionNode(Node):
             'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
             "inside the estimate's uncertainty, and the target's last change gives the direction",
             0.0, 0.1, read_only=True)
-        lockstep = declare_lockstep(self, 'pair /muscle_states by equal stamp instead of the newest')
-
-        self.description = load_description(model)
-        self.joint_names = self.description.joint_names
-        self.muscle_names = self.description.muscle_names
-        self.polynomial = load_or_fit(self.description, polynomial_file)
+        self.polynomial = self.muscle_polynomial()
         geometric_model = GeometricModel(self.description)
         self.calibration_lengths = geometric_model.muscle_lengths(self.description.calibration_vector())
         # jaic_load's gravity: the model's link masses at the estimated posture.
@@ -83,34 +71,28 @@ class AntagonistInhibitionNode(Node):
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
                                                length_uncertainty, self.description.muscle_groups())
         self.schedule = TargetSchedule(self.description)
-        self.pairing = StampPairing(exact=lockstep)
-        self.gate = TickGate()
-        self.limits = MuscleLimits.from_module(self.description.module)
-        self.order = {'/estimated_joint_states': StampOrder(), '/muscle_states': StampOrder()}
-        self.rejects = RejectCounter(self)
-        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
-                                           counters=lambda: {'mode': self.inhibition.mode})
-        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
+        self.pairing = StampPairing(exact=self.lockstep)
         self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
         self.unsent = []  # targets waiting for their service answer, oldest first
         self.in_flight = None  # the target whose request is out
         self.in_flight_since = 0.0
 
         self.client = self.create_client(GetMuscleTargets, SERVICE)
-        self.publisher = self.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
+        self.tick_output(MuscleStiffness, '/muscle_stiffness')
         create_command_subscription(self, JointState, '/target_posture', self.on_target)
-        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
-                                 control_subscription_qos(lockstep))
+        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate)
         # Only MAIC's s reads the muscle lengths; the other modes do not take /muscle_states at all (one
         # 116-wide message a tick fewer to convert).
         self.uses_lengths = mode == 'maic'
         if self.uses_lengths:
-            self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
-                                     control_subscription_qos(lockstep))
+            self.tick_input(MuscleState, '/muscle_states', self.on_muscle_states)
         # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
         self.create_timer(0.2, self.send_unsent)
-        self.get_logger().info(f'antagonist_inhibition ({mode}) for {model}: k={stiffness} N/m, C={threshold}, '
-                               f't_k={ramp_time} s, lockstep={lockstep}')
+        self.get_logger().info(f'antagonist_inhibition ({mode}) for {self.robot_model}: k={stiffness} N/m, '
+                               f'C={threshold}, t_k={ramp_time} s, lockstep={self.lockstep}')
+
+    def diagnostic_counters(self) -> dict:
+        return {'mode': self.inhibition.mode}
 
     # --- callbacks: validate and store ------------------------------------------------------------
     def on_target(self, msg: JointState) -> None:
@@ -161,20 +143,17 @@ class AntagonistInhibitionNode(Node):
         self.process_ticks()
 
     def on_estimate(self, msg: JointState) -> None:
-        topic = '/estimated_joint_states'
         error = check_joint_states(msg, self.joint_names, lower=self.description.joint_lower,
                                    upper=self.description.joint_upper)
-        if not self.rejects.admit(topic, error, self.order[topic], msg.header.stamp):
+        if not self.admit_input('/estimated_joint_states', msg, error):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        if not self.gate.admit(stamp_ns, self.publisher.publish):
+        if not self.admit_tick(stamp_ns):
             return
         self.queue(self.pairing.push_primary(stamp_ns, msg) if self.uses_lengths else [(stamp_ns, msg, None)])
 
     def on_muscle_states(self, msg: MuscleState) -> None:
-        topic = '/muscle_states'
-        if not self.rejects.admit(topic, check_muscle_states(msg, self.muscle_names, self.limits),
-                                  self.order[topic], msg.header.stamp):
+        if not self.admit_input('/muscle_states', msg, check_muscle_states(msg, self.muscle_names, self.limits)):
             return
         self.queue(self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg))
 
@@ -213,8 +192,7 @@ class AntagonistInhibitionNode(Node):
         out.stiffness = np.asarray(stiffness, dtype=float).tolist()
         out.target_length = np.asarray(target_lengths, dtype=float).tolist()
         out.s = np.asarray(s, dtype=float).tolist()
-        self.gate.done(stamp_ns, out)
-        self.publisher.publish(out)
+        self.publish_tick(stamp_ns, out)
 
 
 def main(args=None):

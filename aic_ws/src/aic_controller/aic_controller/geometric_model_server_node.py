@@ -14,12 +14,11 @@ model's moment arms at a posture without loading the description.
 """
 
 import numpy as np
-from rclpy.node import Node
 
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, spin_node
+from aic_common.node_utils import spin_node
+from aic_common.robot_node import RobotNode
 from aic_interfaces.srv import GetMuscleTargets
-from kengoro_description import GeometricModel, load_description
+from kengoro_description import GeometricModel
 
 from .targets import merge_posture
 
@@ -43,19 +42,14 @@ def answer_request(description, geometric, joint_names, joint_positions, respons
     return None
 
 
-class GeometricModelServer(Node):
+class GeometricModelServer(RobotNode):
 
     def __init__(self):
         super().__init__('geometric_model_server')
-        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
-                        read_only=True)
-        self.description = load_description(model)
         self.geometric = GeometricModel(self.description)
         self.requests = 0
-        self.rejects = RejectCounter(self)
-        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
         self.create_service(GetMuscleTargets, SERVICE, self.on_request)
-        self.get_logger().info(f'geometric model of {model}: {len(self.description.muscle_names)} muscles')
+        self.get_logger().info(f'geometric model of {self.robot_model}: {len(self.muscle_names)} muscles')
 
     def on_request(self, request, response):
         self.requests += 1

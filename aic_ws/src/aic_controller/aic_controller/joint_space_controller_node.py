@@ -12,32 +12,23 @@ older than the newest accepted (the same stamp again is a lockstep re-send); tar
 """
 
 import numpy as np
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
-from aic_common.qos import CONTROL_QOS, control_subscription_qos, create_command_subscription
-from aic_common.sync import TickGate, stamp_to_ns
-from aic_common.validation import StampOrder, check_joint_states, check_stamp
+from aic_common.node_utils import declare, spin_node
+from aic_common.qos import create_command_subscription
+from aic_common.robot_node import TickNode
+from aic_common.sync import stamp_to_ns
+from aic_common.validation import check_joint_states, check_stamp
 from aic_interfaces.msg import MuscleTension
-from kengoro_description import load_description
-from kengoro_description.muscle_polynomial import load_or_fit
 
 from .joint_space import JointSpaceController
 from .targets import TargetSchedule
 
 
-class JointSpaceControllerNode(Node):
+class JointSpaceControllerNode(TickNode):
 
     def __init__(self):
-        super().__init__('joint_space_controller')
-        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
-                        read_only=True)
-        polynomial_file = declare(self, 'polynomial_file', '',
-                                  "muscle polynomial YAML; '' = fit from the geometric model at start-up",
-                                  read_only=True)
-        self.description = load_description(model)
+        super().__init__('joint_space_controller', 'chooses the input QoS')
         module = self.description.module
         kp = declare(self, 'kp', 20.0, 'joint stiffness gain Kp (N m/rad)', 0.0, 1e4, read_only=True)
         kd = declare(self, 'kd', 1.0, 'joint damping gain Kd (N m s/rad)', 0.0, 1e3, read_only=True)
@@ -49,23 +40,14 @@ class JointSpaceControllerNode(Node):
         max_target_tension = declare(self, 'max_target_tension', module.tension_limit, "maximum target tension "
                                      "(N); the description's module.tension_limit (the driver's limiter) by "
                                      "default", 0.0, module.load_cell_limit, read_only=True)
-        lockstep = declare_lockstep(self, 'chooses the input QoS')
-
-        self.joint_names = self.description.joint_names
-        self.muscle_names = self.description.muscle_names
-        self.polynomial = load_or_fit(self.description, polynomial_file)
+        self.polynomial = self.muscle_polynomial()
         self.controller = JointSpaceController(kp, kd, tension_bias, max_target_tension)
         self.schedule = TargetSchedule(self.description)
-        self.gate = TickGate()
-        self.estimate_order = StampOrder()
-        self.rejects = RejectCounter(self)
-        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
-        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
-        self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
+        self.tick_output(MuscleTension, '/muscle_tension_targets')
         create_command_subscription(self, JointState, '/target_posture', self.on_target)
-        self.create_subscription(JointState, '/estimated_joint_states', self.on_estimate,
-                                 control_subscription_qos(lockstep))
-        self.get_logger().info(f'joint_space_controller for {model}: kp={kp} N m/rad, kd={kd} N m s/rad')
+        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate)
+        self.get_logger().info(f'joint_space_controller for {self.robot_model}: kp={kp} N m/rad, '
+                               f'kd={kd} N m s/rad')
 
     def on_target(self, msg: JointState) -> None:
         error = check_stamp(msg.header.stamp)
@@ -77,10 +59,10 @@ class JointSpaceControllerNode(Node):
     def on_estimate(self, msg: JointState) -> None:
         error = check_joint_states(msg, self.joint_names, fields=('position', 'velocity'),
                                    lower=self.description.joint_lower, upper=self.description.joint_upper)
-        if not self.rejects.admit('/estimated_joint_states', error, self.estimate_order, msg.header.stamp):
+        if not self.admit_input('/estimated_joint_states', msg, error):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        if not self.gate.admit(stamp_ns, self.publisher.publish):
+        if not self.admit_tick(stamp_ns):
             return
         self.update(stamp_ns, msg)
 
@@ -96,8 +78,7 @@ class JointSpaceControllerNode(Node):
         out.header.stamp = estimate.header.stamp
         out.name = list(self.muscle_names)
         out.tension = np.asarray(tensions, dtype=float).tolist()
-        self.gate.done(stamp_ns, out)
-        self.publisher.publish(out)
+        self.publish_tick(stamp_ns, out)
 
 
 def main(args=None):

@@ -13,31 +13,22 @@ lockstep re-send and gets the cached estimate.
 """
 
 import numpy as np
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
-from aic_common.qos import CONTROL_QOS, control_subscription_qos
-from aic_common.sync import TickGate, stamp_to_ns
-from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states
+from aic_common.node_utils import declare, spin_node
+from aic_common.robot_node import TickNode
+from aic_common.sync import stamp_to_ns
+from aic_common.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState
-from kengoro_description import load_description
-from kengoro_description.muscle_polynomial import load_or_fit
 
 from .ekf import GroupedJointAngleEKF
 
 
-class JointAngleEkfNode(Node):
+class JointAngleEkfNode(TickNode):
 
     def __init__(self):
-        super().__init__('joint_angle_ekf')
-        model = declare(self, 'robot_model', 'elbow', 'robot description name (kengoro_description)',
-                        read_only=True)
-        polynomial_file = declare(self, 'polynomial_file', '',
-                                  "muscle polynomial YAML; '' = fit from the geometric model at start-up",
-                                  read_only=True)
+        super().__init__('joint_angle_ekf', 'chooses the input QoS')
         length_noise = declare(self, 'length_noise', MUSCLE_LENGTH_UNCERTAINTY,
                                'muscle length measurement noise std (m): encoder and model error',
                                1e-7, 1.0, read_only=True)
@@ -51,36 +42,23 @@ class JointAngleEkfNode(Node):
                                     'calibration posture', 1e-4, 10.0, read_only=True)
         initial_velocity_std = declare(self, 'initial_velocity_std', 0.1,
                                        'start uncertainty of the velocities (rad/s)', 1e-4, 100.0, read_only=True)
-        lockstep = declare_lockstep(self, 'chooses the input QoS')
-
-        self.description = load_description(model)
-        self.joint_names = self.description.joint_names
-        self.muscle_names = self.description.muscle_names
-        polynomial = load_or_fit(self.description, polynomial_file)
+        polynomial = self.muscle_polynomial()
         self.ekf = GroupedJointAngleEKF(
             polynomial, self.description.joint_lower, self.description.joint_upper,
             self.description.calibration_vector(), self.description.muscle_groups(), length_noise=length_noise,
             velocity_noise=velocity_noise, acceleration_noise=acceleration_noise,
             initial_angle_std=initial_angle_std, initial_velocity_std=initial_velocity_std)
-        self.limits = MuscleLimits.from_module(self.description.module)
-        self.gate = TickGate()
-        self.states_order = StampOrder()
-        self.rejects = RejectCounter(self)
-        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model)
-        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
-        self.publisher = self.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
-        self.create_subscription(MuscleState, '/muscle_states', self.on_muscle_states,
-                                 control_subscription_qos(lockstep))
-        self.get_logger().info(f'joint_angle_ekf for {model}: {len(self.joint_names)} joints from '
+        self.tick_output(JointState, '/estimated_joint_states')
+        self.tick_input(MuscleState, '/muscle_states', self.on_muscle_states)
+        self.get_logger().info(f'joint_angle_ekf for {self.robot_model}: {len(self.joint_names)} joints from '
                                f'{len(self.muscle_names)} muscles in {len(self.ekf.filters)} groups, '
-                               f'polynomial {polynomial_file or "fitted at start-up"}')
+                               f'polynomial {self.polynomial_file or "fitted at start-up"}')
 
     def on_muscle_states(self, msg: MuscleState) -> None:
-        if not self.rejects.admit('/muscle_states', check_muscle_states(msg, self.muscle_names, self.limits),
-                                  self.states_order, msg.header.stamp):
+        if not self.admit_input('/muscle_states', msg, check_muscle_states(msg, self.muscle_names, self.limits)):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
-        if not self.gate.admit(stamp_ns, self.publisher.publish):
+        if not self.admit_tick(stamp_ns):
             return
         self.update(msg, stamp_ns)
 
@@ -91,8 +69,7 @@ class JointAngleEkfNode(Node):
         out.name = list(self.joint_names)
         out.position = angles.tolist()
         out.velocity = velocities.tolist()
-        self.gate.done(stamp_ns, out)
-        self.publisher.publish(out)
+        self.publish_tick(stamp_ns, out)
 
 
 def main(args=None):

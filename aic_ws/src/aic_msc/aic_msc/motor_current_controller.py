@@ -19,15 +19,11 @@ If this node itself dies, the driver's command watchdog puts every module in saf
 
 import numpy as np
 
-
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
-from aic_common.qos import CONTROL_QOS, control_subscription_qos
-from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_tensions
+from aic_common.node_utils import declare, spin_node
+from aic_common.robot_node import TickNode
+from aic_common.sync import StampPairing, stamp_to_ns
+from aic_common.validation import check_muscle_states, check_muscle_tensions
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
-from kengoro_description import load_description
-from rclpy.node import Node
 
 from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_KW, DEFAULT_MAX_WINDING_SPEED,
                           DEFAULT_TARGET_TIME_CONSTANT, FALLBACK_KP, CurrentController, CurrentGains)
@@ -39,14 +35,11 @@ def validate_targets(msg, muscle_names, load_cell_limit) -> str:
     return check_muscle_tensions(msg, muscle_names, load_cell_limit)
 
 
-class MotorCurrentController(Node):
+class MotorCurrentController(TickNode):
 
     def __init__(self):
-        super().__init__('motor_current_controller')
-        model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
-                        read_only=True)
-        self.description = load_description(model)
-        self.muscle_names = self.description.muscle_names
+        super().__init__('motor_current_controller', 'pair /muscle_tension_targets with /muscle_states of the '
+                         'same stamp; real time also holds T_bias on stale targets')
         spec = self.description.module
         kp = declare(self, 'kp', DEFAULT_KP, 'Proportional gain on the tension error (A/N).', 0.0, 1.0,
                      read_only=True)
@@ -66,8 +59,6 @@ class MotorCurrentController(Node):
         current_limit = declare(self, 'current_limit', spec.max_current,
                                 'Current command limit (A), at most the driver limit.', 0.0, spec.max_current,
                                 read_only=True)
-        self.lockstep = declare_lockstep(self, 'pair /muscle_tension_targets with /muscle_states of the same '
-                                         'stamp; real time also holds T_bias on stale targets')
         self.target_timeout = declare(
             self, 'target_timeout', 0.1, 'Age (s, sim time) of the newest /muscle_tension_targets relative to '
             '/muscle_states beyond which every muscle is regulated to tension_bias (real time only).',
@@ -84,34 +75,26 @@ class MotorCurrentController(Node):
         # newest target tensions, one DDS hop from the sim, so the tension loop's delay stays one tick
         # however far behind the stiffness chain runs. In lockstep the pairing is exact either way.
         self.pairing = StampPairing(exact=self.lockstep)
-        self.gate = TickGate()
-        self.limits = MuscleLimits.from_module(spec)
-        self.order = {'/muscle_tension_targets': StampOrder(), '/muscle_states': StampOrder()}
-        self.rejects = RejectCounter(self)
-        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
-                                           events=lambda: {'stale_target_ticks': self.stale_ticks})
-        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
-        self.publisher = self.create_publisher(MuscleCommand, '/muscle_commands', CONTROL_QOS)
-        self.create_subscription(MuscleTension, '/muscle_tension_targets', self.on_targets,
-                                 control_subscription_qos(self.lockstep))
-        self.create_subscription(MuscleState, '/muscle_states', self.on_states,
-                                 control_subscription_qos(self.lockstep))
-        self.get_logger().info(f'current control of {len(self.muscle_names)} muscles of {model!r}: kp {kp} A/N, '
+        self.tick_output(MuscleCommand, '/muscle_commands')
+        self.tick_input(MuscleTension, '/muscle_tension_targets', self.on_targets)
+        self.tick_input(MuscleState, '/muscle_states', self.on_states)
+        self.get_logger().info(f'current control of {len(self.muscle_names)} muscles of {self.robot_model!r}: '
+                               f'kp {kp} A/N, '
                                f'ki {ki} A/(N s), kv {kv} A/(m/s), winding speed limit {max_winding_speed} m/s, '
                                f'limit {current_limit} A')
 
+    def diagnostic_events(self) -> dict:
+        return {'stale_target_ticks': self.stale_ticks}
+
     def on_targets(self, msg):
-        topic = '/muscle_tension_targets'
-        if not self.rejects.admit(topic, validate_targets(msg, self.muscle_names, self.limits.load_cell_limit),
-                                  self.order[topic], msg.header.stamp):
+        if not self.admit_input('/muscle_tension_targets', msg,
+                                validate_targets(msg, self.muscle_names, self.limits.load_cell_limit)):
             return
         for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
 
     def on_states(self, msg):
-        topic = '/muscle_states'
-        if not self.rejects.admit(topic, check_muscle_states(msg, self.muscle_names, self.limits),
-                                  self.order[topic], msg.header.stamp):
+        if not self.admit_input('/muscle_states', msg, check_muscle_states(msg, self.muscle_names, self.limits)):
             return
         for pair in self.pairing.push_primary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
@@ -122,7 +105,7 @@ class MotorCurrentController(Node):
         return not self.lockstep and age_ns * 1e-9 > self.target_timeout
 
     def update(self, stamp_ns, states_msg, targets_msg):
-        if not self.gate.admit(stamp_ns, self.publisher.publish):
+        if not self.admit_tick(stamp_ns):
             return
         states_ns = stamp_to_ns(states_msg.header.stamp)
         if self.is_stale(targets_msg, states_msg):
@@ -142,8 +125,7 @@ class MotorCurrentController(Node):
         out.header.frame_id = states_msg.header.frame_id
         out.name = list(self.muscle_names)
         out.current = [float(c) for c in currents]
-        self.publisher.publish(out)
-        self.gate.done(stamp_ns, out)
+        self.publish_tick(stamp_ns, out)
 
 
 def main(args=None):

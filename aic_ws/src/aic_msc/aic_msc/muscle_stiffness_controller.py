@@ -24,14 +24,11 @@ accepted is refused (the same stamp again is a lockstep re-send). A refused mess
 pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 """
 
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node
-from aic_common.qos import CONTROL_QOS, control_subscription_qos
-from aic_common.sync import StampPairing, TickGate, stamp_to_ns
-from aic_common.validation import MuscleLimits, StampOrder, check_muscle_states, check_muscle_stiffness
+from aic_common.node_utils import declare, spin_node
+from aic_common.robot_node import TickNode
+from aic_common.sync import StampPairing, stamp_to_ns
+from aic_common.validation import check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
-from kengoro_description import load_description
-from rclpy.node import Node
 
 from .stiffness_law import (DEFAULT_DAMPING_TIME, bias_tensions,
                             target_tensions)
@@ -42,14 +39,11 @@ def validate_stiffness(msg, muscle_names) -> str:
     return check_muscle_stiffness(msg, muscle_names)
 
 
-class MuscleStiffnessController(Node):
+class MuscleStiffnessController(TickNode):
 
     def __init__(self):
-        super().__init__('muscle_stiffness_controller')
-        model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
-                        read_only=True)
-        self.description = load_description(model)
-        self.muscle_names = self.description.muscle_names
+        super().__init__('muscle_stiffness_controller', 'pair /muscle_stiffness with /muscle_states by stamp, '
+                         'see pipelined')
         module = self.description.module
         self.max_target_tension = declare(
             self, 'max_target_tension', module.tension_limit, 'Upper limit of the target tension (N); the '
@@ -67,34 +61,24 @@ class MuscleStiffnessController(Node):
             self, 'damping_time', DEFAULT_DAMPING_TIME,
             'Time constant (s) of the velocity term K damping_time dl/dt of the stiffness law; 0 = the '
             "paper's law without it (stiffness_law docstring).", 0.0, 1.0, read_only=True)
-        self.lockstep = declare_lockstep(self, 'pair /muscle_stiffness with /muscle_states by stamp, see '
-                                         'pipelined')
         self.pipelined = declare(
             self, 'pipelined', True,
             'Lockstep: answer the state of tick k with the stiffness of tick k-1, so the EKF and the '
             'antagonist inhibition of a tick run while the rest of the loop does (false: of tick k).',
             read_only=True)
         self.pairing = StampPairing(exact=self.lockstep, previous_tick=self.lockstep and self.pipelined)
-        self.gate = TickGate()
-        self.limits = MuscleLimits.from_module(self.description.module)
-        self.order = {'/muscle_stiffness': StampOrder(), '/muscle_states': StampOrder()}
-        self.rejects = RejectCounter(self)
         self.stale_ticks = 0
-        self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=model,
-                                           events=lambda: {'stale_stiffness_ticks': self.stale_ticks})
-        self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
-        self.publisher = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
-        self.create_subscription(MuscleStiffness, '/muscle_stiffness', self.on_stiffness,
-                                 control_subscription_qos(self.lockstep))
-        self.create_subscription(MuscleState, '/muscle_states', self.on_states,
-                                 control_subscription_qos(self.lockstep))
-        self.get_logger().info(f'MSC for {len(self.muscle_names)} muscles of {model!r}, '
+        self.tick_output(MuscleTension, '/muscle_tension_targets')
+        self.tick_input(MuscleStiffness, '/muscle_stiffness', self.on_stiffness)
+        self.tick_input(MuscleState, '/muscle_states', self.on_states)
+        self.get_logger().info(f'MSC for {len(self.muscle_names)} muscles of {self.robot_model!r}, '
                                f'T_bias {self.tension_bias:.4g} N, limit {self.max_target_tension:.4g} N')
 
+    def diagnostic_events(self) -> dict:
+        return {'stale_stiffness_ticks': self.stale_ticks}
+
     def on_stiffness(self, msg):
-        topic = '/muscle_stiffness'
-        if not self.rejects.admit(topic, validate_stiffness(msg, self.muscle_names), self.order[topic],
-                                  msg.header.stamp):
+        if not self.admit_input('/muscle_stiffness', msg, validate_stiffness(msg, self.muscle_names)):
             return
         for pair in self.pairing.push_secondary(stamp_to_ns(msg.header.stamp), msg):
             self.update(*pair)
@@ -103,9 +87,7 @@ class MuscleStiffnessController(Node):
         """/muscle_states drives the update: in real time each sensor tick is answered at once with the
         newest stiffness (the law needs the fresh length; the stiffness changes slowly). In lockstep the
         pairing is exact either way."""
-        topic = '/muscle_states'
-        if not self.rejects.admit(topic, check_muscle_states(msg, self.muscle_names, self.limits),
-                                  self.order[topic], msg.header.stamp):
+        if not self.admit_input('/muscle_states', msg, check_muscle_states(msg, self.muscle_names, self.limits)):
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
         pairs = self.pairing.push_primary(stamp_ns, msg)
@@ -125,7 +107,7 @@ class MuscleStiffnessController(Node):
         """One tick, answering the /muscle_states of ``stamp_ns``; ``stiffness_msg`` is the stiffness of
         the previous tick (pipelined lockstep; the first tick's own), of the same tick (lockstep, not
         pipelined) or the newest one (real time, None before the first)."""
-        if not self.gate.admit(stamp_ns, self.publisher.publish):
+        if not self.admit_tick(stamp_ns):
             return
         if self.is_stale(stiffness_msg, states_msg):
             # Watchdog: the stiffness source has gone quiet; every muscle holds T_bias.
@@ -143,8 +125,7 @@ class MuscleStiffnessController(Node):
         out.header.frame_id = states_msg.header.frame_id
         out.name = list(self.muscle_names)
         out.tension = [float(t) for t in tensions]
-        self.publisher.publish(out)
-        self.gate.done(stamp_ns, out)
+        self.publish_tick(stamp_ns, out)
 
 
 def main(args=None):

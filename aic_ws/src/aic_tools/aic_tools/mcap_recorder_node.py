@@ -18,6 +18,7 @@ from rclpy.node import Node
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
 from aic_common.node_utils import declare, spin_node
 from aic_common.qos import COMMAND_QOS, RECORDER_QOS, create_command_subscription
+from aic_common.robot_node import declare_robot_model
 
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, TOPIC_TYPES, import_message_type
@@ -41,8 +42,7 @@ class McapRecorder(Node):
                                    read_only=True))
         compression = declare(self, 'compression', 'zstd', 'Chunk compression.', read_only=True,
                               choices=['zstd', 'lz4', 'none'])
-        declare(self, 'robot_model', 'elbow', 'Robot description name (unused; every node takes it).',
-                read_only=True)
+        declare_robot_model(self, 'Robot description name (unused; every node takes it).')
         self.keep_every = declare(self, 'keep_every', 1, 'Record every N-th tick (by stamp; re-sends are not '
                                   'ticks) of the per-tick topics (not of the latched targets and /diagnostics); 1 '
                                   'records every message.', 1, 100000,

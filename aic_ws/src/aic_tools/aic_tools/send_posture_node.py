@@ -9,8 +9,8 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from sensor_msgs.msg import JointState
 
-from aic_common.node_utils import declare
 from aic_common.qos import COMMAND_QOS
+from aic_common.robot_node import declare_robot_model
 from aic_common.sync import ns_to_stamp
 from kengoro_description import load_description
 
@@ -23,7 +23,7 @@ POLL_PERIOD = 0.05
 class PostureSender(Node):
     def __init__(self, request):
         super().__init__('send_posture')
-        model = declare(self, 'robot_model', 'elbow', 'Robot description name.', read_only=True)
+        model = declare_robot_model(self)
         known = load_description(model).joint_names
         unknown = [n for n in request.positions if n not in known]
         if unknown:

@@ -35,18 +35,16 @@ import array
 import time
 
 import numpy as np
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.diagnostics import NodeDiagnostics
-from aic_common.node_utils import RejectCounter, declare, declare_lockstep, spin_node, unmatched_subscriptions
+from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
+from aic_common.robot_node import RobotNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.validation import StampOrder, check_muscle_command, check_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
-from kengoro_description import load_description
 
 from .muscle_module import STATUS_DERATED, STATUS_TENSION_LIMITED
 from .simulation import MuscleRobotSim
@@ -56,7 +54,7 @@ _PUBLISH_TIMES_KEPT = 64
 """Ticks whose publication time is kept for the command latency (128 ms at 500 Hz)."""
 
 
-class MuscleDriverSimNode(Node):
+class MuscleDriverSimNode(RobotNode):
 
     @property
     def mode_name(self) -> str:
@@ -65,8 +63,6 @@ class MuscleDriverSimNode(Node):
 
     def __init__(self):
         super().__init__('muscle_driver_sim')
-        robot_model = declare(self, 'robot_model', 'elbow', 'Robot description name (kengoro_description).',
-                              read_only=True)
         self.lockstep = declare_lockstep(self, 'advance one tick per answered command; real time steps on the '
                                          'wall clock with the newest command')
         self.control_rate = declare(self, 'control_rate', 500.0, 'Control tick rate (Hz).', 1.0, 10000.0,
@@ -93,8 +89,6 @@ class MuscleDriverSimNode(Node):
         if abs(substeps - round(substeps)) > 1e-6 or round(substeps) < 1:
             raise ValueError(f'1/control_rate = {self.control_period} s is not a whole number of '
                              f'physics_timestep = {physics_timestep} s')
-        self.description = load_description(robot_model)
-        self.muscle_names = list(self.description.muscle_names)
         self.max_current = self.description.module.max_current
         n = len(self.muscle_names)
         self.sim = MuscleRobotSim(self.description, model_error_scale=model_error_scale,
@@ -115,7 +109,6 @@ class MuscleDriverSimNode(Node):
         self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command,
                                  control_subscription_qos(self.lockstep))
         self.create_service(Trigger, '~/start', self._on_start)
-        self.rejects = RejectCounter(self)
         self.command_order = StampOrder()
         """Real time: the newest stamp of an applied command; an older one is out of order."""
         self.ignored_stamps = 0
@@ -137,12 +130,6 @@ class MuscleDriverSimNode(Node):
         self._previous_status = np.zeros(n, dtype=np.uint8)
         # A child logger per protection, made once: rclpy throttles per logger (and call site).
         self._protection_loggers = {key: self.get_logger().get_child(key) for key in self.safety_events}
-        self.diagnostics = NodeDiagnostics(
-            self, self.rejects, hardware_id=robot_model,
-            events=lambda: {'watchdog_trips': self.watchdog_trips, **self.safety_events},
-            counters=lambda: {'ignored_stamps': self.ignored_stamps, 'missed_ticks': self.missed_ticks,
-                              'sim_time_s': f'{self.sim.time:.3f}'},
-            fault=self._standing_fault)
         self.command_latency = self.diagnostics.durations('command_latency')
         """Wall time (s) from publishing a state to receiving the valid command answering it."""
         # A tick is a control period stepped (re-sends of an unanswered state are not); its compute time is
@@ -233,7 +220,14 @@ class MuscleDriverSimNode(Node):
         self._report_protection()
         self._publish_tick()
 
-    def _standing_fault(self) -> str:
+    def diagnostic_events(self) -> dict:
+        return {'watchdog_trips': self.watchdog_trips, **self.safety_events}
+
+    def diagnostic_counters(self) -> dict:
+        return {'ignored_stamps': self.ignored_stamps, 'missed_ticks': self.missed_ticks,
+                'sim_time_s': f'{self.sim.time:.3f}'}
+
+    def standing_fault(self) -> str:
         if not self.lockstep and self._newest_currents is None and self._last_command_wall is not None:
             return (f'no valid {COMMAND_TOPIC} for {time.monotonic() - self._last_command_wall:.1f} s: every '
                     'module in safe hold')
