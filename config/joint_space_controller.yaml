@@ -1,7 +1,6 @@
-# Joint space control baseline (aic_controller joint_space_controller). polynomial_file is set by the
-# launcher ('' = fit at start-up).
+# Joint space control baseline (aic_controller joint_space_controller).
+# Only the robot is set here: every parameter has its one default, range and description in the node's
+# declare() calls (`ros2 param describe <node> <name>` shows them). Add a line to change one.
 joint_space_controller:
   ros__parameters:
     robot_model: elbow
-    kp: 20.0                    # N m/rad
-    kd: 1.0                     # N m s/rad

@@ -1,14 +1,6 @@
-# mcap_recorder: records the graph's topics (output is set on the command line by launch_graph.sh --record).
+# MCAP recorder (aic_tools mcap_recorder); launch_graph.sh --record sets output. Without `topics` it records
+# every topic of the graph (aic_tools.topics.TOPIC_TYPES). Every parameter has its one default, range and
+# description in the node's declare() calls (`ros2 param describe mcap_recorder <name>` shows them); add
+# a line to change one, e.g. `keep_every: 10` (one tick in ten, by stamp).
 mcap_recorder:
-  ros__parameters:
-    compression: zstd
-    topics:
-      - /muscle_states
-      - /ground_truth/joint_states
-      - /estimated_joint_states
-      - /target_posture
-      - /muscle_stiffness
-      - /muscle_tension_targets
-      - /muscle_commands
-      - /clock
-      - /diagnostics
+  ros__parameters: {}

@@ -1,4 +1,6 @@
+# Muscle stiffness control (aic_msc muscle_stiffness_controller).
+# Only the robot is set here: every parameter has its one default, range and description in the node's
+# declare() calls (`ros2 param describe <node> <name>` shows them). Add a line to change one.
 muscle_stiffness_controller:
   ros__parameters:
     robot_model: elbow
-    stiffness_timeout: 0.1      # s of sim time (real time only)
