@@ -1,0 +1,99 @@
+"""README, "Your own controller": the graph started with the README's own command line, without the
+antagonist inhibition, and a user's controller written on the TickNode base in its place. Here the user's
+node is plain muscle stiffness control written out (every muscle stiff, the geometric model's target lengths
+for -60 deg): the elbow must get there and stay. Without the user's stiffness the muscle stiffness controller
+would hold every muscle at T_bias and the forearm would hang."""
+
+import math
+import os
+import re
+import signal
+import subprocess
+
+import numpy as np
+from aic_common.robot_node import TickNode
+from aic_common.sync import stamp_to_ns
+from aic_common.validation import check_joint_states
+from aic_interfaces.msg import MuscleStiffness
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+
+import rclpy
+from graph_runs import ROOT, wait_for
+from kengoro_description import GeometricModel
+
+TARGET = math.radians(-60.0)
+STIFFNESS = 9806.65
+"""N/m, the paper's k = 10 (kgf/cm)."""
+
+
+def readme_command(section: str) -> str:
+    """The first code block of the README's ``section``, joined over its backslash-continued lines."""
+    text = (ROOT / 'README.md').read_text()
+    body = text.split(f'## {section}\n', 1)[1].split('\n## ', 1)[0]
+    block = re.search(r'```\n(.*?)```', body, re.S).group(1)
+    return block.replace('\\\n', ' ')
+
+
+class UserStiffnessController(TickNode):
+    """A user's controller as the README describes it: K = STIFFNESS for every muscle, the target lengths of
+    the geometric model at TARGET."""
+
+    def __init__(self):
+        super().__init__('user_stiffness_controller', 'chooses the input QoS')
+        lengths = GeometricModel(self.description).muscle_lengths([TARGET])
+        self.target_lengths = np.asarray(lengths, dtype=float).tolist()
+        self.truth = None
+        self.tick_output(MuscleStiffness, '/muscle_stiffness')
+        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate)
+        self.create_subscription(JointState, '/ground_truth/joint_states', self.on_truth, qos_profile_sensor_data)
+
+    def on_estimate(self, msg):
+        error = check_joint_states(msg, self.joint_names, lower=self.description.joint_lower,
+                                   upper=self.description.joint_upper)
+        if not self.admit_input('/estimated_joint_states', msg, error):
+            return
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        if self.admit_tick(stamp_ns):
+            self.update(stamp_ns, msg)
+
+    def update(self, stamp_ns, estimate):
+        out = MuscleStiffness()
+        out.header.stamp = estimate.header.stamp
+        out.name = list(self.muscle_names)
+        out.stiffness = [STIFFNESS] * len(self.muscle_names)
+        out.target_length = self.target_lengths
+        out.s = [0.0] * len(self.muscle_names)
+        self.publish_tick(stamp_ns, out)
+
+    def on_truth(self, msg):
+        self.truth = msg.position[0]
+
+
+def test_a_user_controller_replaces_the_antagonist_inhibition(tmp_path):
+    command = readme_command('Your own controller')
+    assert '--nodes' in command and 'antagonist_inhibition' not in command
+    env = dict(os.environ, AIC_LOG_DIR=str(tmp_path / 'logs'))
+    launcher = subprocess.Popen(['bash', '-c', 'exec ' + command], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+    rclpy.init()
+    node = UserStiffnessController()
+    try:
+        assert wait_for(node, lambda: node.truth is not None and node.gate.last_stamp_ns is not None, 60.0), \
+            'the graph never reached the user controller'
+        band = math.radians(8.0)
+        assert wait_for(node, lambda: abs(node.truth - TARGET) < band, 60.0), \
+            f'elbow at {math.degrees(node.truth):.1f} deg'
+        worst = {'deg': 0.0}
+
+        def answered_500_more_ticks(start=node.diagnostics.ticks):
+            worst['deg'] = max(worst['deg'], abs(math.degrees(node.truth - TARGET)))
+            return node.diagnostics.ticks > start + 500
+        assert wait_for(node, answered_500_more_ticks, 30.0), 'the user controller stopped answering'
+        assert worst['deg'] < 8.0, f'the elbow left -60 deg by {worst["deg"]:.1f} deg'
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        os.killpg(launcher.pid, signal.SIGTERM)
+        output = launcher.communicate(timeout=60)[0].decode(errors='replace')
+    assert launcher.returncode == 0, output
