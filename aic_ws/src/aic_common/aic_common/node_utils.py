@@ -51,6 +51,36 @@ def declare_lockstep(node, what: str) -> bool:
                    read_only=True)
 
 
+def parse_cpu_list(text: str) -> set:
+    """CPU numbers from '0,2' or '0-3' or '' (every CPU: empty set)."""
+    cpus = set()
+    for part in filter(None, (p.strip() for p in text.split(','))):
+        first, _, last = part.partition('-')
+        cpus.update(range(int(first), int(last or first) + 1))
+    return cpus
+
+
+def apply_scheduling(logger, priority: int, cpus: str) -> None:
+    """Give the calling thread (and the threads it starts from now on, which inherit both) the SCHED_FIFO
+    ``priority`` (0: leave the default time-sharing scheduler) and the CPU affinity ``cpus`` ('' = any).
+    Where the process may not (no CAP_SYS_NICE, no rtprio limit, a CPU it does not have), the node says so
+    in one warning and runs on as it is: a robot's controller must not refuse to start over a priority."""
+    if cpus:
+        try:
+            os.sched_setaffinity(0, parse_cpu_list(cpus))
+            logger.info(f'CPU affinity {sorted(os.sched_getaffinity(0))}')
+        except (OSError, ValueError) as error:
+            logger.warning(f'CPU affinity {cpus!r} refused ({error}); running on CPUs '
+                           f'{sorted(os.sched_getaffinity(0))}')
+    if priority:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+            logger.info(f'SCHED_FIFO priority {priority}')
+        except OSError as error:
+            logger.warning(f'SCHED_FIFO priority {priority} refused ({error}): running on the default '
+                           'scheduler; the process needs CAP_SYS_NICE or an rtprio limit (ulimit -r)')
+
+
 class RejectCounter:
     """Counts refused inputs per topic (``counts``), keeps the latest reason (``last_reason``) and logs an
     error at most once per ``period`` seconds per topic, with the count so far (so the log shows how many

@@ -2,7 +2,8 @@
 controllers: a subclass is its own parameters, maths and I/O, and nothing else.
 
 - ``RobotNode``: the ``robot_model`` parameter (one default, ``ROBOT_MODEL_DEFAULT``), the description it
-  names, the module's limits the input checks use, the reject counter and /diagnostics. A subclass reports
+  names, the module's limits the input checks use, the reject counter, /diagnostics, and the real-time
+  scheduling parameters ``sched_priority`` and ``cpu_affinity``. A subclass reports
   through ``diagnostic_events`` (safety events), ``diagnostic_counters`` (informational) and
   ``standing_fault``, read at each status.
 - ``TickNode``: a RobotNode that answers the sim's ticks. It adds the ``lockstep`` parameter, per-tick
@@ -16,7 +17,7 @@ from kengoro_description.muscle_polynomial import load_or_fit
 from rclpy.node import Node
 
 from .diagnostics import NodeDiagnostics
-from .node_utils import RejectCounter, declare, declare_lockstep
+from .node_utils import RejectCounter, apply_scheduling, declare, declare_lockstep
 from .qos import CONTROL_QOS, control_subscription_qos
 from .sync import TickGate
 from .validation import MuscleLimits, StampOrder
@@ -43,6 +44,12 @@ class RobotNode(Node):
         self.joint_names = self.description.joint_names
         self.limits = MuscleLimits.from_module(self.description.module)
         self.rejects = RejectCounter(self)
+        apply_scheduling(self.get_logger(), declare(
+            self, 'sched_priority', 0, "SCHED_FIFO priority (1-99) of the node's threads (its executor; the "
+            "sim's tick loop); 0 = the default scheduler. Where the process may not set it, a warning says so "
+            'and the node runs on. The middleware\'s own threads keep their scheduling.', 0, 99, read_only=True),
+            declare(self, 'cpu_affinity', '', "CPUs the node's threads run on, e.g. '1' or '0-1'; '' = any.",
+                    read_only=True))
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=self.robot_model,
                                            events=self.diagnostic_events, counters=self.diagnostic_counters,
                                            fault=self.standing_fault)

@@ -77,3 +77,40 @@ def timed(function, *histograms: DurationHistogram, clock=time.perf_counter):
             for histogram in histograms:
                 histogram.add(elapsed)
     return wrapper
+
+
+class DeadlineClock:
+    """Absolute deadlines of a periodic loop: tick k is due at ``start_ns + k period_ns`` (monotonic clock,
+    ns). Sleeping until each deadline, never for a period after the previous wake-up, keeps the rate exact:
+    the wake-up's lateness and the step's own time do not add up from tick to tick.
+
+    ``next(now_ns)`` returns the next deadline. When the loop is so late that the next deadline has already
+    passed by a whole period, the passed deadlines are not run late one after the other (each would step a
+    robot that is already behind): the clock moves on to the first deadline at or after ``now_ns`` and
+    counts the passed ones in ``skipped``."""
+
+    def __init__(self, period_ns: int, start_ns: int):
+        if period_ns <= 0:
+            raise ValueError('period_ns must be positive')
+        self.period_ns = int(period_ns)
+        self.start_ns = int(start_ns)
+        self.tick = 0
+        """The index of the deadline ``next`` returned last (0: ``start_ns``, not yet returned)."""
+        self.skipped = 0
+        """Deadlines passed without being returned: ticks the loop did not run."""
+        self._started = False
+
+    def deadline(self, tick: int) -> int:
+        return self.start_ns + tick * self.period_ns
+
+    def next(self, now_ns: int) -> int:
+        """The deadline (ns) to sleep until before the next tick."""
+        if not self._started:
+            self._started = True
+        else:
+            self.tick += 1
+        if now_ns - self.deadline(self.tick) >= self.period_ns:
+            caught_up = -(-(now_ns - self.start_ns) // self.period_ns)     # ceil: the first not in the past
+            self.skipped += caught_up - self.tick
+            self.tick = caught_up
+        return self.deadline(self.tick)

@@ -1,8 +1,10 @@
 """RejectCounter: counts per topic, one throttled logger per topic, and admit() with a stamp order."""
 
+import os
+import threading
 from types import SimpleNamespace
 
-from aic_common.node_utils import RejectCounter
+from aic_common.node_utils import RejectCounter, apply_scheduling, parse_cpu_list
 from aic_common.validation import StampOrder
 
 
@@ -59,3 +61,55 @@ def test_admit_checks_content_then_stamp_order_and_records_accepted_stamps():
     assert order.newest_ns == 5_000_000_000                                # a refused message moves nothing
     assert rejects.admit('/t', None) is True and rejects.admit('/t', 'bad') is False
     assert rejects.counts == {'/t': 3}
+
+
+class RecordingLogger:
+    def __init__(self):
+        self.lines = []
+
+    def info(self, text):
+        self.lines.append(('info', text))
+
+    def warning(self, text):
+        self.lines.append(('warning', text))
+
+
+def in_a_thread(function):
+    """Run ``function`` in a thread of its own (scheduling applies to the calling thread: the test runner's
+    own thread keeps its own) and return its result."""
+    result = {}
+    thread = threading.Thread(target=lambda: result.setdefault('value', function()))
+    thread.start()
+    thread.join()
+    return result['value']
+
+
+def test_scheduling_is_applied_or_refused_with_one_warning():
+    def apply_and_read():
+        logger = RecordingLogger()
+        apply_scheduling(logger, 10, '0')
+        return logger.lines, os.sched_getscheduler(0), os.sched_getaffinity(0)
+    lines, policy, cpus = in_a_thread(apply_and_read)
+    assert cpus == {0}
+    assert lines[0] == ('info', 'CPU affinity [0]')
+    if policy == os.SCHED_FIFO:
+        assert lines[1] == ('info', 'SCHED_FIFO priority 10')
+    else:            # without CAP_SYS_NICE: the node runs on, and says why
+        assert policy == os.SCHED_OTHER and lines[1][0] == 'warning' and 'refused' in lines[1][1]
+
+
+def test_a_cpu_the_machine_lacks_is_refused_and_the_affinity_kept():
+    def apply_and_read():
+        logger = RecordingLogger()
+        before = os.sched_getaffinity(0)
+        apply_scheduling(logger, 0, '4096')
+        return logger.lines, before, os.sched_getaffinity(0)
+    lines, before, after = in_a_thread(apply_and_read)
+    assert after == before
+    assert len(lines) == 1 and lines[0][0] == 'warning' and "CPU affinity '4096' refused" in lines[0][1]
+
+
+def test_cpu_lists():
+    assert parse_cpu_list('') == set()
+    assert parse_cpu_list('1') == {1}
+    assert parse_cpu_list('0-2, 5') == {0, 1, 2, 5}

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from aic_common.timing import DurationHistogram, timed
+from aic_common.timing import DeadlineClock, DurationHistogram, timed
 
 
 def test_percentiles_match_the_samples_within_a_bin():
@@ -71,3 +71,34 @@ def test_the_share_since_a_snapshot_is_a_histogram_of_its_own():
     assert period.count == 2 and histogram.count == 5
     assert 5e-3 <= period.percentile(50) <= 5e-3 * 1.05
     assert math.isnan(histogram.since(histogram.counts.copy()).percentile(99))
+
+
+def test_deadlines_do_not_drift_with_late_wake_ups():
+    """A loop that wakes 0.3 ms late and works 0.9 ms each 2 ms tick: its deadlines stay on the 2 ms grid
+    (a period-after-wake-up timer would fall 1.2 ms behind per tick), and nothing is skipped."""
+    clock = DeadlineClock(2_000_000, start_ns=10_000_000)
+    now = 10_000_000
+    deadlines = []
+    for _ in range(1000):
+        deadline = clock.next(now)
+        deadlines.append(deadline)
+        now = max(now, deadline) + 300_000 + 900_000
+    assert deadlines == [10_000_000 + 2_000_000 * k for k in range(1000)]
+    assert clock.skipped == 0
+
+
+def test_a_stalled_loop_skips_the_deadlines_it_missed_and_counts_them():
+    clock = DeadlineClock(2_000_000, start_ns=0)
+    assert clock.next(0) == 0
+    assert clock.next(1_000_000) == 2_000_000
+    # Stalled 7.5 ms after the tick due at 2 ms: the deadlines at 4, 6 and 8 ms have passed by a whole period
+    # or more; the next one run is at 10 ms, the first not in the past.
+    assert clock.next(9_500_000) == 10_000_000
+    assert clock.skipped == 3
+    # Late by less than a period: that deadline still runs (at once), nothing skipped.
+    assert clock.next(11_000_000) == 12_000_000
+    assert clock.next(13_900_000) == 14_000_000
+    assert clock.next(17_000_000) == 16_000_000       # 1 ms late: run now
+    assert clock.skipped == 3
+    assert clock.next(20_000_000) == 20_000_000       # 18 ms passed by 2 ms = a period: skipped
+    assert clock.skipped == 4

@@ -12,9 +12,11 @@ logged (throttled) and counted in ``rejects``, and never applied.
   waits, the current tick is re-published every ``lockstep_resend_period`` s of wall time (DDS discovery at
   start-up; the other nodes answer a repeated stamp from their cache). A command with any other stamp is
   ignored.
-- ``lockstep: false`` (real time): a wall-clock timer at ``control_rate`` steps with the newest valid
-  command; until the first one arrives the modules' firmware holds T_bias (safe hold; the description's
-  ``module.bias_tension``).
+- ``lockstep: false`` (real time): a loop of its own (a thread beside the executor) steps with the newest
+  valid command at absolute deadlines, ``1/control_rate`` apart on the monotonic clock (``DeadlineClock``:
+  the wake-up's lateness and the step's time never add up into a drift). A deadline passed by a whole
+  period is skipped, not run late, and counted (``skipped_ticks``). Until the first command arrives the
+  modules' firmware holds T_bias (safe hold; the description's ``module.bias_tension``).
 - Command watchdog (real time): when no valid command has arrived for ``command_timeout`` s of wall time
   (a crashed or stalled current controller), every module falls back to safe hold at T_bias and the node
   says so (warning); it resumes current control with the next valid command (info). The last
@@ -32,6 +34,7 @@ logged (throttled) and counted in ``rejects``, and never applied.
 """
 
 import array
+import threading
 import time
 
 import numpy as np
@@ -43,6 +46,7 @@ from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatche
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.robot_node import RobotNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.timing import DeadlineClock
 from aic_common.validation import StampOrder, check_muscle_command, check_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
@@ -137,6 +141,12 @@ class MuscleDriverSimNode(RobotNode):
         self._advance = self.diagnostics.timed(self._advance)
         self._last_publish_wall = 0.0
         self._timer = None
+        self._deadlines = None
+        """Real time: the deadlines of the tick loop."""
+        self._tick_thread = None
+        self._stop = threading.Event()
+        self._lock = threading.Lock()
+        """Real time: held by a tick and by a command; the two run in different threads."""
         if autostart:
             self.start()
         else:
@@ -161,7 +171,9 @@ class MuscleDriverSimNode(RobotNode):
             self._publish_tick()
             self._timer = self.create_timer(min(self.resend_period, 0.1), self._on_resend_timer)
         else:
-            self._timer = self.create_timer(self.control_period, self._on_control_timer)
+            self._deadlines = DeadlineClock(round(self.control_period * 1e9), time.monotonic_ns())
+            self._tick_thread = threading.Thread(target=self._run_ticks, name='sim_ticks', daemon=True)
+            self._tick_thread.start()
         self.get_logger().info(f'started: {self.mode_name}, {self.control_rate:g} Hz, '
                                f'{self.sim.substeps_for(self.control_period)} substeps per tick')
 
@@ -170,6 +182,10 @@ class MuscleDriverSimNode(RobotNode):
         return check_muscle_command(msg, self.muscle_names, self.max_current) or check_stamp(msg.header.stamp)
 
     def _on_command(self, msg: MuscleCommand) -> None:
+        with self._lock:
+            self._apply_command(msg)
+
+    def _apply_command(self, msg: MuscleCommand) -> None:
         # Real time applies the newest command every tick, so an older one arriving late must not replace
         # it: out-of-order stamps are refused. Lockstep applies only the stamp of the tick it waits on and
         # ignores any other (below), a late re-send included.
@@ -198,6 +214,21 @@ class MuscleDriverSimNode(RobotNode):
         self._advance(np.asarray(msg.current, dtype=float))
 
     # --- update ---------------------------------------------------------------------------------------------
+    def _run_ticks(self) -> None:
+        """Real time: sleep until each deadline, then tick, until the node is destroyed."""
+        while not self._stop.is_set():
+            deadline = self._deadlines.next(time.monotonic_ns())
+            if self._stop.wait(max(0.0, (deadline - time.monotonic_ns()) * 1e-9)):
+                return
+            with self._lock:
+                self._on_control_timer()
+
+    def destroy_node(self):
+        self._stop.set()
+        if self._tick_thread is not None:
+            self._tick_thread.join(timeout=5.0)
+        return super().destroy_node()
+
     def _on_control_timer(self) -> None:
         if self._newest_currents is not None and \
                 time.monotonic() - self._last_command_wall > self.command_timeout:
@@ -225,6 +256,7 @@ class MuscleDriverSimNode(RobotNode):
 
     def diagnostic_counters(self) -> dict:
         return {'ignored_stamps': self.ignored_stamps, 'missed_ticks': self.missed_ticks,
+                'skipped_ticks': self._deadlines.skipped if self._deadlines is not None else 0,
                 'sim_time_s': f'{self.sim.time:.3f}'}
 
     def standing_fault(self) -> str:

@@ -1,5 +1,7 @@
 """Smoke test of the node's lockstep logic, driving its callbacks directly (no DDS delivery involved)."""
 
+import time
+
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
@@ -179,3 +181,27 @@ def test_realtime_counts_missed_ticks_and_times_the_answers(realtime_node):
     assert values['missed_ticks'] == '51'
     assert float(values['command_latency_ms p50']) == pytest.approx(1.5, rel=0.05)
     assert int(values['ticks']) == 201 and float(values['compute_ms p50']) > 0.0
+
+
+def test_realtime_ticks_run_on_their_own_loop_and_stop_with_the_node():
+    """Real time: started, the sim ticks without the executor being spun (its loop sleeps until each
+    deadline), on the control period's grid of sim time; destroying the node ends the loop, and no tick
+    follows."""
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=false', '-p', 'control_rate:=250.0'])
+    n = MuscleDriverSimNode()
+    stamps = []
+    n.state_pub.publish = lambda msg: stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+    try:
+        deadline = time.monotonic() + 30.0
+        while len(stamps) < 20 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert len(stamps) >= 20
+        assert np.all(np.diff(stamps[:20]) == 4_000_000)           # 250 Hz: one 4 ms period per tick
+        assert n._tick_thread.is_alive()
+    finally:
+        n.destroy_node()
+        rclpy.try_shutdown()
+    assert not n._tick_thread.is_alive()
+    published = len(stamps)
+    time.sleep(0.05)
+    assert len(stamps) == published
