@@ -142,17 +142,23 @@ def check_interval(names, values, lower, upper, what, unit, lower_open=False) ->
             f'{opening}{lower[i]:.6g}, {upper[i]:.6g}] {unit}')
 
 
-def check_named_message(msg, names, fields, nonnegative=()) -> str:
-    """A message of named arrays must name exactly ``names``, in order, with each of ``fields`` of that
-    size and finite; the fields in ``nonnegative`` must also be >= 0 (a stiffness, a wire tension)."""
-    error = check_names(msg.name, names) or check_arrays(
-        len(names), **{field: getattr(msg, field) for field in fields})
+def check_named_arrays(msg, names, fields, nonnegative=()) -> str:
+    """Each of ``fields`` of ``msg`` has one entry per name of ``names`` and finite values; the fields in
+    ``nonnegative`` must also be >= 0 (a stiffness, a wire tension). The names themselves are not looked
+    at (``check_names``)."""
+    error = check_arrays(len(names), **{field: getattr(msg, field) for field in fields})
     if error:
         return error
     for field in nonnegative:
         if np.any(np.asarray(getattr(msg, field), dtype=float) < 0.0):
             return f'negative {field}'
     return None
+
+
+def check_named_message(msg, names, fields, nonnegative=()) -> str:
+    """A message of named arrays must name exactly ``names``, in order, with each of ``fields`` of that
+    size and finite; the fields in ``nonnegative`` must also be >= 0 (a stiffness, a wire tension)."""
+    return check_names(msg.name, names) or check_named_arrays(msg, names, fields, nonnegative)
 
 
 def check_status(names, status) -> str:
@@ -172,12 +178,21 @@ def check_status(names, status) -> str:
     return None
 
 
+# Each message check below is check_names followed by a *_values check of everything else. The raw path
+# (aic_common.cdr_codec) decides the names from the bytes and runs the same *_values check, so both paths
+# refuse the same message with the same text.
+
 def check_muscle_states(msg, muscle_names, limits: MuscleLimits = None) -> str:
     """A /muscle_states message: the description's muscles in order, every array sized and finite, status
     empty or sized with known flags, and with ``limits`` every value in its documented range: length (m) in
     (0, max_length], tension (N) in [0, load_cell_limit], temperature (degC) in temperature_range, current
     (A) in [-max_current, max_current]; velocity (m/s) finite only."""
-    error = check_named_message(msg, muscle_names, MUSCLE_STATE_FIELDS) or check_status(
+    return check_names(msg.name, muscle_names) or check_muscle_state_values(msg, muscle_names, limits)
+
+
+def check_muscle_state_values(msg, muscle_names, limits: MuscleLimits = None) -> str:
+    """``check_muscle_states`` but for the names."""
+    error = check_named_arrays(msg, muscle_names, MUSCLE_STATE_FIELDS) or check_status(
         muscle_names, getattr(msg, 'status', ()))
     if error or limits is None:
         return error
@@ -193,7 +208,12 @@ def check_muscle_states(msg, muscle_names, limits: MuscleLimits = None) -> str:
 def check_muscle_stiffness(msg, muscle_names, max_length: float = MAX_MUSCLE_LENGTH) -> str:
     """A /muscle_stiffness message: the description's muscles in order, every array sized and finite,
     stiffness (N/m) >= 0, target length (m) in (0, max_length]; s (m/rad or m) finite only."""
-    return (check_named_message(msg, muscle_names, MUSCLE_STIFFNESS_FIELDS)
+    return check_names(msg.name, muscle_names) or check_muscle_stiffness_values(msg, muscle_names, max_length)
+
+
+def check_muscle_stiffness_values(msg, muscle_names, max_length: float = MAX_MUSCLE_LENGTH) -> str:
+    """``check_muscle_stiffness`` but for the names."""
+    return (check_named_arrays(msg, muscle_names, MUSCLE_STIFFNESS_FIELDS)
             or check_interval(muscle_names, msg.stiffness, 0.0, math.inf, 'stiffness', 'N/m')
             or check_interval(muscle_names, msg.target_length, 0.0, max_length, 'target_length', 'm',
                               lower_open=True))
@@ -203,14 +223,24 @@ def check_muscle_tensions(msg, muscle_names, load_cell_limit: float = math.inf) 
     """A /muscle_tension_targets message: the description's muscles in order, tension (N) sized, finite and
     in [0, load_cell_limit]: a wire can only pull, and a target above the load cell's rated load could never
     be measured, let alone held."""
-    return (check_named_message(msg, muscle_names, ('tension',))
+    return check_names(msg.name, muscle_names) or check_muscle_tension_values(msg, muscle_names, load_cell_limit)
+
+
+def check_muscle_tension_values(msg, muscle_names, load_cell_limit: float = math.inf) -> str:
+    """``check_muscle_tensions`` but for the names."""
+    return (check_named_arrays(msg, muscle_names, ('tension',))
             or check_interval(muscle_names, msg.tension, 0.0, load_cell_limit, 'tension', 'N'))
 
 
 def check_muscle_command(msg, muscle_names, max_current: float) -> str:
     """A /muscle_commands message: the description's muscles in order, current (A) sized, finite and in
     [-max_current, max_current] (the driver's limit)."""
-    return (check_named_message(msg, muscle_names, ('current',))
+    return check_names(msg.name, muscle_names) or check_muscle_command_values(msg, muscle_names, max_current)
+
+
+def check_muscle_command_values(msg, muscle_names, max_current: float) -> str:
+    """``check_muscle_command`` but for the names."""
+    return (check_named_arrays(msg, muscle_names, ('current',))
             or check_interval(muscle_names, msg.current, -max_current, max_current, 'current', 'A'))
 
 
@@ -219,7 +249,14 @@ def check_joint_states(msg, joint_names, fields=('position',), lower=None, upper
     """A sensor_msgs/JointState naming exactly ``joint_names``, in order, with ``fields`` sized and
     finite; with ``lower`` and ``upper`` (rad, joint order) each position must also lie in
     [lower - margin, upper + margin]. Velocities (rad/s) are checked for finiteness only."""
-    error = check_named_message(msg, joint_names, fields)
+    return check_names(msg.name, joint_names) or check_joint_state_values(msg, joint_names, fields, lower, upper,
+                                                                          margin)
+
+
+def check_joint_state_values(msg, joint_names, fields=('position',), lower=None, upper=None,
+                             margin: float = JOINT_RANGE_MARGIN) -> str:
+    """``check_joint_states`` but for the names."""
+    error = check_named_arrays(msg, joint_names, fields)
     if error or lower is None or 'position' not in fields:
         return error
     return check_interval(joint_names, msg.position, np.asarray(lower, dtype=float) - margin,
