@@ -19,7 +19,14 @@ checked byte for byte against ``rclpy.serialization.serialize_message`` in test_
 - uint8[]: uint32 count and the bytes, no padding after (a MuscleState may end on any byte).
 
 Padding bytes carry whatever was in the serializer's buffer (``serialize_message`` leaves them
-uninitialised), so a check of the bytes never relies on a padding byte.
+uninitialised; a typed publisher's wire bytes had them 0), so no check relies on a padding byte: the names
+section is compared in one ``startswith`` and, only when that fails, once more with its padding masked.
+``serialize_message`` also returns up to 4 unused bytes per float64 array after the end (its size
+estimate), which the decoder accepts (``CdrMessageType.max_trailing``); the wire carries the exact length,
+which is what the encoder writes.
+
+Types of the same layout cannot be told apart by their bytes: MuscleTension and MuscleCommand (one float64
+array), MuscleStiffness and JointState (three). The topic's DDS type keeps them apart.
 
 A node builds one ``CdrDecoder`` per input topic and one ``CdrEncoder`` for its output, each for the
 description's name list, once. Per tick: ``decoder.decode(data)`` (raises ``CdrError`` for malformed
