@@ -10,7 +10,6 @@ import re
 import signal
 import subprocess
 
-import numpy as np
 from aic_common.robot_node import TickNode
 from aic_common.sync import stamp_to_ns
 from aic_common.validation import check_joint_states
@@ -41,10 +40,10 @@ class UserStiffnessController(TickNode):
 
     def __init__(self):
         super().__init__('user_stiffness_controller', 'chooses the input QoS')
-        lengths = GeometricModel(self.description).muscle_lengths([TARGET])
-        self.target_lengths = np.asarray(lengths, dtype=float).tolist()
         self.truth = None
         self.tick_output(MuscleStiffness, '/muscle_stiffness')
+        self.output.stiffness[:] = STIFFNESS        # the same every tick: written once
+        self.output.target_length[:] = GeometricModel(self.description).muscle_lengths([TARGET])
         self.tick_input(JointState, '/estimated_joint_states', self.on_estimate)
         self.create_subscription(JointState, '/ground_truth/joint_states', self.on_truth, qos_profile_sensor_data)
 
@@ -58,13 +57,7 @@ class UserStiffnessController(TickNode):
             self.update(stamp_ns, msg)
 
     def update(self, stamp_ns, estimate):
-        out = MuscleStiffness()
-        out.header.stamp = estimate.header.stamp
-        out.name = list(self.muscle_names)
-        out.stiffness = [STIFFNESS] * len(self.muscle_names)
-        out.target_length = self.target_lengths
-        out.s = [0.0] * len(self.muscle_names)
-        self.publish_tick(stamp_ns, out)
+        self.publish_tick(stamp_ns)
 
     def on_truth(self, msg):
         self.truth = msg.position[0]

@@ -89,6 +89,9 @@ MUSCLE_STIFFNESS = CdrMessageType('aic_interfaces/msg/MuscleStiffness', validati
 MUSCLE_TENSION = CdrMessageType('aic_interfaces/msg/MuscleTension', ('tension',))
 MUSCLE_COMMAND = CdrMessageType('aic_interfaces/msg/MuscleCommand', ('current',))
 JOINT_STATE = CdrMessageType('sensor_msgs/msg/JointState', ('position', 'velocity', 'effort'))
+MESSAGE_TYPES = {t.type_name: t for t in (MUSCLE_STATE, MUSCLE_STIFFNESS, MUSCLE_TENSION, MUSCLE_COMMAND,
+                                          JOINT_STATE)}
+"""The per-tick types by ROS type name (``pkg/msg/Name``)."""
 
 
 def _align(offset: int, alignment: int) -> int:

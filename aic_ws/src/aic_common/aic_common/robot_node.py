@@ -10,12 +10,21 @@ controllers: a subclass is its own parameters, maths and I/O, and nothing else.
   inputs (``tick_input``: the QoS of the mode, a stamp order per topic, ``admit_input`` to check, count and
   log), one per-tick output behind the once-per-tick gate (``tick_output``, ``admit_tick``, ``publish_tick``)
   and the subclass's ``update`` step timed in /diagnostics (compute_ms).
+
+Per-tick messages travel as serialized bytes (rclpy's ``raw=True`` subscriptions, ``publish(bytes)``): the
+wire format is the same CDR, so every other ROS 2 node, the recorder and Foxglove see the same typed
+messages, but the node never converts 116-long arrays into Python objects and back. An input is decoded by
+an ``aic_common.cdr_codec.CdrDecoder`` built once for the description's names, into a message with the typed
+message's attributes (numpy views), which the checks of ``aic_common.validation`` take as they take a typed
+one. The output is written into the views of one ``CdrEncoder`` (``self.output``) and published as bytes.
+The callbacks also take typed messages (tests drive them directly).
 """
 
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 from rclpy.node import Node
 
+from .cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
 from .diagnostics import NodeDiagnostics
 from .node_utils import RejectCounter, apply_scheduling, declare, declare_lockstep
 from .qos import CONTROL_QOS, control_subscription_qos
@@ -25,6 +34,11 @@ from .validation import MuscleLimits, StampOrder
 ROBOT_MODEL_DEFAULT = 'elbow'
 """The description a node loads when ``robot_model`` is not set: the paper's first experiment, the
 smallest model (3 muscles)."""
+
+
+def ros_type_name(msg_class) -> str:
+    """``pkg/msg/Name`` of a generated message class."""
+    return f'{msg_class.__module__.split(".")[0]}/msg/{msg_class.__name__}'
 
 
 def declare_robot_model(node, description: str = 'Robot description name (kengoro_description).') -> str:
@@ -85,17 +99,36 @@ class TickNode(RobotNode):
         """Topic -> StampOrder of the accepted inputs: an older stamp than the newest is refused."""
         self.gate = TickGate()
         self.publisher = None
+        self.output = None
+        """The CdrEncoder of the per-tick output: fill its arrays, then ``publish_tick``."""
         self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
 
     def update(self, *inputs) -> None:
         raise NotImplementedError
 
-    def tick_input(self, msg_type, topic: str, callback):
+    def names_of(self, msg_type) -> list:
+        """The names a per-tick message of ``msg_type`` carries: the joints for a JointState, else the
+        muscles."""
+        return self.joint_names if msg_type.__name__ == 'JointState' else self.muscle_names
+
+    def tick_input(self, msg_type, topic: str, callback, filled_fields=None):
         """Subscribe ``callback`` to a per-tick input, with the QoS of the mode (queued and reliable in
-        lockstep, newest-only in real time; aic_common.qos). The callback passes the message to
-        ``admit_input`` before it uses it."""
+        lockstep, newest-only in real time; aic_common.qos). The bytes are decoded for the description's
+        names (``filled_fields``: the arrays that have one entry per name, the others empty; default all);
+        bytes that are no message of the type are refused like any bad input. The callback passes the
+        decoded message to ``admit_input`` before it uses it."""
         self.input_order[topic] = StampOrder()
-        return self.create_subscription(msg_type, topic, callback, control_subscription_qos(self.lockstep))
+        decoder = CdrDecoder(MESSAGE_TYPES[ros_type_name(msg_type)], self.names_of(msg_type), filled_fields)
+
+        def receive(data: bytes) -> None:
+            try:
+                msg = decoder.decode(data)
+            except CdrError as error:
+                self.rejects.reject(topic, str(error))
+                return
+            callback(msg)
+        return self.create_subscription(msg_type, topic, receive, control_subscription_qos(self.lockstep),
+                                        raw=True)
 
     def admit_input(self, topic: str, msg, error) -> bool:
         """Whether ``msg`` of ``topic`` may be used: ``error`` (its content check) is None and its stamp is
@@ -103,9 +136,12 @@ class TickNode(RobotNode):
         refused: counted, logged (throttled), and False returned."""
         return self.rejects.admit(topic, error, self.input_order[topic], msg.header.stamp)
 
-    def tick_output(self, msg_type, topic: str):
-        """Create the node's per-tick output publisher."""
+    def tick_output(self, msg_type, topic: str, filled_fields=None):
+        """Create the node's per-tick output: its publisher and ``self.output``, the encoder whose arrays
+        (one entry per name for ``filled_fields``, default all; the others empty) the update fills."""
         self.publisher = self.create_publisher(msg_type, topic, CONTROL_QOS)
+        self.output = CdrEncoder(MESSAGE_TYPES[ros_type_name(msg_type)], self.names_of(msg_type),
+                                 filled_fields=filled_fields)
         return self.publisher
 
     def admit_tick(self, stamp_ns: int) -> bool:
@@ -114,7 +150,10 @@ class TickNode(RobotNode):
         result); an older one is dropped."""
         return self.gate.admit(stamp_ns, self.publisher.publish)
 
-    def publish_tick(self, stamp_ns: int, msg) -> None:
-        """Publish the answer to the tick of ``stamp_ns`` and keep it for a re-send."""
-        self.gate.done(stamp_ns, msg)
-        self.publisher.publish(msg)
+    def publish_tick(self, stamp_ns: int) -> None:
+        """Publish ``self.output``, stamped ``stamp_ns``, as the answer to that tick, and keep it for a
+        re-send."""
+        self.output.set_stamp_ns(stamp_ns)
+        data = self.output.to_bytes()
+        self.gate.done(stamp_ns, data)
+        self.publisher.publish(data)

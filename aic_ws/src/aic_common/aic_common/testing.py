@@ -4,6 +4,22 @@ the test instead of DDS."""
 import contextlib
 
 import rclpy
+from rclpy.serialization import deserialize_message
+
+
+def _collector(published: list, msg_type):
+    """A stand-in for ``Publisher.publish`` that appends each message to ``published``, typed: serialized
+    bytes (what the nodes publish per tick) are deserialized first. The same bytes object published again
+    (a re-send from the node's cache) appends the same message object again."""
+    last = {}
+
+    def collect(msg):
+        if isinstance(msg, bytes):
+            if last.get('data') is not msg:
+                last.update(data=msg, typed=deserialize_message(msg, msg_type))
+            msg = last['typed']
+        published.append(msg)
+    return collect
 
 
 @contextlib.contextmanager
@@ -17,7 +33,7 @@ def nodes_alone(*node_classes, args=None):
         for node_class in node_classes:
             node = node_class()
             node.published = []
-            node.publisher.publish = node.published.append
+            node.publisher.publish = _collector(node.published, node.publisher.msg_type)
             nodes.append(node)
         yield tuple(nodes)
     finally:

@@ -4,11 +4,13 @@ once-per-tick answer and /diagnostics from the base alone."""
 
 import pytest
 import rclpy
+from rclpy.serialization import serialize_message
 from aic_common.robot_node import ROBOT_MODEL_DEFAULT, TickNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
 from aic_common.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState, MuscleTension
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus
 
 from kengoro_description import GeometricModel, load_description
@@ -35,11 +37,8 @@ class HoldBias(TickNode):
 
     def update(self, stamp_ns, msg):
         self.updates += 1
-        out = MuscleTension()
-        out.header.stamp = msg.header.stamp
-        out.name = list(self.muscle_names)
-        out.tension = [self.description.module.bias_tension] * len(self.muscle_names)
-        self.publish_tick(stamp_ns, out)
+        self.output.tension[:] = self.description.module.bias_tension
+        self.publish_tick(stamp_ns)
 
 
 def states(description, stamp_ns, tension=20.0):
@@ -88,6 +87,24 @@ def test_a_tick_node_answers_each_tick_once_and_refuses_bad_and_late_input():
         assert values['ticks'] == '2' and values['rejected /muscle_states'] == '2'
         assert values['safety updates_seen'] == '2'
         assert float(values['compute_ms max']) > 0.0
+
+
+def test_a_tick_node_takes_serialized_input_and_refuses_bytes_of_no_message():
+    """What DDS delivers: the bytes of a MuscleState. Bytes that are no MuscleState (cut short, another
+    type) are refused like any bad input, with the reason."""
+    elbow = load_description('elbow')
+    with nodes_alone(HoldBias, args=['--ros-args', '-p', 'lockstep:=true']) as (node,):
+        (subscription,) = [s for s in node.subscriptions if s.topic_name == '/muscle_states']
+        assert subscription.raw
+        data = serialize_message(states(elbow, 1_000_000_000))
+        subscription.callback(data[:40])
+        subscription.callback(serialize_message(Time(sec=1)))
+        assert node.rejects.counts['/muscle_states'] == 2
+        assert node.rejects.last_reason['/muscle_states'].startswith('not a serialized aic_interfaces/msg/MuscleState')
+        assert node.updates == 0
+        subscription.callback(data)
+        assert node.updates == 1 and list(node.published[0].name) == list(elbow.muscle_names)
+        assert node.published[0].header.stamp.sec == 1
 
 
 def test_the_robot_model_parameter_chooses_the_description():

@@ -80,7 +80,8 @@ class AntagonistInhibitionNode(TickNode):
         self.client = self.create_client(GetMuscleTargets, SERVICE)
         self.tick_output(MuscleStiffness, '/muscle_stiffness')
         create_command_subscription(self, JointState, '/target_posture', self.on_target)
-        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate)
+        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate,
+                        filled_fields=('position', 'velocity'))
         # Only MAIC's s reads the muscle lengths; the other modes do not take /muscle_states at all (one
         # 116-wide message a tick fewer to convert).
         self.uses_lengths = mode == 'maic'
@@ -186,13 +187,10 @@ class AntagonistInhibitionNode(TickNode):
             stiffness, s = self.inhibition.update(dt, self.polynomial.jacobian(theta), theta, target.posture,
                                                   lengths, target.data, self.holding_torque(theta))
             target_lengths = target.data
-        out = MuscleStiffness()
-        out.header.stamp = estimate.header.stamp
-        out.name = list(self.muscle_names)
-        out.stiffness = np.asarray(stiffness, dtype=float).tolist()
-        out.target_length = np.asarray(target_lengths, dtype=float).tolist()
-        out.s = np.asarray(s, dtype=float).tolist()
-        self.publish_tick(stamp_ns, out)
+        self.output.stiffness[:] = stiffness
+        self.output.target_length[:] = target_lengths
+        self.output.s[:] = s
+        self.publish_tick(stamp_ns)
 
 
 def main(args=None):

@@ -45,7 +45,8 @@ class JointSpaceControllerNode(TickNode):
         self.schedule = TargetSchedule(self.description)
         self.tick_output(MuscleTension, '/muscle_tension_targets')
         create_command_subscription(self, JointState, '/target_posture', self.on_target)
-        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate)
+        self.tick_input(JointState, '/estimated_joint_states', self.on_estimate,
+                        filled_fields=('position', 'velocity'))
         self.get_logger().info(f'joint_space_controller for {self.robot_model}: kp={kp} N m/rad, '
                                f'kd={kd} N m s/rad')
 
@@ -74,11 +75,8 @@ class JointSpaceControllerNode(TickNode):
             theta = np.asarray(estimate.position, dtype=float)
             tensions = self.controller.tensions(self.polynomial.jacobian(theta), target.posture, theta,
                                                 np.asarray(estimate.velocity, dtype=float))
-        out = MuscleTension()
-        out.header.stamp = estimate.header.stamp
-        out.name = list(self.muscle_names)
-        out.tension = np.asarray(tensions, dtype=float).tolist()
-        self.publish_tick(stamp_ns, out)
+        self.output.tension[:] = tensions
+        self.publish_tick(stamp_ns)
 
 
 def main(args=None):

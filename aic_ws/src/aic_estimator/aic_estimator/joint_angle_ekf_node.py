@@ -48,7 +48,7 @@ class JointAngleEkfNode(TickNode):
             self.description.calibration_vector(), self.description.muscle_groups(), length_noise=length_noise,
             velocity_noise=velocity_noise, acceleration_noise=acceleration_noise,
             initial_angle_std=initial_angle_std, initial_velocity_std=initial_velocity_std)
-        self.tick_output(JointState, '/estimated_joint_states')
+        self.tick_output(JointState, '/estimated_joint_states', filled_fields=('position', 'velocity'))
         self.tick_input(MuscleState, '/muscle_states', self.on_muscle_states)
         self.get_logger().info(f'joint_angle_ekf for {self.robot_model}: {len(self.joint_names)} joints from '
                                f'{len(self.muscle_names)} muscles in {len(self.ekf.filters)} groups, '
@@ -64,12 +64,9 @@ class JointAngleEkfNode(TickNode):
 
     def update(self, msg: MuscleState, stamp_ns: int) -> None:
         angles, velocities = self.ekf.step(stamp_ns, np.asarray(msg.length), np.asarray(msg.velocity))
-        out = JointState()
-        out.header.stamp = msg.header.stamp
-        out.name = list(self.joint_names)
-        out.position = angles.tolist()
-        out.velocity = velocities.tolist()
-        self.publish_tick(stamp_ns, out)
+        self.output.position[:] = angles
+        self.output.velocity[:] = velocities
+        self.publish_tick(stamp_ns)
 
 
 def main(args=None):

@@ -120,12 +120,8 @@ class MotorCurrentController(TickNode):
             kp = None
         currents = self.controller.update(states_ns * 1e-9, targets, states_msg.tension, states_msg.velocity,
                                           kp=kp)
-        out = MuscleCommand()
-        out.header.stamp = states_msg.header.stamp
-        out.header.frame_id = states_msg.header.frame_id
-        out.name = list(self.muscle_names)
-        out.current = [float(c) for c in currents]
-        self.publish_tick(stamp_ns, out)
+        self.output.current[:] = currents
+        self.publish_tick(stamp_ns)
 
 
 def main(args=None):

@@ -120,12 +120,8 @@ class MuscleStiffnessController(TickNode):
             tensions = target_tensions(states_msg.length, stiffness_msg.target_length, stiffness_msg.stiffness,
                                        self.tension_bias, self.max_target_tension, states_msg.velocity,
                                        self.damping_time)
-        out = MuscleTension()
-        out.header.stamp = states_msg.header.stamp
-        out.header.frame_id = states_msg.header.frame_id
-        out.name = list(self.muscle_names)
-        out.tension = [float(t) for t in tensions]
-        self.publish_tick(stamp_ns, out)
+        self.output.tension[:] = tensions
+        self.publish_tick(stamp_ns)
 
 
 def main(args=None):

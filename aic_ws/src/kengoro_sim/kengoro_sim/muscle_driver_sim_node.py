@@ -33,7 +33,6 @@ logged (throttled) and counted in ``rejects``, and never applied.
   publisher: a recorder not yet discovered or matched would miss the first ticks.
 """
 
-import array
 import threading
 import time
 
@@ -42,6 +41,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from aic_common.cdr_codec import JOINT_STATE, MUSCLE_COMMAND, MUSCLE_STATE, CdrDecoder, CdrEncoder, CdrError
 from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.robot_node import RobotNode
@@ -99,19 +99,18 @@ class MuscleDriverSimNode(RobotNode):
                                   timestep=physics_timestep,
                                   sensor_seed=sensor_seed)
 
-        # Messages are built once; each tick only writes stamps and numbers into them.
-        self._state_msg = MuscleState()
-        self._state_msg.header.frame_id = ''
-        self._state_msg.name = list(self.muscle_names)
-        self._joint_msg = JointState()
-        self._joint_msg.name = list(self.description.joint_names)
+        # The per-tick messages are serialized in place (aic_common.cdr_codec): each tick only writes the
+        # stamp and the numbers into their buffers, and the bytes are published as they are.
+        self._state_out = CdrEncoder(MUSCLE_STATE, self.muscle_names)
+        self._joint_out = CdrEncoder(JOINT_STATE, self.joint_names, filled_fields=('position', 'velocity'))
+        self._command_in = CdrDecoder(MUSCLE_COMMAND, self.muscle_names)
         self._clock_msg = Clock()
 
         self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
         self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
         self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
-        self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command,
-                                 control_subscription_qos(self.lockstep))
+        self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command_bytes,
+                                 control_subscription_qos(self.lockstep), raw=True)
         self.create_service(Trigger, '~/start', self._on_start)
         self.command_order = StampOrder()
         """Real time: the newest stamp of an applied command; an older one is out of order."""
@@ -181,7 +180,16 @@ class MuscleDriverSimNode(RobotNode):
     def _validate(self, msg) -> str:
         return check_muscle_command(msg, self.muscle_names, self.max_current) or check_stamp(msg.header.stamp)
 
-    def _on_command(self, msg: MuscleCommand) -> None:
+    def _on_command_bytes(self, data: bytes) -> None:
+        try:
+            msg = self._command_in.decode(data)
+        except CdrError as error:
+            self.rejects.reject(COMMAND_TOPIC, str(error))
+            return
+        self._on_command(msg)
+
+    def _on_command(self, msg) -> None:
+        """A MuscleCommand, typed or decoded from its bytes."""
         with self._lock:
             self._apply_command(msg)
 
@@ -281,22 +289,22 @@ class MuscleDriverSimNode(RobotNode):
     def _publish_tick(self) -> None:
         sim = self.sim
         stamp_ns = sim.time_ns
-        state = self._state_msg
-        ns_to_stamp(stamp_ns, state.header.stamp)
-        state.length = sim.muscle_length
-        state.velocity = sim.muscle_velocity
-        state.tension = sim.muscle_tension
-        state.temperature = sim.muscle_temperature
-        state.current = sim.muscle_current
-        state.status = array.array('B', sim.muscle_status.tobytes())
-        joints = self._joint_msg
-        ns_to_stamp(stamp_ns, joints.header.stamp)
-        joints.position = sim.joint_positions
-        joints.velocity = sim.joint_velocities
+        state = self._state_out
+        state.set_stamp_ns(stamp_ns)
+        state.length[:] = sim.muscle_length
+        state.velocity[:] = sim.muscle_velocity
+        state.tension[:] = sim.muscle_tension
+        state.temperature[:] = sim.muscle_temperature
+        state.current[:] = sim.muscle_current
+        state.status[:] = sim.muscle_status
+        joints = self._joint_out
+        joints.set_stamp_ns(stamp_ns)
+        joints.position[:] = sim.joint_positions
+        joints.velocity[:] = sim.joint_velocities
         ns_to_stamp(stamp_ns, self._clock_msg.clock)
         self.clock_pub.publish(self._clock_msg)
-        self.state_pub.publish(state)
-        self.joint_pub.publish(joints)
+        self.state_pub.publish(state.to_bytes())
+        self.joint_pub.publish(joints.to_bytes())
         self.ticks_published += 1
         self._last_publish_wall = time.monotonic()
         self._publish_wall.setdefault(stamp_ns, self._last_publish_wall)   # a re-send keeps the first time

@@ -7,6 +7,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message
 
 from aic_common.sync import ns_to_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
@@ -15,13 +16,20 @@ from kengoro_sim.muscle_driver_sim_node import MuscleDriverSimNode
 from aic_common.constants import KGF
 
 
+def typed(data: bytes) -> MuscleState:
+    """The MuscleState the sim published as bytes."""
+    return deserialize_message(data, MuscleState)
+
+
 @pytest.fixture
 def node(request):
     rclpy.init(args=['--ros-args', '-p', 'lockstep:=true', '-p', 'autostart:=false'])
     n = MuscleDriverSimNode()
     published = []
-    n.state_pub.publish = lambda msg: published.append(
-        (msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec, np.array(msg.tension)))
+    def publish(data):
+        msg = typed(data)
+        published.append((msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec, np.array(msg.tension)))
+    n.state_pub.publish = publish
     n.published = published
     yield n
     n.destroy_node()
@@ -69,8 +77,8 @@ def realtime_node(monkeypatch):
     n.wall = 1000.0
     monkeypatch.setattr(sim_node_module.time, 'monotonic', lambda: n.wall)
     n.published = []
-    n.state_pub.publish = lambda msg: n.published.append(
-        (np.array(msg.tension), np.frombuffer(msg.status, dtype=np.uint8).copy()))
+    n.state_pub.publish = lambda data: n.published.append(
+        (np.array(typed(data).tension), np.frombuffer(typed(data).status, dtype=np.uint8).copy()))
     yield n
     n.destroy_node()
     rclpy.try_shutdown()
@@ -190,7 +198,8 @@ def test_realtime_ticks_run_on_their_own_loop_and_stop_with_the_node():
     rclpy.init(args=['--ros-args', '-p', 'lockstep:=false', '-p', 'control_rate:=250.0'])
     n = MuscleDriverSimNode()
     stamps = []
-    n.state_pub.publish = lambda msg: stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+    n.state_pub.publish = lambda data: stamps.append(typed(data).header.stamp.sec * 10**9
+                                                     + typed(data).header.stamp.nanosec)
     try:
         deadline = time.monotonic() + 30.0
         while len(stamps) < 20 and time.monotonic() < deadline:
