@@ -351,9 +351,11 @@ def pose_holding(tracking_error, experiment, tolerance_deg: float) -> list:
 
 def analyze_bag(bag, experiment, controller: str) -> dict:
     settings = experiment.analysis
+    bag = bag.until(experiment.duration)
     result = {'controller': controller, 'bag': str(bag.path), 'end_time': float(bag.end_time),
               'duration': experiment.duration,
-              'complete': bool(bag.end_time >= experiment.duration - 2 * experiment.target_period)}
+              'complete': bool(bag.end_time >= experiment.duration - 2 * experiment.target_period),
+              'missing_ticks': missing_ticks(bag)}
     if bag.has('/muscle_states'):
         states = bag['/muscle_states']
         result.update(tension_metrics(states.t, states.names, states.fields['tension'],
@@ -379,6 +381,23 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
                 truth.fields['position'], experiment.settle_time)
     result['steps'] = step_metrics(bag, experiment, controller, result.get('tracking_error'))
     return result
+
+
+PER_TICK_TOPICS = ('/ground_truth/joint_states', '/estimated_joint_states', '/muscle_stiffness',
+                   '/muscle_tension_targets', '/muscle_commands')
+"""Topics with one message per /muscle_states tick (when their node runs)."""
+
+
+def missing_ticks(bag) -> dict:
+    """Per per-tick topic the recording has at all, the /muscle_states ticks it has no message of: a
+    recorder that fell behind by more than its writers' history loses messages, and every metric of that
+    topic is then computed on fewer ticks. The last tick is not counted: its answers may still have been on
+    their way when the recording stopped."""
+    if not bag.has('/muscle_states'):
+        return {}
+    ticks = bag['/muscle_states'].t[:-1]
+    return {topic: int(np.count_nonzero(~np.isin(ticks, bag[topic].t))) for topic in PER_TICK_TOPICS
+            if bag.has(topic) and not np.isin(ticks, bag[topic].t).all()}
 
 
 def step_metrics(bag, experiment, controller, tracking_error) -> list:
@@ -527,6 +546,9 @@ def summary_table(summary: dict) -> str:
         worst = min(lowest, default=None)
         roles_text = '-' if worst is None else f'{100 * worst[0]:.0f} % ({worst[1]}, {worst[2]})'
         note = '' if r['complete'] else f' (incomplete: ends at {r["end_time"]:.2f} s)'
+        if r.get('missing_ticks'):
+            note += ' (not recorded: ' + ', '.join(f'{n} ticks of {topic}' for topic, n in
+                                                   r['missing_ticks'].items()) + ')'
         lines.append(f'| {controller.upper()}{note} | {_fmt(r.get("peak_tension_kgf"))} | '
                      f'{r.get("peak_tension_muscle", "-")} | {_fmt(r.get("peak_cocontraction_kgf"))} | '
                      f'{_fmt(r.get("time_above_threshold_s"), 2)} | {_fmt(r.get("time_at_limit_s"), 2)} | '

@@ -86,6 +86,13 @@ class Bag:
     def __getitem__(self, topic: str) -> NamedSeries:
         return self.series[topic]
 
+    def until(self, t_end: float) -> 'Bag':
+        """The recording up to sim time ``t_end`` (s), that included. A run's bag goes on for as long as
+        the graph takes to stop after the experiment's end, which depends on wall time; the analysis cuts
+        it at the end, so that two identical lockstep runs give identical summaries."""
+        series = {topic: _select(s, s.t <= t_end) for topic, s in self.series.items()}
+        return Bag(path=self.path, series=series, clock=self.clock[self.clock <= t_end])
+
     @property
     def end_time(self) -> float:
         """The newest sim time (s) of the recording."""
@@ -123,5 +130,9 @@ def _drop_repeats(s: NamedSeries) -> NamedSeries:
     node re-publishes its cached output for a repeated stamp."""
     if len(s) == 0:
         return s
-    keep = np.append(s.t[1:] != s.t[:-1], True)
+    return _select(s, np.append(s.t[1:] != s.t[:-1], True))
+
+
+def _select(s: NamedSeries, keep: np.ndarray) -> NamedSeries:
+    """The messages of ``s`` where ``keep`` (a boolean per message) is true."""
     return NamedSeries(t=s.t[keep], names=s.names, fields={f: a[keep] for f, a in s.fields.items()})
