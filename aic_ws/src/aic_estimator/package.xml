@@ -13,6 +13,7 @@
   <exec_depend>aic_common</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-filterpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -30,6 +30,8 @@ import numpy as np
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from filterpy.kalman import ExtendedKalmanFilter
 
+from . import ekf_kernel
+
 
 def check_measurement(m: int, last_time_ns, time_ns: int, lengths, velocities):
     """(lengths, velocities) as float arrays; ValueError unless both have ``m`` finite values and
@@ -93,7 +95,7 @@ class JointAngleEKF:
         a column (2m, 1) and H (2m, 2n)."""
         x = np.asarray(x, dtype=float).ravel()
         theta, theta_dot = x[:self.n], x[self.n:]
-        lengths, jac, hessians = self.polynomial.evaluate(theta)
+        lengths, jac, hessians = self.polynomial.evaluate_reference(theta)
         m, n = jac.shape
         H = np.zeros((2 * m, 2 * n))
         H[:m, :n] = jac
@@ -169,9 +171,14 @@ class GroupedJointAngleEKF:
     ``groups``: (joint indices, muscle indices) per group, as RobotDescription.muscle_groups returns; the
     other arguments as JointAngleEKF's, over all joints. A joint of a group without muscles keeps its
     initial angle and zero velocity (nothing measures it).
+
+    ``compiled`` (default): every group's step in one call of the numba kernel ``ekf_kernel.step``, with the
+    state in flat arrays; False runs each group's JointAngleEKF (numpy and filterpy, the reference the kernel
+    is tested against: the same result bit for bit, test_ekf_kernel.py). The filters in ``filters`` hold the
+    start state and build F and Q; in compiled mode they are not stepped.
     """
 
-    def __init__(self, polynomial, lower, upper, initial_angles, groups, **noise):
+    def __init__(self, polynomial, lower, upper, initial_angles, groups, compiled=True, **noise):
         lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         start = np.clip(np.asarray(initial_angles, dtype=float), lower, upper)
         self.n, self.m = len(lower), len(polynomial.muscle_names)
@@ -180,10 +187,45 @@ class GroupedJointAngleEKF:
                          JointAngleEKF(polynomial.subset(joints, muscles), lower[joints], upper[joints],
                                        start[joints], **noise))
                         for joints, muscles in groups if len(muscles)]
+        self.compiled = bool(compiled)
+        self._last_time_ns = None
+        if self.compiled:
+            self._pack(lower, upper)
+
+    def _pack(self, lower, upper):
+        """The filters' constants and state as the kernel's flat arrays (built once)."""
+        def pointers(sizes):
+            return np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+
+        ekfs = [ekf for _, _, ekf in self.filters]
+        self._joint_ptr = pointers([ekf.n for ekf in ekfs])
+        self._muscle_ptr = pointers([ekf.m for ekf in ekfs])
+        self._joints = np.concatenate([j for j, _, _ in self.filters]).astype(np.int64) if ekfs else \
+            np.zeros(0, dtype=np.int64)
+        self._muscles = np.concatenate([mu for _, mu, _ in self.filters]).astype(np.int64) if ekfs else \
+            np.zeros(0, dtype=np.int64)
+        self._polynomials = tuple(ekf.polynomial.packed() for ekf in ekfs)
+        flat = lambda arrays: np.concatenate([np.ravel(a) for a in arrays]) if arrays else np.zeros(0)
+        self._x = flat([ekf._filter.x for ekf in ekfs])
+        self._P = flat([ekf._filter.P for ekf in ekfs])
+        self._inverse_noise = flat([ekf._inverse_noise for ekf in ekfs])
+        self._F, self._Q = np.zeros_like(self._P), np.zeros_like(self._P)
+        self._dt = None
+        self._lower, self._upper = np.ascontiguousarray(lower), np.ascontiguousarray(upper)
+
+    def _transition(self, dt: float) -> None:
+        # F and Q of every group, rebuilt only when dt changes (the same tick after tick).
+        if self._dt != dt:
+            built = [ekf._transition(dt) for _, _, ekf in self.filters]
+            self._F[:] = np.concatenate([f.ravel() for f, _ in built])
+            self._Q[:] = np.concatenate([q.ravel() for _, q in built])
+            self._dt = dt
 
     @property
     def last_time_ns(self):
         """Stamp (ns) of the last measurement, None before the first."""
+        if self.compiled:
+            return self._last_time_ns
         return self.filters[0][2].last_time_ns if self.filters else None
 
     @property
@@ -200,7 +242,18 @@ class GroupedJointAngleEKF:
         """As JointAngleEKF.step, every group's filter with its own muscles; the measurement is checked once
         for all of them."""
         lengths, velocities = check_measurement(self.m, self.last_time_ns, time_ns, lengths, velocities)
-        for joints, muscles, ekf in self.filters:
-            x = ekf.advance(time_ns, lengths[muscles], velocities[muscles])
-            self._angles[joints], self._velocities[joints] = x[:ekf.n], x[ekf.n:]
+        if not self.compiled:
+            for joints, muscles, ekf in self.filters:
+                x = ekf.advance(time_ns, lengths[muscles], velocities[muscles])
+                self._angles[joints], self._velocities[joints] = x[:ekf.n], x[ekf.n:]
+            return self.angles, self.velocities
+        predict = self._last_time_ns is not None
+        if predict:
+            self._transition((time_ns - self._last_time_ns) * 1e-9)
+        if self.filters:
+            ekf_kernel.step(predict, self._joint_ptr, self._joints, self._muscle_ptr, self._muscles,
+                            self._polynomials, self._x, self._P, self._F, self._Q, self._inverse_noise,
+                            self._lower, self._upper, np.ascontiguousarray(lengths),
+                            np.ascontiguousarray(velocities), self._angles, self._velocities)
+        self._last_time_ns = int(time_ns)
         return self.angles, self.velocities

@@ -15,11 +15,14 @@ import numpy as np
 import yaml
 
 from .description import RobotDescription, load_description
+from . import polynomial_kernel
 from .geometric_model import GeometricModel
 
 FORMAT_VERSION = 1
 STALE_FILE_MARGIN = 1e-3
 """m: how far beyond twice its recorded fit error a loaded polynomial may be off the geometric model."""
+_EMPTY, _EMPTY3 = np.zeros(0), np.zeros((0, 0, 0))
+"""Placeholders for the kernel outputs a call does not ask for."""
 
 
 def monomial_exponents(n_vars: int, degree: int) -> np.ndarray:
@@ -158,6 +161,7 @@ class MusclePolynomialModel:
             idx = [index[j] for j in joints]
             self._muscles.append(_MusclePolynomial(name, idx, e, c, 1.0 / self.half_range[idx]))
         self._groups = _groups(self._muscles)
+        self._packed = None
 
     # --- evaluation -------------------------------------------------------------------------------
     def _scaled(self, q) -> np.ndarray:
@@ -182,7 +186,16 @@ class MusclePolynomialModel:
 
     def jacobian(self, q) -> np.ndarray:
         """G = dl/dtheta (m/rad), muscles x joints: the analytic derivative of the polynomials; zero in the
-        columns of joints a muscle does not cross."""
+        columns of joints a muscle does not cross. Compiled (polynomial_kernel); ``jacobian_reference`` is the
+        numpy version it is tested against, with the same result bit for bit."""
+        q = self._checked(q)
+        jac = np.zeros((len(self._muscles), len(self.joint_names)))
+        polynomial_kernel.evaluate(self.packed(), q, _EMPTY, jac, _EMPTY3,
+                                   polynomial_kernel.JACOBIAN)
+        return jac
+
+    def jacobian_reference(self, q) -> np.ndarray:
+        """``jacobian`` in numpy, group by group."""
         x = self._scaled(q)
         jac = np.zeros((len(self._muscles), len(self.joint_names)))
         for g in self._groups:
@@ -195,7 +208,20 @@ class MusclePolynomialModel:
 
     def evaluate(self, q):
         """(lengths (m), Jacobian (m/rad), Hessians (m/rad^2)) at ``q`` from one evaluation of each muscle's
-        monomials: what the EKF needs every tick."""
+        monomials: what the EKF needs every tick. Compiled (polynomial_kernel); ``evaluate_reference`` is the
+        numpy version."""
+        q = self._checked(q)
+        n = len(self.joint_names)
+        lengths = np.empty(len(self._muscles))
+        jac = np.zeros((len(self._muscles), n))
+        hess = np.zeros((len(self._muscles), n, n))
+        polynomial_kernel.evaluate(self.packed(), q, lengths, jac, hess,
+                                   polynomial_kernel.LENGTHS | polynomial_kernel.JACOBIAN
+                                   | polynomial_kernel.HESSIANS)
+        return lengths, jac, hess
+
+    def evaluate_reference(self, q):
+        """``evaluate`` in numpy, group by group (the reference of the compiled kernel)."""
         x = self._scaled(q)
         n = len(self.joint_names)
         lengths = np.empty(len(self._muscles))
@@ -207,6 +233,19 @@ class MusclePolynomialModel:
             jac[g.jacobian_index] = g.gradient @ basis
             hess[g.hessian_index] = g.hessian @ basis
         return lengths, jac, hess
+
+    def packed(self) -> tuple:
+        """The model as polynomial_kernel's flat arrays, built at the first call and kept."""
+        if self._packed is None:
+            self._packed = polynomial_kernel.pack(self)
+        return self._packed
+
+    def _checked(self, q) -> np.ndarray:
+        # The kernel scales the angles itself, with the operations of _scaled.
+        q = np.ascontiguousarray(q, dtype=float)
+        if q.shape != (len(self.joint_names),):
+            raise ValueError(f'expected {len(self.joint_names)} joint angles, got shape {q.shape}')
+        return q
 
     def subset(self, joint_indices, muscle_indices) -> 'MusclePolynomialModel':
         """The model of some muscles over some joints (a muscle group: RobotDescription.muscle_groups), its

@@ -1,0 +1,66 @@
+"""The compiled grouped EKF step (ekf_kernel, GroupedJointAngleEKF(compiled=True)) against the numpy/filterpy
+reference (compiled=False: one JointAngleEKF per group) on the elbow, the arm and the body, with random
+polynomial models of their muscle structure and measurements along a random smooth trajectory."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aic_estimator.ekf import GroupedJointAngleEKF
+from kengoro_description import load_description
+
+_spec = importlib.util.spec_from_file_location(
+    'polynomial_kernel_tests',
+    Path(__file__).resolve().parents[2] / 'kengoro_description' / 'test' / 'test_polynomial_kernel.py')
+_tests = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_tests)
+random_model = _tests.random_model
+
+DT_NS = 2_000_000
+
+
+def measurements(polynomial, d, steps, seed=0):
+    """(stamps, lengths, velocities) of a smooth random trajectory inside the joint range, with noise."""
+    rng = np.random.default_rng(seed)
+    centre, half = (d.joint_upper + d.joint_lower) / 2, (d.joint_upper - d.joint_lower) / 2
+    phase, rate = rng.uniform(0, 2 * np.pi, len(centre)), rng.uniform(0.5, 2.0, len(centre))
+    for k in range(steps):
+        t = k * DT_NS * 1e-9
+        q = centre + 0.7 * half * np.sin(rate * t + phase)
+        q_dot = 0.7 * half * rate * np.cos(rate * t + phase)
+        lengths = polynomial.lengths(q) + rng.normal(0.0, 2e-4, len(d.muscles))
+        velocities = polynomial.jacobian_reference(q) @ q_dot + rng.normal(0.0, 1e-2, len(d.muscles))
+        yield (k + 1) * DT_NS, lengths, velocities
+
+
+@pytest.mark.parametrize('model,steps,tolerance', [('elbow', 2000, 0.0), ('arm', 400, 1e-11), ('body', 150, 1e-11)])
+def test_compiled_step_matches_the_reference(model, steps, tolerance):
+    """The elbow's filter is the reference's bit for bit (one joint: the same BLAS and LAPACK calls and the
+    same sums); on the arm and the body the derivatives' sums differ by rounding, which the filter does not
+    amplify (tolerance in rad and rad/s)."""
+    polynomial, d = random_model(model, 4)
+    filters = [GroupedJointAngleEKF(polynomial, d.joint_lower, d.joint_upper, d.calibration_vector(),
+                                    d.muscle_groups(), compiled=compiled, initial_angle_std=0.05,
+                                    initial_velocity_std=0.1) for compiled in (True, False)]
+    worst = 0.0
+    for stamp, lengths, velocities in measurements(polynomial, d, steps):
+        (angles, rates), (ref_angles, ref_rates) = (f.step(stamp, lengths, velocities) for f in filters)
+        worst = max(worst, np.max(np.abs(angles - ref_angles)), np.max(np.abs(rates - ref_rates)))
+    assert worst <= tolerance
+    assert filters[0].last_time_ns == filters[1].last_time_ns == steps * DT_NS
+
+
+def test_compiled_step_is_repeatable_and_checks_its_input():
+    polynomial, d = random_model('arm', 3, seed=4)
+    runs = []
+    for _ in range(2):
+        ekf = GroupedJointAngleEKF(polynomial, d.joint_lower, d.joint_upper, d.calibration_vector(),
+                                   d.muscle_groups())
+        runs.append(np.array([np.concatenate(ekf.step(s, l, v)) for s, l, v in measurements(polynomial, d, 50)]))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    with pytest.raises(ValueError):
+        ekf.step(50 * DT_NS, np.zeros(len(d.muscles)), np.zeros(len(d.muscles)))   # not after the last stamp
+    with pytest.raises(ValueError):
+        ekf.step(60 * DT_NS, np.full(len(d.muscles), np.nan), np.zeros(len(d.muscles)))

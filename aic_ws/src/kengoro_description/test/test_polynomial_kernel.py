@@ -1,0 +1,65 @@
+"""The compiled polynomial evaluation (polynomial_kernel) against the numpy reference
+(MusclePolynomialModel.evaluate_reference / jacobian_reference) on random models with the elbow's, the arm's
+and the body's muscle structure and on random postures."""
+
+import numpy as np
+import pytest
+
+from kengoro_description import MusclePolynomialModel, load_description
+from kengoro_description.muscle_polynomial import monomial_exponents
+
+RELATIVE = 1e-12
+"""Of the largest reference entry: the derivatives are summed in another order than BLAS's blocks (a few
+roundings of 1e-16 each over at most a few hundred terms)."""
+
+
+def random_model(model: str, degree: int, seed: int = 0) -> MusclePolynomialModel:
+    """A polynomial model of ``model``'s joints and muscles with random coefficients (lengths of ~0.3 m
+    varying by a few cm over the range)."""
+    d = load_description(model)
+    rng = np.random.default_rng(seed)
+    exponents = [monomial_exponents(len(m.joints), degree) for m in d.muscles]
+    coefficients = [np.concatenate([[0.3], 0.02 * rng.standard_normal(len(e) - 1)]) for e in exponents]
+    centre, half = (d.joint_upper + d.joint_lower) / 2, (d.joint_upper - d.joint_lower) / 2
+    return MusclePolynomialModel(model, d.joint_names, d.muscle_names, [list(m.joints) for m in d.muscles],
+                                 exponents, coefficients, centre, half, degree), d
+
+
+@pytest.mark.parametrize('model,degree', [('elbow', 4), ('elbow', 6), ('arm', 4), ('body', 3), ('body', 5)])
+def test_kernel_matches_the_numpy_reference(model, degree):
+    polynomial, d = random_model(model, degree)
+    rng = np.random.default_rng(1)
+    single_joint = all(len(m.joints) == 1 for m in d.muscles)
+    for _ in range(40):
+        q = rng.uniform(d.joint_lower, d.joint_upper)
+        fast, reference = polynomial.evaluate(q), polynomial.evaluate_reference(q)
+        # The lengths take the reference's BLAS call: the same numbers.
+        np.testing.assert_array_equal(fast[0], reference[0])
+        for got, want in ((fast[1], reference[1]), (fast[2], reference[2]),
+                          (polynomial.jacobian(q), polynomial.jacobian_reference(q))):
+            if single_joint:
+                np.testing.assert_array_equal(got, want)   # ddot adds in monomial order, as the kernel
+            else:
+                np.testing.assert_allclose(got, want, rtol=0, atol=RELATIVE * np.max(np.abs(want)))
+        np.testing.assert_array_equal(fast[1], polynomial.jacobian(q))
+
+
+def test_kernel_on_a_subset_and_repeatable():
+    polynomial, d = random_model('body', 4, seed=2)
+    joints, muscles = d.muscle_groups()[2]
+    subset = polynomial.subset(joints, muscles)
+    q = np.random.default_rng(3).uniform(d.joint_lower, d.joint_upper)
+    first = subset.evaluate(q[joints])
+    for _ in range(3):
+        for a, b in zip(first, subset.evaluate(q[joints])):
+            np.testing.assert_array_equal(a, b)   # deterministic, bit for bit
+    np.testing.assert_array_equal(first[0], polynomial.evaluate(q)[0][muscles])
+    np.testing.assert_array_equal(first[1], polynomial.evaluate(q)[1][np.ix_(muscles, joints)])
+
+
+def test_kernel_checks_the_posture():
+    polynomial, _ = random_model('arm', 2)
+    with pytest.raises(ValueError):
+        polynomial.evaluate(np.zeros(3))
+    with pytest.raises(ValueError):
+        polynomial.jacobian(np.zeros(8))
