@@ -78,12 +78,17 @@ import math
 
 import numpy as np
 
+from . import muscle_kernel
+
 STATUS_SAFE_HOLD = 1
 """The firmware holds the safe tension (no command yet, or the driver's command watchdog fired)."""
 STATUS_TENSION_LIMITED = 2
 """Tension limiting cut the motor current."""
 STATUS_DERATED = 4
 """Over-temperature derating lowered the current limit."""
+assert (STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED, STATUS_DERATED) == (
+    muscle_kernel.STATUS_SAFE_HOLD, muscle_kernel.STATUS_TENSION_LIMITED, muscle_kernel.STATUS_DERATED)
+_NO_CTRL = np.zeros(0)
 
 
 class MuscleModules:
@@ -115,9 +120,13 @@ class MuscleModules:
         """Module inertia reflected to the wire (kg)."""
         self.reflected_friction = spec.motor_viscous_friction * transmission ** 2
         """Motor viscous friction reflected to the wire (N s/m)."""
-        self.wire_stiffness = spec.wire_axial_stiffness / self.rest_lengths
+        # The per-muscle state and constants are rows of one array, the compiled substep's argument
+        # (muscle_kernel); the attributes below are views of its rows.
+        self._state = np.zeros((muscle_kernel.ROWS, n))
+        self.wire_stiffness = self._row(muscle_kernel.WIRE_STIFFNESS, spec.wire_axial_stiffness / self.rest_lengths)
         """Wire stiffness k (N/m) per muscle."""
-        self.wire_damping = 2.0 * spec.wire_damping_ratio * np.sqrt(self.wire_stiffness * self.reflected_mass)
+        self.wire_damping = self._row(muscle_kernel.WIRE_DAMPING, 2.0 * spec.wire_damping_ratio
+                                      * np.sqrt(self.wire_stiffness * self.reflected_mass))
         """Wire damping c (N s/m) per muscle."""
         self.max_tension = spec.max_current * self.tension_per_current
         self.hold_gain = float(hold_gain)
@@ -138,25 +147,25 @@ class MuscleModules:
         self._sensor_rng = np.random.default_rng(seeds[0])
         self._firmware_rng = np.random.default_rng(seeds[1])
 
-        self.paid_out = np.zeros(n)
+        self.paid_out = self._row(muscle_kernel.PAID_OUT)
         """Wire paid out by the pulley x (m)."""
-        self.paid_out_rate = np.zeros(n)
+        self.paid_out_rate = self._row(muscle_kernel.PAID_OUT_RATE)
         """dx/dt (m/s)."""
-        self.temperature = np.full(n, spec.ambient_temperature)
+        self.temperature = self._row(muscle_kernel.TEMPERATURE, spec.ambient_temperature)
         """Module temperature (degC)."""
-        self.applied_current = np.zeros(n)
+        self.applied_current = self._row(muscle_kernel.APPLIED_CURRENT)
         """Motor current (A) applied in the last substep (after clamping)."""
-        self.commanded_current = np.zeros(n)
+        self.commanded_current = self._row(muscle_kernel.COMMANDED_CURRENT)
         self.holding = np.ones(n, dtype=bool)
         """Per module: True while its firmware holds ``hold_tension`` (safe hold), False under current
         commands."""
-        self.hold_tension = np.zeros(n)
-        self.hold_reference = np.zeros(n)
+        self.hold_tension = self._row(muscle_kernel.HOLD_TENSION)
+        self.hold_reference = self._row(muscle_kernel.HOLD_REFERENCE)
         """Reference (N) of the safe-hold loop, ramping towards ``hold_tension``."""
-        self.hold_integral = np.zeros(n)
-        self.tension = np.zeros(n)
+        self.hold_integral = self._row(muscle_kernel.HOLD_INTEGRAL)
+        self.tension = self._row(muscle_kernel.TENSION)
         """True wire tension (N) of the last substep."""
-        self.safe_current = np.zeros(n)
+        self.safe_current = self._row(muscle_kernel.SAFE_CURRENT)
         """Current (A) of the safe-hold tension set at calibration: the floor of derating."""
         self._status = np.zeros(n, dtype=np.uint8)
         self._paid_out_calibration = np.zeros(n)
@@ -174,6 +183,22 @@ class MuscleModules:
         self._stretch = np.zeros(n)
         self._force = np.zeros(n)
         self._taut = np.zeros(n, dtype=bool)
+
+    def _row(self, row: int, value=0.0) -> np.ndarray:
+        self._state[row] = value
+        return self._state[row]
+
+    def _kernel_parameters(self, dt: float) -> np.ndarray:
+        """The constants of the compiled substep (muscle_kernel.substep's ``params``), from the attributes of the
+        moment (built at every substep: a caller may change a gain between substeps)."""
+        spec = self.spec
+        self._update_exp_factor(dt)
+        return np.array([spec.load_cell_limit, spec.max_current, self.tension_per_current, self.reflected_mass,
+                         self.reflected_friction, self.hold_ramp_rate, self.hold_integral_gain,
+                         self.hold_integral_limit, self.hold_gain, self.hold_damping, self.hold_winding_brake,
+                         self.hold_winding_speed, spec.derating_start_temperature, spec.derating_end_temperature,
+                         spec.tension_limit, self.limiter_gain, spec.ambient_temperature,
+                         spec.winding_resistance * spec.thermal_resistance, self._exp_factor])
 
     # --- set-up and commands ---------------------------------------------------------------------------
     def calibrate(self, path_lengths, path_rates, tension) -> None:
@@ -228,10 +253,27 @@ class MuscleModules:
         out *= self._taut
         return out
 
-    def substep(self, path_lengths, path_rates, dt: float) -> np.ndarray:
+    def substep(self, path_lengths, path_rates, dt: float, noise=None, ctrl=None) -> np.ndarray:
         """Advance the modules by ``dt`` (s) with the wire path at ``L``, ``dL/dt`` (start of the substep)
         and return the tension (N) of the substep, to apply to the skeleton. The returned array is the
-        module's own buffer ``self.tension``."""
+        module's own buffer ``self.tension``. Compiled (muscle_kernel.substep); ``substep_reference`` is the
+        numpy version it is tested against, with the same numbers bit for bit. ``noise``: the firmware's
+        load-cell noise (N) of this substep, drawn here when None (MuscleRobotSim draws a tick's at once: the
+        same numbers); ``ctrl``: an array of the muscles' length that receives -tension (MuJoCo's controls)."""
+        if noise is None:
+            noise = self._firmware_rng.normal(0.0, self.spec.load_cell_noise, self.n)
+        muscle_kernel.substep(self._state, self.holding, self._status, np.asarray(path_lengths, dtype=float),
+                              np.asarray(path_rates, dtype=float), noise, float(dt), self._kernel_parameters(dt),
+                              _NO_CTRL if ctrl is None else ctrl)
+        return self.tension
+
+    def draw_firmware_noise(self, substeps: int) -> np.ndarray:
+        """The firmware's load-cell noise (N) of the next ``substeps`` substeps, (substeps, n): the numbers
+        ``substeps`` calls of ``substep`` without ``noise`` would draw."""
+        return self._firmware_rng.normal(0.0, self.spec.load_cell_noise, (substeps, self.n))
+
+    def substep_reference(self, path_lengths, path_rates, dt: float) -> np.ndarray:
+        """``substep`` in numpy (the reference of the compiled kernel)."""
         tension = self.wire_tension(path_lengths, path_rates, out=self.tension)
         current = self.applied_current
         measured = tension + self._firmware_rng.normal(0.0, self.spec.load_cell_noise, self.n)
@@ -294,11 +336,14 @@ class MuscleModules:
         np.clip(wanted, -spec.max_current, spec.max_current, out=wanted)
         np.copyto(self.applied_current, wanted, where=hold)
 
-    def _heat(self, current, dt: float) -> None:
-        spec = self.spec
+    def _update_exp_factor(self, dt: float) -> None:
         if dt != self._exp_dt:
             self._exp_dt = dt
-            self._exp_factor = math.exp(-dt / spec.thermal_time_constant)
+            self._exp_factor = math.exp(-dt / self.spec.thermal_time_constant)
+
+    def _heat(self, current, dt: float) -> None:
+        spec = self.spec
+        self._update_exp_factor(dt)
         # Exact solution of the first-order model over dt with the heating held constant.
         steady = spec.ambient_temperature + current * current * (spec.winding_resistance * spec.thermal_resistance)
         t = self.temperature

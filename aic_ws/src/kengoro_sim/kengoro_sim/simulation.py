@@ -72,19 +72,20 @@ class MuscleRobotSim:
         else:
             modules.command_currents(currents)
         model, data, dt = self.model, self.data, self.timestep
-        ctrl = data.ctrl
-        for _ in range(self.substeps_for(duration)):
+        substeps = self.substeps_for(duration)
+        # The firmware noise of the whole tick in one draw (the numbers of one draw per substep).
+        noise = modules.draw_firmware_noise(substeps)
+        for k in range(substeps):
             mujoco.mj_step1(model, data)
             if self._identity_order:
-                tension = modules.substep(data.ten_length, data.ten_velocity, dt)
-                np.negative(tension, out=ctrl)
+                modules.substep(data.ten_length, data.ten_velocity, dt, noise[k], data.ctrl)   # ctrl = -tension
             else:
-                tension = modules.substep(data.ten_length[self._tendon_ids],
-                                          data.ten_velocity[self._tendon_ids], dt)
+                tension = modules.substep(data.ten_length[self._tendon_ids], data.ten_velocity[self._tendon_ids],
+                                          dt, noise[k])
                 self._ctrl[self._actuator_ids] = -tension
-                ctrl[:] = self._ctrl
+                data.ctrl[:] = self._ctrl
             mujoco.mj_step2(model, data)
-            self.substeps_done += 1
+        self.substeps_done += substeps
         modules.sample_sensors()
 
     # --- readings (muscle order = description.muscle_names) ---------------------------------------------
