@@ -63,6 +63,9 @@ if [ "$(cat "$src_stamp" 2>/dev/null)" != "$src_hash" ]; then
   log "colcon build"
   (cd "$WS" && colcon --log-base log build --event-handlers console_cohesion- summary+ \
       --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$VENV/bin/python" >&2)
+  log "compiling the numba kernels into their cache"
+  (_nounset=$(set +o | grep nounset); set +u; . "$WS/install/setup.bash"; eval "$_nounset"
+   python "$ROOT/scripts/warm_kernels.py")
   echo "$src_hash" > "$src_stamp"
 else
   log "workspace up to date"
