@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test: the packages' own (aic_ws/src/*/test) and the cross-package ones (tests/).
-# Every test reserves a ROS domain of its own (conftest.py, aic_tools/ros_domain.py), with discovery kept on
+# Every test reserves a ROS domain of its own (conftest.py, aic_common/ros_domain.py), with discovery kept on
 # this host, so tests and parallel runs never cross-talk; the run-level id below only covers set-up.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import rclpy
 import yaml
-from aic_tools.ros_domain import isolated_ros_environment
+from aic_common.ros_domain import isolated_ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN_EXPERIMENT = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_experiment'

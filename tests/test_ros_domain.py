@@ -5,7 +5,7 @@ import os
 import subprocess
 import sys
 
-from aic_tools.ros_domain import DOMAIN_IDS, graph_domain, isolated_ros_environment, reserved_domain
+from aic_common.ros_domain import DOMAIN_IDS, graph_domain, isolated_ros_environment, reserved_domain
 
 
 def test_each_test_runs_on_its_reserved_domain(ros_domain):
@@ -18,7 +18,7 @@ def test_reservations_exclude_each_other_across_processes(ros_domain):
     """Another process (another test run) cannot take the id this test holds, nor one held here."""
     with reserved_domain() as second:
         assert second != ros_domain
-        code = 'from aic_tools.ros_domain import reserved_domain\nwith reserved_domain() as d: print(d)'
+        code = 'from aic_common.ros_domain import reserved_domain\nwith reserved_domain() as d: print(d)'
         taken = {ros_domain, second}
         other = int(subprocess.run([sys.executable, '-c', code], check=True,
                                    capture_output=True, text=True).stdout)

@@ -3,7 +3,7 @@
 <package format="3">
   <name>aic_common</name>
   <version>0.1.0</version>
-  <description>Shared pieces of the AIC nodes: QoS profiles, stamp pairing for lockstep, input validation and parameter declaration.</description>
+  <description>Shared pieces of the AIC nodes and tools: QoS profiles, stamp pairing for lockstep, input validation, parameter declaration, and the ROS domain ids reserved for one graph at a time (tests, experiments).</description>
   <maintainer email="aic-dev@example.com">AIC developers</maintainer>
   <license>Apache-2.0</license>
 

@@ -1,1 +1,1 @@
-"""Shared pieces of the AIC nodes. ``sync`` and ``validation`` import no rclpy."""
+"""Shared pieces of the AIC nodes. ``sync``, ``validation`` and ``ros_domain`` import no rclpy."""

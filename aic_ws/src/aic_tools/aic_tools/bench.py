@@ -37,12 +37,12 @@ from sensor_msgs.msg import JointState
 
 from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
 from aic_common.qos import COMMAND_QOS
+from aic_common.ros_domain import graph_domain
 from kengoro_description import load_description
 
 from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
                                 run_with_node, spin_for, spin_until, stop_launched)
 from .relay_chain import measure_relay_chain
-from .ros_domain import graph_domain
 
 HOPS = 5
 """DDS hops of one tick of the graph: sim -> EKF -> AIC -> MSC -> current controller -> sim."""

@@ -30,11 +30,11 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
 
 from .analysis import printed_summary, run_analysis
 from .experiment import CONTROLLERS, parse_experiment
-from .ros_domain import graph_domain
 from .topics import DEFAULT_RECORDED_TOPICS
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')

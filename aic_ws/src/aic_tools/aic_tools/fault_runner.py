@@ -44,12 +44,12 @@ from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
+from aic_common.ros_domain import graph_domain
 from kengoro_description import load_description
 
 from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
                                 run_with_node, spin_for, stop_launched)
 from .fault_metrics import Series, outage_metrics, recovery_metrics
-from .ros_domain import graph_domain
 from .topics import TOPIC_TYPES, import_message_type
 
 SCENARIOS = {

@@ -24,10 +24,9 @@ import rclpy
 
 from aic_common.node_utils import make_executor
 from aic_common.qos import CONTROL_QOS
+from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_interfaces.msg import MuscleState
-
-from .ros_domain import graph_domain
 
 RELAY_PACKAGE = 'aic_tools'
 RELAY_EXECUTABLE = 'bench_relay'
