@@ -31,7 +31,7 @@ bench: setup
 	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_bench --output results/bench $(BENCH_ARGS)
 
 results-doc: setup
-	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/results_doc $(RESULTS) --output docs/results.md
+	@$(RUN) aic_ws/install/aic_analysis/lib/aic_analysis/results_doc $(RESULTS) --output docs/results.md
 
 clean:
 	rm -rf aic_ws/build aic_ws/install aic_ws/log

@@ -3,7 +3,7 @@
 
 import pytest
 
-from aic_tools.bag import read_bag
+from aic_analysis.bag import read_bag
 from graph_runs import ROOT, run_experiment
 from kengoro_description import load_description
 

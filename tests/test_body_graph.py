@@ -4,7 +4,7 @@ of sim time (tests/experiments/short_dangling.yaml: hang, one pull-up, legs rais
 import numpy as np
 import pytest
 
-from aic_tools.bag import read_bag
+from aic_analysis.bag import read_bag
 from aic_common.constants import KGF
 from graph_runs import ROOT, run_experiment
 from kengoro_description import load_description

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aic_tools.bag import read_bag
+from aic_analysis.bag import read_bag
 from aic_common.constants import KGF
 from graph_runs import ROOT, run_experiment, write_experiment
 

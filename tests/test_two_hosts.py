@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from aic_tools.bag import read_bag
+from aic_analysis.bag import read_bag
 from graph_runs import ROOT
 
 EXPERIMENT = ROOT / 'tests/experiments/short_elbow.yaml'

@@ -33,8 +33,8 @@ from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
 
-from .analysis import printed_summary, run_analysis
-from .experiment import CONTROLLERS, parse_experiment
+from aic_analysis.analysis import printed_summary, run_analysis
+from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from .topics import DEFAULT_RECORDED_TOPICS
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')

@@ -49,7 +49,7 @@ from kengoro_description import load_description
 
 from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
                                 run_with_node, spin_for, stop_launched)
-from .fault_metrics import Series, outage_metrics, recovery_metrics
+from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
 from .topics import TOPIC_TYPES, import_message_type
 
 SCENARIOS = {

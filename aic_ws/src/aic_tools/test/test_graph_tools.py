@@ -68,7 +68,7 @@ def test_run_experiment_records_and_analyses(tmp_path, fake_env):
     assert '| JAIC | 10.0 | triceps_brachii |' in result.stdout
     assert (tmp_path / 'results' / 'short.png').is_file()
     # The recorder caught every latched target before the start.
-    from aic_tools.bag import read_bag
+    from aic_analysis.bag import read_bag
     bag = read_bag(tmp_path / 'results' / 'jaic.mcap')
     assert len(bag['/target_posture']) == 2 * 11
     assert 'launch_graph: stopped' in (tmp_path / 'results' / 'logs' / 'jaic' / 'launch_graph.log').read_text()
@@ -82,7 +82,7 @@ def test_run_experiment_sets_sim_parameters_over_the_file_and_keeps_what_it_ran(
     command = (results / 'logs' / 'jaic' / 'muscle_driver_sim.log').read_text().splitlines()[0]
     assert 'model_error_scale:=0.25' in command and 'model_error_scale:=1.0' not in command
     assert 'sensor_seed:=3' in command
-    from aic_tools.experiment import load_experiment
+    from aic_analysis.experiment import load_experiment
     kept = load_experiment(results / 'experiment.yaml')
     assert kept.sim_parameters == {'model_error_scale': 0.25, 'sensor_seed': 3}
     assert kept.waypoints == load_experiment(tmp_path / 'short.yaml').waypoints

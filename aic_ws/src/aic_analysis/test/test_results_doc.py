@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from aic_tools.results_doc import main, results_document
+from aic_analysis.results_doc import main, results_document
 
 
 def make_run(directory, name, table):

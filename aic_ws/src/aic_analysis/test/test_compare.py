@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from aic_tools.compare import comparison_table, load_summaries, main, sweep_series
+from aic_analysis.compare import comparison_table, load_summaries, main, sweep_series
 
 
 def _summary(scale, jaic_peak, msc_peak, common=True):

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aic_tools.experiment import load_experiment, parse_experiment
+from aic_analysis.experiment import load_experiment, parse_experiment
 
 ELBOW = Path(__file__).resolve().parents[4] / 'config' / 'experiments' / 'elbow.yaml'
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from aic_common.constants import KGF
-from aic_tools.fault_metrics import Series, outage_metrics, recovery_metrics
+from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
 
 SAFE = 2 * KGF
 HOLD = 1
