@@ -20,15 +20,15 @@ demo: setup
 	@$(MAKE) --no-print-directory experiment EXP=elbow
 
 experiment: setup
-	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_experiment \
+	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/run_experiment \
 	  --experiment config/experiments/$(EXP).yaml --output $(OUT) \
 	  $(if $(CONTROLLERS),--controllers $(CONTROLLERS)) $(foreach p,$(SIM_PARAMS),--sim-param $(p))
 
 faults: setup
-	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_faults --output results/faults
+	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/run_faults --output results/faults
 
 bench: setup
-	@$(RUN) aic_ws/install/aic_tools/lib/aic_tools/run_bench --output results/bench $(BENCH_ARGS)
+	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/run_bench --output results/bench $(BENCH_ARGS)
 
 results-doc: setup
 	@$(RUN) aic_ws/install/aic_analysis/lib/aic_analysis/results_doc $(RESULTS) --output docs/results.md

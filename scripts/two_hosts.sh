@@ -115,7 +115,7 @@ mkdir -p "$output" || die "cannot create $output"
 # it once. Off again afterwards, so that bash does not report the job's end.
 set -m
 ip netns exec "$pc_netns" env AIC_TWO_HOSTS_ROBOT_NETNS="$robot_netns" \
-    "$AIC_ROOT/aic_ws/install/aic_tools/lib/aic_tools/run_experiment" --experiment "$experiment" \
+    "$AIC_ROOT/aic_ws/install/aic_experiments/lib/aic_experiments/run_experiment" --experiment "$experiment" \
     --controllers "$controller" --output "$output" --launcher "$here/two_hosts.sh" &
 runner=$!
 set +m

@@ -12,7 +12,7 @@ import yaml
 from aic_common.ros_domain import isolated_ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
-RUN_EXPERIMENT = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_experiment'
+RUN_EXPERIMENT = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_experiment'
 
 
 def wait_for(node, predicate, timeout: float) -> bool:

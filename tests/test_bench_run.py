@@ -13,7 +13,7 @@ TIMED = {'muscle_driver_sim', 'joint_angle_ekf', 'antagonist_inhibition', 'muscl
 
 
 def test_bench_measures_every_part_on_the_elbow(tmp_path):
-    run_bench = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_bench'
+    run_bench = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_bench'
     result = subprocess.run([str(run_bench), '--models', 'elbow', '--output', str(tmp_path),
                              '--lockstep-seconds', '3', '--realtime-seconds', '3', '--warmup', '1',
                              '--baseline-ticks', '300'], capture_output=True, text=True, timeout=240,

@@ -1,4 +1,4 @@
-"""Crash a controller node in a real-time run and restart it (aic_tools run_faults, the same scenarios as
+"""Crash a controller node in a real-time run and restart it (aic_experiments run_faults, the same scenarios as
 `make faults`, shortened): nothing else dies, the muscles end at T_bias with taut wires while the node is
 gone, and the graph takes control again after the restart.
 
@@ -13,7 +13,7 @@ import warnings
 
 from graph_runs import ROOT
 
-RUN_FAULTS = ROOT / 'aic_ws/install/aic_tools/lib/aic_tools/run_faults'
+RUN_FAULTS = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_faults'
 STALLED_SIM_RATE_HZ = 100.0
 """Below this many of its 250 ticks/s over the outage, the sim stalled (the open issue below)."""
 

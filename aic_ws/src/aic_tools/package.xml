@@ -3,13 +3,12 @@
 <package format="3">
   <name>aic_tools</name>
   <version>0.1.0</version>
-  <description>Tools around the AIC graph: MCAP recorder, experiment runner, posture sender, bag reading, analysis and figures.</description>
+  <description>Runtime tools a user runs next to the AIC graph: the MCAP recorder (and the MCAP writer, message definitions and topic table it records with) and the posture sender.</description>
   <maintainer email="aic-dev@example.com">AIC developers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
-  <exec_depend>std_srvs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
@@ -17,9 +16,8 @@
   <exec_depend>aic_interfaces</exec_depend>
   <exec_depend>aic_common</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-mcap</exec_depend>
+  <test_depend>python3-mcap-ros2-support</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -14,16 +14,11 @@ setup(
     zip_safe=True,
     maintainer='AIC developers',
     maintainer_email='aic-dev@example.com',
-    description='MCAP recorder, experiment runner, posture sender, analysis and figures.',
+    description='Runtime tools next to the graph: MCAP recorder and posture sender.',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={'console_scripts': [
         'mcap_recorder = aic_tools.mcap_recorder_node:main',
         'send_posture = aic_tools.send_posture_node:main',
-        'run_experiment = aic_tools.experiment_runner:main',
-        'run_faults = aic_tools.fault_runner:main',
-        'run_bench = aic_tools.bench:main',
-        'bench_relay = aic_tools.relay_chain_node:main',
-        'relay_chain = aic_tools.relay_chain:main',
     ]},
 )

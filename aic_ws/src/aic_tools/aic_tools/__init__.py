@@ -1,3 +1,3 @@
-"""Tools around the AIC graph. ``topics``, ``msg_definition``, ``mcap_bag``, ``bag``, ``experiment``,
-``posture`` and ``analysis`` import no rclpy; the ``*_node`` modules and ``experiment_runner`` are the
-thin rclpy parts."""
+"""Runtime tools next to the graph: the MCAP recorder and the posture sender. ``topics``,
+``msg_definition``, ``mcap_bag`` and ``posture`` import no rclpy; the ``*_node`` modules are the thin rclpy
+parts."""

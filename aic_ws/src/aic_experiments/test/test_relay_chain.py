@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import rclpy
 
-from aic_tools import relay_chain
-from aic_tools.relay_chain import differences, measure_relay_chain, muscle_state, summarise
+from aic_experiments import relay_chain
+from aic_experiments.relay_chain import differences, measure_relay_chain, muscle_state, summarise
 
 TICKS = 300
 WARMUP = 20
@@ -85,7 +85,7 @@ def test_timeout_raises_and_stops_the_relays(started_relays):
 
 def fake_relay(install_dir: Path, script: str) -> None:
     """An install tree under ``install_dir`` whose bench_relay is ``script``."""
-    executable = install_dir / 'aic_tools' / 'lib' / 'aic_tools' / 'bench_relay'
+    executable = install_dir / 'aic_experiments' / 'lib' / 'aic_experiments' / 'bench_relay'
     executable.parent.mkdir(parents=True)
     executable.write_text(script)
     executable.chmod(0o755)
@@ -95,7 +95,7 @@ CUTTING_RELAY = f"""#!{sys.executable}
 # The real relay, but every MuscleState leaves it one name short.
 from rclpy.publisher import Publisher
 from aic_interfaces.msg import MuscleState
-from aic_tools import relay_chain_node
+from aic_experiments import relay_chain_node
 
 publish = Publisher.publish
 

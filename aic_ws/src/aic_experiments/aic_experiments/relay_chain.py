@@ -28,7 +28,7 @@ from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_interfaces.msg import MuscleState
 
-RELAY_PACKAGE = 'aic_tools'
+RELAY_PACKAGE = 'aic_experiments'
 RELAY_EXECUTABLE = 'bench_relay'
 TOPIC_PREFIX = '/bench/hop'
 DRIVER_NODE = 'bench_driver'

@@ -29,13 +29,12 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
+from aic_analysis.analysis import printed_summary, run_analysis
+from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
-
-from aic_analysis.analysis import printed_summary, run_analysis
-from aic_analysis.experiment import CONTROLLERS, parse_experiment
-from .topics import DEFAULT_RECORDED_TOPICS
+from aic_tools.topics import DEFAULT_RECORDED_TOPICS
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""

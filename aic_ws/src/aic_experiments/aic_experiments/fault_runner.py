@@ -43,14 +43,14 @@ import numpy as np
 from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
+from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
 from aic_common.ros_domain import graph_domain
+from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
 from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
                                 run_with_node, spin_for, stop_launched)
-from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
-from .topics import TOPIC_TYPES, import_message_type
 
 SCENARIOS = {
     # killed node: (controller of the graph, the node's output topic)

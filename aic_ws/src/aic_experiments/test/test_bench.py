@@ -4,7 +4,7 @@ one)."""
 
 import json
 
-from aic_tools.bench import bench_json, plot, summary_table
+from aic_experiments.bench import bench_json, plot, summary_table
 
 LOCKSTEP = [{'model': 'elbow', 'muscles': 3, 'hops': 5, 'ticks_per_s': 400.0, 'baseline_ticks_per_s': 800.0},
             {'model': 'arm', 'muscles': 18, 'hops': 5, 'ticks_per_s': 300.0, 'baseline_ticks_per_s': 750.0}]

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from fake_install import PACKAGE_DIR, make_fake_install
+from fake_install import PACKAGE_DIR, SOURCE_PATH, make_fake_install
 
 ROOT = PACKAGE_DIR.parents[2]
 LAUNCHER = ROOT / 'scripts' / 'launch_graph.sh'
@@ -38,7 +38,7 @@ analysis:
 def fake_env(tmp_path):
     env = dict(os.environ)
     env['AIC_INSTALL_DIR'] = str(make_fake_install(tmp_path / 'install'))
-    env['PYTHONPATH'] = f'{PACKAGE_DIR}:{env.get("PYTHONPATH", "")}'
+    env['PYTHONPATH'] = f'{SOURCE_PATH}:{env.get("PYTHONPATH", "")}'
     env['AIC_STOP_TIMEOUT'] = '10'
     return env
 
@@ -46,7 +46,7 @@ def fake_env(tmp_path):
 def _run_experiment(tmp_path, env, *extra):
     experiment = tmp_path / 'short.yaml'
     experiment.write_text(SHORT_EXPERIMENT)
-    return subprocess.run([sys.executable, '-m', 'aic_tools.experiment_runner', '--experiment', str(experiment),
+    return subprocess.run([sys.executable, '-m', 'aic_experiments.experiment_runner', '--experiment', str(experiment),
                            '--output', str(tmp_path / 'results'), '--startup-timeout', '30', *extra],
                           env=env, capture_output=True, text=True, timeout=180)
 
@@ -131,7 +131,7 @@ def test_stop_kills_nodes_that_outlive_the_launcher():
     control) and dies without stopping them: everything left in its session is killed, nothing else."""
     import signal
     import time
-    from aic_tools.experiment_runner import kill_session
+    from aic_experiments.experiment_runner import kill_session
     launcher = subprocess.Popen(['bash', '-c', 'set -m; sleep 120 & sleep 120 & echo started; wait'],
                                 stdout=subprocess.PIPE, text=True, start_new_session=True)
     bystander = subprocess.Popen(['sleep', '120'])
