@@ -210,8 +210,8 @@ def test_any_array_length_is_decoded_as_the_typed_deserializer_reads_it():
 
 def test_encoder_bytes_are_the_wire_bytes_of_a_typed_publisher():
     """What a raw subscription receives from a typed publisher, to the byte and to the length."""
-    ros_domain = pytest.importorskip('aic_tools.ros_domain')
     import rclpy
+    from aic_common import ros_domain
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
 

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import numpy as np
 
-from aic_tools.analysis import missing_ticks
-from aic_tools.bag import Bag, NamedSeries
+from aic_analysis.analysis import missing_ticks
+from aic_analysis.bag import Bag, NamedSeries
 
 
 def series(times, names=('a', 'b')):
