@@ -20,7 +20,8 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
                             env=dict(os.environ, AIC_ROOT=str(ROOT)))
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     bench = json.loads((tmp_path / 'bench.json').read_text())
-    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms'] and bench['machine']
+    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
+    assert bench['machine']
     (lockstep,) = bench['lockstep']
     assert lockstep['model'] == 'elbow' and lockstep['muscles'] == 3 and lockstep['hops'] == 5
     assert lockstep['ticks_per_s'] > 0 and lockstep['baseline_ticks_per_s'] > 0
@@ -31,5 +32,9 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
     latency = realtime['latency_ms']
     assert 0 < latency['p50'] <= latency['p99'] <= latency['max']
     assert {row['node'] for row in bench['node_cost_ms']} == TIMED
+    # Every stage of the tick after the sim's state reached the bench, stamp by stamp.
+    assert {row['topic'] for row in bench['latency_budget_ms']} == {
+        '/estimated_joint_states', '/muscle_stiffness', '/muscle_tension_targets', '/muscle_commands'}
+    assert all(row['ticks'] > 0 and 0 < row['p50'] <= row['p99'] for row in bench['latency_budget_ms'])
     assert all(0 < row['p50'] <= row['p99'] for row in bench['node_cost_ms'])
     assert (tmp_path / 'bench.png').exists() and '| elbow | 3 | 5 |' in (tmp_path / 'bench.md').read_text()

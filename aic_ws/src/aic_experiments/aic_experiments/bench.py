@@ -10,6 +10,10 @@
    the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
    start, so the first answers after start-up are in it).
 4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics.
+5. In real time, the latency budget of a tick: for each topic on the tick's path, the wall time from the
+   arrival of a /muscle_states tick to the arrival of that topic's message of the same stamp, both as
+   this process receives them (raw, best-effort subscriptions that read only the stamp: they add no
+   acknowledgements to the writers, and little CPU). Each stage's share is the difference to the one before.
 
 The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
 bench adds no per-tick subscriber to the graph. Writes ``bench.json`` (layout below, read by other tools),
@@ -19,7 +23,8 @@ bench adds no per-tick subscriber to the graph. Writes ``bench.json`` (layout be
      "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s"}],
      "realtime": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks",
                    "latency_ms": {"p50", "p99", "max"}}],
-     "node_cost_ms": [{"node", "muscles", "p50", "p99"}]}
+     "node_cost_ms": [{"node", "muscles", "p50", "p99"}],
+     "latency_budget_ms": [{"model", "muscles", "rate_hz", "topic", "ticks", "p50", "p99"}]}
 """
 
 import argparse
@@ -27,10 +32,15 @@ import json
 import math
 import os
 import platform
+import struct
 import subprocess
 import sys
 import time
+from functools import partial
 from pathlib import Path
+
+import numpy as np
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
@@ -38,6 +48,7 @@ from sensor_msgs.msg import JointState
 from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
 from aic_common.qos import COMMAND_QOS
 from aic_common.ros_domain import graph_domain
+from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
 from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
@@ -55,6 +66,48 @@ HOLD_POSTURES = {'elbow': {'elbow_pitch': -45.0},
                  'body': {'right_elbow_pitch': -20.0, 'left_elbow_pitch': -20.0, 'right_hip_flexion': 30.0,
                           'left_hip_flexion': 30.0}}
 """deg: the posture each model holds while it is measured (the controllers do their whole update)."""
+
+
+TICK_PATH = ('/muscle_states', '/estimated_joint_states', '/muscle_stiffness', '/muscle_tension_targets',
+             '/muscle_commands')
+"""The topics of one tick, in the order they are published (JAIC graph)."""
+
+
+class ArrivalWatch:
+    """The wall time (s, monotonic: one clock for every process of the machine) at which this process
+    receives each stamp of every topic of TICK_PATH."""
+
+    QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
+
+    def __init__(self, node):
+        self._node = node
+        self.arrivals = {topic: {} for topic in TICK_PATH}
+        self._subscriptions = [
+            node.create_subscription(import_message_type(TOPIC_TYPES[topic]), topic, partial(self._on, topic),
+                                     self.QOS, raw=True) for topic in TICK_PATH]
+
+    def _on(self, topic: str, data: bytes) -> None:
+        sec, nanosec = struct.unpack_from('<iI', data, 4)     # header.stamp, after the CDR encapsulation
+        self.arrivals[topic].setdefault(sec * 1_000_000_000 + nanosec, time.monotonic())
+
+    def budget(self) -> dict:
+        """topic -> {'ticks', 'p50', 'p99'} (ms) of its arrival after the /muscle_states of the same stamp."""
+        states = self.arrivals[TICK_PATH[0]]
+        result = {}
+        for topic in TICK_PATH[1:]:
+            delays = [arrived - states[stamp] for stamp, arrived in self.arrivals[topic].items() if stamp in states]
+            if delays:
+                result[topic] = {'ticks': len(delays), 'p50': float(np.percentile(delays, 50)) * 1e3,
+                                 'p99': float(np.percentile(delays, 99)) * 1e3}
+        return result
+
+    def clear(self) -> None:
+        for arrivals in self.arrivals.values():
+            arrivals.clear()
+
+    def close(self) -> None:
+        for subscription in self._subscriptions:
+            self._node.destroy_subscription(subscription)
 
 
 class BenchError(RuntimeError):
@@ -119,6 +172,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={options.rate}']
     watch = DiagnosticsWatch(node)
+    arrivals = ArrivalWatch(node) if mode == 'realtime' else None
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
     with open(log_dir / 'launch_graph.log', 'w') as log:
         launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
@@ -137,12 +191,18 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         first = watch.latest[SIM]
         wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
+        if arrivals is not None:
+            arrivals.clear()
         spin_for(node, seconds, graph_running(launcher))
         wait_for(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
                  'the last sim status', launcher)
         last = watch.latest[SIM]
     finally:
         watch.close()
+        budget = {}
+        if arrivals is not None:
+            budget = arrivals.budget()
+            arrivals.close()
         node.destroy_publisher(publisher)
         stop_launched([launcher], timeout=20.0)
     elapsed = last[0] - first[0]
@@ -155,12 +215,14 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     costs = {name: {q: float(watch.latest[name][1][f'compute_ms {q}']) for q in ('p50', 'p99')}
              for name in TIMED_NODES}
     return {'elapsed_s': elapsed, 'ticks': int(ticks), 'missed_ticks': int(missed),
-            'ticks_per_s': ticks / elapsed, 'latency_ms': latency, 'node_cost_ms': costs}
+            'ticks_per_s': ticks / elapsed, 'latency_ms': latency, 'node_cost_ms': costs,
+            'latency_budget_ms': budget}
 
 
-def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list) -> dict:
+def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = ()) -> dict:
     """The bench.json layout (see the module docstring)."""
-    return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost}
+    return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost,
+            'latency_budget_ms': list(latency_budget)}
 
 
 def summary_table(bench: dict) -> str:
@@ -181,6 +243,12 @@ def summary_table(bench: dict) -> str:
     lines += ['', '| node | muscles | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|']
     for row in bench['node_cost_ms']:
         lines.append(f'| {row["node"]} | {row["muscles"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
+    if bench.get('latency_budget_ms'):
+        lines += ['', '| model | rate (Hz) | after /muscle_states: topic | ticks | p50 (ms) | p99 (ms) |',
+                  '|---|---|---|---|---|---|']
+        for row in bench['latency_budget_ms']:
+            lines.append(f'| {row["model"]} | {row["rate_hz"]:g} | {row["topic"]} | {row["ticks"]} | '
+                         f'{row["p50"]:.2f} | {row["p99"]:.2f} |')
     return '\n'.join(lines)
 
 
@@ -213,7 +281,7 @@ def plot(bench: dict, path: Path) -> None:
 
 
 def run(node, options, output_dir: Path) -> dict:
-    lockstep, realtime, node_cost = [], [], []
+    lockstep, realtime, node_cost, budget = [], [], [], []
     for model in options.models:
         muscles = len(load_description(model).muscle_names)
         print(f'[bench] {model}: relay chain, {HOPS} hops, {muscles} muscles', flush=True)
@@ -232,7 +300,9 @@ def run(node, options, output_dir: Path) -> dict:
         realtime.append({'model': model, 'muscles': muscles, 'rate_hz': options.rate,
                          'duration_s': window['elapsed_s'], 'ticks': window['ticks'],
                          'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
-    return bench_json(machine_description(), lockstep, realtime, node_cost)
+        budget += [{'model': model, 'muscles': muscles, 'rate_hz': options.rate, 'topic': topic, **stage}
+                   for topic, stage in window['latency_budget_ms'].items()]
+    return bench_json(machine_description(), lockstep, realtime, node_cost, budget)
 
 
 def build_parser():
