@@ -10,14 +10,15 @@
    the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
    start, so the first answers after start-up are in it).
 4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics.
-5. In real time, the latency budget of a tick: for each topic on the tick's path, the wall time from the
-   arrival of a /muscle_states tick to the arrival of that topic's message of the same stamp, both as
-   this process receives them (raw, best-effort subscriptions that read only the stamp: they add no
-   acknowledgements to the writers, and little CPU). Each stage's share is the difference to the one before.
+5. In real time, after that window, the latency budget of a tick over ``BUDGET_SECONDS``: for each topic on
+   the tick's path, the wall time from the arrival of a /muscle_states tick to the arrival of that topic's
+   message of the same stamp, both as this process receives them (raw, best-effort subscriptions that read
+   only the stamp: they add no acknowledgements to the writers, but CPU, so they are not there while the
+   missed ticks are counted).
 
 The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
-bench adds no per-tick subscriber to the graph. Writes ``bench.json`` (layout below, read by other tools),
-``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
+bench adds no per-tick subscriber to the graph but in the latency-budget window. Writes ``bench.json``
+(layout below, read by other tools), ``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
 
     {"machine": "...",
      "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s"}],
@@ -73,6 +74,10 @@ TICK_PATH = ('/muscle_states', '/estimated_joint_states', '/muscle_stiffness', '
 """The topics of one tick, in the order they are published (JAIC graph)."""
 
 
+BUDGET_SECONDS = 10.0
+"""Wall seconds of the latency-budget window, after the real-time window."""
+
+
 class ArrivalWatch:
     """The wall time (s, monotonic: one clock for every process of the machine) at which this process
     receives each stamp of every topic of TICK_PATH."""
@@ -100,10 +105,6 @@ class ArrivalWatch:
                 result[topic] = {'ticks': len(delays), 'p50': float(np.percentile(delays, 50)) * 1e3,
                                  'p99': float(np.percentile(delays, 99)) * 1e3}
         return result
-
-    def clear(self) -> None:
-        for arrivals in self.arrivals.values():
-            arrivals.clear()
 
     def close(self) -> None:
         for subscription in self._subscriptions:
@@ -172,7 +173,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={options.rate}']
     watch = DiagnosticsWatch(node)
-    arrivals = ArrivalWatch(node) if mode == 'realtime' else None
+    arrivals = None
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
     with open(log_dir / 'launch_graph.log', 'w') as log:
         launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
@@ -191,12 +192,15 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         first = watch.latest[SIM]
         wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
-        if arrivals is not None:
-            arrivals.clear()
         spin_for(node, seconds, graph_running(launcher))
         wait_for(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
                  'the last sim status', launcher)
         last = watch.latest[SIM]
+        if mode == 'realtime':
+            # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz,
+            # 2026-12-17: 55 % of the ticks missed without them, 85 % with them).
+            arrivals = ArrivalWatch(node)
+            spin_for(node, min(seconds, BUDGET_SECONDS), graph_running(launcher))
     finally:
         watch.close()
         budget = {}
