@@ -16,8 +16,10 @@ setup:
 test: setup
 	@scripts/run_tests.sh
 
-demo: setup
-	@$(MAKE) --no-print-directory experiment EXP=elbow
+# The paper's elbow experiment with every controller: `make experiment` with EXP=elbow (a target-specific
+# variable, so no recursive make).
+demo: EXP = elbow
+demo: experiment
 
 experiment: setup
 	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/run_experiment \
