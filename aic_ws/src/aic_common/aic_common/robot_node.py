@@ -68,6 +68,21 @@ class RobotNode(Node):
                                            events=self.diagnostic_events, counters=self.diagnostic_counters,
                                            fault=self.standing_fault)
 
+    def raw_subscription(self, msg_type, topic: str, callback, names, qos, filled_fields=None):
+        """Subscribe to the serialized bytes of ``topic`` and pass ``callback`` each message decoded for
+        ``names`` (``filled_fields``: the arrays with one entry per name, the others empty; default all).
+        Bytes that are no message of the type are refused like any bad input (counted, logged)."""
+        decoder = CdrDecoder(MESSAGE_TYPES[ros_type_name(msg_type)], names, filled_fields)
+
+        def receive(data: bytes) -> None:
+            try:
+                msg = decoder.decode(data)
+            except CdrError as error:
+                self.rejects.reject(topic, str(error))
+                return
+            callback(msg)
+        return self.create_subscription(msg_type, topic, receive, qos, raw=True)
+
     def muscle_polynomial(self):
         """Declare ``polynomial_file`` and return the muscle polynomials (lengths and Jacobian as functions
         of the joint angles) it names, or, with '', those fitted to the geometric model at start-up."""
@@ -89,7 +104,8 @@ class RobotNode(Node):
 
 
 class TickNode(RobotNode):
-    """A RobotNode answering the sim's ticks with one output message per tick, computed by ``update``."""
+    """A RobotNode answering the sim's ticks with one output message per tick, computed by the subclass's
+    ``update`` method (which the base times: every subclass defines one)."""
 
     def __init__(self, node_name: str, lockstep_effect: str):
         """``lockstep_effect``: what the ``lockstep`` parameter changes in this node (its description)."""
@@ -103,9 +119,6 @@ class TickNode(RobotNode):
         """The CdrEncoder of the per-tick output: fill its arrays, then ``publish_tick``."""
         self.update = self.diagnostics.timed(self.update)   # ticks and compute time per update
 
-    def update(self, *inputs) -> None:
-        raise NotImplementedError
-
     def names_of(self, msg_type) -> list:
         """The names a per-tick message of ``msg_type`` carries: the joints for a JointState, else the
         muscles."""
@@ -118,17 +131,8 @@ class TickNode(RobotNode):
         bytes that are no message of the type are refused like any bad input. The callback passes the
         decoded message to ``admit_input`` before it uses it."""
         self.input_order[topic] = StampOrder()
-        decoder = CdrDecoder(MESSAGE_TYPES[ros_type_name(msg_type)], self.names_of(msg_type), filled_fields)
-
-        def receive(data: bytes) -> None:
-            try:
-                msg = decoder.decode(data)
-            except CdrError as error:
-                self.rejects.reject(topic, str(error))
-                return
-            callback(msg)
-        return self.create_subscription(msg_type, topic, receive, control_subscription_qos(self.lockstep),
-                                        raw=True)
+        return self.raw_subscription(msg_type, topic, callback, self.names_of(msg_type),
+                                     control_subscription_qos(self.lockstep), filled_fields)
 
     def admit_input(self, topic: str, msg, error) -> bool:
         """Whether ``msg`` of ``topic`` may be used: ``error`` (its content check) is None and its stamp is

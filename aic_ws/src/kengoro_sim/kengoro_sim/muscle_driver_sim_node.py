@@ -41,7 +41,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.cdr_codec import JOINT_STATE, MUSCLE_COMMAND, MUSCLE_STATE, CdrDecoder, CdrEncoder, CdrError
+from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
 from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_subscriptions
 from aic_common.qos import CONTROL_QOS, control_subscription_qos
 from aic_common.robot_node import RobotNode
@@ -103,14 +103,13 @@ class MuscleDriverSimNode(RobotNode):
         # stamp and the numbers into their buffers, and the bytes are published as they are.
         self._state_out = CdrEncoder(MUSCLE_STATE, self.muscle_names)
         self._joint_out = CdrEncoder(JOINT_STATE, self.joint_names, filled_fields=('position', 'velocity'))
-        self._command_in = CdrDecoder(MUSCLE_COMMAND, self.muscle_names)
         self._clock_msg = Clock()
 
         self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
         self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
         self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
-        self.create_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command_bytes,
-                                 control_subscription_qos(self.lockstep), raw=True)
+        self.raw_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command, self.muscle_names,
+                              control_subscription_qos(self.lockstep))
         self.create_service(Trigger, '~/start', self._on_start)
         self.command_order = StampOrder()
         """Real time: the newest stamp of an applied command; an older one is out of order."""
@@ -179,14 +178,6 @@ class MuscleDriverSimNode(RobotNode):
     # --- inputs ---------------------------------------------------------------------------------------------
     def _validate(self, msg) -> str:
         return check_muscle_command(msg, self.muscle_names, self.max_current) or check_stamp(msg.header.stamp)
-
-    def _on_command_bytes(self, data: bytes) -> None:
-        try:
-            msg = self._command_in.decode(data)
-        except CdrError as error:
-            self.rejects.reject(COMMAND_TOPIC, str(error))
-            return
-        self._on_command(msg)
 
     def _on_command(self, msg) -> None:
         """A MuscleCommand, typed or decoded from its bytes."""
