@@ -28,6 +28,8 @@ import numpy as np
 
 from .sync import stamp_to_ns
 
+_add, _min, _max = np.add.reduce, np.minimum.reduce, np.maximum.reduce
+
 MAX_MUSCLE_LENGTH = 2.0
 """Upper bound (m) of a plausible muscle length. Kengoro's wires are 0.03 to 0.54 m long over the whole joint
 range (models/arm.yaml); no wire of a human-sized robot reaches 2 m, so a longer reading is an encoder or
@@ -112,7 +114,9 @@ def check_arrays(n: int, **arrays) -> str:
         if len(values) != n:
             return f'{key} has {len(values)} entries for {n} names'
         values = np.asarray(values, dtype=float)
-        if values.size and not np.all(np.isfinite(values)):
+        # A finite sum means every value is finite (NaN and inf propagate into it); only an overflowing sum
+        # of finite values takes the elementwise test. The sum is one reduction instead of two passes.
+        if values.size and not math.isfinite(_add(values)) and not np.isfinite(values).all():
             return f'{key} has non-finite values'
     return None
 
@@ -130,6 +134,13 @@ def check_interval(names, values, lower, upper, what, unit, lower_open=False) ->
     arrays aligned with ``names``; NaN is always outside. The error names the first entry outside, its value
     and the interval, in ``unit``."""
     values = np.asarray(values, dtype=float)
+    if values.size and isinstance(lower, (int, float)) and isinstance(upper, (int, float)):
+        # Scalar bounds (every per-tick check but the joint ranges): the extremes decide, and NaN propagates
+        # into both, so a pass here is a pass of the elementwise test below, at a fraction of its cost on a
+        # 116-muscle message; anything else takes that test, which names the entry.
+        smallest, largest = _min(values), _max(values)
+        if (smallest > lower if lower_open else smallest >= lower) and largest <= upper:
+            return None
     lower = np.broadcast_to(np.asarray(lower, dtype=float), values.shape)
     upper = np.broadcast_to(np.asarray(upper, dtype=float), values.shape)
     above_lower = values > lower if lower_open else values >= lower
@@ -165,10 +176,14 @@ def check_status(names, status) -> str:
     """MuscleState.status: empty (the driver reports none) or one bitmask per name, with no flag beyond
     ``KNOWN_STATUS_FLAGS``."""
     if isinstance(status, (bytes, bytearray)):
-        status = list(status)
-    status = np.asarray(status, dtype=np.int64)
+        status = np.frombuffer(status, dtype=np.uint8)
+    status = np.asarray(status)
     if status.size == 0:
         return None
+    # The known flags are the low bits (0b111), so bitmasks in [0, KNOWN_STATUS_FLAGS] carry no other flag.
+    if status.size == len(names) and _min(status) >= 0 and _max(status) <= KNOWN_STATUS_FLAGS:
+        return None
+    status = status.astype(np.int64)
     if status.size != len(names):
         return f'status has {status.size} entries for {len(names)} names'
     unknown = (status < 0) | ((status & ~KNOWN_STATUS_FLAGS) != 0)

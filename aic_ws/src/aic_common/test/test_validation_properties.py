@@ -260,6 +260,37 @@ def muscle_states(draw):
 
 
 @PROPERTY
+@given(valid_messages(), st.sampled_from(('lower', 'upper')))
+def test_values_on_their_bounds_and_huge_finite_values_pass(generated, end):
+    """Every entry on a closed bound of its interval passes, and finite-only arrays of values near the
+    largest double pass although their sum overflows (the checks must not read the sum as non-finite)."""
+    case, arrays = generated
+    for key, bound in case.bounds.items():
+        if bound is None:
+            arrays[key] = [1.7e308 if i % 2 == 0 else 1.6e308 for i in range(len(case.names))]
+            continue
+        lower, upper, lower_open = bound
+        on_bound = upper if end == 'upper' or lower_open else lower
+        if not all(math.isfinite(v) for v in on_bound):
+            on_bound = [1.7e308] * len(case.names)   # stiffness: no upper bound
+        arrays[key] = list(on_bound)
+    assert case.check(case.message(arrays)) is None
+
+
+@PROPERTY
+@given(valid_messages(kinds=('muscle_states', 'muscle_stiffness', 'targets_answer')), st.data())
+def test_an_open_lower_bound_itself_is_refused(generated, data):
+    """A length of exactly 0 m is refused (lengths lie in (0, max_length])."""
+    case, arrays = generated
+    open_keys = [key for key, bound in case.bounds.items() if bound is not None and bound[2]]
+    key = data.draw(st.sampled_from(open_keys))
+    index = data.draw(st.integers(0, len(case.names) - 1))
+    arrays[key][index] = case.bounds[key][0][index]
+    error = case.check(case.message(arrays))
+    assert error is not None and error.startswith(f'{key} of {case.names[index]} = 0 m outside (0,')
+
+
+@PROPERTY
 @given(muscle_states(), st.data())
 def test_status_of_another_length_is_refused(generated, data):
     names, arrays, case = generated
