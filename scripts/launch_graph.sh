@@ -2,7 +2,8 @@
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
-#                           [--nodes LIST] [--keep-going]
+#                           [--param name:=value ...] [--nodes LIST] [--keep-going]
+# --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim.
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record.
@@ -18,10 +19,11 @@
 # log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
 set -uo pipefail
 
-usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
-model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() nodes='' keep_going=0
+model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
+keep_going=0
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -33,6 +35,8 @@ while (($#)); do
                      sim_params+=(-p "$2"); shift 2 ;;
         --recorder-param) [[ ${2:-} == *:=* ]] || die "--recorder-param needs name:=value, got '${2:-}'"
                           recorder_params+=(-p "$2"); shift 2 ;;
+        --param) [[ ${2:-} == *:=* ]] || die "--param needs name:=value, got '${2:-}'"
+                 node_params+=(-p "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
@@ -119,7 +123,7 @@ for spec in "${specs[@]}"; do
     [[ -f $config_dir/$name.yaml ]] && args+=(--params-file "$config_dir/$name.yaml")
     args+=(-p "robot_model:=$model")
     # shellcheck disable=SC2206  # extra holds whitespace-free words by construction
-    args+=($extra)
+    args+=($extra "${node_params[@]}")
     log=$log_dir/$name.log
     echo "$install_dir/$pkg/lib/$pkg/$exe ${args[*]}" >"$log"
     "$install_dir/$pkg/lib/$pkg/$exe" "${args[@]}" >>"$log" 2>&1 &

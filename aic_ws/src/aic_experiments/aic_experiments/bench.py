@@ -10,7 +10,11 @@
    the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
    start, so the first answers after start-up are in it).
 4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics.
-5. In real time, after that window, the latency budget of a tick over ``BUDGET_SECONDS``: for each topic on
+5. The highest rate each model holds: from ``--rate`` up the ladder ``--search-rates`` while the rate held,
+   or down it until one holds; a rate holds when under ``HELD_MISSED_FRACTION`` of its due ticks are missed
+   over ``--search-seconds``. A trial gives up as soon as its missed ticks exceed that share of the whole
+   window (it cannot hold any more), so the rates that fail cost little.
+6. In real time, after that window, the latency budget of a tick over ``BUDGET_SECONDS``: for each topic on
    the tick's path, the wall time from the arrival of a /muscle_states tick to the arrival of that topic's
    message of the same stamp, both as this process receives them (raw, best-effort subscriptions that read
    only the stamp: they add no acknowledgements to the writers, but CPU, so they are not there while the
@@ -21,11 +25,18 @@ bench adds no per-tick subscriber to the graph but in the latency-budget window.
 (layout below, read by other tools), ``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
 
     {"machine": "...",
-     "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s"}],
+     "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s",
+                   "raw_baseline_ticks_per_s"}],
      "realtime": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks",
                    "latency_ms": {"p50", "p99", "max"}}],
      "node_cost_ms": [{"node", "muscles", "p50", "p99"}],
-     "latency_budget_ms": [{"model", "muscles", "rate_hz", "topic", "ticks", "p50", "p99"}]}
+     "latency_budget_ms": [{"model", "muscles", "rate_hz", "topic", "ticks", "p50", "p99"}],
+     "rate_search": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
+     "max_realtime_rate_hz": [{"model", "muscles", "rate_hz"}]}
+
+``baseline_ticks_per_s`` is the typed relay chain (message objects), ``raw_baseline_ticks_per_s`` the chain
+passing serialized bytes as the graph's nodes do. ``max_realtime_rate_hz`` is null for a model that held
+none of the ladder's rates.
 """
 
 import argparse
@@ -76,6 +87,18 @@ TICK_PATH = ('/muscle_states', '/estimated_joint_states', '/muscle_stiffness', '
 
 BUDGET_SECONDS = 10.0
 """Wall seconds of the latency-budget window, after the real-time window."""
+
+HELD_MISSED_FRACTION = 0.001
+"""A real-time rate holds when fewer than this share (0.1 %) of its due ticks are missed: the issue's target,
+about one late command every 2 s at 500 Hz."""
+
+SEARCH_RATES = (1000.0, 800.0, 500.0, 400.0, 300.0, 250.0, 200.0, 150.0, 100.0, 50.0)
+"""Hz: the rates the search tries, the ones a user picks for a muscle-module bus (Kengoro's runs at 1 kHz
+internally and 500 Hz / 250 Hz / 100 Hz at the PC, depending on the controller's cost)."""
+
+
+class GaveUp(Exception):
+    """A search trial that missed too many ticks to hold its rate any more."""
 
 
 class ArrivalWatch:
@@ -164,14 +187,28 @@ def wait_for(node, condition, timeout: float, what: str, launcher) -> None:
         raise BenchError(f'no {what} within {timeout:.0f} s')
 
 
-def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: Path) -> dict:
+def missed_between(first: dict, last: dict, rate: float, elapsed: float) -> float:
+    """Ticks missed between two sim statuses ``elapsed`` s apart at ``rate`` Hz: those the sim counted, and
+    those its loop did not run at all (the sim behind its rate), which missed their deadline too."""
+    ticks = float(last['ticks']) - float(first['ticks'])
+    return float(last['missed_ticks']) - float(first['missed_ticks']) + max(0.0, rate * elapsed - ticks)
+
+
+def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: Path, rate: float = None,
+                 give_up: bool = False, budget: bool = True) -> dict:
     """Run the JAIC graph of ``model`` in ``mode``, hold HOLD_POSTURES[model], and measure ``seconds`` of
     wall time after a warm-up: the sim's ticks and missed ticks over the window (from two of its
-    diagnostics statuses), its command latency and every timed node's compute time (latest statuses)."""
+    diagnostics statuses), its command latency and every timed node's compute time (latest statuses).
+    In real time at ``rate`` Hz (default ``options.rate``); with ``give_up`` the window ends as soon as more
+    than HELD_MISSED_FRACTION of its due ticks are missed (``gave_up`` in the result); with ``budget`` the
+    latency budget is measured after it."""
     log_dir.mkdir(parents=True, exist_ok=True)
+    rate = options.rate if rate is None else rate
     command = [options.launcher, '--model', model, '--controller', 'jaic', '--mode', mode]
     if mode == 'realtime':
-        command += ['--sim-param', f'control_rate:={options.rate}']
+        command += ['--sim-param', f'control_rate:={float(rate)}']
+    for parameter in options.node_param:
+        command += ['--param', parameter]
     watch = DiagnosticsWatch(node)
     arrivals = None
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
@@ -192,50 +229,91 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         first = watch.latest[SIM]
         wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
-        spin_for(node, seconds, graph_running(launcher))
-        wait_for(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
-                 'the last sim status', launcher)
+        running = graph_running(launcher)
+        allowed = HELD_MISSED_FRACTION * rate * seconds
+
+        def check():
+            running()
+            latest = watch.latest[SIM]
+            if give_up and missed_between(first[1], latest[1], rate, latest[0] - first[0]) > allowed:
+                raise GaveUp()
+        gave_up = False
+        try:
+            spin_for(node, seconds, check)
+            wait_for(node, lambda: watch.latest[SIM][0] > first[0] + seconds * 0.99, 5.0,
+                     'the last sim status', launcher)
+        except GaveUp:
+            gave_up = True
         last = watch.latest[SIM]
-        if mode == 'realtime':
+        if mode == 'realtime' and budget and not gave_up:
             # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz,
             # 2026-12-17: 55 % of the ticks missed without them, 85 % with them).
             arrivals = ArrivalWatch(node)
             spin_for(node, min(seconds, BUDGET_SECONDS), graph_running(launcher))
     finally:
         watch.close()
-        budget = {}
+        latency_budget = {}
         if arrivals is not None:
-            budget = arrivals.budget()
+            latency_budget = arrivals.budget()
             arrivals.close()
         node.destroy_publisher(publisher)
         stop_launched([launcher], timeout=20.0)
     elapsed = last[0] - first[0]
     ticks = float(last[1]['ticks']) - float(first[1]['ticks'])
-    missed = float(last[1]['missed_ticks']) - float(first[1]['missed_ticks'])
     if mode == 'realtime':
-        # A tick the sim's timer did not run at all (the sim behind its rate) missed its deadline too.
-        missed += max(0.0, options.rate * elapsed - ticks)
+        missed = missed_between(first[1], last[1], rate, elapsed)
+    else:
+        missed = float(last[1]['missed_ticks']) - float(first[1]['missed_ticks'])
     latency = {q: float(last[1][f'command_latency_ms {q}']) for q in ('p50', 'p99', 'max')}
     costs = {name: {q: float(watch.latest[name][1][f'compute_ms {q}']) for q in ('p50', 'p99')}
              for name in TIMED_NODES}
     return {'elapsed_s': elapsed, 'ticks': int(ticks), 'missed_ticks': int(missed),
             'ticks_per_s': ticks / elapsed, 'latency_ms': latency, 'node_cost_ms': costs,
-            'latency_budget_ms': budget}
+            'latency_budget_ms': latency_budget, 'gave_up': gave_up}
 
 
-def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = ()) -> dict:
-    """The bench.json layout (see the module docstring)."""
+def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
+               rate_search: list = ()) -> dict:
+    """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
     return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost,
-            'latency_budget_ms': list(latency_budget)}
+            'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
+            'max_realtime_rate_hz': max_realtime_rates(rate_search)}
+
+
+def max_realtime_rates(trials) -> list:
+    """Per model (in the order of ``trials``), the highest rate of its trials that held; None if none held."""
+    best = {}
+    for trial in trials:
+        entry = best.setdefault(trial['model'], {'model': trial['model'], 'muscles': trial['muscles'],
+                                                 'rate_hz': None})
+        if trial['held'] and (entry['rate_hz'] is None or trial['rate_hz'] > entry['rate_hz']):
+            entry['rate_hz'] = trial['rate_hz']
+    return list(best.values())
+
+
+def rates_to_try(ladder, start: float, held: bool) -> list:
+    """The ladder's rates (Hz) the search tries after ``start``: above it, lowest first, when ``start``
+    held (it goes up until one fails); below it, highest first, when it did not (down until one holds)."""
+    if held:
+        return sorted(rate for rate in ladder if rate > start)
+    return sorted((rate for rate in ladder if rate < start), reverse=True)
+
+
+def held(window: dict, rate: float) -> bool:
+    due = rate * window['elapsed_s']
+    return not window['gave_up'] and window['missed_ticks'] < HELD_MISSED_FRACTION * due
 
 
 def summary_table(bench: dict) -> str:
-    lines = ['| model | muscles | hops | lockstep ticks/s | baseline ticks/s | graph / baseline |',
-             '|---|---|---|---|---|---|']
+    lines = ['| model | muscles | hops | lockstep ticks/s | typed chain ticks/s | raw chain ticks/s | '
+             'graph / typed chain | graph / raw chain |', '|---|---|---|---|---|---|---|---|']
     for row in bench['lockstep']:
-        ratio = row['ticks_per_s'] / row['baseline_ticks_per_s']
+        raw = row.get('raw_baseline_ticks_per_s')
+        raw_columns = f'{raw:.0f} | {row["ticks_per_s"] / raw:.2f}' if raw else '- | -'
+        raw_rate, raw_ratio = raw_columns.split(' | ')
         lines.append(f'| {row["model"]} | {row["muscles"]} | {row["hops"]} | {row["ticks_per_s"]:.0f} | '
-                     f'{row["baseline_ticks_per_s"]:.0f} | {ratio:.2f} |')
+                     f'{row["baseline_ticks_per_s"]:.0f} | {raw_rate} | '
+                     f'{row["ticks_per_s"] / row["baseline_ticks_per_s"]:.2f} | {raw_ratio} |')
     lines += ['', '| model | muscles | rate (Hz) | duration (s) | ticks | missed | missed (%) | '
               'latency p50 / p99 / max (ms) |', '|---|---|---|---|---|---|---|---|']
     for row in bench['realtime']:
@@ -247,6 +325,14 @@ def summary_table(bench: dict) -> str:
     lines += ['', '| node | muscles | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|']
     for row in bench['node_cost_ms']:
         lines.append(f'| {row["node"]} | {row["muscles"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
+    if bench.get('rate_search'):
+        lines += ['', '| model | muscles | rate (Hz) | seconds | ticks | missed | held |', '|---|---|---|---|---|---|---|']
+        for row in bench['rate_search']:
+            lines.append(f'| {row["model"]} | {row["muscles"]} | {row["rate_hz"]:g} | {row["duration_s"]:.0f} | '
+                         f'{row["ticks"]} | {row["missed_ticks"]} | {"yes" if row["held"] else "no"} |')
+        best = ', '.join(f'{row["model"]} {row["rate_hz"]:g} Hz' if row['rate_hz'] else f'{row["model"]} none'
+                         for row in bench['max_realtime_rate_hz'])
+        lines += ['', f'Highest rate held (under {100 * HELD_MISSED_FRACTION:g} % missed): {best}']
     if bench.get('latency_budget_ms'):
         lines += ['', '| model | rate (Hz) | after /muscle_states: topic | ticks | p50 (ms) | p99 (ms) |',
                   '|---|---|---|---|---|---|']
@@ -284,17 +370,37 @@ def plot(bench: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def search_rates(node, model: str, muscles: int, start: dict, options, log_dir: Path) -> list:
+    """The search's trials of ``model`` after the window at ``options.rate`` (``start``, one of them)."""
+    trials = [start]
+    for rate in rates_to_try(options.search_rates, options.rate, start['held']):
+        print(f'[bench] {model}: rate search, {rate:g} Hz for up to {options.search_seconds:g} s', flush=True)
+        window = graph_window(node, model, 'realtime', options.search_seconds, options,
+                              log_dir / f'{model}_search_{rate:g}', rate=rate, give_up=True, budget=False)
+        trials.append(trial_row(model, muscles, rate, window))
+        if trials[-1]['held'] != start['held']:
+            break
+    return trials
+
+
+def trial_row(model: str, muscles: int, rate: float, window: dict) -> dict:
+    return {'model': model, 'muscles': muscles, 'rate_hz': rate, 'duration_s': window['elapsed_s'],
+            'ticks': window['ticks'], 'missed_ticks': window['missed_ticks'], 'held': held(window, rate)}
+
+
 def run(node, options, output_dir: Path) -> dict:
-    lockstep, realtime, node_cost, budget = [], [], [], []
+    lockstep, realtime, node_cost, budget, trials = [], [], [], [], []
     for model in options.models:
         muscles = len(load_description(model).muscle_names)
-        print(f'[bench] {model}: relay chain, {HOPS} hops, {muscles} muscles', flush=True)
+        print(f'[bench] {model}: relay chains (typed, raw), {HOPS} hops, {muscles} muscles', flush=True)
         baseline = measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node)
+        raw_baseline = measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node, raw=True)
         print(f'[bench] {model}: graph in lockstep, {options.lockstep_seconds:g} s', flush=True)
         window = graph_window(node, model, 'lockstep', options.lockstep_seconds, options,
                               output_dir / 'logs' / f'{model}_lockstep')
         lockstep.append({'model': model, 'muscles': muscles, 'hops': HOPS,
-                         'ticks_per_s': window['ticks_per_s'], 'baseline_ticks_per_s': baseline['ticks_per_s']})
+                         'ticks_per_s': window['ticks_per_s'], 'baseline_ticks_per_s': baseline['ticks_per_s'],
+                         'raw_baseline_ticks_per_s': raw_baseline['ticks_per_s']})
         node_cost += [{'node': name.lstrip('/'), 'muscles': muscles, **cost}
                       for name, cost in window['node_cost_ms'].items()]
         print(f'[bench] {model}: graph in real time at {options.rate:g} Hz, {options.realtime_seconds:g} s',
@@ -306,7 +412,16 @@ def run(node, options, output_dir: Path) -> dict:
                          'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
         budget += [{'model': model, 'muscles': muscles, 'rate_hz': options.rate, 'topic': topic, **stage}
                    for topic, stage in window['latency_budget_ms'].items()]
-    return bench_json(machine_description(), lockstep, realtime, node_cost, budget)
+        if options.search_seconds > 0:
+            start = trial_row(model, muscles, options.rate, window)
+            if start['held'] and window['elapsed_s'] < 0.98 * options.search_seconds:
+                # The window was shorter than the search's: that the rate holds needs the search's length.
+                window = graph_window(node, model, 'realtime', options.search_seconds, options,
+                                      output_dir / 'logs' / f'{model}_search_{options.rate:g}', give_up=True,
+                                      budget=False)
+                start = trial_row(model, muscles, options.rate, window)
+            trials += search_rates(node, model, muscles, start, options, output_dir / 'logs')
+    return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials)
 
 
 def build_parser():
@@ -321,6 +436,12 @@ def build_parser():
     parser.add_argument('--warmup', type=float, default=3.0,
                         help='wall seconds after the target before measuring')
     parser.add_argument('--baseline-ticks', type=int, default=3000, help='relay-chain ticks timed per model')
+    parser.add_argument('--search-seconds', type=float, default=60.0,
+                        help='wall seconds a rate must hold in the rate search (0: no search)')
+    parser.add_argument('--search-rates', type=float, nargs='+', default=list(SEARCH_RATES),
+                        help='the rates (Hz) the search may try')
+    parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
+                        help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=80')
     return parser
 
 

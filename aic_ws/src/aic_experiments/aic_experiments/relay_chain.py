@@ -1,18 +1,21 @@
 """relay_chain: the transport's baseline for the graph's lockstep ticks per second.
 
-    relay_chain [--hops 5] [--muscles 3] [--ticks 2000] [--warmup 200] [--timeout 30]
+    relay_chain [--hops 5] [--muscles 3] [--ticks 2000] [--warmup 200] [--timeout 30] [--raw]
 
 The graph passes each tick through 5 DDS hops (sim -> EKF -> AIC -> MSC -> current controller -> sim) before
 the sim publishes the next one. Here the same number of hops is made of bare rclpy relays (``bench_relay``,
 one process each) that republish MuscleState messages unchanged: /bench/hop0 -> relay 1 -> /bench/hop1 ->
 ... -> /bench/hop{hops-1}, back to the calling process, which plays the sim: it publishes tick k on
 /bench/hop0 and sends tick k+1 only once tick k has come back. What the graph loses against this is the
-nodes' own work. Prints the result as JSON: ticks per second and the round trip's percentiles."""
+nodes' own work. With ``--raw`` every hop passes the serialized bytes (``raw=True`` subscriptions, bytes
+published), as the graph's nodes pass their per-tick topics: the chain the graph's transport now pays.
+Prints the result as JSON: ticks per second and the round trip's percentiles."""
 
 import argparse
 import json
 import os
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -22,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import rclpy
 
+from aic_common import cdr_codec
 from aic_common.node_utils import make_executor
 from aic_common.qos import CONTROL_QOS
 from aic_common.ros_domain import graph_domain
@@ -75,6 +79,20 @@ def muscle_state(muscles: int) -> MuscleState:
     return message
 
 
+def muscle_state_bytes(message: MuscleState) -> cdr_codec.CdrEncoder:
+    """``message`` as the raw chain sends it: an encoder holding its serialized bytes, the stamp settable."""
+    encoder = cdr_codec.CdrEncoder(cdr_codec.MUSCLE_STATE, message.name, frame_id=message.header.frame_id)
+    for field in ARRAY_FIELDS:
+        encoder.arrays[field][:] = getattr(message, field)
+    return encoder
+
+
+def raw_stamp_ns(data: bytes) -> int:
+    """header.stamp (ns) of a serialized message with a std_msgs/Header first."""
+    sec, nanosec = struct.unpack_from('<iI', data, cdr_codec.ENCAPSULATION_SIZE)
+    return sec * 1_000_000_000 + nanosec
+
+
 def differences(sent, received) -> list:
     """Fields of ``received`` that differ from ``sent`` (header, name and the arrays); [] when intact."""
     fields = [] if (sent.header.frame_id == received.header.frame_id
@@ -101,13 +119,14 @@ class _Relays:
         self.processes = []
         self._logs = []
 
-    def start(self, executable: Path, hops: int, domain_id: int) -> None:
+    def start(self, executable: Path, hops: int, domain_id: int, raw: bool = False) -> None:
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
         for index in range(1, hops):
             log = tempfile.TemporaryFile()
             self._logs.append(log)
             command = [str(executable), '--ros-args', '-r', f'__node:={RELAY_EXECUTABLE}_{index}',
-                       '-p', f'input_topic:={hop_topic(index - 1)}', '-p', f'output_topic:={hop_topic(index)}']
+                       '-p', f'input_topic:={hop_topic(index - 1)}', '-p', f'output_topic:={hop_topic(index)}',
+                       '-p', f'raw:={str(raw).lower()}']
             # A session of its own: a Ctrl-C on the terminal reaches only the caller, which stops each relay once.
             self.processes.append(subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log,
                                                    stderr=subprocess.STDOUT, env=env, start_new_session=True))
@@ -143,14 +162,17 @@ class _Relays:
 class _Driver:
     """The caller's end of the chain: publishes on /bench/hop0, takes what comes back on the last topic."""
 
-    def __init__(self, node, hops: int, muscles: int, relays: _Relays):
+    def __init__(self, node, hops: int, muscles: int, relays: _Relays, raw: bool = False):
         self.node = node
         self.hops = hops
         self.relays = relays
+        self.raw = raw
         self.message = muscle_state(muscles)
+        self.encoder = muscle_state_bytes(self.message) if raw else None
         self.reply = None
         self.publisher = node.create_publisher(MuscleState, hop_topic(0), CONTROL_QOS)
-        self.subscription = node.create_subscription(MuscleState, hop_topic(hops - 1), self._on_reply, CONTROL_QOS)
+        self.subscription = node.create_subscription(MuscleState, hop_topic(hops - 1), self._on_reply, CONTROL_QOS,
+                                                     raw=raw)
         # An executor of our own with the node added once: rclpy.spin_once adds and removes the node on every
         # call, and rebuilding the wait set each time would be measured as the transport's.
         self.previous_executor = node.executor
@@ -159,6 +181,17 @@ class _Driver:
 
     def _on_reply(self, message):
         self.reply = message
+
+    def _send(self, stamp_ns: int) -> None:
+        if self.raw:
+            self.encoder.set_stamp_ns(stamp_ns)
+            self.publisher.publish(self.encoder.to_bytes())
+        else:
+            ns_to_stamp(stamp_ns, self.message.header.stamp)
+            self.publisher.publish(self.message)
+
+    def _reply_stamp_ns(self) -> int:
+        return raw_stamp_ns(self.reply) if self.raw else stamp_to_ns(self.reply.header.stamp)
 
     def close(self) -> None:
         self.executor.remove_node(self.node)
@@ -196,7 +229,7 @@ class _Driver:
                                    + ', '.join(gaps))
             self.executor.spin_once(timeout_sec=POLL_PERIOD)
         probe, probe_sent = 0, float('-inf')
-        while not (self.reply is not None and stamp_to_ns(self.reply.header.stamp) < 0):
+        while not (self.reply is not None and self._reply_stamp_ns() < 0):
             self.relays.check()
             now = time.monotonic()
             if now > deadline:
@@ -204,24 +237,22 @@ class _Driver:
                                    f'probe came back through it in {timeout:.1f} s ({-probe} sent)')
             if now - probe_sent >= PROBE_PERIOD:
                 probe -= 1
-                ns_to_stamp(probe, self.message.header.stamp)
-                self.publisher.publish(self.message)
+                self._send(probe)
                 probe_sent = now
             self.executor.spin_once(timeout_sec=POLL_PERIOD)
         self.reply = None
 
     def tick(self, tick: int, timeout: float) -> tuple:
         """Send tick ``tick``, wait until it comes back; (the reply, the send time (s, perf_counter))."""
-        ns_to_stamp(tick, self.message.header.stamp)
         sent = time.perf_counter()
-        self.publisher.publish(self.message)
+        self._send(tick)
         deadline = sent + timeout
         while True:
             self.executor.spin_once(timeout_sec=WAKE_PERIOD)
             reply = self.reply
             if reply is not None:
+                stamp = self._reply_stamp_ns()
                 self.reply = None
-                stamp = stamp_to_ns(reply.header.stamp)
                 if stamp == tick:
                     return reply, sent
                 if stamp >= 0:  # a negative one is a probe still in flight from the start-up
@@ -235,13 +266,20 @@ class _Driver:
                                    f'within {timeout:.1f} s')
 
     def check_intact(self, reply, tick: int) -> None:
-        altered = differences(self.message, reply)
+        if self.raw:
+            self.encoder.set_stamp_ns(tick)
+            sent = self.encoder.to_bytes()
+            # The middleware pads a payload to a multiple of 4 bytes; the padding comes back with it.
+            intact = bytes(reply[:len(sent)]) == sent and len(reply) - len(sent) < 4
+            altered = [] if intact else ['the serialized bytes']
+        else:
+            altered = differences(self.message, reply)
         if altered:
             raise RuntimeError(f'tick {tick} came back altered: {", ".join(altered)}')
 
 
 def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int = 200, timeout: float = 30.0,
-                        node=None) -> dict:
+                        node=None, raw: bool = False) -> dict:
     """Lockstep ticks per second through ``hops`` DDS hops of bare rclpy relays (``hops - 1`` relay processes
     and the caller), MuscleState messages of ``muscles`` modules. ``warmup`` untimed ticks first, then
     ``ticks`` timed ones. ``timeout`` (s): for the chain to come up, and for each tick to come back.
@@ -253,7 +291,9 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
 
     ``node``: an rclpy node of the caller's, used for the driver's publisher and subscription (removed
     afterwards), its context left up; it must not be spun elsewhere meanwhile. Without it the function runs
-    in an rclpy context of its own, shut down at the end. The relays run on the node's domain."""
+    in an rclpy context of its own, shut down at the end. The relays run on the node's domain.
+
+    ``raw``: every hop passes serialized bytes (the driver checks the bytes that come back instead)."""
     if hops < 1 or muscles < 0 or ticks < 1 or warmup < 0 or timeout <= 0:
         raise ValueError(f'need hops >= 1, muscles >= 0, ticks >= 1, warmup >= 0, timeout > 0; got hops={hops}, '
                          f'muscles={muscles}, ticks={ticks}, warmup={warmup}, timeout={timeout}')
@@ -269,8 +309,8 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
         if context is not None:
             node = rclpy.create_node(DRIVER_NODE, context=context)
         if executable is not None:
-            relays.start(executable, hops, node.context.get_domain_id())
-        driver = _Driver(node, hops, muscles, relays)
+            relays.start(executable, hops, node.context.get_domain_id(), raw)
+        driver = _Driver(node, hops, muscles, relays, raw)
         driver.wait_until_up(timeout)
         for tick in range(warmup):
             reply, _ = driver.tick(tick, timeout)
@@ -283,7 +323,7 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
             if tick == warmup:
                 started = sent
         driver.check_intact(reply, tick)
-        return summarise(hops, muscles, round_trips, received - started)
+        return {**summarise(hops, muscles, round_trips, received - started), 'raw': raw}
     finally:
         relays.stop()
         if driver is not None:
@@ -302,6 +342,7 @@ def build_parser():
     parser.add_argument('--warmup', type=int, default=200, help='untimed ticks first')
     parser.add_argument('--timeout', type=float, default=30.0,
                         help='wall seconds for the chain to come up and for each tick to come back')
+    parser.add_argument('--raw', action='store_true', help='relay serialized bytes instead of message objects')
     return parser
 
 
@@ -311,7 +352,7 @@ def main(args=None):
         # The user's ROS_DOMAIN_ID, else a reserved one: two benchmarks on one machine must not share topics.
         with graph_domain():
             result = measure_relay_chain(options.hops, options.muscles, options.ticks, options.warmup,
-                                         options.timeout)
+                                         options.timeout, raw=options.raw)
     except (RuntimeError, ValueError) as error:
         print(f'relay_chain: {error}', file=sys.stderr)
         sys.exit(1)

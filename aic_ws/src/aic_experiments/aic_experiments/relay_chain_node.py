@@ -1,7 +1,8 @@
 """bench_relay: republish every MuscleState of ``input_topic`` unchanged on ``output_topic`` (CONTROL_QOS both
 ways). One hop of the bare relay chain that ``relay_chain`` measures as the transport's baseline for the
 graph's lockstep ticks per second: it costs what any node of the graph pays to receive and send a message in
-rclpy (deserialise, serialise, the executor's turn) and nothing else."""
+rclpy (deserialise, serialise, the executor's turn) and nothing else. With ``raw`` the relay takes and
+publishes the serialized bytes (no message object), as the graph's nodes do with their per-tick topics."""
 
 from rclpy.node import Node
 
@@ -17,13 +18,15 @@ class BenchRelay(Node):
                               read_only=True)
         output_topic = declare(self, 'output_topic', '/bench/hop1', 'Topic they are republished on.',
                                read_only=True)
+        raw = declare(self, 'raw', False, 'Relay the serialized bytes instead of message objects.',
+                      read_only=True)
         if input_topic == output_topic:
             raise ValueError(f'input_topic and output_topic are both {input_topic}: the relay would feed itself')
         self.publisher = self.create_publisher(MuscleState, output_topic, CONTROL_QOS)
         # The publisher's own method as the callback: no Python frame of ours between take and publish, so the
         # hop costs no more than rclpy itself does.
         self.subscription = self.create_subscription(MuscleState, input_topic, self.publisher.publish,
-                                                     CONTROL_QOS)
+                                                     CONTROL_QOS, raw=raw)
 
 
 def main(args=None):

@@ -4,10 +4,23 @@ one)."""
 
 import json
 
-from aic_experiments.bench import bench_json, plot, summary_table
+import pytest
 
-LOCKSTEP = [{'model': 'elbow', 'muscles': 3, 'hops': 5, 'ticks_per_s': 400.0, 'baseline_ticks_per_s': 800.0},
-            {'model': 'arm', 'muscles': 18, 'hops': 5, 'ticks_per_s': 300.0, 'baseline_ticks_per_s': 750.0}]
+from aic_experiments.bench import (bench_json, held, max_realtime_rates, missed_between, plot, rates_to_try,
+                                   summary_table)
+
+LOCKSTEP = [{'model': 'elbow', 'muscles': 3, 'hops': 5, 'ticks_per_s': 400.0, 'baseline_ticks_per_s': 800.0,
+             'raw_baseline_ticks_per_s': 1000.0},
+            {'model': 'arm', 'muscles': 18, 'hops': 5, 'ticks_per_s': 300.0, 'baseline_ticks_per_s': 750.0,
+             'raw_baseline_ticks_per_s': 1200.0}]
+TRIALS = [{'model': 'elbow', 'muscles': 3, 'rate_hz': 500.0, 'duration_s': 60.0, 'ticks': 30000,
+           'missed_ticks': 20, 'held': True},
+          {'model': 'elbow', 'muscles': 3, 'rate_hz': 800.0, 'duration_s': 60.0, 'ticks': 48000,
+           'missed_ticks': 40, 'held': True},
+          {'model': 'elbow', 'muscles': 3, 'rate_hz': 1000.0, 'duration_s': 4.0, 'ticks': 3900,
+           'missed_ticks': 70, 'held': False},
+          {'model': 'body', 'muscles': 116, 'rate_hz': 500.0, 'duration_s': 2.0, 'ticks': 900,
+           'missed_ticks': 400, 'held': False}]
 REALTIME = [{'model': 'elbow', 'muscles': 3, 'rate_hz': 500.0, 'duration_s': 60.0, 'ticks': 30000,
              'missed_ticks': 30, 'latency_ms': {'p50': 1.2, 'p99': 2.5, 'max': 9.0}}]
 COSTS = [{'node': 'joint_angle_ekf', 'muscles': 3, 'p50': 0.2, 'p99': 0.5},
@@ -15,9 +28,13 @@ COSTS = [{'node': 'joint_angle_ekf', 'muscles': 3, 'p50': 0.2, 'p99': 0.5},
 
 
 def test_bench_json_has_the_layout_other_tools_read():
-    bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS)))
-    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
-    assert set(bench['lockstep'][0]) == {'model', 'muscles', 'hops', 'ticks_per_s', 'baseline_ticks_per_s'}
+    bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS, rate_search=TRIALS)))
+    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms', 'rate_search',
+                           'max_realtime_rate_hz']
+    assert set(bench['lockstep'][0]) == {'model', 'muscles', 'hops', 'ticks_per_s', 'baseline_ticks_per_s',
+                                         'raw_baseline_ticks_per_s'}
+    assert bench['max_realtime_rate_hz'] == [{'model': 'elbow', 'muscles': 3, 'rate_hz': 800.0},
+                                             {'model': 'body', 'muscles': 116, 'rate_hz': None}]
     assert set(bench['realtime'][0]) == {'model', 'muscles', 'rate_hz', 'duration_s', 'ticks', 'missed_ticks',
                                          'latency_ms'}
     assert set(bench['realtime'][0]['latency_ms']) == {'p50', 'p99', 'max'}
@@ -26,8 +43,8 @@ def test_bench_json_has_the_layout_other_tools_read():
 
 def test_table_shows_the_ratio_and_the_missed_share(tmp_path):
     table = summary_table(bench_json('m', LOCKSTEP, REALTIME, COSTS))
-    assert '| elbow | 3 | 5 | 400 | 800 | 0.50 |' in table
-    assert '| arm | 18 | 5 | 300 | 750 | 0.40 |' in table
+    assert '| elbow | 3 | 5 | 400 | 800 | 1000 | 0.50 | 0.40 |' in table
+    assert '| arm | 18 | 5 | 300 | 750 | 1200 | 0.40 | 0.25 |' in table
     assert '| elbow | 3 | 500 | 60 | 30000 | 30 | 0.10 | 1.20 / 2.50 / 9.0 |' in table   # of 30 000 due
     assert '| joint_angle_ekf | 18 | 0.400 | 0.900 |' in table
     budget = [{'model': 'elbow', 'muscles': 3, 'rate_hz': 500.0, 'topic': '/muscle_commands', 'ticks': 29000,
@@ -36,3 +53,31 @@ def test_table_shows_the_ratio_and_the_missed_share(tmp_path):
         bench_json('m', LOCKSTEP, REALTIME, COSTS, budget))
     plot(bench_json('m', LOCKSTEP, REALTIME, COSTS), tmp_path / 'bench.png')
     assert (tmp_path / 'bench.png').stat().st_size > 10_000
+
+
+def test_table_lists_the_search_and_the_highest_rate_held():
+    table = summary_table(bench_json('m', LOCKSTEP, REALTIME, COSTS, rate_search=TRIALS))
+    assert '| elbow | 3 | 1000 | 4 | 3900 | 70 | no |' in table
+    assert 'Highest rate held (under 0.1 % missed): elbow 800 Hz, body none' in table
+
+
+def test_missed_ticks_count_the_ticks_the_sim_did_not_run():
+    # 10 s at 500 Hz: 5000 due; the sim ran 4900 (100 not run at all) and counted 30 late among them.
+    first = {'ticks': 1000, 'missed_ticks': 5}
+    last = {'ticks': 5900, 'missed_ticks': 35}
+    assert missed_between(first, last, 500.0, 10.0) == pytest.approx(130.0)
+    # Ahead of the rate (statuses a little more than 10 s apart in ticks): no negative count.
+    assert missed_between(first, {'ticks': 6010, 'missed_ticks': 5}, 500.0, 10.0) == 0.0
+
+
+def test_a_rate_holds_under_a_tenth_of_a_percent_missed_over_the_whole_window():
+    assert held({'elapsed_s': 60.0, 'missed_ticks': 29, 'gave_up': False}, 500.0)       # 30 000 due: 0.097 %
+    assert not held({'elapsed_s': 60.0, 'missed_ticks': 30, 'gave_up': False}, 500.0)   # 0.1 %
+    assert not held({'elapsed_s': 60.0, 'missed_ticks': 0, 'gave_up': True}, 500.0)
+
+
+def test_search_goes_up_from_a_rate_that_held_and_down_from_one_that_did_not():
+    ladder = (1000.0, 800.0, 500.0, 250.0, 100.0)
+    assert rates_to_try(ladder, 500.0, held=True) == [800.0, 1000.0]
+    assert rates_to_try(ladder, 500.0, held=False) == [250.0, 100.0]
+    assert rates_to_try(ladder, 1000.0, held=True) == []

@@ -51,14 +51,15 @@ def assert_relays_gone(processes, count):
     assert relay_children() == []
 
 
-@pytest.mark.parametrize('hops, muscles, callers_node', [(2, 3, False), (2, 116, True), (5, 3, True),
-                                                         (5, 116, False)])
-def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_node):
+@pytest.mark.parametrize('hops, muscles, callers_node, raw', [
+    (2, 3, False, False), (2, 116, True, False), (5, 3, True, False), (5, 116, False, False),
+    (2, 3, True, True), (5, 116, False, True)])
+def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_node, raw):
     if callers_node:
         rclpy.init()
         node = rclpy.create_node('relay_chain_test')
         try:
-            result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, node=node)
+            result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, node=node, raw=raw)
             # The caller's context stays up, the driver's endpoints are gone from its node.
             assert rclpy.ok()
             endpoints = [e.topic_name for e in (*node.publishers, *node.subscriptions)]
@@ -67,10 +68,10 @@ def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_nod
             node.destroy_node()
             rclpy.shutdown()
     else:
-        result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP)
+        result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, raw=raw)
         assert not rclpy.ok()  # no default context left behind
-    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms'}
-    assert (result['hops'], result['muscles'], result['ticks']) == (hops, muscles, TICKS)
+    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms', 'raw'}
+    assert (result['hops'], result['muscles'], result['ticks'], result['raw']) == (hops, muscles, TICKS, raw)
     assert result['ticks_per_s'] > 0
     trip = result['round_trip_ms']
     assert 0 < trip['p50'] <= trip['p99'] <= trip['max']
@@ -116,6 +117,34 @@ def test_altered_message_is_reported(started_relays, monkeypatch, tmp_path):
     monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
     with pytest.raises(RuntimeError, match='tick 0 came back altered: name'):
         measure_relay_chain(2, 3, ticks=10, warmup=5)
+    assert_relays_gone(started_relays, 1)
+
+
+FLIPPING_RELAY = f"""#!{sys.executable}
+# The real relay in raw mode, but one bit in the middle of every serialized message flipped.
+from rclpy.publisher import Publisher
+from aic_experiments import relay_chain_node
+
+publish = Publisher.publish
+
+
+def flip(self, message):
+    if isinstance(message, bytes):
+        middle = len(message) // 2
+        message = message[:middle] + bytes([message[middle] ^ 1]) + message[middle + 1:]
+    publish(self, message)
+
+
+Publisher.publish = flip
+relay_chain_node.main()
+"""
+
+
+def test_altered_bytes_are_reported_by_the_raw_chain(started_relays, monkeypatch, tmp_path):
+    fake_relay(tmp_path, FLIPPING_RELAY)
+    monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
+    with pytest.raises(RuntimeError, match='tick 0 came back altered: the serialized bytes'):
+        measure_relay_chain(2, 3, ticks=10, warmup=5, raw=True)
     assert_relays_gone(started_relays, 1)
 
 
