@@ -85,7 +85,7 @@ fi
 
 # name|package|executable|extra arguments (one word each)
 specs=()
-[[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p output:=$record ${recorder_params[*]}")
+[[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p lockstep:=$lockstep -p output:=$record ${recorder_params[*]}")
 specs+=("muscle_driver_sim|kengoro_sim|muscle_driver_sim|-p lockstep:=$lockstep ${sim_params[*]}")
 specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
 specs+=("geometric_model_server|aic_controller|geometric_model_server|-p lockstep:=$lockstep")

@@ -11,7 +11,7 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import CONTROL_QOS
+from aic_common.qos import OBSERVER_QOS
 from aic_interfaces.msg import MuscleState
 from aic_common.constants import KGF
 from graph_runs import ROOT, wait_for
@@ -35,9 +35,9 @@ def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
             peak.update(kgf=max(msg.tension) / KGF, where=f'{msg.name[muscle]} at sim time '
                         f'{msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9:.3f} s')
 
-    node.create_subscription(MuscleState, '/muscle_states', on_states, CONTROL_QOS)
+    node.create_subscription(MuscleState, '/muscle_states', on_states, OBSERVER_QOS)
     node.create_subscription(JointState, '/ground_truth/joint_states',
-                             lambda m: latest.__setitem__('truth', m), CONTROL_QOS)
+                             lambda m: latest.__setitem__('truth', m), OBSERVER_QOS)
     try:
         assert wait_for(node, lambda: 'truth' in latest, 60.0), 'the graph never published'
         sent = subprocess.run([str(ROOT / 'scripts/send_posture.sh'), 'elbow_pitch=-45'], cwd=ROOT,

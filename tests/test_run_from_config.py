@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 import rclpy
+from rclpy.qos import qos_profile_sensor_data
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
@@ -42,12 +43,14 @@ def test_nodes_started_from_their_config_files_close_the_loop_and_fall_back_to_t
     rclpy.init()
     node = rclpy.create_node('run_from_config_test')
     latest = {}
-    # What a user's node would do: rclpy's default QoS (reliable, volatile, depth 10) on every topic.
-    for topic, message_type, key in (('/ground_truth/joint_states', JointState, 'truth'),
-                                     ('/muscle_states', MuscleState, 'states'),
-                                     ('/estimated_joint_states', JointState, 'estimate'),
-                                     ('/diagnostics', DiagnosticArray, 'diagnostics')):
-        node.create_subscription(message_type, topic, lambda m, key=key: latest.__setitem__(key, m), 10)
+    # What a user's node would do: the sensor-data profile on the per-tick topics (their real-time writers
+    # are best effort, as the README says), rclpy's default QoS (reliable, volatile, depth 10) on the others.
+    for topic, message_type, key, qos in (
+            ('/ground_truth/joint_states', JointState, 'truth', qos_profile_sensor_data),
+            ('/muscle_states', MuscleState, 'states', qos_profile_sensor_data),
+            ('/estimated_joint_states', JointState, 'estimate', qos_profile_sensor_data),
+            ('/diagnostics', DiagnosticArray, 'diagnostics', 10)):
+        node.create_subscription(message_type, topic, lambda m, key=key: latest.__setitem__(key, m), qos)
 
     def held_for(condition, seconds):
         since = {'t': time.monotonic()}

@@ -7,11 +7,25 @@ from rclpy.serialization import deserialize_message
 
 CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
-"""Every per-tick topic: /muscle_states, /estimated_joint_states, /muscle_stiffness, ... Publishers always
-use it (the recorder must get every message); subscriptions use ``control_subscription_qos``. Deep because
-a reliable KEEP_LAST writer drops what its readers have not acknowledged once its history is full: with
-10, a recorder busy for a moment at start-up lost the first 0.18 s of a lockstep run (about 90 ticks).
-1000 ticks are 2 s at 500 Hz, a few MB for 116 muscles."""
+"""Every per-tick topic in lockstep: /muscle_states, /estimated_joint_states, /muscle_stiffness, ...
+Publishers take ``control_publisher_qos``, subscriptions ``control_subscription_qos``. Deep because a
+reliable KEEP_LAST writer drops what its readers have not acknowledged once its history is full: with 10, a
+recorder busy for a moment at start-up lost the first 0.18 s of a lockstep run (about 90 ticks). 1000
+ticks are 2 s at 500 Hz, a few MB for 116 muscles."""
+
+REALTIME_PUBLISHER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5,
+                                    reliability=ReliabilityPolicy.BEST_EFFORT,
+                                    durability=DurabilityPolicy.VOLATILE)
+"""A per-tick writer in real time: ROS's sensor-data profile (rclpy's ``qos_profile_sensor_data``). A sample
+that arrives late is worth nothing there, and a reliable writer keeps resending to a reader that has died
+or fallen behind. Its readers must be best effort too (a reliable reader does not match a best-effort
+writer); ``OBSERVER_QOS`` matches both."""
+
+OBSERVER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT,
+                          durability=DurabilityPolicy.VOLATILE)
+"""A tool watching a per-tick topic without taking part in the tick (tests, runners, the real-time
+recorder): best effort, so it matches the writers of both modes and never holds one back, and deep, so a
+burst it is slow to take stays queued."""
 
 REALTIME_CONTROL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                                   reliability=ReliabilityPolicy.BEST_EFFORT,
@@ -25,6 +39,17 @@ oscillate)."""
 def control_subscription_qos(lockstep: bool) -> QoSProfile:
     """Lockstep: reliable and queued, no tick may be lost. Real time: newest only."""
     return CONTROL_QOS if lockstep else REALTIME_CONTROL_QOS
+
+
+def control_publisher_qos(lockstep: bool) -> QoSProfile:
+    """Lockstep: reliable and deep, every reader gets every tick. Real time: the sensor-data profile."""
+    return CONTROL_QOS if lockstep else REALTIME_PUBLISHER_QOS
+
+
+def recorder_qos(lockstep: bool) -> QoSProfile:
+    """The recorder's per-tick subscriptions: reliable in lockstep (a bag of every tick), best effort in real
+    time (what arrives; the analysis reports the ticks missing)."""
+    return RECORDER_QOS if lockstep else OBSERVER_QOS
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -27,7 +27,7 @@ from rclpy.node import Node
 from .cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
 from .diagnostics import NodeDiagnostics
 from .node_utils import RejectCounter, apply_scheduling, declare, declare_lockstep
-from .qos import CONTROL_QOS, control_subscription_qos
+from .qos import control_publisher_qos, control_subscription_qos
 from .sync import TickGate
 from .validation import MuscleLimits, StampOrder
 
@@ -141,9 +141,10 @@ class TickNode(RobotNode):
         return self.rejects.admit(topic, error, self.input_order[topic], msg.header.stamp)
 
     def tick_output(self, msg_type, topic: str, filled_fields=None):
-        """Create the node's per-tick output: its publisher and ``self.output``, the encoder whose arrays
+        """Create the node's per-tick output: its publisher (the QoS of the mode) and ``self.output``, the
+        encoder whose arrays
         (one entry per name for ``filled_fields``, default all; the others empty) the update fills."""
-        self.publisher = self.create_publisher(msg_type, topic, CONTROL_QOS)
+        self.publisher = self.create_publisher(msg_type, topic, control_publisher_qos(self.lockstep))
         self.output = CdrEncoder(MESSAGE_TYPES[ros_type_name(msg_type)], self.names_of(msg_type),
                                  filled_fields=filled_fields)
         return self.publisher

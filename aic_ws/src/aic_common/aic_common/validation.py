@@ -28,7 +28,7 @@ import numpy as np
 
 from .sync import stamp_to_ns
 
-_add, _min, _max = np.add.reduce, np.minimum.reduce, np.maximum.reduce
+_min, _max = np.minimum.reduce, np.maximum.reduce
 
 MAX_MUSCLE_LENGTH = 2.0
 """Upper bound (m) of a plausible muscle length. Kengoro's wires are 0.03 to 0.54 m long over the whole joint
@@ -114,9 +114,9 @@ def check_arrays(n: int, **arrays) -> str:
         if len(values) != n:
             return f'{key} has {len(values)} entries for {n} names'
         values = np.asarray(values, dtype=float)
-        # A finite sum means every value is finite (NaN and inf propagate into it); only an overflowing sum
-        # of finite values takes the elementwise test. The sum is one reduction instead of two passes.
-        if values.size and not math.isfinite(_add(values)) and not np.isfinite(values).all():
+        # NaN propagates into the extremes and an infinity is one of them: two reductions instead of an
+        # elementwise test and its reduction, and no temporary array.
+        if values.size and not (math.isfinite(_min(values)) and math.isfinite(_max(values))):
             return f'{key} has non-finite values'
     return None
 

@@ -262,8 +262,8 @@ def muscle_states(draw):
 @PROPERTY
 @given(valid_messages(), st.sampled_from(('lower', 'upper')))
 def test_values_on_their_bounds_and_huge_finite_values_pass(generated, end):
-    """Every entry on a closed bound of its interval passes, and finite-only arrays of values near the
-    largest double pass although their sum overflows (the checks must not read the sum as non-finite)."""
+    """Every entry on a closed bound of its interval passes, and so do finite-only arrays of values near the
+    largest double (whose sum overflows: a check must not read that as a non-finite value)."""
     case, arrays = generated
     for key, bound in case.bounds.items():
         if bound is None:

@@ -31,7 +31,7 @@ from std_srvs.srv import Trigger
 
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import COMMAND_QOS, OBSERVER_QOS
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
 from aic_tools.topics import DEFAULT_RECORDED_TOPICS
@@ -125,7 +125,7 @@ class ControllerRun:
     def run(self, node):
         targets = target_messages(self.experiment)
         publisher = node.create_publisher(JointState, '/target_posture', target_qos(len(targets)))
-        clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock, CONTROL_QOS)
+        clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock, OBSERVER_QOS)
         try:
             for message in targets:
                 publisher.publish(message)

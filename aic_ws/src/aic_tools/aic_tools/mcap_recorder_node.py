@@ -14,10 +14,11 @@ time, so counting them made two identical lockstep runs keep different ticks. N 
 import time
 
 from rclpy.node import Node
+from rclpy.qos import ReliabilityPolicy
 
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
-from aic_common.node_utils import declare, spin_node
-from aic_common.qos import COMMAND_QOS, RECORDER_QOS, create_command_subscription
+from aic_common.node_utils import declare, declare_lockstep, spin_node
+from aic_common.qos import COMMAND_QOS, RECORDER_QOS, create_command_subscription, recorder_qos
 from aic_common.robot_node import declare_robot_model
 
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
@@ -43,6 +44,10 @@ class McapRecorder(Node):
         compression = declare(self, 'compression', 'zstd', 'Chunk compression.', read_only=True,
                               choices=['zstd', 'lz4', 'none'])
         declare_robot_model(self, 'Robot description name (unused; every node takes it).')
+        lockstep = declare_lockstep(self, 'the per-tick topics are taken reliably, every tick recorded; in real '
+                                    'time best effort, as their writers send them, and a tick the recorder '
+                                    'falls behind on is lost')
+        tick_qos = recorder_qos(lockstep)
         self.keep_every = declare(self, 'keep_every', 1, 'Record every N-th tick (by stamp; re-sends are not '
                                   'ticks) of the per-tick topics (not of the latched targets and /diagnostics); 1 '
                                   'records every message.', 1, 100000,
@@ -62,10 +67,12 @@ class McapRecorder(Node):
                 self._subscriptions_by_topic[topic] = create_command_subscription(
                     self, message_type, topic, callback, depth=depth, raw=True)
             else:
-                self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml('reliable', 'volatile',
-                                                                                RECORDER_QOS.depth))
+                qos = tick_qos if topic != DIAGNOSTICS_TOPIC else RECORDER_QOS
+                self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml(
+                    'reliable' if qos.reliability == ReliabilityPolicy.RELIABLE else 'best_effort', 'volatile',
+                    qos.depth))
                 self._subscriptions_by_topic[topic] = [self.create_subscription(
-                    message_type, topic, callback, RECORDER_QOS, raw=True)]
+                    message_type, topic, callback, qos, raw=True)]
         self.diagnostics = NodeDiagnostics(self, counters=lambda: dict(self.bag.message_counts))
         self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
 

@@ -25,7 +25,9 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 def _start_recorder(output: Path, topics, *parameters):
     env = dict(os.environ)
     env['PYTHONPATH'] = f'{PACKAGE_DIR}:{env.get("PYTHONPATH", "")}'
+    # lockstep: reliable subscriptions, so that every message published here must be in the bag.
     command = [sys.executable, '-m', 'aic_tools.mcap_recorder_node', '--ros-args', '-p', f'output:={output}',
+               '-p', 'lockstep:=true',
                '-p', 'topics:=[' + ','.join(f'"{t}"' for t in topics) + ']']
     for parameter in parameters:
         command += ['-p', parameter]

@@ -43,7 +43,7 @@ from std_srvs.srv import Trigger
 
 from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
 from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_subscriptions
-from aic_common.qos import CONTROL_QOS, control_subscription_qos
+from aic_common.qos import control_publisher_qos, control_subscription_qos
 from aic_common.robot_node import RobotNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.timing import DeadlineClock
@@ -105,9 +105,10 @@ class MuscleDriverSimNode(RobotNode):
         self._joint_out = CdrEncoder(JOINT_STATE, self.joint_names, filled_fields=('position', 'velocity'))
         self._clock_msg = Clock()
 
-        self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
-        self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
-        self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
+        output_qos = control_publisher_qos(self.lockstep)
+        self.state_pub = self.create_publisher(MuscleState, '/muscle_states', output_qos)
+        self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', output_qos)
+        self.clock_pub = self.create_publisher(Clock, '/clock', output_qos)
         self.raw_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command, self.muscle_names,
                               control_subscription_qos(self.lockstep))
         self.create_service(Trigger, '~/start', self._on_start)
