@@ -7,6 +7,7 @@ import signal
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from .constants import LOCKSTEP_DEFAULT
@@ -24,6 +25,17 @@ WAKE_PERIOD = 0.1
 """Wall time (s) an idle node waits at most before it looks at a stop request (Ctrl-C, SIGTERM)."""
 
 
+def _integer_override_as_double(node, name: str) -> None:
+    """``-p control_rate:=500`` reaches rclpy as an integer, and rclpy refuses an integer for a double
+    parameter at declaration (InvalidParameterTypeException); the same number is meant, so the override
+    becomes the double before the declaration. rclpy keeps the overrides in ``Node._parameter_overrides``
+    (the one place it reads them from when declaring)."""
+    overrides = getattr(node, '_parameter_overrides', {})
+    override = overrides.get(name)
+    if override is not None and override.type_ == Parameter.Type.INTEGER:
+        overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(override.value))
+
+
 def declare(node, name: str, default, description: str, lower=None, upper=None, read_only=False,
             choices=None):
     """Declare one parameter with a descriptor (range for numbers, allowed values in the description for
@@ -38,6 +50,8 @@ def declare(node, name: str, default, description: str, lower=None, upper=None, 
     elif isinstance(default, float) and (lower is not None or upper is not None):
         descriptor.floating_point_range = [FloatingPointRange(from_value=float(lower), to_value=float(upper),
                                                               step=0.0)]
+    if isinstance(default, float):
+        _integer_override_as_double(node, name)
     value = node.declare_parameter(name, default, descriptor).value
     if choices is not None and value not in choices:
         raise ValueError(f'parameter {name}={value!r} must be one of {choices}')

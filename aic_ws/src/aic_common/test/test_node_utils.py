@@ -1,10 +1,15 @@
-"""RejectCounter: counts per topic, one throttled logger per topic, and admit() with a stamp order."""
+"""RejectCounter: counts per topic, one throttled logger per topic, and admit() with a stamp order; scheduling;
+parameter declaration."""
 
 import os
 import threading
 from types import SimpleNamespace
 
-from aic_common.node_utils import RejectCounter, apply_scheduling, parse_cpu_list
+import pytest
+import rclpy
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+
+from aic_common.node_utils import RejectCounter, apply_scheduling, declare, parse_cpu_list
 from aic_common.validation import StampOrder
 
 
@@ -113,3 +118,32 @@ def test_cpu_lists():
     assert parse_cpu_list('') == set()
     assert parse_cpu_list('1') == {1}
     assert parse_cpu_list('0-2, 5') == {0, 1, 2, 5}
+
+
+def declared(arguments, default, lower=None, upper=None):
+    """The value ``declare`` gives a parameter 'rate' of a node started with ``arguments`` after --ros-args."""
+    context = rclpy.Context()
+    rclpy.init(args=['--ros-args', *arguments], context=context)
+    try:
+        node = rclpy.create_node('declare_test', context=context)
+        try:
+            return declare(node, 'rate', default, 'a rate (Hz)', lower, upper)
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+
+
+def test_an_integer_on_the_command_line_sets_a_double_parameter():
+    # `-p control_rate:=500`, as a user types it: the number meant, as a float; the range still applies.
+    value = declared(['-p', 'rate:=250'], 500.0, 1.0, 1000.0)
+    assert value == 250.0 and isinstance(value, float)
+    assert declared(['-p', 'rate:=250.5'], 500.0) == 250.5
+    assert declared([], 500.0) == 500.0
+    with pytest.raises(InvalidParameterValueException):
+        declared(['-p', 'rate:=5000'], 500.0, 1.0, 1000.0)
+    with pytest.raises(InvalidParameterTypeException):
+        declared(['-p', 'rate:=fast'], 500.0)
+    # An integer parameter keeps refusing a double (250.5 is no integer).
+    with pytest.raises(InvalidParameterTypeException):
+        declared(['-p', 'rate:=250.5'], 500)
