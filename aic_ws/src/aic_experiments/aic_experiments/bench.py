@@ -9,7 +9,8 @@
    because it fell behind its rate) and the latency from a state's publication to
    the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
    start, so the first answers after start-up are in it).
-4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics.
+4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics, and its
+   process's whole CPU time per tick (from /proc) in lockstep and in real time.
 5. The highest rate each model holds: from ``--rate`` up the ladder ``--search-rates`` while the rate held,
    or down it until one holds; a rate holds when under ``HELD_MISSED_FRACTION`` of its due ticks are missed
    over ``--search-seconds``. A trial gives up as soon as its missed ticks exceed that share of the whole
@@ -32,11 +33,15 @@ bench adds no per-tick subscriber to the graph but in the latency-budget window.
      "node_cost_ms": [{"node", "muscles", "p50", "p99"}],
      "latency_budget_ms": [{"model", "muscles", "rate_hz", "topic", "ticks", "p50", "p99"}],
      "rate_search": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
-     "max_realtime_rate_hz": [{"model", "muscles", "rate_hz"}]}
+     "max_realtime_rate_hz": [{"model", "muscles", "rate_hz"}],
+     "node_cpu_ms_per_tick": [{"model", "muscles", "mode", "node", "cpu_ms_per_tick"}]}
 
 ``baseline_ticks_per_s`` is the typed relay chain (message objects), ``raw_baseline_ticks_per_s`` the chain
 passing serialized bytes as the graph's nodes do. ``max_realtime_rate_hz`` is null for a model that held
-none of the ladder's rates.
+none of the ladder's rates. ``node_cpu_ms_per_tick`` is each node process's whole CPU time (every thread,
+from /proc) over a window divided by the ticks run: its update step (``node_cost_ms``) plus what it pays
+per message (the executor, taking, checking and publishing, the middleware's threads); their sum times the
+ticks per second is the cores the graph needs at that rate.
 """
 
 import argparse
@@ -187,6 +192,32 @@ def wait_for(node, condition, timeout: float, what: str, launcher) -> None:
         raise BenchError(f'no {what} within {timeout:.0f} s')
 
 
+def node_cpu_seconds(launcher_pid: int) -> dict:
+    """CPU time (s, user + system, every thread) of each node the launcher started, by executable name,
+    from /proc (the launcher's children)."""
+    tick = os.sysconf('SC_CLK_TCK')
+    found = {}
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / 'stat').read_text().rsplit(')', 1)[1].split()
+            command = (entry / 'cmdline').read_bytes().split(b'\0')
+        except (FileNotFoundError, ProcessLookupError, IndexError):
+            continue
+        # Fields after the name: state, ppid, ..., utime and stime are the 12th and 13th.
+        if int(fields[1]) == launcher_pid and len(command) > 1:
+            executable = next((Path(part.decode()).name for part in command[:2] if b'/lib/' in part), None)
+            if executable:
+                found[executable] = (int(fields[11]) + int(fields[12])) / tick
+    return found
+
+
+def cpu_per_tick_ms(before: dict, after: dict, ticks: float) -> dict:
+    """ms of CPU per tick of each node between two ``node_cpu_seconds`` readings."""
+    return {name: (after[name] - before[name]) * 1e3 / ticks for name in after if name in before and ticks > 0}
+
+
 def missed_between(first: dict, last: dict, rate: float, elapsed: float) -> float:
     """Ticks missed between two sim statuses ``elapsed`` s apart at ``rate`` Hz: those the sim counted, and
     those its loop did not run at all (the sim behind its rate), which missed their deadline too."""
@@ -229,6 +260,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         first = watch.latest[SIM]
         wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
+        cpu_before = node_cpu_seconds(launcher.pid)
         running = graph_running(launcher)
         allowed = HELD_MISSED_FRACTION * rate * seconds
 
@@ -245,6 +277,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         except GaveUp:
             gave_up = True
         last = watch.latest[SIM]
+        cpu_after = node_cpu_seconds(launcher.pid)
         if mode == 'realtime' and budget and not gave_up:
             # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz,
             # 2026-12-17: 55 % of the ticks missed without them, 85 % with them).
@@ -268,16 +301,17 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     costs = {name: {q: float(watch.latest[name][1][f'compute_ms {q}']) for q in ('p50', 'p99')}
              for name in TIMED_NODES}
     return {'elapsed_s': elapsed, 'ticks': int(ticks), 'missed_ticks': int(missed),
+            'cpu_per_tick_ms': cpu_per_tick_ms(cpu_before, cpu_after, ticks),
             'ticks_per_s': ticks / elapsed, 'latency_ms': latency, 'node_cost_ms': costs,
             'latency_budget_ms': latency_budget, 'gave_up': gave_up}
 
 
 def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
-               rate_search: list = ()) -> dict:
+               rate_search: list = (), node_cpu: list = ()) -> dict:
     """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
     return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost,
             'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
-            'max_realtime_rate_hz': max_realtime_rates(rate_search)}
+            'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu)}
 
 
 def max_realtime_rates(trials) -> list:
@@ -325,6 +359,14 @@ def summary_table(bench: dict) -> str:
     lines += ['', '| node | muscles | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|']
     for row in bench['node_cost_ms']:
         lines.append(f'| {row["node"]} | {row["muscles"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
+    if bench.get('node_cpu_ms_per_tick'):
+        lines += ['', '| model | mode | node | CPU per tick (ms) |', '|---|---|---|---|']
+        totals = {}
+        for row in bench['node_cpu_ms_per_tick']:
+            lines.append(f'| {row["model"]} | {row["mode"]} | {row["node"]} | {row["cpu_ms_per_tick"]:.3f} |')
+            key = (row['model'], row['mode'])
+            totals[key] = totals.get(key, 0.0) + row['cpu_ms_per_tick']
+        lines += [f'| {model} | {mode} | all nodes | {total:.3f} |' for (model, mode), total in totals.items()]
     if bench.get('rate_search'):
         lines += ['', '| model | muscles | rate (Hz) | seconds | ticks | missed | held |', '|---|---|---|---|---|---|---|']
         for row in bench['rate_search']:
@@ -383,13 +425,18 @@ def search_rates(node, model: str, muscles: int, start: dict, options, log_dir: 
     return trials
 
 
+def cpu_rows(model: str, muscles: int, mode: str, window: dict) -> list:
+    return [{'model': model, 'muscles': muscles, 'mode': mode, 'node': name, 'cpu_ms_per_tick': cpu}
+            for name, cpu in sorted(window['cpu_per_tick_ms'].items())]
+
+
 def trial_row(model: str, muscles: int, rate: float, window: dict) -> dict:
     return {'model': model, 'muscles': muscles, 'rate_hz': rate, 'duration_s': window['elapsed_s'],
             'ticks': window['ticks'], 'missed_ticks': window['missed_ticks'], 'held': held(window, rate)}
 
 
 def run(node, options, output_dir: Path) -> dict:
-    lockstep, realtime, node_cost, budget, trials = [], [], [], [], []
+    lockstep, realtime, node_cost, budget, trials, node_cpu = [], [], [], [], [], []
     for model in options.models:
         muscles = len(load_description(model).muscle_names)
         print(f'[bench] {model}: relay chains (typed, raw), {HOPS} hops, {muscles} muscles', flush=True)
@@ -403,6 +450,7 @@ def run(node, options, output_dir: Path) -> dict:
                          'raw_baseline_ticks_per_s': raw_baseline['ticks_per_s']})
         node_cost += [{'node': name.lstrip('/'), 'muscles': muscles, **cost}
                       for name, cost in window['node_cost_ms'].items()]
+        node_cpu += cpu_rows(model, muscles, 'lockstep', window)
         print(f'[bench] {model}: graph in real time at {options.rate:g} Hz, {options.realtime_seconds:g} s',
               flush=True)
         window = graph_window(node, model, 'realtime', options.realtime_seconds, options,
@@ -412,6 +460,7 @@ def run(node, options, output_dir: Path) -> dict:
                          'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
         budget += [{'model': model, 'muscles': muscles, 'rate_hz': options.rate, 'topic': topic, **stage}
                    for topic, stage in window['latency_budget_ms'].items()]
+        node_cpu += cpu_rows(model, muscles, f'realtime {options.rate:g} Hz', window)
         if options.search_seconds > 0:
             start = trial_row(model, muscles, options.rate, window)
             if start['held'] and window['elapsed_s'] < 0.98 * options.search_seconds:
@@ -421,7 +470,7 @@ def run(node, options, output_dir: Path) -> dict:
                                       budget=False)
                 start = trial_row(model, muscles, options.rate, window)
             trials += search_rates(node, model, muscles, start, options, output_dir / 'logs')
-    return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials)
+    return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu)
 
 
 def build_parser():

@@ -3,11 +3,15 @@ chain and the missed-tick percentage, the plot is written (no graph run here; te
 one)."""
 
 import json
+import os
+import subprocess
+import sys
+import time
 
 import pytest
 
-from aic_experiments.bench import (bench_json, held, max_realtime_rates, missed_between, plot, rates_to_try,
-                                   summary_table)
+from aic_experiments.bench import (bench_json, cpu_per_tick_ms, held, missed_between, node_cpu_seconds, plot,
+                                   rates_to_try, summary_table)
 
 LOCKSTEP = [{'model': 'elbow', 'muscles': 3, 'hops': 5, 'ticks_per_s': 400.0, 'baseline_ticks_per_s': 800.0,
              'raw_baseline_ticks_per_s': 1000.0},
@@ -30,7 +34,7 @@ COSTS = [{'node': 'joint_angle_ekf', 'muscles': 3, 'p50': 0.2, 'p99': 0.5},
 def test_bench_json_has_the_layout_other_tools_read():
     bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS, rate_search=TRIALS)))
     assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms', 'rate_search',
-                           'max_realtime_rate_hz']
+                           'max_realtime_rate_hz', 'node_cpu_ms_per_tick']
     assert set(bench['lockstep'][0]) == {'model', 'muscles', 'hops', 'ticks_per_s', 'baseline_ticks_per_s',
                                          'raw_baseline_ticks_per_s'}
     assert bench['max_realtime_rate_hz'] == [{'model': 'elbow', 'muscles': 3, 'rate_hz': 800.0},
@@ -81,3 +85,33 @@ def test_search_goes_up_from_a_rate_that_held_and_down_from_one_that_did_not():
     assert rates_to_try(ladder, 500.0, held=True) == [800.0, 1000.0]
     assert rates_to_try(ladder, 500.0, held=False) == [250.0, 100.0]
     assert rates_to_try(ladder, 1000.0, held=True) == []
+
+
+def test_cpu_per_tick_is_the_cpu_time_over_the_ticks_and_sums_per_window():
+    before = {'muscle_driver_sim': 10.0, 'joint_angle_ekf': 4.0}
+    after = {'muscle_driver_sim': 11.5, 'joint_angle_ekf': 4.6, 'late_node': 1.0}
+    per_tick = cpu_per_tick_ms(before, after, 1000)          # 1.5 s and 0.6 s of CPU over 1000 ticks
+    assert per_tick == pytest.approx({'muscle_driver_sim': 1.5, 'joint_angle_ekf': 0.6})
+    rows = [{'model': 'body', 'muscles': 116, 'mode': 'lockstep', 'node': n, 'cpu_ms_per_tick': c}
+            for n, c in per_tick.items()]
+    table = summary_table(bench_json('m', LOCKSTEP, REALTIME, COSTS, node_cpu=rows))
+    assert '| body | lockstep | muscle_driver_sim | 1.500 |' in table
+    assert '| body | lockstep | all nodes | 2.100 |' in table
+
+
+def test_node_cpu_seconds_finds_the_launchers_children_by_executable(tmp_path):
+    """A stand-in launcher (this test's process) with one child running an executable under lib/<pkg>/."""
+    executable = tmp_path / 'lib' / 'demo_pkg' / 'busy_node'
+    executable.parent.mkdir(parents=True)
+    executable.write_text(f'#!{sys.executable}\nimport time\nend = time.process_time() + 0.3\n'
+                          'while time.process_time() < end:\n    pass\ntime.sleep(30)\n')
+    executable.chmod(0o755)
+    child = subprocess.Popen([str(executable)])
+    try:
+        deadline = time.monotonic() + 20.0
+        while node_cpu_seconds(os.getpid()).get('busy_node', 0.0) < 0.25 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert 0.25 <= node_cpu_seconds(os.getpid())['busy_node'] < 5.0
+    finally:
+        child.kill()
+        child.wait()
