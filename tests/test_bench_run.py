@@ -16,15 +16,18 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
     run_bench = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_bench'
     result = subprocess.run([str(run_bench), '--models', 'elbow', '--output', str(tmp_path),
                              '--lockstep-seconds', '3', '--realtime-seconds', '3', '--warmup', '1',
-                             '--baseline-ticks', '300'], capture_output=True, text=True, timeout=240,
+                             '--baseline-ticks', '300', '--search-seconds', '3', '--search-rates', '500', '50'],
+                            capture_output=True, text=True, timeout=300,
                             env=dict(os.environ, AIC_ROOT=str(ROOT)))
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     bench = json.loads((tmp_path / 'bench.json').read_text())
-    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
+    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms', 'rate_search',
+                           'max_realtime_rate_hz', 'node_cpu_ms_per_tick']
     assert bench['machine']
     (lockstep,) = bench['lockstep']
     assert lockstep['model'] == 'elbow' and lockstep['muscles'] == 3 and lockstep['hops'] == 5
     assert lockstep['ticks_per_s'] > 0 and lockstep['baseline_ticks_per_s'] > 0
+    assert lockstep['raw_baseline_ticks_per_s'] > 0
     (realtime,) = bench['realtime']
     assert realtime['rate_hz'] == 500.0 and realtime['duration_s'] > 2.5
     # Every tick of the window is either run and answered, or counted missed; at most all of them are.
@@ -37,4 +40,16 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
         '/estimated_joint_states', '/muscle_stiffness', '/muscle_tension_targets', '/muscle_commands'}
     assert all(row['ticks'] > 0 and 0 < row['p50'] <= row['p99'] for row in bench['latency_budget_ms'])
     assert all(0 < row['p50'] <= row['p99'] for row in bench['node_cost_ms'])
+    # The search starts at 500 Hz; held, nothing above it is on this ladder; not held, it tries 50 Hz.
+    trials = bench['rate_search']
+    assert trials[0]['rate_hz'] == 500.0 and [t['rate_hz'] for t in trials[1:]] in ([], [50.0])
+    assert (len(trials) == 1) == trials[0]['held']
+    held = [t['rate_hz'] for t in trials if t['held']]
+    assert bench['max_realtime_rate_hz'] == [{'model': 'elbow', 'muscles': 3,
+                                              'rate_hz': max(held) if held else None}]
+    # Every node's whole CPU time per tick, in both modes, at least its update step's.
+    for mode in ('lockstep', 'realtime 500 Hz'):
+        cpu = {row['node']: row['cpu_ms_per_tick'] for row in bench['node_cpu_ms_per_tick'] if row['mode'] == mode}
+        assert TIMED <= set(cpu), (mode, cpu)
+        assert all(cpu[name] > 0 for name in TIMED), (mode, cpu)
     assert (tmp_path / 'bench.png').exists() and '| elbow | 3 | 5 |' in (tmp_path / 'bench.md').read_text()
