@@ -74,23 +74,39 @@ def parse_cpu_list(text: str) -> set:
     return cpus
 
 
+def process_threads() -> list:
+    """Thread ids of this process (Linux: /proc/self/task), the middleware's threads among them."""
+    return sorted(int(tid) for tid in os.listdir('/proc/self/task'))
+
+
 def apply_scheduling(logger, priority: int, cpus: str) -> None:
-    """Give the calling thread (and the threads it starts from now on, which inherit both) the SCHED_FIFO
-    ``priority`` (0: leave the default time-sharing scheduler) and the CPU affinity ``cpus`` ('' = any).
-    Where the process may not (no CAP_SYS_NICE, no rtprio limit, a CPU it does not have), the node says so
-    in one warning and runs on as it is: a robot's controller must not refuse to start over a priority."""
+    """Give every thread of the process (the executor's, the sim's tick loop, the middleware's receive and
+    event threads: a sample waits for the slowest of them) the SCHED_FIFO ``priority`` (0: leave the
+    default time-sharing scheduler) and the CPU affinity ``cpus`` ('' = any); threads started later inherit
+    both from the thread that starts them. Linux sets both per thread, so each is set by its id. Where the
+    process may not (no CAP_SYS_NICE, no rtprio limit, a CPU it does not have), the node says so in one
+    warning and runs on as it is: a robot's controller must not refuse to start over a priority."""
+    threads = process_threads()
     if cpus:
         try:
-            os.sched_setaffinity(0, parse_cpu_list(cpus))
-            logger.info(f'CPU affinity {sorted(os.sched_getaffinity(0))}')
+            wanted = parse_cpu_list(cpus)
+            for tid in threads:
+                os.sched_setaffinity(tid, wanted)
+            logger.info(f'CPU affinity {sorted(os.sched_getaffinity(0))} for {len(threads)} threads')
         except (OSError, ValueError) as error:
             logger.warning(f'CPU affinity {cpus!r} refused ({error}); running on CPUs '
                            f'{sorted(os.sched_getaffinity(0))}')
     if priority:
         try:
-            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-            logger.info(f'SCHED_FIFO priority {priority}')
+            for tid in threads:
+                os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(priority))
+            logger.info(f'SCHED_FIFO priority {priority} for {len(threads)} threads')
         except OSError as error:
+            for tid in threads:     # all or none: a half real-time process only inverts priorities
+                try:
+                    os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
+                except OSError:
+                    pass
             logger.warning(f'SCHED_FIFO priority {priority} refused ({error}): running on the default '
                            'scheduler; the process needs CAP_SYS_NICE or an rtprio limit (ulimit -r)')
 

@@ -59,10 +59,11 @@ class RobotNode(Node):
         self.limits = MuscleLimits.from_module(self.description.module)
         self.rejects = RejectCounter(self)
         apply_scheduling(self.get_logger(), declare(
-            self, 'sched_priority', 0, "SCHED_FIFO priority (1-99) of the node's threads (its executor; the "
-            "sim's tick loop); 0 = the default scheduler. Where the process may not set it, a warning says so "
-            'and the node runs on. The middleware\'s own threads keep their scheduling.', 0, 99, read_only=True),
-            declare(self, 'cpu_affinity', '', "CPUs the node's threads run on, e.g. '1' or '0-1'; '' = any.",
+            self, 'sched_priority', 0, "SCHED_FIFO priority (1-99) of every thread of the node's process (the "
+            "executor, the sim's tick loop, the middleware's threads); 0 = the default scheduler. Where the "
+            'process may not set it, a warning says so and the node runs on.', 0, 99, read_only=True),
+            declare(self, 'cpu_affinity', '', "CPUs every thread of the node's process runs on, e.g. '1' or "
+                    "'0-1'; '' = any.",
                     read_only=True))
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=self.robot_model,
                                            events=self.diagnostic_events, counters=self.diagnostic_counters,

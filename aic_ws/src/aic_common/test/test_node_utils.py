@@ -1,7 +1,10 @@
 """RejectCounter: counts per topic, one throttled logger per topic, and admit() with a stamp order; scheduling;
 parameter declaration."""
 
+import json
 import os
+import subprocess
+import sys
 import threading
 from types import SimpleNamespace
 
@@ -89,18 +92,48 @@ def in_a_thread(function):
     return result['value']
 
 
-def test_scheduling_is_applied_or_refused_with_one_warning():
-    def apply_and_read():
-        logger = RecordingLogger()
-        apply_scheduling(logger, 10, '0')
-        return logger.lines, os.sched_getscheduler(0), os.sched_getaffinity(0)
-    lines, policy, cpus = in_a_thread(apply_and_read)
-    assert cpus == {0}
-    assert lines[0] == ('info', 'CPU affinity [0]')
-    if policy == os.SCHED_FIFO:
-        assert lines[1] == ('info', 'SCHED_FIFO priority 10')
-    else:            # without CAP_SYS_NICE: the node runs on, and says why
-        assert policy == os.SCHED_OTHER and lines[1][0] == 'warning' and 'refused' in lines[1][1]
+SCHEDULING_PROCESS = """
+import json, os, threading
+from aic_common.node_utils import apply_scheduling
+
+class Logger:
+    lines = []
+    def info(self, text): self.lines.append(('info', text))
+    def warning(self, text): self.lines.append(('warning', text))
+
+# A thread started before, as the middleware's are when the node declares its parameters.
+stop = threading.Event()
+threading.Thread(target=stop.wait, daemon=True).start()
+apply_scheduling(Logger(), 10, '0')
+late = {}
+thread = threading.Thread(target=lambda: late.update(policy=os.sched_getscheduler(0),
+                                                     cpus=sorted(os.sched_getaffinity(0))))
+thread.start(); thread.join()
+threads = {int(t): (os.sched_getscheduler(int(t)), sorted(os.sched_getaffinity(int(t))))
+           for t in os.listdir('/proc/self/task')}
+print(json.dumps({'lines': Logger.lines, 'threads': list(threads.values()), 'late': late}))
+"""
+
+
+def test_scheduling_reaches_every_thread_of_the_process_or_is_refused_with_one_warning():
+    """In a process of its own (the test runner's threads keep theirs): the thread started before the call
+    and the one started after it get the affinity and, where the process may, SCHED_FIFO."""
+    result = subprocess.run([sys.executable, '-c', SCHEDULING_PROCESS], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    lines = [tuple(line) for line in report['lines']]
+    threads = report['threads']
+    assert len(threads) >= 2
+    assert all(cpus == [0] for _, cpus in threads) and report['late']['cpus'] == [0]
+    assert lines[0] == ('info', f'CPU affinity [0] for {len(threads)} threads')
+    if lines[1][0] == 'info':
+        assert lines[1] == ('info', f'SCHED_FIFO priority 10 for {len(threads)} threads')
+        assert all(policy == os.SCHED_FIFO for policy, _ in threads)
+        assert report['late']['policy'] == os.SCHED_FIFO
+    else:            # without CAP_SYS_NICE: the node runs on, says why, and no thread is left real-time
+        assert lines[1][0] == 'warning' and 'refused' in lines[1][1]
+        assert all(policy == os.SCHED_OTHER for policy, _ in threads)
 
 
 def test_a_cpu_the_machine_lacks_is_refused_and_the_affinity_kept():
