@@ -34,10 +34,13 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
     # run is reported as a warning and run once more; every assertion below applies to the run kept, and a
     # second stall fails the test.
     result, scenarios = run_scenarios(tmp_path / 'first')
-    stalled = {k: s['sim_rate_hz'] for k, s in scenarios.items() if s['sim_rate_hz'] <= STALLED_SIM_RATE_HZ}
+    stalled = {k: (round(s['sim_rate_hz'], 1), s['sim_speed']) for k, s in scenarios.items()
+               if s['sim_rate_hz'] <= STALLED_SIM_RATE_HZ}
     if stalled:
-        warnings.warn(f'the graph stalled after the SIGKILL (sim ticks/s over the outage: {stalled}); '
-                      'running the scenarios once more')
+        # sim_speed (sim s per wall s, from the stamps) tells the sim's own stall from a runner that missed
+        # the states it sent.
+        warnings.warn(f'the graph stalled after the SIGKILL (states received per s over the outage, sim speed: '
+                      f'{stalled}); running the scenarios once more')
         result, scenarios = run_scenarios(tmp_path / 'second')
     for killed, scenario in scenarios.items():
         report = f'{killed}: {scenario}'

@@ -36,8 +36,13 @@ def first_time(t, condition, after: float):
 
 
 def outage_metrics(states_tension: Series, states_status: Series, kill_time: float, restart_time: float,
-                   safe_tension: float, safe_tolerance: float, safe_hold_flag: int) -> dict:
-    """What the modules did between the kill and the restart: the sim's tick rate; when every module first
+                   safe_tension: float, safe_tolerance: float, safe_hold_flag: int,
+                   states_sim_time: Series = None) -> dict:
+    """What the modules did between the kill and the restart: the rate at which the states arrived
+    (``sim_rate_hz``, what the observer got) and, from ``states_sim_time`` (each state's stamp, s), the sim
+    time the sim itself advanced per second of wall time between the first and the last state received in
+    the outage (``sim_speed``: 1 in real time; low when the sim stalled, whatever the observer missed);
+    when every module first
     read the safe tension (within ``safe_tolerance`` N: the fallback's reaction time); the mean tension per
     module over the last 0.5 s of the outage (where they stayed); the peak tension (a limp joint hitting its
     stop included); whether the driver reported its own safe hold (``safe_hold_flag`` in every module)."""
@@ -55,7 +60,19 @@ def outage_metrics(states_tension: Series, states_status: Series, kill_time: flo
         'tension_end_of_outage_kgf': (last.values.mean(axis=0) / KGF).round(2).tolist() if len(last.t) else None,
         'peak_tension_kgf': float(during.values.max() / KGF) if len(during.t) else None,
         'driver_safe_hold': driver_hold,
+        'sim_speed': sim_speed(states_sim_time, kill_time, restart_time),
     }
+
+
+def sim_speed(states_sim_time: Series, start: float, end: float):
+    """Sim seconds per wall second between the first and the last sample of (wall time, sim time) in
+    [start, end]; None with fewer than two samples or none given."""
+    if states_sim_time is None:
+        return None
+    during = states_sim_time.between(start, end)
+    if len(during.t) < 2 or during.t[-1] <= during.t[0]:
+        return None
+    return float((during.values[-1, 0] - during.values[0, 0]) / (during.t[-1] - during.t[0]))
 
 
 def recovery_metrics(output_times, joint_angle: Series, restart_time: float, target_angle: float,

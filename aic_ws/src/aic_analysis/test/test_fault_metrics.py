@@ -46,3 +46,25 @@ def test_recovery_times_from_the_restart():
     assert m['final_angle'] == pytest.approx(-0.8)
     never = recovery_metrics([1.0], Series(t, np.zeros((t.size, 1))), 4.0, -0.78, 0.1)
     assert never['output_back_s'] is None and never['posture_back_s'] is None
+
+
+def test_sim_speed_tells_a_stalled_sim_from_an_observer_that_missed_states():
+    """Kill at 10 s, restart at 14 s. An observer that took only every 10th state of a sim at real time
+    sees 10 % of the rate but a sim speed of 1; a sim that stood still for 2 s of the 4 (the stamps stop
+    advancing) shows a speed of about 0.5 although every state it sent arrived."""
+    period = 0.004                                                  # 250 Hz
+    wall = np.arange(9.0, 14.0, period)
+    tension = np.full((wall.size, 1), SAFE)
+    sampled = slice(None, None, 10)
+    missed = outage_metrics(Series(wall[sampled], tension[sampled]), Series(np.zeros(0), np.zeros((0, 0))),
+                            10.0, 14.0, SAFE, 4.0, HOLD, Series(wall[sampled], wall[sampled, None] - 9.0))
+    assert missed['sim_rate_hz'] == pytest.approx(25.0, rel=0.02)
+    assert missed['sim_speed'] == pytest.approx(1.0, abs=1e-9)
+    # Stalled from 11 to 13 s: no state sent then, the sim time resumes where it stopped.
+    sent = (wall < 11.0) | (wall >= 13.0)
+    sim_time = np.where(wall < 11.0, wall - 9.0, wall - 9.0 - 2.0)[sent]
+    stalled = outage_metrics(Series(wall[sent], tension[sent]), Series(np.zeros(0), np.zeros((0, 0))),
+                             10.0, 14.0, SAFE, 4.0, HOLD, Series(wall[sent], sim_time[:, None]))
+    assert stalled['sim_speed'] == pytest.approx(2.0 / 4.0, abs=0.01)
+    assert outage_metrics(Series(wall, tension), Series(np.zeros(0), np.zeros((0, 0))), 10.0, 14.0, SAFE, 4.0,
+                          HOLD)['sim_speed'] is None

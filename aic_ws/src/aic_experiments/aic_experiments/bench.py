@@ -16,10 +16,10 @@
    over ``--search-seconds``. A trial gives up as soon as its missed ticks exceed that share of the whole
    window (it cannot hold any more), so the rates that fail cost little.
 6. In real time, after that window, the latency budget of a tick over ``BUDGET_SECONDS``: for each topic on
-   the tick's path, the wall time from the arrival of a /muscle_states tick to the arrival of that topic's
-   message of the same stamp, both as this process receives them (raw, best-effort subscriptions that read
-   only the stamp: they add no acknowledgements to the writers, but CPU, so they are not there while the
-   missed ticks are counted).
+   the tick's path, the time from the sim's publication of a /muscle_states tick to the publication of
+   that topic's message of the same stamp (the writers' source timestamps; raw, best-effort subscriptions
+   that read only the stamp: they add no acknowledgements to the writers, but CPU, so they are not there
+   while the missed ticks are counted).
 
 The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
 bench adds no per-tick subscriber to the graph but in the latency-budget window. Writes ``bench.json``
@@ -107,31 +107,35 @@ class GaveUp(Exception):
 
 
 class ArrivalWatch:
-    """The wall time (s, monotonic: one clock for every process of the machine) at which this process
-    receives each stamp of every topic of TICK_PATH."""
+    """When each stamp of every topic of TICK_PATH was published: the writer's source timestamp (ns, the
+    machine's system clock, which every process shares) that the middleware hands the bench with the
+    sample. The budget is thus the time between the sim's publication and each node's, whenever the bench
+    itself gets to read them."""
 
     QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
 
     def __init__(self, node):
         self._node = node
-        self.arrivals = {topic: {} for topic in TICK_PATH}
+        self.published = {topic: {} for topic in TICK_PATH}
         self._subscriptions = [
             node.create_subscription(import_message_type(TOPIC_TYPES[topic]), topic, partial(self._on, topic),
                                      self.QOS, raw=True) for topic in TICK_PATH]
 
-    def _on(self, topic: str, data: bytes) -> None:
+    def _on(self, topic: str, data: bytes, info: dict) -> None:
         sec, nanosec = struct.unpack_from('<iI', data, 4)     # header.stamp, after the CDR encapsulation
-        self.arrivals[topic].setdefault(sec * 1_000_000_000 + nanosec, time.monotonic())
+        self.published[topic].setdefault(sec * 1_000_000_000 + nanosec, info['source_timestamp'])
 
     def budget(self) -> dict:
-        """topic -> {'ticks', 'p50', 'p99'} (ms) of its arrival after the /muscle_states of the same stamp."""
-        states = self.arrivals[TICK_PATH[0]]
+        """topic -> {'ticks', 'p50', 'p99'} (ms) of its publication after the /muscle_states of the same
+        stamp."""
+        states = self.published[TICK_PATH[0]]
         result = {}
         for topic in TICK_PATH[1:]:
-            delays = [arrived - states[stamp] for stamp, arrived in self.arrivals[topic].items() if stamp in states]
+            delays = [(published - states[stamp]) * 1e-6 for stamp, published in self.published[topic].items()
+                      if stamp in states]
             if delays:
-                result[topic] = {'ticks': len(delays), 'p50': float(np.percentile(delays, 50)) * 1e3,
-                                 'p99': float(np.percentile(delays, 99)) * 1e3}
+                result[topic] = {'ticks': len(delays), 'p50': float(np.percentile(delays, 50)),
+                                 'p99': float(np.percentile(delays, 99))}
         return result
 
     def close(self) -> None:

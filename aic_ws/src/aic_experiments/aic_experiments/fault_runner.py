@@ -84,6 +84,9 @@ class Observer:
 
     def __init__(self, node, output_topic):
         self.tension, self.status, self.angle, self.output_times = [], [], [], []
+        self.sim_time = []
+        """(arrival, [the state's stamp (s, sim time)]): how far the sim itself got, whatever the runner
+        missed."""
         self.muscle_names = None
         self._node = node
         self._subscriptions = [
@@ -99,6 +102,7 @@ class Observer:
         self.muscle_names = list(msg.name)
         self.tension.append((now, list(msg.tension)))
         self.status.append((now, list(msg.status)))
+        self.sim_time.append((now, [msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9]))
 
     def _on_joints(self, msg):
         if JOINT in msg.name:
@@ -217,8 +221,10 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
     tension = Series.from_samples(observer.tension, width)
     status = Series.from_samples([(t, s) for t, s in observer.status if len(s) == width], width)
     angle = Series.from_samples(observer.angle, 1)
+    sim_time = Series.from_samples(observer.sim_time, 1)
     np.savez_compressed(log_dir / 'series.npz', kill_time=kill_time, restart_time=restart_time,
                         tension_t=tension.t, tension=tension.values, status_t=status.t, status=status.values,
+                        sim_time_t=sim_time.t, sim_time=sim_time.values,
                         angle_t=angle.t, angle=angle.values, output_times=np.asarray(observer.output_times))
     result = {'killed': killed, 'controller': controller, 'others_alive': all(others.values()),
               'dead_others': sorted(name for name, ok in others.items() if not ok),
@@ -226,7 +232,7 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
               'outage_s': restart_time - kill_time,
               'recover_window_s': end_time - restart_time}
     result.update(outage_metrics(tension, status, kill_time, restart_time, SAFE_TENSION, SAFE_TOLERANCE,
-                                 MuscleState.STATUS_SAFE_HOLD))
+                                 MuscleState.STATUS_SAFE_HOLD, sim_time))
     result.update(recovery_metrics(observer.output_times, angle, restart_time, target,
                                    math.radians(options.tolerance)))
     before = angle.between(kill_time - 1.0, kill_time)
