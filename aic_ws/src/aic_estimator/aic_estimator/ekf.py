@@ -238,6 +238,13 @@ class GroupedJointAngleEKF:
         """Estimated joint velocities (rad/s)."""
         return self._velocities.copy()
 
+    @staticmethod
+    def _writable(values: np.ndarray) -> np.ndarray:
+        """``values`` as a writable contiguous array: numba compiles a kernel per array flag, and a decoded
+        message's views are read-only; the set-up compiles the writable one (scripts/warm_kernels.py)."""
+        values = np.ascontiguousarray(values)
+        return values if values.flags.writeable else values.copy()
+
     def step(self, time_ns: int, lengths, velocities):
         """As JointAngleEKF.step, every group's filter with its own muscles; the measurement is checked once
         for all of them."""
@@ -253,7 +260,7 @@ class GroupedJointAngleEKF:
         if self.filters:
             ekf_kernel.step(predict, self._joint_ptr, self._joints, self._muscle_ptr, self._muscles,
                             self._polynomials, self._x, self._P, self._F, self._Q, self._inverse_noise,
-                            self._lower, self._upper, np.ascontiguousarray(lengths),
-                            np.ascontiguousarray(velocities), self._angles, self._velocities)
+                            self._lower, self._upper, self._writable(lengths), self._writable(velocities),
+                            self._angles, self._velocities)
         self._last_time_ns = int(time_ns)
         return self.angles, self.velocities

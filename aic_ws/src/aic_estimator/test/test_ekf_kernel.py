@@ -64,3 +64,22 @@ def test_compiled_step_is_repeatable_and_checks_its_input():
         ekf.step(50 * DT_NS, np.zeros(len(d.muscles)), np.zeros(len(d.muscles)))   # not after the last stamp
     with pytest.raises(ValueError):
         ekf.step(60 * DT_NS, np.full(len(d.muscles), np.nan), np.zeros(len(d.muscles)))
+
+
+def test_read_only_measurements_run_the_kernel_the_set_up_compiled():
+    """A node's measurements are read-only views into the received bytes; they must give the same estimate
+    and run the kernel compiled for writable arrays (scripts/warm_kernels.py compiles that one), not a
+    second one compiled on the robot's first ticks."""
+    from aic_estimator import ekf_kernel
+    polynomial, d = random_model('arm', 3, seed=5)
+    filters = [GroupedJointAngleEKF(polynomial, d.joint_lower, d.joint_upper, d.calibration_vector(),
+                                    d.muscle_groups()) for _ in range(2)]
+    writable_count = None
+    for stamp, lengths, velocities in measurements(polynomial, d, 20):
+        expected = np.concatenate(filters[0].step(stamp, lengths, velocities))
+        if writable_count is None:
+            writable_count = len(ekf_kernel.step.signatures)
+        lengths.setflags(write=False)
+        velocities.setflags(write=False)
+        np.testing.assert_array_equal(np.concatenate(filters[1].step(stamp, lengths, velocities)), expected)
+    assert len(ekf_kernel.step.signatures) == writable_count

@@ -241,8 +241,12 @@ class MusclePolynomialModel:
         return self._packed
 
     def _checked(self, q) -> np.ndarray:
-        # The kernel scales the angles itself, with the operations of _scaled.
+        # The kernel scales the angles itself, with the operations of _scaled. A read-only array (a decoded
+        # message's view) is copied: numba compiles a kernel per array flag, and the set-up compiles the
+        # writable one (scripts/warm_kernels.py).
         q = np.ascontiguousarray(q, dtype=float)
+        if not q.flags.writeable:
+            q = q.copy()
         if q.shape != (len(self.joint_names),):
             raise ValueError(f'expected {len(self.joint_names)} joint angles, got shape {q.shape}')
         return q

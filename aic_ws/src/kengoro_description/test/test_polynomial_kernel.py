@@ -63,3 +63,18 @@ def test_kernel_checks_the_posture():
         polynomial.evaluate(np.zeros(3))
     with pytest.raises(ValueError):
         polynomial.jacobian(np.zeros(8))
+
+
+def test_read_only_angles_run_the_kernel_the_set_up_compiled():
+    """The AIC's angles are a read-only view into a received message: the same Jacobian and lengths, from the
+    kernel compiled for writable arrays, with no second compilation."""
+    from kengoro_description import polynomial_kernel
+    polynomial, d = random_model('arm', 3, seed=6)
+    q = d.calibration_vector().astype(float)
+    expected = polynomial.jacobian(q), polynomial.evaluate(q)
+    count = len(polynomial_kernel.evaluate.signatures)
+    q.setflags(write=False)
+    np.testing.assert_array_equal(polynomial.jacobian(q), expected[0])
+    for got, want in zip(polynomial.evaluate(q), expected[1]):
+        np.testing.assert_array_equal(got, want)
+    assert len(polynomial_kernel.evaluate.signatures) == count
