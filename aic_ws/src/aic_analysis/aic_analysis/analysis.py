@@ -405,7 +405,7 @@ def step_metrics(bag, experiment, controller, tracking_error) -> list:
     ``tracking_error``, deg), the rest's oscillation, peak speed and overshoot, the pair's co-contraction
     and, for the deciding modes, the share of the paper's role per muscle."""
     settings = experiment.analysis
-    steps = [{'label': phase.label or f'step {k}'} for k, phase in enumerate(experiment.phases(), start=1)]
+    steps = [{'label': label} for label in experiment.step_labels()]
     if bag.has('/ground_truth/joint_states'):
         truth = bag['/ground_truth/joint_states']
         swings = rest_oscillation(truth.t, truth.names, truth.fields['position'], experiment)

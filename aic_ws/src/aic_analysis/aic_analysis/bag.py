@@ -43,12 +43,12 @@ def _stamp_seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def read_messages(path) -> dict:
-    """topic -> list of (log_time_ns, decoded message), in log-time order."""
+def read_messages(path, topics=None) -> dict:
+    """topic -> list of (log_time_ns, decoded message), in log-time order; only ``topics`` if given."""
     result = {}
     with open(path, 'rb') as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        for _, channel, message, decoded in reader.iter_decoded_messages(log_time_order=True):
+        for _, channel, message, decoded in reader.iter_decoded_messages(topics=topics, log_time_order=True):
             result.setdefault(channel.topic, []).append((message.log_time, decoded))
     return result
 
@@ -102,8 +102,10 @@ class Bag:
         return max(ends) if ends else 0.0
 
 
-def read_bag(path) -> Bag:
-    raw = read_messages(path)
+def read_bag(path, topics=None) -> Bag:
+    """The recording at ``path``; only ``topics`` if given (the video reads two topics of bags that may
+    hold half a gigabyte)."""
+    raw = read_messages(path, topics)
     clock = np.array([_stamp_seconds(m.clock) for _, m in raw.get('/clock', [])])
     clock_log = np.array([t for t, _ in raw.get('/clock', [])], dtype=np.int64)
     series = {}

@@ -85,6 +85,10 @@ class Experiment:
             posture, t = goal, t + move + rest
         return phases
 
+    def step_labels(self) -> list:
+        """The name each step goes by in the summary: its waypoint's label, else 'step k' (from 1)."""
+        return [phase.label or f'step {k}' for k, phase in enumerate(self.phases(), start=1)]
+
     def targets(self) -> list:
         """Every stamped target of the experiment, in stamp order."""
         result = []
