@@ -8,7 +8,7 @@ OUT ?= results/$(EXP)
 RESULTS ?= results/elbow results/elbow_flex_extend results/shoulder results/scapula results/arm_raise
 RUN = source scripts/env.sh &&
 
-.PHONY: setup test demo experiment faults bench results-doc clean
+.PHONY: setup test demo experiment video faults bench results-doc clean
 
 setup:
 	@scripts/setup_env.sh
@@ -25,6 +25,11 @@ experiment: setup
 	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/run_experiment \
 	  --experiment config/experiments/$(EXP).yaml --output $(OUT) \
 	  $(if $(CONTROLLERS),--controllers $(CONTROLLERS)) $(foreach p,$(SIM_PARAMS),--sim-param $(p))
+
+# The video and stills of a results directory again (make experiment renders them after the run), e.g.
+# VIDEO_ARGS="--views front side".
+video: setup
+	@$(RUN) aic_ws/install/aic_render/lib/aic_render/render_experiment --results $(OUT) $(VIDEO_ARGS)
 
 faults: setup
 	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/run_faults --output results/faults

@@ -2,7 +2,7 @@
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
-#                           [--nodes LIST] [--keep-going]
+#                           [--nodes LIST] [--keep-going] [--viewer]
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record.
@@ -16,9 +16,10 @@
 # If a node exits on its own, the others are stopped the same way and the script exits 1 naming the node;
 # with --keep-going the others run on (fault tests kill and restart nodes; the first line of each node's
 # log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
+# --viewer opens MuJoCo's passive viewer on the sim (needs a display), wires coloured by tension.
 set -uo pipefail
 
-usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() nodes='' keep_going=0
@@ -34,6 +35,7 @@ while (($#)); do
         --recorder-param) [[ ${2:-} == *:=* ]] || die "--recorder-param needs name:=value, got '${2:-}'"
                           recorder_params+=(-p "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
+        --viewer) sim_params+=(-p viewer:=true); shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac

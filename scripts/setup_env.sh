@@ -12,6 +12,23 @@ WS=$ROOT/aic_ws
 
 log() { printf '[setup] %s\n' "$*" >&2; }
 
+# Debian packages: Mesa's EGL and its software renderer for the videos' offscreen rendering (aic_render),
+# a virtual X server and xwininfo for the live viewer's test. Installed when missing (as root), else named.
+debian_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 xvfb x11-utils)
+if command -v dpkg-query >/dev/null; then
+  missing=()
+  for package in "${debian_packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'ok installed' || missing+=("$package")
+  done
+  if ((${#missing[@]})) && [ "$(id -u)" = 0 ]; then
+    log "installing Debian packages ${missing[*]}"
+    apt-get update -qq >&2
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+  elif ((${#missing[@]})); then
+    log "videos and the viewer need the Debian packages ${missing[*]}: sudo apt-get install them"
+  fi
+fi
+
 if [ ! -x "$VENV/bin/python" ]; then
   command -v "$PYTHON" >/dev/null || { log "need $PYTHON (the ROS 2 Jazzy wheels are built for Python 3.11)"; exit 1; }
   log "creating virtual environment $VENV"

@@ -25,11 +25,15 @@ def wait_for(node, predicate, timeout: float) -> bool:
     return False
 
 
-def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300):
-    """Run an experiment file through the real graph (lockstep) and return its summary.json."""
+def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300, video=False):
+    """Run an experiment file through the real graph (lockstep) and return its summary.json. With
+    ``video`` the run renders its video and stills, as a user's does; the tests that do not look at them
+    skip it (the short body run would take a minute more)."""
     command = [str(RUN_EXPERIMENT), '--experiment', str(experiment), '--output', str(output)]
     if controllers:
         command += ['--controllers', *controllers]
+    if not video:
+        command.append('--no-video')
     # Module-scoped fixtures call this before any test's own domain exists: the run takes a domain too.
     env = dict(os.environ)
     with isolated_ros_environment(env):

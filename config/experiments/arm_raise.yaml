@@ -23,3 +23,5 @@ analysis:
   figure: all_muscles
   # MSC stalls half-way up: compare the peaks also over the abduction every controller reached.
   common_range_joint: shoulder_abduction
+  # The paper's figures show the raise from the front and from the side.
+  video: {views: [front, side]}

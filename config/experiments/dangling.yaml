@@ -64,3 +64,6 @@ analysis:
   figure: dangling
   exertion_labels: [pull-up]
   pose_tolerance_deg: 15.0
+  # Front and side, as the paper's figures; 4x sim time: the 14 minutes in 3.5 min of video (the poses are
+  # held for 80 s, a pull-up rises in 0.75 s of video).
+  video: {views: [front, side], speed: 4.0}

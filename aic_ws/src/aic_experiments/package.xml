@@ -17,6 +17,7 @@
   <exec_depend>kengoro_description</exec_depend>
   <exec_depend>aic_tools</exec_depend>
   <exec_depend>aic_analysis</exec_depend>
+  <exec_depend>aic_render</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -11,6 +11,7 @@
   <exec_depend>aic_interfaces</exec_depend>
   <exec_depend>aic_common</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
+  <exec_depend>aic_render</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

@@ -10,7 +10,10 @@ sim's start service; show progress while /clock runs; stop the graph (SIGINT to 
 its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
 analysis writes summary.md, summary.json and the figure, and the summary table is printed. The experiment as
 run (the file with any --sim-param applied) is kept as experiment.yaml beside the bags, for
-``analyze_experiment --experiment <results>/experiment.yaml`` and as the record of what was run."""
+``analyze_experiment --experiment <results>/experiment.yaml`` and as the record of what was run. Last, unless
+--no-video, the video and the stills are rendered from the bags (aic_render's render_experiment, in a process
+of its own: after the run, so it never touches the run's timing); where rendering cannot start the
+experiment still succeeds, and one line says why no video was written."""
 
 import argparse
 import os
@@ -284,6 +287,8 @@ def build_parser():
                         help='wall seconds without sim-clock progress before giving up')
     parser.add_argument('--stop-timeout', type=float, default=30.0,
                         help='wall seconds to wait for the launcher to stop the graph')
+    parser.add_argument('--no-video', action='store_true',
+                        help='no video and stills of the run (they are rendered from the bags after the analysis)')
     return parser
 
 
@@ -372,6 +377,27 @@ def main(args=None):
     print(printed_summary(summary))
     print(f'\nsummary: {output_dir / "summary.md"}, {output_dir / "summary.json"}; '
           f'figure: {output_dir / (experiment.name + ".png")}')
+    if not options.no_video:
+        write_video(output_dir, controllers)
+
+
+def write_video(output_dir: Path, controllers) -> int:
+    """Render the run's video and stills (render_experiment, which prints its line: the video and its wall
+    time, or why there is none) in a process of its own: a renderer that crashes takes no result with it.
+    Returns its exit status; never raises."""
+    command = [sys.executable, '-m', 'aic_render.cli', '--results', str(output_dir), '--controllers',
+               *controllers]
+    try:
+        status = subprocess.run(command).returncode
+    except OSError as error:
+        print(f'no video: {error}', file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print('no video: interrupted', file=sys.stderr)
+        return 130
+    if status < 0:
+        print(f'no video: the renderer was killed by signal {-status}', file=sys.stderr)
+    return status
 
 
 if __name__ == '__main__':

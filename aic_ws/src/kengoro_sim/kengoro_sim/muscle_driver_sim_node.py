@@ -27,6 +27,10 @@ logged (throttled) and counted in ``rejects``, and never applied.
 - Timing, in /diagnostics: ``compute_ms`` (CPU time of one control period stepped, every substep and the
   modules, and the tick published), ``command_latency_ms`` (a state published to the valid command answering it
   received) and, in real time, ``missed_ticks`` (ticks at which that command had not arrived yet).
+- ``viewer: true``: MuJoCo's passive viewer on the sim, every wire coloured by its load-cell tension
+  (aic_render.viewer; needs a display). It runs in threads of its own with a model of its own, from a copy
+  of the sim's state taken under the tick's lock (``aic_render.viewer.VIEWER_RATE_HZ`` times a second):
+  a tick never waits for a frame.
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
   It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
   to every published topic, or a subscription this node's graph shows is not yet matched to its
@@ -84,6 +88,8 @@ class MuscleDriverSimNode(RobotNode):
         self.command_timeout = declare(self, 'command_timeout', 0.5, 'Real time: wall time (s) without a '
                                        'valid command after which every module falls back to safe hold.',
                                        0.01, 10.0, read_only=True)
+        viewer = declare(self, 'viewer', False, 'Open MuJoCo\'s passive viewer on the sim, the wires coloured '
+                         'by tension (needs a display); drawn off the tick path.', read_only=True)
         self.start_wait_for = [name for name in declare(
             self, 'start_wait_for', '', 'Comma-separated node names (a recorder) that must be subscribed to '
             'every published topic before ~/start is accepted.', read_only=True).split(',') if name]
@@ -144,7 +150,14 @@ class MuscleDriverSimNode(RobotNode):
         self._tick_thread = None
         self._stop = threading.Event()
         self._lock = threading.Lock()
-        """Real time: held by a tick and by a command; the two run in different threads."""
+        """Held by a tick and by a command (in real time they run in different threads) and by the
+        viewer's snapshot."""
+        self._viewer = None
+        if viewer:
+            from aic_render.viewer import LiveViewer
+            self._viewer = LiveViewer(self.description, model_error_scale, self._viewer_snapshot,
+                                      self.get_logger().info, self.get_logger().warning)
+            self._viewer.start()
         if autostart:
             self.start()
         else:
@@ -226,7 +239,14 @@ class MuscleDriverSimNode(RobotNode):
         self._stop.set()
         if self._tick_thread is not None:
             self._tick_thread.join(timeout=5.0)
+        if self._viewer is not None:
+            self._viewer.stop()
         return super().destroy_node()
+
+    def _viewer_snapshot(self) -> tuple:
+        """(qpos, load-cell tensions N, sim time s), copied between two ticks."""
+        with self._lock:
+            return self.sim.data.qpos.copy(), self.sim.muscle_tension.copy(), self.sim.time
 
     def _on_control_timer(self) -> None:
         if self._newest_currents is not None and \
