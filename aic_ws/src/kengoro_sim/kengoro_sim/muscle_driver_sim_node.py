@@ -28,8 +28,8 @@ logged (throttled) and counted in ``rejects``, and never applied.
   modules, and the tick published), ``command_latency_ms`` (a state published to the valid command answering it
   received) and, in real time, ``missed_ticks`` (ticks at which that command had not arrived yet).
 - ``viewer: true``: MuJoCo's passive viewer on the sim, every wire coloured by its load-cell tension
-  (aic_render.viewer; needs a display). It runs in threads of its own with a model of its own, from a copy
-  of the sim's state taken under the tick's lock (``aic_render.viewer.VIEWER_RATE_HZ`` times a second):
+  (aic_render.viewer; needs a display). It runs in a process of its own, fed a copy of the sim's state
+  taken under the tick's lock by a thread of its own (``aic_render.viewer.VIEWER_RATE_HZ`` times a second):
   a tick never waits for a frame.
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
   It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
@@ -155,8 +155,8 @@ class MuscleDriverSimNode(RobotNode):
         self._viewer = None
         if viewer:
             from aic_render.viewer import LiveViewer
-            self._viewer = LiveViewer(self.description, model_error_scale, self._viewer_snapshot,
-                                      self.get_logger().info, self.get_logger().warning)
+            self._viewer = LiveViewer(self.robot_model, model_error_scale, self.sim.model.nq, n,
+                                      self._viewer_snapshot, self.get_logger().info, self.get_logger().warning)
             self._viewer.start()
         if autostart:
             self.start()
