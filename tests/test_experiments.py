@@ -1,5 +1,9 @@
 """Whole-graph runs in lockstep through run_experiment (every node a separate process, as in the demo)."""
 
+import json
+from pathlib import Path
+
+import av
 import numpy as np
 import pytest
 
@@ -13,8 +17,22 @@ from graph_runs import ROOT, run_experiment, write_experiment
 def short_runs(tmp_path_factory):
     """The short elbow flexion (0 to -90 deg), JAIC and MSC, with the nominal model error."""
     out = tmp_path_factory.mktemp('short_elbow')
-    summary = run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', out)
+    summary = run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', out, video=True)
     return out, summary
+
+
+def test_the_run_renders_its_video_and_a_still_per_step(short_runs):
+    """As a user's run does: after the analysis, the video of both controllers from the bags and the still
+    at the end of the step, named as the summary names it."""
+    out, summary = short_runs
+    report = json.loads((out / 'video.json').read_text())
+    with av.open(str(out / 'short_elbow.mp4')) as container:
+        frames = sum(1 for _ in container.decode(video=0))
+    assert frames == report['frames'] == 112      # 3.7 s of sim time, a frame every 1/30 s from 0
+    assert report['controllers'] == ['jaic', 'msc'] and report['views'] == ['side']
+    assert [s['label'] for s in report['stills']] == [step['label'] for step in summary['controllers']['jaic']['steps']]
+    assert [Path(s['file']).name for s in report['stills']] == ['short_elbow_1_step-1.png']
+    assert (out / 'stills' / 'short_elbow_1_step-1.png').is_file()
 
 
 def test_jaic_avoids_the_internal_tension_msc_builds(short_runs):

@@ -4,11 +4,16 @@
 
 Each directory is one run_experiment (or analyze_experiment) output. The document takes, per directory, the
 tables its analysis wrote (summary.md, itself generated from the bags) under a heading with the
-experiment's name, the directory and the date of its summary; nothing in it is typed by hand."""
+experiment's name, the directory and the date of its summary, and the stills of its video (one per step,
+listed in video.json, copied next to the document under stills/<experiment>/); nothing in it is typed by
+hand."""
 
 import argparse
 import datetime
+import json
+import os
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -28,8 +33,9 @@ def run_date(directory: Path) -> str:
     return datetime.datetime.fromtimestamp(stamp, datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')
 
 
-def section(directory: Path, summary: dict) -> str:
-    """One experiment's section: heading, where and when, its summary.md without its own title line."""
+def section(directory: Path, summary: dict, stills_dir: Path = None, document_dir: Path = None) -> str:
+    """One experiment's section: heading, where and when, its stills (with ``stills_dir``: copied there,
+    linked relative to ``document_dir``), its summary.md without its own title line."""
     directory = Path(directory)
     tables = directory / 'summary.md'
     if not tables.is_file():
@@ -40,13 +46,36 @@ def section(directory: Path, summary: dict) -> str:
     else:
         title = summary.get('experiment', directory.name)
     body = re.sub(r'\n{3,}', '\n\n', '\n'.join(lines).strip())   # the summary's empty sections
-    return f'## {title}\n\n`{directory}`, analysed {run_date(directory)}.\n\n{body}\n'
+    pictures = stills(directory, summary.get('experiment', directory.name), stills_dir, document_dir) \
+        if stills_dir is not None else ''
+    return f'## {title}\n\n`{directory}`, analysed {run_date(directory)}.\n\n{pictures}{body}\n'
 
 
-def results_document(directories) -> str:
-    """The whole document for ``directories`` (in that order)."""
+def stills(directory: Path, name: str, stills_dir: Path, document_dir: Path) -> str:
+    """The stills of a directory's video (video.json), copied into ``stills_dir``/``name`` (what an earlier
+    run left there removed) and linked relative to ``document_dir``; '' without a video."""
+    report = directory / 'video.json'
+    if not report.is_file():
+        return ''
+    video = json.loads(report.read_text())
+    target = Path(stills_dir) / name
+    shutil.rmtree(target, ignore_errors=True)
+    target.mkdir(parents=True)
+    links = []
+    for still in video['stills']:
+        source = directory / 'stills' / Path(still['file']).name   # where the directory is now
+        shutil.copy(source, target / source.name)
+        link = os.path.relpath(target / source.name, document_dir or Path.cwd())
+        links.append(f'![{still["label"]} at {still["time"]:.1f} s]({link})')
+    return (f'The robot at the end of each step (the stills of `{Path(video["video"]).name}`, every controller '
+            'side by side; wires coloured by tension from T_bias, blue, to the load-cell limit, red):\n\n'
+            + '\n'.join(links) + '\n\n')
+
+
+def results_document(directories, stills_dir: Path = None, document_dir: Path = None) -> str:
+    """The whole document for ``directories`` (in that order); with ``stills_dir`` their stills too."""
     runs = load_summaries(directories)
-    return HEADER + ''.join('\n' + section(directory, summary)
+    return HEADER + ''.join('\n' + section(directory, summary, stills_dir, document_dir)
                             for directory, (_, summary) in zip(directories, runs))
 
 
@@ -55,8 +84,9 @@ def main(argv=None):
     parser.add_argument('directories', nargs='+', help='results directories (run_experiment outputs)')
     parser.add_argument('--output', default='docs/results.md', help='document to write')
     args = parser.parse_args(argv)
+    document_dir = Path(args.output).resolve().parent
     try:
-        text = results_document(args.directories)
+        text = results_document(args.directories, document_dir / 'stills', document_dir)
     except FileNotFoundError as error:
         print(f'results_doc: {error}', file=sys.stderr)
         return 1

@@ -32,3 +32,24 @@ def test_a_directory_without_its_summary_is_named(tmp_path, capsys):
     (tmp_path / 'elbow' / 'summary.md').unlink()
     with pytest.raises(FileNotFoundError, match='no summary.md'):
         results_document([tmp_path / 'elbow'])
+
+
+def test_the_stills_of_a_run_are_copied_next_to_the_document_and_shown(tmp_path):
+    run = make_run(tmp_path / 'elbow', 'elbow', '| controller | peak |\n|---|---|\n| JAIC | 6.9 |')
+    (run / 'stills').mkdir()
+    for name in ('elbow_1_step-1.png', 'elbow_2_step-2.png'):
+        (run / 'stills' / name).write_bytes(b'png of ' + name.encode())
+    (run / 'video.json').write_text(json.dumps({'video': str(run / 'elbow.mp4'), 'stills': [
+        {'file': str(run / 'stills' / 'elbow_1_step-1.png'), 'label': 'step 1', 'time': 7.0},
+        {'file': str(run / 'stills' / 'elbow_2_step-2.png'), 'label': 'step 2', 'time': 13.0}]}))
+    docs = tmp_path / 'docs'
+    (docs / 'stills' / 'elbow').mkdir(parents=True)
+    (docs / 'stills' / 'elbow' / 'elbow_3_step-3.png').write_bytes(b'from an earlier run')
+    assert main([str(run), '--output', str(docs / 'results.md')]) == 0
+    text = (docs / 'results.md').read_text()
+    assert '![step 1 at 7.0 s](stills/elbow/elbow_1_step-1.png)' in text
+    assert '![step 2 at 13.0 s](stills/elbow/elbow_2_step-2.png)' in text
+    assert text.index('elbow_1_step-1.png') < text.index('| JAIC | 6.9 |')     # the picture before the tables
+    assert sorted(p.name for p in (docs / 'stills' / 'elbow').iterdir()) == ['elbow_1_step-1.png',
+                                                                           'elbow_2_step-2.png']
+    assert (docs / 'stills' / 'elbow' / 'elbow_2_step-2.png').read_bytes() == b'png of elbow_2_step-2.png'

@@ -17,10 +17,12 @@
    missed ticks are counted).
 
 The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
-bench adds no per-tick subscriber to the graph but in the latency-budget window. Writes ``bench.json``
+bench adds no per-tick subscriber to the graph but in the latency-budget window. With --viewer every graph
+runs with the sim's live viewer open (launch_graph.sh --viewer; needs a display): the same tables with and
+without it show what the viewer costs the control loop. Writes ``bench.json``
 (layout below, read by other tools), ``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
 
-    {"machine": "...",
+    {"machine": "...", "viewer": false,
      "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s"}],
      "realtime": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks",
                    "latency_ms": {"p50", "p99", "max"}}],
@@ -170,6 +172,8 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     diagnostics statuses), its command latency and every timed node's compute time (latest statuses)."""
     log_dir.mkdir(parents=True, exist_ok=True)
     command = [options.launcher, '--model', model, '--controller', 'jaic', '--mode', mode]
+    if options.viewer:
+        command.append('--viewer')
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={options.rate}']
     watch = DiagnosticsWatch(node)
@@ -223,10 +227,11 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
             'latency_budget_ms': budget}
 
 
-def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = ()) -> dict:
+def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
+               viewer: bool = False) -> dict:
     """The bench.json layout (see the module docstring)."""
-    return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost,
-            'latency_budget_ms': list(latency_budget)}
+    return {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
+            'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget)}
 
 
 def summary_table(bench: dict) -> str:
@@ -306,7 +311,7 @@ def run(node, options, output_dir: Path) -> dict:
                          'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
         budget += [{'model': model, 'muscles': muscles, 'rate_hz': options.rate, 'topic': topic, **stage}
                    for topic, stage in window['latency_budget_ms'].items()]
-    return bench_json(machine_description(), lockstep, realtime, node_cost, budget)
+    return bench_json(machine_description(), lockstep, realtime, node_cost, budget, options.viewer)
 
 
 def build_parser():
@@ -321,6 +326,8 @@ def build_parser():
     parser.add_argument('--warmup', type=float, default=3.0,
                         help='wall seconds after the target before measuring')
     parser.add_argument('--baseline-ticks', type=int, default=3000, help='relay-chain ticks timed per model')
+    parser.add_argument('--viewer', action='store_true',
+                        help='run every graph with the sim\'s live viewer open (needs a display)')
     return parser
 
 
@@ -337,7 +344,8 @@ def main(args=None):
     (output_dir / 'bench.json').write_text(json.dumps(result, indent=2))
     plot(result, output_dir / 'bench.png')
     table = summary_table(result)
-    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]})\n\n{table}\n')
+    viewer = ', the live viewer open' if result['viewer'] else ''
+    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]}{viewer})\n\n{table}\n')
     print(table)
     print(f'\n{output_dir / "bench.json"}, {output_dir / "bench.png"}, {output_dir / "bench.md"}')
 

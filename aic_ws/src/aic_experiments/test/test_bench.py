@@ -16,7 +16,8 @@ COSTS = [{'node': 'joint_angle_ekf', 'muscles': 3, 'p50': 0.2, 'p99': 0.5},
 
 def test_bench_json_has_the_layout_other_tools_read():
     bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS)))
-    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
+    assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
+    assert bench['viewer'] is False      # measured without the live viewer unless --viewer
     assert set(bench['lockstep'][0]) == {'model', 'muscles', 'hops', 'ticks_per_s', 'baseline_ticks_per_s'}
     assert set(bench['realtime'][0]) == {'model', 'muscles', 'rate_hz', 'duration_s', 'ticks', 'missed_ticks',
                                          'latency_ms'}

@@ -313,7 +313,7 @@ def render_experiment(experiment, results_dir, controllers=None, fps=None, speed
     """Render ``experiment``'s video and stills from the bags in ``results_dir`` (module docstring); returns
     the report also written to video.json. Raises NoVideo with the reason when nothing could be written."""
     started = time.monotonic()
-    results_dir = Path(results_dir)
+    results_dir = Path(results_dir).resolve()
     settings = video_settings(experiment, fps, speed, views)
     try:
         import av  # noqa: F401  (the writer, checked before anything is drawn)
