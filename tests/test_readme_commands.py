@@ -20,6 +20,7 @@ MAKE_TARGETS = {
     'faults': 'tests/test_faults.py',
     'bench': 'tests/test_bench_run.py',
     'results-doc': 'aic_ws/src/aic_analysis/test/test_results_doc.py',
+    'video': 'aic_ws/src/aic_render/test/test_render_video.py',
 }
 """Each `make` target of the README, and the test that runs its executable in full."""
 
@@ -49,7 +50,7 @@ def expanded_command(target: str) -> list:
     return shlex.split(command.split('&&', 1)[1])
 
 
-@pytest.mark.parametrize('target', ['demo', 'experiment', 'faults', 'bench', 'results-doc'])
+@pytest.mark.parametrize('target', ['demo', 'experiment', 'faults', 'bench', 'results-doc', 'video'])
 def test_each_make_target_runs_an_installed_executable(target):
     command = expanded_command(target)
     executable = ROOT / command[0]
