@@ -7,9 +7,9 @@ unshaded where they face the camera, and the route sites are hidden. Its posture
 the joint angles by name; a floating body held on a bar (the full body hanging) is placed from its grasps
 (``place_on_bar``), since the recording has the joints, not where the pelvis is.
 
-Cameras come from the model and the recorded motion (``moving_parts_box``, ``fit_camera``): a box around
-every part that moves in the recording and every wire whose path moves, and a free camera that fits it,
-looking at the robot's front or its right side."""
+Cameras come from the model and the recorded motion (``moving_points``, ``fit_camera``): the points of
+every part that moves in the recording and of every wire whose path moves, and a free camera that has them
+all in its image, centred, looking at the robot's front or at its right side."""
 
 import math
 
@@ -51,7 +51,7 @@ ELEVATION_DEG = -12.0
 paper's photographs."""
 
 FRAME_MARGIN = 1.12
-"""The box of the moving parts fills 1/FRAME_MARGIN of the image: a little room around the motion."""
+"""The moving parts fill 1/FRAME_MARGIN of the image: a little room around the motion."""
 
 MOVE_TOLERANCE = 0.005
 """m: a body (or a wire's path point) that moves less than this over the recording does not move."""
@@ -203,32 +203,7 @@ def _rotation_between(a, b) -> np.ndarray:
 
 
 # --- cameras -------------------------------------------------------------------------------------------------
-def moving_parts_box(display: DisplayModel, postures) -> tuple:
-    """(low corner, high corner) (m, world) of what moves over ``postures`` (an iterable of (joint names,
-    angles)): every geom whose ends move by more than MOVE_TOLERANCE, with its radius, and every point of a
-    wire whose path moves. With nothing moving, the whole robot."""
-    model, data = display.model, display.data
-    ends, wire_points = [], []
-    for names, angles in postures:
-        display.set_joints(names, angles)
-        ends.append(geom_ends(model, data))
-        wire_points.append({n: display.tendon_path(n) for n in display.description.muscle_names})
-    if not ends:
-        raise ValueError('no posture to frame')
-    ends = np.array(ends)                          # (postures, geoms, 2, 3)
-    reach = model.geom_size[:, 0]                  # the radius about the ends (capsules, spheres)
-    moved = np.ptp(ends, axis=0).max(axis=(1, 2)) > MOVE_TOLERANCE
-    points = [np.concatenate([e[moved].reshape(-1, 3) - np.repeat(reach[moved], 2)[:, None],
-                              e[moved].reshape(-1, 3) + np.repeat(reach[moved], 2)[:, None]]) for e in ends]
-    for name in display.description.muscle_names:
-        paths = [w[name] for w in wire_points]
-        if len({len(p) for p in paths}) > 1 or np.ptp(np.array(paths), axis=0).max() > MOVE_TOLERANCE:
-            points += paths
-    points = np.concatenate(points)
-    if len(points) == 0:
-        last = ends[-1].reshape(-1, 3)
-        points = np.concatenate([last - np.repeat(reach, 2)[:, None], last + np.repeat(reach, 2)[:, None]])
-    return points.min(axis=0), points.max(axis=0)
+_AXES = np.concatenate([np.eye(3), -np.eye(3)])
 
 
 def geom_ends(model, data) -> np.ndarray:
@@ -240,32 +215,69 @@ def geom_ends(model, data) -> np.ndarray:
     return np.stack([data.geom_xpos - axis, data.geom_xpos + axis], axis=1)
 
 
-def view_facing_motion(low, high) -> str:
+def geom_points(model, ends, which=None) -> np.ndarray:
+    """(n, 3) points (m) around geoms: their ends (``geom_ends``) a radius away along each axis; ``which``
+    selects geoms (all by default)."""
+    which = np.arange(model.ngeom) if which is None else which
+    reach = model.geom_size[which, 0]
+    return (ends[which][:, :, None, :] + reach[:, None, None, None] * _AXES[None, None]).reshape(-1, 3)
+
+
+def moving_points(display: DisplayModel, postures) -> np.ndarray:
+    """(n, 3) world points (m) of what moves over ``postures`` (an iterable of (joint names, angles)):
+    around every geom whose ends move by more than MOVE_TOLERANCE (``geom_points``), and every point of a
+    wire whose path moves, at every posture. With nothing moving, the whole robot."""
+    model, data = display.model, display.data
+    ends, wire_points = [], []
+    for names, angles in postures:
+        display.set_joints(names, angles)
+        ends.append(geom_ends(model, data))
+        wire_points.append({n: display.tendon_path(n) for n in display.description.muscle_names})
+    if not ends:
+        raise ValueError('no posture to frame')
+    moved = np.flatnonzero(np.ptp(np.array(ends), axis=0).max(axis=(1, 2)) > MOVE_TOLERANCE)
+    points = [geom_points(model, e, moved) for e in ends]
+    for name in display.description.muscle_names:
+        paths = [w[name] for w in wire_points]
+        if len({len(p) for p in paths}) > 1 or np.ptp(np.array(paths), axis=0).max() > MOVE_TOLERANCE:
+            points += paths
+    points = np.concatenate(points)
+    return points if len(points) else geom_points(model, ends[-1])
+
+
+def view_facing_motion(points) -> str:
     """The view that sees the motion in its plane: 'side' when the moving parts spread more front to back
     (x) than left to right (y), else 'front'."""
-    extent = np.asarray(high) - np.asarray(low)
+    extent = np.ptp(np.asarray(points), axis=0)
     return 'side' if extent[0] >= extent[1] else 'front'
 
 
-def fit_camera(model, low, high, view: str, aspect: float = 1.0) -> mujoco.MjvCamera:
-    """A free camera of ``view`` ('front' or 'side') aimed at the centre of the box [low, high] (m) from
-    the distance at which the whole box fits the image (``aspect`` = width / height) with FRAME_MARGIN."""
+def fit_camera(model, points, view: str, aspect: float = 1.0) -> mujoco.MjvCamera:
+    """A free camera of ``view`` ('front' or 'side') from which every one of ``points`` (m, world) is in the
+    image (``aspect`` = width / height) with FRAME_MARGIN, aimed so that they are centred in it."""
     if view not in VIEW_AZIMUTH_DEG:
         raise ValueError(f'unknown view {view!r}; views: {", ".join(VIEW_AZIMUTH_DEG)}')
-    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+    points = np.asarray(points, dtype=float)
     camera = mujoco.MjvCamera()
     camera.type = mujoco.mjtCamera.mjCAMERA_FREE
-    camera.lookat[:] = 0.5 * (low + high)
     camera.azimuth = VIEW_AZIMUTH_DEG[view]
     camera.elevation = ELEVATION_DEG
     forward, up, right = camera_axes(camera.azimuth, camera.elevation)
     tan_y = math.tan(math.radians(model.vis.global_.fovy) / 2.0) / FRAME_MARGIN
     tan_x = tan_y * aspect
-    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                        for z in (low[2], high[2])]) - camera.lookat
-    # A corner at depth (d + c.forward) must have |c.right| <= tan_x (d + c.forward), |c.up| likewise.
-    need = np.maximum(np.abs(corners @ right) / tan_x, np.abs(corners @ up) / tan_y) - corners @ forward
-    camera.distance = float(max(need.max(), 1e-3))
+    lookat = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    for _ in range(3):      # perspective shifts the picture off centre: aim again at the middle of it
+        relative = points - lookat
+        # A point at depth (d + p.forward) must have |p.right| <= tan_x (d + p.forward), |p.up| likewise.
+        distance = max(float(np.max(np.maximum(np.abs(relative @ right) / tan_x, np.abs(relative @ up) / tan_y)
+                                    - relative @ forward)), 1e-3)
+        depth = distance + relative @ forward
+        x, y = (relative @ right) / depth, (relative @ up) / depth
+        lookat = lookat + distance * (0.5 * (x.min() + x.max()) * right + 0.5 * (y.min() + y.max()) * up)
+    relative = points - lookat
+    camera.lookat[:] = lookat
+    camera.distance = max(float(np.max(np.maximum(np.abs(relative @ right) / tan_x, np.abs(relative @ up) / tan_y)
+                                       - relative @ forward)), 1e-3)
     return camera
 
 

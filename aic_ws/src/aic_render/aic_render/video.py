@@ -28,12 +28,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from PIL import Image, ImageDraw, ImageFont
 from aic_common.constants import KGF
 from kengoro_description import load_description
 
 from aic_analysis.bag import read_bag
 
-from .scene import VIEW_AZIMUTH_DEG, DisplayModel, fit_camera, moving_parts_box, view_facing_motion
+from .scene import VIEW_AZIMUTH_DEG, DisplayModel, fit_camera, moving_points, view_facing_motion
 
 TRUTH, STATES = '/ground_truth/joint_states', '/muscle_states'
 
@@ -134,7 +135,6 @@ def slug(text: str) -> str:
 
 
 def _font(size: int):
-    from PIL import ImageFont
     return ImageFont.load_default(size=size)
 
 
@@ -142,8 +142,6 @@ class Frames:
     """Composes a frame: the panels' images, the captions above them, the legend below."""
 
     def __init__(self, experiment, tracks, views, panel: int, scale):
-        from PIL import Image, ImageDraw
-        self._image, self._draw = Image, ImageDraw
         self.experiment, self.tracks, self.views, self.panel = experiment, tracks, views, panel
         self.width = panel * len(tracks)
         self.height = CAPTION_HEIGHT + panel * len(views) + LEGEND_HEIGHT
@@ -171,8 +169,8 @@ class Frames:
         return self.frame
 
     def _captions(self, t, peaks) -> np.ndarray:
-        strip = self._image.new('RGB', (self.width, CAPTION_HEIGHT), _STRIP)
-        draw = self._draw.Draw(strip)
+        strip = Image.new('RGB', (self.width, CAPTION_HEIGHT), _STRIP)
+        draw = ImageDraw.Draw(strip)
         for column, (track, (kgf, muscle)) in enumerate(zip(self.tracks, peaks)):
             x = column * self.panel + 8
             ended = f'   (run ended at {track.end:.2f} s)' if t > track.end + 1e-9 else ''
@@ -182,7 +180,7 @@ class Frames:
 
     def _bottom(self, t) -> np.ndarray:
         strip = self._legend.copy()
-        draw = self._draw.Draw(strip)
+        draw = ImageDraw.Draw(strip)
         draw.text((8, 8), f'{self.experiment.name}', font=self._big, fill=_TEXT)
         draw.text((8, 30), self.step_text(t), font=self._small, fill=_DIM)
         return np.asarray(strip)
@@ -198,11 +196,11 @@ class Frames:
 
     def _legend_strip(self, scale):
         """The bottom strip without its text: the colour bar of the scale, its ticks (kgf) and title."""
-        strip = self._image.new('RGB', (self.width, LEGEND_HEIGHT), _STRIP)
-        draw = self._draw.Draw(strip)
+        strip = Image.new('RGB', (self.width, LEGEND_HEIGHT), _STRIP)
+        draw = ImageDraw.Draw(strip)
         bar_width = max(160, min(520, self.width - 330))
         x0, y0, height = self.width - bar_width - 24, 18, 12
-        strip.paste(self._image.fromarray(np.repeat(scale.rgb8(np.linspace(scale.low, scale.high, bar_width))[None],
+        strip.paste(Image.fromarray(np.repeat(scale.rgb8(np.linspace(scale.low, scale.high, bar_width))[None],
                                                     height, axis=0)), (x0, y0))
         title = 'wire tension, kgf (load cell)'
         draw.text((x0 + (bar_width - draw.textlength(title, font=self._small)) / 2, 2), title, font=self._small,
@@ -223,9 +221,9 @@ class Frames:
         return strip
 
     def _label(self, text: str) -> np.ndarray:
-        width = int(self._draw.Draw(self._image.new('RGB', (1, 1))).textlength(text, font=self._small)) + 10
-        label = self._image.new('RGB', (width, 18), _STRIP)
-        self._draw.Draw(label).text((5, 2), text, font=self._small, fill=_TEXT)
+        width = int(ImageDraw.Draw(Image.new('RGB', (1, 1))).textlength(text, font=self._small)) + 10
+        label = Image.new('RGB', (width, 18), _STRIP)
+        ImageDraw.Draw(label).text((5, 2), text, font=self._small, fill=_TEXT)
         return np.asarray(label)
 
 
@@ -324,6 +322,8 @@ def render_experiment(experiment, results_dir, controllers=None, fps=None, speed
     controllers = list(controllers or experiment.controllers)
     tracks = read_tracks(results_dir, controllers, experiment.duration)
     panel = int(panel or panel_size(len(tracks)))
+    if panel < 16 or panel % 2:
+        raise NoVideo(f'the panel size must be an even number of pixels, at least 16 (H.264), not {panel}')
     display = DisplayModel(description, experiment.sim_parameters.get('model_error_scale'), max_image_size=panel)
     renderer = open_renderer(display.model, panel)
     try:
@@ -333,9 +333,9 @@ def render_experiment(experiment, results_dir, controllers=None, fps=None, speed
 
 
 def _render(experiment, results_dir, tracks, display, renderer, settings, panel, progress, started) -> dict:
-    low, high = moving_parts_box(display, camera_postures(tracks))
-    views = settings['views'] or [view_facing_motion(low, high)]
-    cameras = {view: fit_camera(display.model, low, high, view) for view in views}
+    moving = moving_points(display, camera_postures(tracks))
+    views = settings['views'] or [view_facing_motion(moving)]
+    cameras = {view: fit_camera(display.model, moving, view) for view in views}
     frames = Frames(experiment, tracks, views, panel, display.scale)
     muscle_names = [track.states.names for track in tracks]
     cache = [None] * len(tracks)          # per track: (sample rows, [image per view])
@@ -386,7 +386,7 @@ def _render(experiment, results_dir, tracks, display, renderer, settings, panel,
             else:
                 label = moments[k][0]
                 path = stills_dir / f'{experiment.name}_{k + 1:0{digits}d}_{slug(label)}.png'
-                frames._image.fromarray(frame).save(path)
+                Image.fromarray(frame).save(path)
                 stills.append({'file': str(path), 'label': label, 'time': float(t)})
             if time.monotonic() - last_report > PROGRESS_PERIOD:
                 last_report = time.monotonic()

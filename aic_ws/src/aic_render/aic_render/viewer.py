@@ -162,7 +162,7 @@ def main(argv=None) -> int:
         import mujoco
         import mujoco.viewer
         from kengoro_description import load_description
-        from .scene import DisplayModel, fit_camera, geom_ends
+        from .scene import DisplayModel, fit_camera, geom_ends, geom_points
         # The passive viewer waits forever for a window that GLFW cannot open: ask GLFW first, and say in
         # the one line why not.
         glfw.ERROR_REPORTING = 'ignore'
@@ -188,8 +188,9 @@ def main(argv=None) -> int:
     # software renderer starved by the graph may keep for seconds, and the main thread must stay free to
     # see a stop.
     frames = [0]
-    feeder = threading.Thread(target=_show, args=(display, handle, state, stop, frames, mujoco, fit_camera,
-                                                  geom_ends), name='viewer_feeder', daemon=True)
+    camera = fit_camera(display.model, geom_points(display.model, geom_ends(display.model, display.data)), 'front')
+    feeder = threading.Thread(target=_show, args=(display, handle, state, stop, frames, camera, mujoco),
+                              name='viewer_feeder', daemon=True)
     feeder.start()
     while not stop.is_set() and feeder.is_alive() and os.getppid() == parent:
         stop.wait(0.1)
@@ -209,14 +210,11 @@ def main(argv=None) -> int:
     return 0
 
 
-def _show(display, handle, state, stop, frames, mujoco, fit_camera, geom_ends) -> None:
+def _show(display, handle, state, stop, frames, camera, mujoco) -> None:
     """Hand the sim's newest state to the viewer VIEWER_RATE_HZ times a second until stopped or the window
     is closed, counting them in ``frames[0]``."""
     model, data = display.model, display.data
     names = display.description.muscle_names
-    ends = geom_ends(model, data).reshape(-1, 3)
-    reach = np.repeat(model.geom_size[:, 0], 2)[:, None]
-    camera = fit_camera(model, (ends - reach).min(axis=0), (ends + reach).max(axis=0), 'front')
     with handle.lock():
         handle.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         handle.cam.lookat[:] = camera.lookat

@@ -8,7 +8,7 @@ import pytest
 
 from aic_common.constants import KGF
 from aic_render.colours import TensionScale
-from aic_render.scene import DisplayModel, fit_camera, geom_ends, moving_parts_box, view_facing_motion
+from aic_render.scene import DisplayModel, fit_camera, geom_ends, moving_points, view_facing_motion
 from kengoro_description import load_description
 from kengoro_sim.simulation import MuscleRobotSim
 from render_projection import project
@@ -62,8 +62,8 @@ def test_the_camera_keeps_every_moving_part_in_the_image_and_faces_the_motion(mo
     display = DisplayModel(description, 1.0)
     postures = [(joints, [math.radians(a) * (2.0 if j == 'shoulder_abduction' else 1.0) for j in joints])
                 for a in np.linspace(*sweep_deg, 13)]
-    low, high = moving_parts_box(display, postures)
-    assert view_facing_motion(low, high) == view
+    points = moving_points(display, postures)
+    assert view_facing_motion(points) == view
     ends = []
     for names, angles in postures:
         display.set_joints(names, angles)
@@ -71,7 +71,7 @@ def test_the_camera_keeps_every_moving_part_in_the_image_and_faces_the_motion(mo
     moving = np.ptp(np.array(ends), axis=0).max(axis=(1, 2)) > 0.01
     assert np.any(moving)
     for camera_view in ('front', 'side'):
-        camera = fit_camera(display.model, low, high, camera_view)
+        camera = fit_camera(display.model, points, camera_view)
         seen = []
         for (names, angles), posture_ends in zip(postures, ends):
             display.set_joints(names, angles)
@@ -80,4 +80,4 @@ def test_the_camera_keeps_every_moving_part_in_the_image_and_faces_the_motion(mo
             seen.append(pixels)
         if camera_view == view:
             # ... and seen in its plane, the motion fills the image, not a corner of it.
-            assert np.ptp(np.concatenate(seen), axis=0).max() > 0.5 * PANEL
+            assert np.ptp(np.concatenate(seen), axis=0).max() > 0.6 * PANEL
