@@ -38,3 +38,4 @@ analysis:
   figure: dangling
   exertion_labels: [pull-up]
   pose_tolerance_deg: 15.0
+  video: {views: [front, side]}   # as the 14-minute run's, at the speed of the motion
