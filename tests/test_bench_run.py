@@ -20,8 +20,8 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
                             env=dict(os.environ, AIC_ROOT=str(ROOT)))
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     bench = json.loads((tmp_path / 'bench.json').read_text())
-    assert list(bench) == ['machine', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
-    assert bench['machine']
+    assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms']
+    assert bench['machine'] and bench['viewer'] is False
     (lockstep,) = bench['lockstep']
     assert lockstep['model'] == 'elbow' and lockstep['muscles'] == 3 and lockstep['hops'] == 5
     assert lockstep['ticks_per_s'] > 0 and lockstep['baseline_ticks_per_s'] > 0
