@@ -2,7 +2,7 @@
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
-#                           [--param name:=value ...] [--nodes LIST] [--keep-going]
+#                           [--param name:=value ...] [--nodes LIST] [--keep-going] [--viewer]
 # --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim.
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
@@ -17,6 +17,7 @@
 # If a node exits on its own, the others are stopped the same way and the script exits 1 naming the node;
 # with --keep-going the others run on (fault tests kill and restart nodes; the first line of each node's
 # log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
+# --viewer opens MuJoCo's passive viewer on the sim (needs a display), wires coloured by tension.
 set -uo pipefail
 
 usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
@@ -38,6 +39,7 @@ while (($#)); do
         --param) [[ ${2:-} == *:=* ]] || die "--param needs name:=value, got '${2:-}'"
                  node_params+=(-p "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
+        --viewer) sim_params+=(-p viewer:=true); shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac

@@ -22,10 +22,12 @@
    while the missed ticks are counted).
 
 The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
-bench adds no per-tick subscriber to the graph but in the latency-budget window. Writes ``bench.json``
+bench adds no per-tick subscriber to the graph but in the latency-budget window. With --viewer every graph
+runs with the sim's live viewer open (launch_graph.sh --viewer; needs a display): the same tables with and
+without it show what the viewer costs the control loop. Writes ``bench.json``
 (layout below, read by other tools), ``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
 
-    {"machine": "...",
+    {"machine": "...", "viewer": false,
      "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s",
                    "raw_baseline_ticks_per_s"}],
      "realtime": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks",
@@ -240,6 +242,8 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     log_dir.mkdir(parents=True, exist_ok=True)
     rate = options.rate if rate is None else rate
     command = [options.launcher, '--model', model, '--controller', 'jaic', '--mode', mode]
+    if options.viewer:
+        command.append('--viewer')
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={float(rate)}']
     for parameter in options.node_param:
@@ -311,10 +315,10 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
 
 
 def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
-               rate_search: list = (), node_cpu: list = ()) -> dict:
+               rate_search: list = (), node_cpu: list = (), viewer: bool = False) -> dict:
     """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
-    return {'machine': machine, 'lockstep': lockstep, 'realtime': realtime, 'node_cost_ms': node_cost,
-            'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
+    return {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
+            'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
             'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu)}
 
 
@@ -474,7 +478,8 @@ def run(node, options, output_dir: Path) -> dict:
                                       budget=False)
                 start = trial_row(model, muscles, options.rate, window)
             trials += search_rates(node, model, muscles, start, options, output_dir / 'logs')
-    return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu)
+    return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu,
+                      options.viewer)
 
 
 def build_parser():
@@ -495,6 +500,8 @@ def build_parser():
                         help='the rates (Hz) the search may try')
     parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
                         help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=80')
+    parser.add_argument('--viewer', action='store_true',
+                        help='run every graph with the sim\'s live viewer open (needs a display)')
     return parser
 
 
@@ -511,7 +518,8 @@ def main(args=None):
     (output_dir / 'bench.json').write_text(json.dumps(result, indent=2))
     plot(result, output_dir / 'bench.png')
     table = summary_table(result)
-    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]})\n\n{table}\n')
+    viewer = ', the live viewer open' if result['viewer'] else ''
+    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]}{viewer})\n\n{table}\n')
     print(table)
     print(f'\n{output_dir / "bench.json"}, {output_dir / "bench.png"}, {output_dir / "bench.md"}')
 
