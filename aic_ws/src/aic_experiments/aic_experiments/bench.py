@@ -99,9 +99,10 @@ HELD_MISSED_FRACTION = 0.001
 """A real-time rate holds when fewer than this share (0.1 %) of its due ticks are missed: the issue's target,
 about one late command every 2 s at 500 Hz."""
 
-SEARCH_RATES = (1000.0, 800.0, 500.0, 400.0, 300.0, 250.0, 200.0, 150.0, 100.0, 50.0)
+SEARCH_RATES = (1000.0, 500.0, 400.0, 250.0, 200.0, 125.0, 100.0, 50.0)
 """Hz: the rates the search tries, the ones a user picks for a muscle-module bus (Kengoro's runs at 1 kHz
-internally and 500 Hz / 250 Hz / 100 Hz at the PC, depending on the controller's cost)."""
+internally and 500 Hz / 250 Hz / 100 Hz at the PC, depending on the controller's cost), each a period of a
+whole number of the sim's 0.5 ms physics steps (the sim refuses any other: 800 and 300 Hz are not)."""
 
 
 class GaveUp(Exception):
