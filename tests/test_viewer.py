@@ -12,7 +12,7 @@ import rclpy
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from aic_common.qos import CONTROL_QOS
+from aic_common.qos import OBSERVER_QOS
 from graph_runs import ROOT, wait_for
 
 
@@ -55,7 +55,7 @@ def test_the_viewer_opens_on_the_running_graph_and_closes_with_it(tmp_path):
         node = Node('viewer_test')
         times = []
         node.create_subscription(Clock, '/clock', lambda m: times.append(m.clock.sec + m.clock.nanosec * 1e-9),
-                                 CONTROL_QOS)
+                                 OBSERVER_QOS)
         try:
             # The graph runs on with the window open: its sim time advances.
             assert wait_for(node, lambda: len(times) > 1 and times[-1] - times[0] > 1.0, 60.0), times[-3:]
