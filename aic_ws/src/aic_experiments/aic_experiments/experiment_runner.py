@@ -34,7 +34,7 @@ from std_srvs.srv import Trigger
 
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
-from aic_common.qos import COMMAND_QOS, OBSERVER_QOS
+from aic_common.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
 from aic_tools.topics import DEFAULT_RECORDED_TOPICS
@@ -128,7 +128,9 @@ class ControllerRun:
     def run(self, node):
         targets = target_messages(self.experiment)
         publisher = node.create_publisher(JointState, '/target_posture', target_qos(len(targets)))
-        clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock, OBSERVER_QOS)
+        # The clock's QoS of the mode: reliable in lockstep, as the sim's writer; best effort in real time.
+        clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock,
+                                                      control_subscription_qos(self.options.mode == 'lockstep'))
         try:
             for message in targets:
                 publisher.publish(message)
