@@ -15,13 +15,18 @@ from graph_runs import ROOT
 
 RUN_FAULTS = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_faults'
 STALLED_SIM_RATE_HZ = 100.0
-"""Below this many of its 250 ticks/s over the outage, the sim stalled (the open issue below)."""
+"""Below this many of its 250 ticks/s over the outage, the sim stalled (below)."""
+SCHED_PRIORITY = 50
+"""SCHED_FIFO priority of the graph and the runner: any, above the default scheduler's processes."""
 
 
 def run_scenarios(output):
+    # SCHED_FIFO for the graph and the runner, as on a robot: at the default scheduler a busy machine took
+    # the CPU from the sim and the runner for up to a second at a time (docs/notebook.md, "The stall after a
+    # SIGKILL"). Where the priority is refused, every process says so and runs on as before.
     command = [str(RUN_FAULTS), '--scenarios', 'motor_current_controller', 'muscle_stiffness_controller',
                '--control-rate', '250', '--settle', '3', '--outage', '4', '--recover', '6',
-               '--output', str(output)]
+               '--sched-priority', str(SCHED_PRIORITY), '--output', str(output)]
     result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=240)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return result, {s['killed']: s for s in json.loads((output / 'faults.json').read_text())['scenarios']}

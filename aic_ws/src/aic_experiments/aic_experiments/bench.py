@@ -70,8 +70,8 @@ from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
-                                run_with_node, spin_for, spin_until, stop_launched)
+from .experiment_runner import (add_graph_tool_arguments, node_param_arguments, parse_graph_tool_options,
+                                results_dir, run_with_node, spin_for, spin_until, stop_launched)
 from .relay_chain import measure_relay_chain
 
 HOPS = 5
@@ -247,8 +247,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         command.append('--viewer')
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={float(rate)}']
-    for parameter in options.node_param:
-        command += ['--param', parameter]
+    command += node_param_arguments(options)
     watch = DiagnosticsWatch(node)
     arrivals = None
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
@@ -499,8 +498,6 @@ def build_parser():
                         help='wall seconds a rate must hold in the rate search (0: no search)')
     parser.add_argument('--search-rates', type=float, nargs='+', default=list(SEARCH_RATES),
                         help='the rates (Hz) the search may try')
-    parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
-                        help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=80')
     parser.add_argument('--viewer', action='store_true',
                         help='run every graph with the sim\'s live viewer open (needs a display)')
     return parser

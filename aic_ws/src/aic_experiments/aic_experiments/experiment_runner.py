@@ -102,6 +102,7 @@ class ControllerRun:
             # A list goes as one word (the launcher passes each parameter as one argument).
             text = '[' + ','.join(str(v) for v in value) + ']' if isinstance(value, (list, tuple)) else value
             command += ['--recorder-param', f'{name}:={text}']
+        command += node_param_arguments(self.options)
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
         with open(self.launcher_log, 'w') as log:
             # Its own process group: a Ctrl-C on the terminal reaches only this runner, which stops the
@@ -311,11 +312,18 @@ def experiment_as_run(path, sim_parameters) -> dict:
 
 def add_graph_tool_arguments(parser, results: str) -> None:
     """The options every tool that starts its own graph has: --output (default results/``results``),
-    --launcher, --startup-timeout."""
+    --launcher, --startup-timeout, --param (``node_param_arguments`` passes them on)."""
     parser.add_argument('--output', help=f'results directory (default results/{results})')
     parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
     parser.add_argument('--startup-timeout', type=float, default=60.0,
                         help='wall seconds to wait for the graph to come up')
+    parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
+                        help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=50')
+
+
+def node_param_arguments(options) -> list:
+    """The launcher's arguments for ``--param``: each one to every node."""
+    return [word for parameter in options.node_param for word in ('--param', parameter)]
 
 
 def parse_graph_tool_options(parser, args):

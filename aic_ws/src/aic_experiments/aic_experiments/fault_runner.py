@@ -1,7 +1,7 @@
 """run_faults: crash each controller node in the middle of a real-time run, restart it, and measure what the
 muscle modules did and how long the graph took to recover. `make faults` runs every scenario.
 
-    run_faults [--scenarios motor_current_controller ...] [--output results/faults]
+    run_faults [--scenarios motor_current_controller ...] [--sched-priority 50] [--output results/faults]
 
 Each scenario is a fresh real-time elbow graph (scripts/launch_graph.sh --keep-going, so the others run on
 when one node dies):
@@ -27,6 +27,11 @@ without fresh target tensions, so after its ``target_timeout`` it regulates ever
 current controller leaves the driver without commands, so after ``command_timeout`` the modules' firmware
 holds T_bias (safe hold). In every case the elbow goes limp with taut wires, and control resumes when the
 node is back.
+
+``--sched-priority N`` runs this runner and every node of the graph (the restarted one too) at SCHED_FIFO
+priority N, as a robot's controllers would run: on a machine busy with other work, processes of the default
+scheduler go without CPU for up to a second at a time, and the sim and this runner with them (measured,
+docs/notebook.md "The stall after a SIGKILL").
 """
 
 import argparse
@@ -44,13 +49,14 @@ from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
+from aic_common.node_utils import apply_scheduling
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
 from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .experiment_runner import (add_graph_tool_arguments, parse_graph_tool_options, results_dir,
-                                run_with_node, spin_for, stop_launched)
+from .experiment_runner import (add_graph_tool_arguments, node_param_arguments, parse_graph_tool_options,
+                                results_dir, run_with_node, spin_for, stop_launched)
 
 SCENARIOS = {
     # killed node: (controller of the graph, the node's output topic)
@@ -141,6 +147,9 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
     launcher_log = log_dir / 'launch_graph.log'
     command = [options.launcher, '--model', MODEL, '--controller', controller, '--mode', 'realtime',
                '--keep-going', '--sim-param', f'control_rate:={options.control_rate}']
+    if options.sched_priority:
+        command += ['--param', f'sched_priority:={options.sched_priority}']
+    command += node_param_arguments(options)
     env = dict(os.environ, AIC_LOG_DIR=str(log_dir))
     target = math.radians(options.target)
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
@@ -279,6 +288,8 @@ def build_parser():
     parser.add_argument('--settle', type=float, default=4.0, help='s before the kill')
     parser.add_argument('--outage', type=float, default=3.0, help='s between the kill and the restart')
     parser.add_argument('--recover', type=float, default=6.0, help='s after the restarted node\'s first output')
+    parser.add_argument('--sched-priority', type=int, default=0, choices=range(0, 100), metavar='0-99',
+                        help='SCHED_FIFO priority of this runner and every node (0: the default scheduler)')
     parser.add_argument('--restart-retry', type=float, default=20.0,
                         help='s without output after which the restarted node is restarted again')
     return parser
@@ -286,6 +297,7 @@ def build_parser():
 
 def _run_scenarios(node, options, output_dir, results: list) -> None:
     """Run the scenarios in turn, appending each result to ``results``."""
+    apply_scheduling(node.get_logger(), options.sched_priority, '')
     for killed in options.scenarios:
         print(f'[faults] {killed}: settle {options.settle:g} s, kill, {options.outage:g} s outage, restart, '
               f'{options.recover:g} s', flush=True)
