@@ -33,11 +33,11 @@ def run_scenarios(output):
 
 
 def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
-    # A 4 s outage: the graph (sim, controllers, this runner) has been seen to stall for 1-3 s right after
-    # the SIGKILL now and then (about one suite run in six), the runner seeing no sample and the sim
-    # publishing 38-58 of its 250 ticks/s over the outage (not understood; docs/notebook.md, "Reliability"). Such a
-    # run is reported as a warning and run once more; every assertion below applies to the run kept, and a
-    # second stall fails the test.
+    # A 4 s outage. At the default scheduler, on a machine busy with other work, the sim and this runner went
+    # without CPU for up to a second at a time, before the kill as much as after it (the runner then saw 3-90
+    # states a second of 250; docs/notebook.md, "The stall after a SIGKILL"); the graph and the runner run at
+    # SCHED_FIFO for that. A run that still stalls (the priority refused, say) is reported as a warning and
+    # run once more; every assertion below applies to the run kept, and a second stall fails the test.
     result, scenarios = run_scenarios(tmp_path / 'first')
     stalled = {k: (round(s['sim_rate_hz'], 1), s['sim_speed']) for k, s in scenarios.items()
                if s['sim_rate_hz'] <= STALLED_SIM_RATE_HZ}
