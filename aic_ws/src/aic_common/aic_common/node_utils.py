@@ -111,6 +111,18 @@ def apply_scheduling(logger, priority: int, cpus: str) -> None:
                            'scheduler; the process needs CAP_SYS_NICE or an rtprio limit (ulimit -r)')
 
 
+def leave_realtime_scheduling() -> None:
+    """Put every thread of this process on the default time-sharing scheduler, at priority 0 (a process may
+    always lower its own). A process a SCHED_FIFO node starts inherits the node's policy; a helper off the
+    tick path (the live viewer, drawing in software) would then take the CPU from the graph at the graph's
+    own priority, whatever its niceness."""
+    for tid in process_threads():
+        try:
+            os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
+        except OSError:     # a thread that has just exited
+            pass
+
+
 class RejectCounter:
     """Counts refused inputs per topic (``counts``), keeps the latest reason (``last_reason``) and logs an
     error at most once per ``period`` seconds per topic, with the count so far (so the log shows how many

@@ -136,6 +136,37 @@ def test_scheduling_reaches_every_thread_of_the_process_or_is_refused_with_one_w
         assert all(policy == os.SCHED_OTHER for policy, _ in threads)
 
 
+LEAVING_PROCESS = """
+import json, os, threading
+from aic_common.node_utils import leave_realtime_scheduling
+
+# As the live viewer starts: a child of a SCHED_FIFO node, with a thread of its own (numpy's, say).
+try:
+    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))
+    inherited = True
+except OSError:
+    inherited = False
+stop = threading.Event()
+threading.Thread(target=stop.wait, daemon=True).start()
+leave_realtime_scheduling()
+late = {}
+thread = threading.Thread(target=lambda: late.update(policy=os.sched_getscheduler(0)))
+thread.start(); thread.join()
+print(json.dumps({'inherited': inherited, 'late': late['policy'],
+                  'threads': [os.sched_getscheduler(int(t)) for t in os.listdir('/proc/self/task')]}))
+"""
+
+
+def test_a_helper_process_leaves_the_real_time_policy_it_inherited():
+    """Every thread of the process, and a thread started afterwards, on the default scheduler."""
+    result = subprocess.run([sys.executable, '-c', LEAVING_PROCESS], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert len(report['threads']) >= 2
+    assert report['threads'] == [os.SCHED_OTHER] * len(report['threads'])
+    assert report['late'] == os.SCHED_OTHER
+
+
 def test_a_cpu_the_machine_lacks_is_refused_and_the_affinity_kept():
     def apply_and_read():
         logger = RecordingLogger()

@@ -21,6 +21,7 @@ import time
 
 import numpy as np
 from aic_common.constants import KGF
+from aic_common.node_utils import leave_realtime_scheduling
 
 VIEWER_RATE_HZ = 30.0
 """Snapshots a second handed to the viewer: smooth motion on a screen; more only takes CPU from the graph."""
@@ -152,6 +153,7 @@ def main(argv=None) -> int:
     stop = threading.Event()
     for signum in (signal.SIGTERM, signal.SIGINT):
         signal.signal(signum, lambda *_: stop.set())
+    leave_realtime_scheduling()     # inherited from a sim at sched_priority > 0: 79 % of its ticks missed
     try:
         os.nice(VIEWER_NICE)
     except OSError:
