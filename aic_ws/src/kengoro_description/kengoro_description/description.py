@@ -9,6 +9,7 @@ import numpy as np
 import yaml
 
 from .compose import expand
+from .mjcf_import import expand_import
 
 
 @dataclass(frozen=True)
@@ -39,8 +40,9 @@ class Shape:
 @dataclass(frozen=True)
 class Body:
     """A rigid link. ``pos`` is its origin in the parent frame (m); its joints (hinges at that origin,
-    applied in order) connect it to the parent. ``mass`` in kg, ``com`` in m, ``inertia`` the principal
-    moments (kg m^2) about the centre of mass."""
+    applied in order) connect it to the parent. ``mass`` in kg, ``com`` in m, ``inertia`` (kg m^2) about the
+    centre of mass: the principal moments along the body's axes, or the full tensor (Ixx, Iyy, Izz, Ixy,
+    Ixz, Iyz) of a body whose principal axes are not its own (an imported model, mjcf_import.py)."""
 
     name: str
     parent: str
@@ -96,7 +98,8 @@ class Wrap:
     muscle: str
     segment: int
     obstacle: str
-    side: np.ndarray
+    side: np.ndarray = None
+    """None: no side site; MuJoCo wraps only where the straight segment passes through the obstacle."""
     side_body: str = None
 
 
@@ -331,7 +334,7 @@ def _check_actual_robot(actual: ActualRobot, muscles: dict, body_names: set, joi
 def parse_description(data: dict) -> RobotDescription:
     """A description from its YAML data; ``parts`` and ``symmetric_muscles`` are expanded first
     (compose.py), shipped models for the parts."""
-    data = expand(data, load_raw)
+    data = expand(expand_import(data, load_raw), load_raw)
     bodies, joints = [], []
     for b in data['bodies']:
         body_joints = []
@@ -345,6 +348,8 @@ def parse_description(data: dict) -> RobotDescription:
         shapes = tuple(Shape(type=s['type'], radius=float(s['radius']),
                              fromto=tuple(s['fromto']) if 'fromto' in s else None,
                              pos=tuple(s['pos']) if 'pos' in s else None) for s in b.get('shapes', []))
+        if len(b['inertia']) not in (3, 6):
+            raise ValueError(f'body {b["name"]}: inertia is 3 principal moments or 6 tensor entries')
         bodies.append(Body(name=b['name'], parent=b['parent'], pos=_vec(b['pos']), joints=tuple(body_joints),
                            mass=float(b['mass']), com=_vec(b['com']), inertia=_vec(b['inertia']),
                            shapes=shapes, floating=bool(b.get('floating', False))))
@@ -380,7 +385,8 @@ def parse_description(data: dict) -> RobotDescription:
     actual = ActualRobot(
         obstacles=tuple(_obstacle(o) for o in a.get('obstacles', [])),
         wraps=tuple(Wrap(muscle=w['muscle'], segment=int(w['segment']), obstacle=w['obstacle'],
-                         side=_vec(w['side']), side_body=w.get('side_body')) for w in a.get('wraps', [])),
+                         side=_vec(w['side']) if 'side' in w else None, side_body=w.get('side_body'))
+               for w in a.get('wraps', [])),
         guides=tuple(Guide(muscle=g['muscle'], segment=int(g['segment']), body=g['body'], pos=_vec(g['pos']))
                      for g in a.get('guides', [])),
         joint_centres=tuple(JointCentre(joint=c['joint'], pos=_vec(c['pos'])) for c in a.get('joint_centres', [])),

@@ -104,6 +104,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
                 f'<site name={quoteattr(f"{muscle_name}_g{segment}_{n}")} pos="{_fmt(g.pos)}" size="0.003"/>')
     for (muscle_name, segment), muscle_wraps in wraps.items():
         for w in muscle_wraps:
+            if w.side is None:
+                continue
             body = w.side_body or obstacles[w.obstacle].body
             sites_by_body.setdefault(body, []).append(
                 f'<site name={quoteattr(f"{muscle_name}_s{segment}_{w.obstacle}")} pos="{_fmt(w.side)}" '
@@ -136,8 +138,9 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
     def body_xml(body, indent):
         pad = ' ' * indent
         lines = [f'{pad}<body name={quoteattr(body.name)} pos="{_fmt(body.pos)}">']
+        inertia = 'diaginertia' if len(body.inertia) == 3 else 'fullinertia'
         lines.append(f'{pad}  <inertial pos="{_fmt(body.com)}" mass="{body.mass:.9g}" '
-                     f'diaginertia="{_fmt(body.inertia)}"/>')
+                     f'{inertia}="{_fmt(body.inertia)}"/>')
         if body.floating:
             lines.append(f'{pad}  <freejoint name={quoteattr(f"{body.name}_free")}/>')
         for joint in body.joints:
@@ -169,8 +172,8 @@ def build_mjcf(description: RobotDescription, variant: str = 'actual', model_err
         for k in range(len(muscle.route)):
             items.append(f'<site site={quoteattr(f"{muscle.name}_p{k}")}/>')
             for w in wraps.get((muscle.name, k), []):
-                items.append(f'<geom geom={quoteattr(w.obstacle)} '
-                             f'sidesite={quoteattr(f"{muscle.name}_s{k}_{w.obstacle}")}/>')
+                side = '' if w.side is None else f' sidesite={quoteattr(f"{muscle.name}_s{k}_{w.obstacle}")}'
+                items.append(f'<geom geom={quoteattr(w.obstacle)}{side}/>')
             items.extend(f'<site site={quoteattr(f"{muscle.name}_g{k}_{n}")}/>'
                          for n in range(len(guides.get((muscle.name, k), []))))
         friction = (f' frictionloss="{description.module.route_friction * model_error_scale:.9g}"'
