@@ -15,7 +15,7 @@ FILES = sorted((ROOT / 'config' / 'muscle_polynomials').glob('*.yaml'))
 def test_every_experiment_robot_has_a_polynomial_file():
     experiments = (ROOT / 'config' / 'experiments').glob('*.yaml')
     models = {yaml.safe_load(e.read_text())['robot_model'] for e in experiments}
-    assert models == {'elbow', 'arm', 'body'}
+    assert models == {'elbow', 'arm', 'body', 'myo_elbow'}
     assert models <= {f.stem for f in FILES}
 
 

@@ -24,18 +24,30 @@ def workspace_samples(description: RobotDescription, samples: int, seed: int = 0
 
 def actual_lengths(description: RobotDescription, postures: np.ndarray, model_error_scale: float = 1.0):
     """MuJoCo tendon lengths (m) of the actual-robot MJCF at each posture, unstretched wires."""
+    return actual_paths(description, postures, model_error_scale)[0]
+
+
+def actual_paths(description: RobotDescription, postures: np.ndarray, model_error_scale: float = 1.0):
+    """MuJoCo tendon lengths (m, postures x muscles) and moment arms dl/dtheta (m/rad, postures x muscles x
+    joints, the description's joints) of the actual-robot MJCF at each posture, unstretched wires."""
     model = mujoco.MjModel.from_xml_string(build_mjcf(description, 'actual', model_error_scale))
     data = mujoco.MjData(model)
-    out = np.empty((len(postures), model.ntendon))
+    lengths = np.empty((len(postures), model.ntendon))
+    moments = np.empty((len(postures), model.ntendon, len(description.joints)))
+    dense = np.zeros((model.ntendon, model.nv))
     # The joints' own addresses: a floating root (the body's pelvis) has 7 more positions, left at qpos0.
     address = [model.joint(name).qposadr[0] for name in description.joint_names]
+    dofs = [model.joint(name).dofadr[0] for name in description.joint_names]
     for row, q in enumerate(postures):
         data.qpos[:] = model.qpos0
         data.qpos[address] = q
         mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
         mujoco.mj_tendon(model, data)
-        out[row] = data.ten_length
-    return out
+        lengths[row] = data.ten_length
+        mujoco.mju_sparse2dense(dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)
+        moments[row] = dense[:, dofs]
+    return lengths, moments
 
 
 def calibrated_error(description: RobotDescription, postures: np.ndarray, model_error_scale: float = 1.0):
