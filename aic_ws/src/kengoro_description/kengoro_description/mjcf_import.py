@@ -26,7 +26,8 @@ them and no wire touches them.
 What the description cannot represent is refused with a ValueError naming every such element (nothing is
 half-imported): ball, free and slide joints, hinges without a range, with a spring, friction or a reference
 angle other than 0, two hinges of one body at different anchors, equality constraints, fixed tendons,
-pulleys, tendon springs, dampers, friction and limits, tendons that cross no joint, actuators on anything
+pulleys, tendon springs, dampers, friction and limits, tendons that cross no joint (and a model without a
+tendon that crosses one), actuators on anything
 but a spatial tendon, contact pairs and geoms that can collide, flexes, mocap bodies and a gravity other
 than the geometric model's.
 
@@ -302,6 +303,8 @@ def import_model(model, source: str = 'MJCF') -> dict:
                 if sb != gb:
                     wrap['side_body'] = body_names[sb]
             wraps_out.append(wrap)
+    if not muscles and not refused:
+        refused.append('model: no spatial tendon across a joint (nothing for the muscle modules to drive)')
     if refused:
         raise ImportRefused(source, refused)
     calibration = {}

@@ -216,6 +216,12 @@ REFUSED = {
 }
 
 
+def test_a_model_without_wires_is_refused():
+    with pytest.raises(ImportRefused, match='no spatial tendon across a joint'):
+        import_xml('<mujoco><worldbody><body name="arm"><joint name="hinge" axis="0 1 0" range="-1 1"/>'
+                   '<geom size="0.1" contype="0" conaffinity="0"/></body></worldbody></mujoco>')
+
+
 @pytest.mark.parametrize('case', sorted(REFUSED))
 def test_unsupported_element_is_refused_by_name(case):
     arguments, message = REFUSED[case]
