@@ -113,3 +113,19 @@ def test_jaic_load_lowers_the_forearm_on_its_flexors(tmp_path):
     lowering = (stiffness.t > 3.0) & (stiffness.t < 5.7)
     assert np.min(stiffness.column('stiffness', 'brachialis')[lowering]) > 0.9 * 9806.65   # agonist throughout
     assert np.max(stiffness.column('stiffness', 'triceps_brachii')[lowering]) < 0.1 * 9806.65   # inhibited
+
+
+def test_myo_elbow_flexes_through_the_graph(tmp_path):
+    """MyoSuite's myoElbow, imported (docs/myo_elbow_model.md), through the same graph: it reaches the
+    flexion, its flexors carry the forearm, and as its triceps' wrap error is under 1 mm up to 90 deg
+    (the report), neither controller stretches the triceps past T_bias."""
+    summary = run_experiment(ROOT / 'tests/experiments/short_myo_elbow.yaml', tmp_path)
+    bias_kgf = 2.0   # the module's T_bias (models/elbow.yaml, which myo_elbow's modules are)
+    for controller in ('jaic', 'msc'):
+        result = summary['controllers'][controller]
+        assert result['complete'], controller
+        peaks = result['peak_tension_per_muscle_kgf']
+        assert set(peaks) == {'TRIlong', 'TRIlat', 'TRImed', 'BIClong', 'BICshort', 'BRA'}
+        assert max(peaks[m] for m in ('TRIlong', 'TRIlat', 'TRImed')) < 1.5 * bias_kgf, controller
+        assert max(peaks['BIClong'], peaks['BICshort']) > 2.0 * bias_kgf, controller
+        assert abs(result['tracking_error'][-1]['error_deg']['r_elbow_flex']) < 10.0, controller
