@@ -16,9 +16,9 @@ What goes where:
   lengths.
 - **The MJCF's actuators** (muscles, or any actuator on a spatial tendon) are replaced by the stack's
   muscle modules; a muscle is named after the one actuator on its tendon, else after the tendon.
-- **Display shapes**: the MJCF's capsules and spheres that are not wrapping obstacles; a body that has no
-  such shape gets a thin capsule from its origin to each child (or through its centre of mass), so that
-  the renders show its bone. Meshes are not imported (they only draw).
+- **Display shapes**: the MJCF's capsules and spheres that are not wrapping obstacles; a body that moves
+  or carries a wire and has no such shape gets a thin capsule from its origin to each child (or through
+  its centre of mass), so that the renders show its bone. Meshes are not imported (they only draw).
 
 Bodies welded to the world that carry no wire and no moving body (decoration) are left out: nothing moves
 them and no wire touches them.
@@ -249,7 +249,7 @@ def import_model(model, source: str = 'MJCF') -> dict:
                 half = np.asarray(direction(b, _quat_matrix(model.geom_quat[g])[:, 2])) * model.geom_size[g, 1]
                 shapes.append({'type': 'capsule', 'fromto': np.concatenate([centre - half, centre + half]).tolist(),
                                'radius': float(model.geom_size[g, 0])})
-        if not shapes and moving[b]:
+        if not shapes and (moving[b] or b in touched):
             ends = [origin[c] - origin[b] for c in children.get(b, [])] or [2.0 * (np.asarray(
                 local(b, model.body_ipos[b])))]
             shapes = [{'type': 'capsule', 'fromto': [0.0, 0.0, 0.0, *np.asarray(end).tolist()],
