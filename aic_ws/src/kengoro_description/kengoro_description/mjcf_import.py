@@ -89,7 +89,7 @@ def _quat_matrix(quat) -> np.ndarray:
     return matrix.reshape(3, 3)
 
 
-def _refusals(model) -> list:
+def _refusals(model, collisions=None) -> list:
     """Every element of ``model`` the description cannot represent, as 'kind name: reason'."""
     from .geometric_model import GRAVITY   # not at the top: geometric_model imports the description
 
@@ -145,7 +145,7 @@ def _refusals(model) -> list:
             out.append(f'actuator {_name(model, "actuator", a)}: acts on a fixed tendon')
     for p in range(model.npair):
         out.append(f'contact pair {_name(model, "pair", p)}: the description has no contacts')
-    out.extend(_colliding_geoms(model))
+    out.extend(_colliding_geoms(model) if collisions is None else collisions)
     if model.nflex:
         out.append(f'flex {_name(model, "flex", 0)}: deformable bodies')
     return out
@@ -154,26 +154,31 @@ def _refusals(model) -> list:
 def _colliding_geoms(model) -> list:
     """Geoms of different bodies whose contype and conaffinity let them collide (the description's shapes
     never collide): the first such pair."""
-    contype, conaffinity, body = model.geom_contype, model.geom_conaffinity, model.geom_bodyid
-    for i in range(model.ngeom):
+    names = [_name(model, 'geom', g) for g in range(model.ngeom)]
+    return _first_collision(model.geom_contype, model.geom_conaffinity, model.geom_bodyid, names)
+
+
+def _first_collision(contype, conaffinity, body, names) -> list:
+    contype, conaffinity, body = np.asarray(contype), np.asarray(conaffinity), np.asarray(body)
+    for i in range(len(names)):
         if not contype[i] and not conaffinity[i]:
             continue
         hits = ((contype[i] & conaffinity) | (conaffinity[i] & contype)) != 0
         hits &= body != body[i]
         if hits.any():
             j = int(np.flatnonzero(hits)[0])
-            return [f'geom {_name(model, "geom", i)}: can collide with geom {_name(model, "geom", j)} '
-                    f'(the description has no contacts)']
+            return [f'geom {names[i]}: can collide with geom {names[j]} (the description has no contacts)']
     return []
 
 
-def import_model(model, source: str = 'MJCF') -> dict:
+def import_model(model, source: str = 'MJCF', collisions=None) -> dict:
     """The description's bodies, muscles, actual robot and calibration posture (raw YAML data, for
     ``description.parse_description``) of a compiled ``mujoco.MjModel``. Raises ImportRefused listing every
-    element it cannot represent."""
+    element it cannot represent. ``collisions``: the colliding geoms, when found before the model was
+    compiled without some of its geoms (``compile_file``); by default found in ``model``."""
     import mujoco
 
-    refused = _refusals(model)
+    refused = _refusals(model, collisions)
     parent = model.body_parentid
     moving = np.zeros(model.nbody, dtype=bool)
     for b in range(1, model.nbody):
@@ -316,10 +321,47 @@ def import_model(model, source: str = 'MJCF') -> dict:
                              'attachment_offset_std': 0.0, 'attachment_seed': 0}}
 
 
+def compile_file(path: str):
+    """The MJCF at ``path`` compiled without the mesh geoms that change nothing the importer reads, and the
+    colliding geoms found before they were removed. A mesh only draws, collides or gives its body mass and
+    inertia; the collisions are checked on every geom first, and a mesh is kept where it gives mass: on a body
+    without an explicit inertial (or when the compiler takes inertia from geoms) that is not welded to the
+    world. Compiling MyoSuite's meshes (convex hulls, inertias) is most of the cost of a load: 1.0 s of the
+    myoElbow's 1.4 s on an idle core, 13 s at a load of 50, in every node that loads the description."""
+    import mujoco
+
+    spec = mujoco.MjSpec.from_file(path)
+    # Each geom with the index of its body (a spec's elements have no ids before compiling).
+    owned = [(g, k) for k, body in enumerate(spec.bodies) for g in body.geoms]
+    geoms = [g for g, _ in owned]
+    if len(geoms) != len(spec.geoms):   # a geom not listed under its body: check and keep everything
+        return spec.compile(), None
+    collisions = _first_collision([g.contype for g in geoms], [g.conaffinity for g in geoms],
+                                  [k for _, k in owned], [g.name or f'geom{k}' for k, g in enumerate(geoms)])
+
+    def welded(body) -> bool:
+        while body is not None:
+            if len(body.joints):
+                return False
+            body = body.parent
+        return True
+
+    mass_from_geoms = spec.compiler.inertiafromgeom == mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_TRUE
+    for g in geoms:
+        if g.type == mujoco.mjtGeom.mjGEOM_MESH and (
+                welded(g.parent) or (g.parent.explicitinertial and not mass_from_geoms)):
+            spec.delete(g)
+    used = {g.meshname for g in spec.geoms}
+    for mesh in list(spec.meshes):
+        if mesh.name not in used:
+            spec.delete(mesh)
+    return spec.compile(), collisions
+
+
 @functools.lru_cache(maxsize=8)
 def _import_file(path: str) -> dict:
-    import mujoco
-    return import_model(mujoco.MjModel.from_xml_path(path), source=path)
+    model, collisions = compile_file(path)
+    return import_model(model, source=path, collisions=collisions)
 
 
 def expand_import(data: dict, load_raw) -> dict:

@@ -240,12 +240,15 @@ def test_every_unsupported_element_is_named_at_once():
     assert [e.split(':')[0] for e in refused.value.elements] == ['joint shoulder', 'tendon wire', 'tendon wire']
 
 
-def test_a_description_file_of_a_refused_model_loads_nothing(tmp_path):
+@pytest.mark.parametrize('case', ['tendon spring', 'contact'])
+def test_a_description_file_of_a_refused_model_loads_nothing(tmp_path, case):
+    # Through the file path, which compiles the MJCF without the geoms the import does not need.
+    arguments, message = REFUSED[case]
     mjcf = tmp_path / 'refused.xml'
-    mjcf.write_text(mini(tendon_extra='stiffness="100"'))
+    mjcf.write_text(mini(**arguments))
     robot = tmp_path / 'refused.yaml'
     robot.write_text(f'name: refused\nmjcf_import: {{path: {mjcf}, module_from: elbow}}\n')
-    with pytest.raises(ImportRefused, match='tendon wire: a tendon spring'):
+    with pytest.raises(ImportRefused, match=message):
         load_description(str(robot))
 
 
