@@ -58,6 +58,7 @@ _WRAP_JOINT, _WRAP_PULLEY, _WRAP_SITE, _WRAP_SPHERE, _WRAP_CYLINDER = 1, 2, 3, 4
 _TRN_TENDON = 3   # mjtTrn
 _EQUALITY_TYPES = {0: 'connect', 1: 'weld', 2: 'joint', 3: 'tendon', 4: 'flex', 5: 'flexvert', 6: 'flexstrain'}
 _TOLERANCE = 1e-12
+"""m: two hinges of one body closer than this share their anchor (the MJCF's own numbers, not a fit)."""
 
 
 class ImportRefused(ValueError):
