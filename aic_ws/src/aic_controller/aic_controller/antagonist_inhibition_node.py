@@ -1,7 +1,8 @@
 """Node antagonist_inhibition: the AIC decision per tick.
 
-Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (MAIC only, whose s needs
-the lengths l: secondary, paired by stamp in lockstep; the other modes do not subscribe), /target_posture
+Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (MAIC, whose s needs the
+lengths l, and jaic_ls, whose load sharing needs the lengths and temperatures: secondary, paired by stamp in
+lockstep; the other modes do not subscribe), /target_posture
 (latched commands). Output: /muscle_stiffness (K, target length, s per muscle) with the stamp of the tick.
 
 Each valid target is sent (asynchronously; callbacks never block) to /geometric_model/get_muscle_targets
@@ -37,6 +38,7 @@ from kengoro_description import GeometricModel
 
 from .geometric_model_server_node import SERVICE
 from .inhibition import MODES, AntagonistInhibition
+from .load_sharing import module_capacity, shared_target_lengths
 from .targets import TargetSchedule
 
 REQUEST_RETRY = 1.0
@@ -49,7 +51,8 @@ class AntagonistInhibitionNode(TickNode):
         super().__init__('antagonist_inhibition', 'pair /muscle_states by equal stamp instead of the newest')
         mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
                        "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
-                       "from the joint torque the move needs, gravity included, maic: muscle-based AIC, "
+                       "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
+                       "among the agonists (docs/load_sharing.md), maic: muscle-based AIC, "
                        'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
         stiffness = declare(self, 'stiffness', 9806.65,
                             "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
@@ -70,6 +73,9 @@ class AntagonistInhibitionNode(TickNode):
         self.holding_torque = geometric_model.holding_torque if mode == 'jaic_load' else lambda theta: None
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
                                                length_uncertainty, self.description.muscle_groups())
+        self.load_sharing = mode == 'jaic_ls'
+        self.stiffness = stiffness
+        self.groups = self.description.muscle_groups()
         self.schedule = TargetSchedule(self.description)
         self.pairing = StampPairing(exact=self.lockstep)
         self.ticks = {}  # stamp_ns -> (estimate, muscle_states), paired and waiting to be processed
@@ -82,9 +88,9 @@ class AntagonistInhibitionNode(TickNode):
         create_command_subscription(self, JointState, '/target_posture', self.on_target)
         self.tick_input(JointState, '/estimated_joint_states', self.on_estimate,
                         filled_fields=('position', 'velocity'))
-        # Only MAIC's s reads the muscle lengths; the other modes do not take /muscle_states at all (one
-        # 116-wide message a tick fewer to convert).
-        self.uses_lengths = mode == 'maic'
+        # Only MAIC's s and jaic_ls's sharing read the muscle states; the other modes do not take
+        # /muscle_states at all (one 116-wide message a tick fewer to convert).
+        self.uses_lengths = mode in ('maic', 'jaic_ls')
         if self.uses_lengths:
             self.tick_input(MuscleState, '/muscle_states', self.on_muscle_states)
         # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
@@ -184,9 +190,15 @@ class AntagonistInhibitionNode(TickNode):
         else:
             theta = np.asarray(estimate.position, dtype=float)
             lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
-            stiffness, s = self.inhibition.update(dt, self.polynomial.jacobian(theta), theta, target.posture,
-                                                  lengths, target.data, self.holding_torque(theta))
+            jacobian = self.polynomial.jacobian(theta)
+            stiffness, s = self.inhibition.update(dt, jacobian, theta, target.posture, lengths, target.data,
+                                                  self.holding_torque(theta))
             target_lengths = target.data
+            if self.load_sharing:
+                module = self.description.module
+                capacity = module_capacity(np.asarray(muscle_states.temperature, dtype=float), module)
+                target_lengths = shared_target_lengths(jacobian, stiffness, lengths, target.data, capacity,
+                                                       module.bias_tension, self.stiffness, self.groups)
         self.output.stiffness[:] = stiffness
         self.output.target_length[:] = target_lengths
         self.output.s[:] = s

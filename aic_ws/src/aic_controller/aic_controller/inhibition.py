@@ -26,6 +26,9 @@ that carry the load as agonists, paying out along their target lengths, where th
 them and lets the limb fall (docs/jaic_decision.md); a fast one, or one against gravity, is the paper's
 rule. Why it exists: issue "the limb that moves with gravity".
 
+JAIC with load sharing (``jaic_ls``, ours, not the paper's): the paper's decision exactly; the node then
+shares each group's load among the agonists it left on (load_sharing.py, docs/load_sharing.md).
+
 Muscle-based AIC (MAIC, section 4): s = l_target - l (m).
 Decision: K_target[i] = k if s[i] < C else 0 (an inhibited muscle holds T_bias in muscle stiffness control).
 MSC mode (plain muscle stiffness control, the paper's comparison): K_target = k for every muscle; s is still
@@ -43,7 +46,7 @@ k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 import numpy as np
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 
-MODES = ('jaic', 'jaic_intent', 'jaic_load', 'maic', 'msc')
+MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'maic', 'msc')
 
 
 def joint_antagonist_value(jacobian, direction, previous_s):
