@@ -10,6 +10,7 @@ import pytest
 from aic_analysis.bag import read_bag
 from aic_common.constants import KGF
 from graph_runs import ROOT, run_experiment, write_experiment
+from kengoro_description import GeometricModel, load_description
 
 
 
@@ -113,3 +114,32 @@ def test_jaic_load_lowers_the_forearm_on_its_flexors(tmp_path):
     lowering = (stiffness.t > 3.0) & (stiffness.t < 5.7)
     assert np.min(stiffness.column('stiffness', 'brachialis')[lowering]) > 0.9 * 9806.65   # agonist throughout
     assert np.max(stiffness.column('stiffness', 'triceps_brachii')[lowering]) < 0.1 * 9806.65   # inhibited
+
+
+def test_jaic_ls_shares_the_flexion_between_the_flexors(short_runs, tmp_path):
+    """jaic_ls on the short elbow flexion: the paper's decision (the triceps inhibited, at T_bias), and at
+    the flexed rest the two flexors pull above T_bias in the ratio of their moment arms (the law's share for
+    equal modules: x_i proportional to G_i), with no more co-contraction than JAIC's."""
+    jaic = short_runs[1]['controllers']['jaic']
+    summary = run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', tmp_path, controllers=['jaic_ls'])
+    shared = summary['controllers']['jaic_ls']
+    assert shared['complete']
+    assert abs(shared['tracking_error'][-1]['error_deg']['elbow_pitch']) < 5.0
+    assert shared['peak_cocontraction_kgf'] <= jaic['peak_cocontraction_kgf'] + 0.5
+    assert shared['peak_tension_per_muscle_kgf']['triceps_brachii'] < 5.0
+    bag = read_bag(tmp_path / 'jaic_ls.mcap')
+    states, stiffness = bag['/muscle_states'], bag['/muscle_stiffness']
+    estimate = bag['/estimated_joint_states']
+    rest = np.flatnonzero(stiffness.t > stiffness.t.max() - 0.5)
+    rows = np.searchsorted(states.t, stiffness.t[rest])
+    assert np.array_equal(states.t[rows], stiffness.t[rest])  # the stiffness of a tick is from its lengths
+    pull = {m: stiffness.column('stiffness', m)[rest] * (states.column('length', m)[rows]
+                                                        - stiffness.column('target_length', m)[rest])
+            for m in ('brachialis', 'biceps_brachii')}
+    assert np.min(pull['brachialis']) > 2.0 * KGF
+    description = load_description('elbow')
+    theta = estimate.column('position', 'elbow_pitch')[np.searchsorted(estimate.t, stiffness.t[rest])]
+    arms = np.array([GeometricModel(description).muscle_jacobian(np.array([a]))[:, 0] for a in theta])
+    names = description.muscle_names
+    expected = arms[:, names.index('biceps_brachii')] / arms[:, names.index('brachialis')]
+    np.testing.assert_allclose(pull['biceps_brachii'] / pull['brachialis'], expected, rtol=0.05)

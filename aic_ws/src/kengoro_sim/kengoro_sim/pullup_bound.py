@@ -8,17 +8,22 @@ flexors can give at the 50 kgf limit, at the pull-up's postures. No rclpy.
   free, the hands pulling apart or together along the bar, is taken as none). The body hangs as a body at
   rest does: its pitch about the bar is the one that puts its centre of mass under the hands, found by
   bisection. ``pelvis_residual`` (N or N m) says how well the pelvis is balanced (0 for a symmetric body).
-  Negative = the flexion direction (elbow_pitch < 0 flexes).
+  Reported as the flexion torque needed (elbow_pitch < 0 flexes); negative where the load itself flexes the
+  elbow and the extensors must hold it.
 - Available (N m, per elbow): the elbow flexors (the muscles whose length grows with elbow_pitch, G > 0 in
   the geometric model's Jacobian G = dl/dtheta) all at the module's ``tension_limit``:
   sum_flexors G_i T_limit; ``net_available`` subtracts the extensors held at T_bias.
 - The bound: the largest elbow flexion along the pull-up at which the needed torque is within the net
   available one (``flexion_bound``).
+- The same for every joint of the arm (``available_torque``: the muscles crossing it at the limit, in the
+  direction the joint needs, each counted at that joint alone): an upper bound of what the arm can hold,
+  which says which joint gives out first.
 
 The pull-up's postures: from the hanging posture to the pulled one, every joint linearly in the elbow's
 fraction, as config/experiments/dangling.yaml's targets move (``pullup_postures``).
 
-    python -m kengoro_sim.pullup_bound     # the table of docs/load_sharing.md
+    python -m kengoro_sim.pullup_bound     # the tables of docs/load_sharing.md
+    python -m kengoro_sim.pullup_bound --hold shoulder_abduction=120.5 ...   # other arm joints held
 """
 
 import argparse
@@ -117,21 +122,58 @@ def elbow_flexor_torque(description, geometric_model, q, joint, tension_bias=Non
     return available, available + float(np.sum(column[column < 0.0]) * bias)
 
 
-def bound_table(model='body', steps=19, model_error_scale=1.0):
+ARM_JOINTS = ('scapula_elevation', 'scapula_abduction', 'scapula_upward_rotation', 'shoulder_abduction',
+              'shoulder_flexion', 'shoulder_rotation', 'elbow_pitch')
+
+
+def available_torque(description, geometric_model, q, joint, needed):
+    """Torque (N m, magnitude) the muscles crossing ``joint`` can give in the direction of ``needed`` (N m,
+    signed, the joint's own sign) at the module's tension_limit, each muscle counted at this joint alone (an
+    upper bound: a muscle that crosses other joints too loads them as well). A wire pulls the way that
+    shortens it: its torque is -G T."""
+    column = geometric_model.muscle_jacobian(q)[:, description.joint_index()[joint]]
+    helping = np.clip(-np.sign(needed) * column, 0.0, None)
+    return float(np.sum(helping) * description.module.tension_limit)
+
+
+def held_postures(description, held, flexions_deg):
+    """Postures (rad) with the arm joints of ``held`` (name without side -> deg, both sides) fixed and the
+    elbows at each of ``flexions_deg`` (deg of flexion); every other joint at the hanging posture."""
+    index = description.joint_index()
+    base = description.calibration_vector()
+    for side in ('right', 'left'):
+        for joint, degrees in held.items():
+            base[index[f'{side}_{joint}']] = math.radians(degrees)
+    postures = []
+    for flexion in flexions_deg:
+        q = base.copy()
+        for side in ('right', 'left'):
+            q[index[f'{side}_elbow_pitch']] = -math.radians(flexion)
+        postures.append(q)
+    return postures
+
+
+def bound_table(model='body', steps=19, model_error_scale=1.0, held=None):
     """Rows along the pull-up: elbow flexion (deg), per side the needed, available and net available
     flexion torque (N m), and the pelvis residual."""
     description = load_description(model)
     body = HangingBody(description, model_error_scale)
     index = description.joint_index()
     rows = []
-    for q in pullup_postures(description, np.linspace(0.0, 1.0, steps)):
+    postures = (held_postures(description, held, np.linspace(0.0, 90.0, steps)) if held else
+                pullup_postures(description, np.linspace(0.0, 1.0, steps)))
+    for q in postures:
         tau, residual = body.joint_torques(q)
         row = {'flexion_deg': -math.degrees(q[index['right_elbow_pitch']]), 'pelvis_residual': residual}
         for side in ('right', 'left'):
             joint = f'{side}_elbow_pitch'
             available, net = elbow_flexor_torque(description, body.geometric_model, q, joint)
-            needed = max(0.0, -float(tau[index[joint]]))  # flexion is negative elbow_pitch
-            row[side] = {'needed': needed, 'available': available, 'net_available': net}
+            needed = -float(tau[index[joint]])  # flexion is negative elbow_pitch; < 0: the load flexes it
+            row[side] = {'needed': needed, 'available': available, 'net_available': net,
+                         'joints': {j: (float(tau[index[f'{side}_{j}']]),
+                                        available_torque(description, body.geometric_model, q, f'{side}_{j}',
+                                                         tau[index[f'{side}_{j}']]))
+                                    for j in ARM_JOINTS}}
         rows.append(row)
     return rows
 
@@ -157,8 +199,12 @@ def main(argv=None):
     parser.add_argument('--model', default='body')
     parser.add_argument('--steps', type=int, default=19)
     parser.add_argument('--model-error-scale', type=float, default=1.0)
+    parser.add_argument('--hold', nargs='*', default=[], metavar='JOINT=DEG',
+                        help='arm joints (without side) held at these angles on both sides while the elbows '
+                             'sweep 0..90 deg, instead of the pull-up postures')
     args = parser.parse_args(argv)
-    rows = bound_table(args.model, args.steps, args.model_error_scale)
+    held = {name: float(value) for name, value in (item.split('=') for item in args.hold)}
+    rows = bound_table(args.model, args.steps, args.model_error_scale, held)
     print('| elbow flexion (deg) | needed R / L (N m) | flexors at 50 kgf R / L (N m) | net of T_bias R / L (N m) '
           '| pelvis residual |')
     print('|---|---|---|---|---|')
@@ -168,6 +214,13 @@ def main(argv=None):
               f"{r['right']['net_available']:.1f} / {r['left']['net_available']:.1f} | {r['pelvis_residual']:.2g} |")
     for side in ('right', 'left'):
         print(f'{side}: bound {flexion_bound(rows, side):.1f} deg')
+    print()
+    print('| elbow flexion (deg) | ' + ' | '.join(ARM_JOINTS) + ' |')
+    print('|---|' + '---|' * len(ARM_JOINTS))
+    for r in rows:
+        cells = [f'{need:.0f} / {avail:.0f}' + (' **over**' if abs(need) > avail else '')
+                 for need, avail in (r['right']['joints'][j] for j in ARM_JOINTS)]
+        print(f"| {r['flexion_deg']:.0f} | " + ' | '.join(cells) + ' |')
 
 
 if __name__ == '__main__':

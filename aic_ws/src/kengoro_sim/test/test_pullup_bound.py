@@ -1,0 +1,54 @@
+"""The pull-up's feasibility bound against a hand calculation: the elbow torque as the lever of the bar's
+force and the forearm's weight about the elbow axis, and the flexors' moment arms by finite differences of
+the geometric model's lengths."""
+
+import numpy as np
+import pytest
+
+from kengoro_description import GeometricModel, load_description
+from kengoro_sim.pullup_bound import HangingBody, elbow_flexor_torque, flexion_bound, pullup_postures
+
+
+@pytest.fixture(scope='module')
+def body():
+    # No model error: the body is symmetric, so each hand carries half the weight straight up.
+    return HangingBody(load_description('body'), model_error_scale=0.0)
+
+
+def test_needed_elbow_torque_is_the_lever_of_the_bar_and_the_forearm(body):
+    description, m, d = body.description, body.model, body.data
+    index = description.joint_index()
+    for q in pullup_postures(description, [0.3, 0.7]):
+        tau, residual = body.joint_torques(q)
+        assert residual < 1e-6
+        for side in ('right', 'left'):
+            joint = m.joint(f'{side}_elbow_pitch')
+            anchor, axis = d.xanchor[joint.id], d.xaxis[joint.id]
+            forearm = m.body(f'{side}_forearm').id
+            hand = d.site_xpos[m.site(f'grasp_{side}_hand').id]
+            bar_force = np.array([0.0, 0.0, body.weight / 2.0])
+            weight = np.array([0.0, 0.0, -9.81 * m.body_mass[forearm]])
+            moment = np.cross(hand - anchor, bar_force) + np.cross(d.xipos[forearm] - anchor, weight)
+            assert tau[index[f'{side}_elbow_pitch']] == pytest.approx(-axis @ moment, rel=1e-6, abs=1e-6)
+
+
+def test_available_torque_is_the_flexors_at_the_limit():
+    description = load_description('body')
+    geometric_model = GeometricModel(description)
+    q = pullup_postures(description, [0.5])[0]
+    e = description.joint_index()['right_elbow_pitch']
+    step = np.zeros(len(q))
+    step[e] = 1e-6
+    arm = (geometric_model.muscle_lengths(q + step) - geometric_model.muscle_lengths(q - step)) / 2e-6
+    names = description.muscle_names
+    flexors = [names.index('right_biceps_brachii'), names.index('right_brachialis')]
+    available, net = elbow_flexor_torque(description, geometric_model, q, 'right_elbow_pitch')
+    assert available == pytest.approx(description.module.tension_limit * arm[flexors].sum(), rel=1e-5)
+    triceps = names.index('right_triceps_brachii')
+    assert net == pytest.approx(available + description.module.bias_tension * arm[triceps], rel=1e-5)
+
+
+def test_bound_interpolates_where_the_need_first_exceeds_what_is_available():
+    rows = [{'flexion_deg': a, 'right': {'needed': n, 'net_available': 10.0}} for a, n in
+            ((0.0, 2.0), (10.0, 8.0), (20.0, 14.0), (30.0, 5.0))]
+    assert flexion_bound(rows, 'right') == pytest.approx(10.0 + 10.0 * 2.0 / 6.0)
