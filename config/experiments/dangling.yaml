@@ -3,10 +3,11 @@
 # stride, a twist, a side bend, a tuck, looking around). Paper (real Kengoro, AIC): the muscles did not heat
 # except during the pull-ups; the elbow could not bend fully in the pull-ups because the brachialis reached
 # its maximum tension. The run starts hanging (the grasp holds from the first tick; the paper's lifting of
-# the bar while raising the arms is not simulated). Both controllers, lockstep.
+# the bar while raising the arms is not simulated). JAIC, JAIC with load sharing (docs/load_sharing.md)
+# and MSC, lockstep.
 name: dangling
 robot_model: body
-controllers: [jaic, msc]
+controllers: [jaic, jaic_ls, msc]
 settle_time: 0.1
 target_period: 0.05
 motion:

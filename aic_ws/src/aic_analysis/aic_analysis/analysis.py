@@ -702,10 +702,10 @@ def plot_experiment(experiment, bags: dict, path) -> None:
     plt.close(figure)
 
 
-PAPER_ROW_ORDER = ('msc', 'jaic', 'maic', 'jsc')
+PAPER_ROW_ORDER = ('msc', 'jaic', 'jaic_ls', 'maic', 'jsc')
 LEGEND_MUSCLES = 20
 """Muscles named in a tension plot's legend at most (the highest peaks)."""
-"""Rows of the all-muscle figure: the paper puts MSC above AIC."""
+"""Rows of the all-muscle figure: the paper puts MSC above AIC; JAIC with load sharing below JAIC."""
 
 
 def plot_all_muscles(experiment, bags: dict, path) -> None:
