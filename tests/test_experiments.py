@@ -136,7 +136,7 @@ def test_jaic_ls_shares_the_flexion_between_the_flexors(short_runs, tmp_path):
     pull = {m: stiffness.column('stiffness', m)[rest] * (states.column('length', m)[rows]
                                                         - stiffness.column('target_length', m)[rest])
             for m in ('brachialis', 'biceps_brachii')}
-    assert np.min(pull['brachialis']) > 2.0 * KGF
+    assert np.min(pull['brachialis']) > 0.5 * KGF   # the forearm's load at -90 deg: 1-2 kgf above T_bias
     description = load_description('elbow')
     theta = estimate.column('position', 'elbow_pitch')[np.searchsorted(estimate.t, stiffness.t[rest])]
     arms = np.array([GeometricModel(description).muscle_jacobian(np.array([a]))[:, 0] for a in theta])
