@@ -8,6 +8,7 @@ in m, angles in rad, Jacobian in m/rad. Joint vectors are in ``description.joint
 vectors in ``description.muscle_names`` order.
 """
 
+import functools
 import itertools
 from pathlib import Path
 
@@ -38,6 +39,43 @@ def monomials(x: np.ndarray, exponents: np.ndarray) -> np.ndarray:
     return np.prod(x[:, None, :] ** exponents[None, :, :], axis=2)
 
 
+@functools.lru_cache(maxsize=None)
+def _derivative_maps(exponent_bytes: bytes, shape: tuple) -> tuple:
+    """Where each coefficient of a basis (exponents of ``shape``, as bytes) lands in the first and second
+    derivatives' coefficient matrices: (variable, term, source monomial, factor e_j) for the gradient and
+    (variable, variable, term, source, e_j, lowered e_k) for the Hessian. Built once per basis."""
+    exponents = np.frombuffer(exponent_bytes, dtype=int).reshape(shape)
+    n_vars = shape[1]
+    position = {tuple(e): t for t, e in enumerate(exponents)}
+
+    def term(exponent) -> int:
+        # A full total-degree basis holds every lowered exponent; a file with a pruned basis would not.
+        try:
+            return position[tuple(exponent)]
+        except KeyError:
+            raise ValueError(f'the monomial basis lacks the derivative term {tuple(exponent)}') from None
+
+    grad, hess = [], []
+    for source, e in enumerate(exponents):
+        for j in range(n_vars):
+            if e[j] == 0:
+                continue
+            lowered = e.copy()
+            lowered[j] -= 1
+            grad.append((j, term(lowered), source, e[j]))
+            for k in range(n_vars):
+                if lowered[k] == 0:
+                    continue
+                twice = lowered.copy()
+                twice[k] -= 1
+                hess.append((j, k, term(twice), source, e[j], lowered[k]))
+
+    grad = np.array(grad, dtype=int).reshape(-1, 4)
+    hess = np.array(hess, dtype=int).reshape(-1, 6)
+    return ((grad[:, 0], grad[:, 1], grad[:, 2], grad[:, 3].astype(float)),
+            (hess[:, 0], hess[:, 1], hess[:, 2], hess[:, 3], hess[:, 4].astype(float), hess[:, 5].astype(float)))
+
+
 class _MusclePolynomial:
     """One muscle: l(x) = sum_t c_t prod_j x_j^e_tj over the crossed joints ``joint_indices``, with
     x = (theta - centre) * ``scale`` (``scale`` = 1 / half range, per crossed joint).
@@ -62,33 +100,18 @@ class _MusclePolynomial:
         self._variables = np.arange(n_vars)[None, :]
         self.hessian_index = np.ix_(self.joint_indices, self.joint_indices)
         """Where this muscle's Hessian goes in the (joints x joints) matrix."""
-        position = {tuple(e): t for t, e in enumerate(self.exponents)}
         gradient = np.zeros((n_vars, len(self.exponents)))
         hessian = np.zeros((n_vars, n_vars, len(self.exponents)))
-        for e, c in zip(self.exponents, self.coefficients):
-            for j in range(n_vars):
-                if e[j] == 0:
-                    continue
-                lowered = e.copy()
-                lowered[j] -= 1
-                gradient[j, self._term(position, lowered)] += c * e[j]
-                for k in range(n_vars):
-                    if lowered[k] == 0:
-                        continue
-                    twice = lowered.copy()
-                    twice[k] -= 1
-                    hessian[j, k, self._term(position, twice)] += c * e[j] * lowered[k]
+        (g_var, g_term, g_source, g_factor), (h_var, h_var2, h_term, h_source, h_factor, h_factor2) = \
+            _derivative_maps(self.exponents.tobytes(), self.exponents.shape)
+        # Each derivative coefficient comes from exactly one monomial: plain assignment, in the loop's
+        # arithmetic (c e_j, then times the lowered exponent), so that a model built from new coefficients
+        # (a learned one, many times a minute) costs a few vector operations.
+        gradient[g_var, g_term] = self.coefficients[g_source] * g_factor
+        hessian[h_var, h_var2, h_term] = self.coefficients[h_source] * h_factor * h_factor2
         # d/dtheta = scale * d/dx: folded in here, not per tick.
         self._gradient_matrix = gradient * scale[:, None]
         self._hessian_matrix = hessian * np.outer(scale, scale)[:, :, None]
-
-    @staticmethod
-    def _term(position, exponent) -> int:
-        # A full total-degree basis holds every lowered exponent; a file with a pruned basis would not.
-        try:
-            return position[tuple(exponent)]
-        except KeyError:
-            raise ValueError(f'the monomial basis lacks the derivative term {tuple(exponent)}') from None
 
     def _basis(self, x: np.ndarray) -> np.ndarray:
         """The monomials at one scaled point x (n_vars,)."""
@@ -144,7 +167,7 @@ class MusclePolynomialModel:
     """
 
     def __init__(self, model_name, joint_names, muscle_names, muscle_joints, exponents, coefficients,
-                 centre, half_range, degree, fit_report=None):
+                 centre, half_range, degree, fit_report=None, learned=None):
         self.model_name = model_name
         self.joint_names = list(joint_names)
         self.muscle_names = list(muscle_names)
@@ -154,6 +177,10 @@ class MusclePolynomialModel:
         self.half_range = np.asarray(half_range, dtype=float)
         """Joint-range half widths (rad), joint order."""
         self.fit_report = dict(fit_report or {})
+        self.learned = None if learned is None else dict(learned)
+        """None for polynomials of the geometric model; for a model learned on the robot
+        (aic_estimator.model_learning) what was learned besides the coefficients: ``stretch_compliance``
+        (m/N per muscle, the wire's stretch as the encoder sees it), ``version``, ``frames``, ..."""
         index = {name: i for i, name in enumerate(self.joint_names)}
         self.muscle_joints = [list(j) for j in muscle_joints]
         self._muscles = []
@@ -264,10 +291,15 @@ class MusclePolynomialModel:
         chosen = [self._muscles[i] for i in muscle_indices]
         report = {self.muscle_names[i]: self.fit_report[self.muscle_names[i]] for i in muscle_indices
                   if self.muscle_names[i] in self.fit_report}
+        learned = None
+        if self.learned is not None:
+            learned = dict(self.learned)
+            if 'stretch_compliance' in learned:
+                learned['stretch_compliance'] = [learned['stretch_compliance'][i] for i in muscle_indices]
         return MusclePolynomialModel(self.model_name, joints, [m.name for m in chosen],
                                      [self.muscle_joints[i] for i in muscle_indices], [m.exponents for m in chosen],
                                      [m.coefficients for m in chosen], self.centre[joint_indices],
-                                     self.half_range[joint_indices], self.degree, report)
+                                     self.half_range[joint_indices], self.degree, report, learned)
 
     # --- fitting ----------------------------------------------------------------------------------
     @classmethod
@@ -343,6 +375,10 @@ class MusclePolynomialModel:
         for name, joints, muscle in zip(self.muscle_names, self.muscle_joints, description.muscles):
             if list(joints) != list(muscle.joints):
                 raise ValueError(f'{name}: polynomial joints {joints} != description {list(muscle.joints)}')
+        if self.learned is not None:
+            # A learned model is meant to differ from the geometric model (by up to the actual robot's error):
+            # the learner checked its lengths before saving it (model_learning.check_model).
+            return
         # A file fitted before a route changed still has the right names; its lengths give it away.
         geometric = GeometricModel(description)
         q = np.random.default_rng(seed).uniform(description.joint_lower, description.joint_upper,
@@ -369,6 +405,7 @@ class MusclePolynomialModel:
                          'coefficients': m.coefficients.tolist()}
                         for m, joints in zip(self._muscles, self.muscle_joints)],
             'fit_report': {'unit': 'm', **self.fit_report},
+            **({} if self.learned is None else {'learned': self.learned}),
         }
 
     def save(self, path) -> None:
@@ -376,8 +413,8 @@ class MusclePolynomialModel:
         coefficients, fit report)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        header = (f'# Muscle length polynomials of model {self.model_name!r} (degree {self.degree}), fitted to '
-                  'the geometric model.\n# Lengths in m, angles in rad; written by MusclePolynomialModel.save.\n')
+        source = 'fitted to the geometric model' if self.learned is None else 'learned on the robot (issue 17)'
+        header = (f'# Muscle length polynomials of model {self.model_name!r} (degree {self.degree}), {source}.\n# Lengths in m, angles in rad; written by MusclePolynomialModel.save.\n')
         path.write_text(header + yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None))
 
     @classmethod
@@ -389,7 +426,7 @@ class MusclePolynomialModel:
         return cls(data['model'], data['joint_names'], [m['name'] for m in muscles],
                    [m['joints'] for m in muscles], [m['exponents'] for m in muscles],
                    [m['coefficients'] for m in muscles], data['scaling']['centre'],
-                   data['scaling']['half_range'], data['degree'], report)
+                   data['scaling']['half_range'], data['degree'], report, data.get('learned'))
 
     @classmethod
     def load(cls, path) -> 'MusclePolynomialModel':

@@ -1,0 +1,154 @@
+"""MuscleMapLearner on synthetic data with a known map: the arm's polynomials plus a known cubic correction and a
+known wire compliance stand for the actual robot; frames are its lengths at random postures, seen through a
+noisy camera. The expected values are the known map itself (it made the data), never the learner's output."""
+
+import numpy as np
+import pytest
+
+from aic_estimator.model_learning import (ModelRefused, MuscleMapLearner, check_model, stretch_compliance,
+                                          unstretched_lengths, with_correction)
+from kengoro_description import MusclePolynomialModel, load_description
+from kengoro_description.muscle_polynomial import monomial_exponents
+
+BIAS = 19.6133          # N, T_bias
+ANGLE_NOISE = np.radians(0.5)
+ENCODER_NOISE = 1e-4    # m
+
+
+@pytest.fixture(scope='module')
+def arm():
+    description = load_description('arm')
+    return description, MusclePolynomialModel.fit(description, degree=4, samples=600, held_out=50)
+
+
+def known_map(start, seed=5):
+    """The 'actual robot': a cubic correction of up to a few cm per muscle and a compliance of 0.5-3e-5 m/N."""
+    rng = np.random.default_rng(seed)
+    corrections = [rng.normal(0.0, 0.015, len(monomial_exponents(len(j), 3))) for j in start.muscle_joints]
+    for c in corrections:
+        c[0] = 0.0
+    compliance = rng.uniform(0.5e-5, 3e-5, len(start.muscle_names))
+    return with_correction(start, corrections, compliance, {})
+
+
+def frames(description, truth, count, seed=7, offset=0.0):
+    """(observed angles, true angles, encoder lengths, tensions) of ``count`` postures of the inner 60 % of
+    every joint range."""
+    rng = np.random.default_rng(seed)
+    centre = (description.joint_lower + description.joint_upper) / 2
+    half = (description.joint_upper - description.joint_lower) / 2 * 0.6
+    q = rng.uniform(centre - half, centre + half, size=(count, len(centre)))
+    tensions = rng.uniform(BIAS, 400.0, size=(count, len(truth.muscle_names)))
+    lengths = truth.lengths_batch(q) - stretch_compliance(truth) * (tensions - BIAS) + offset \
+        + rng.normal(0.0, ENCODER_NOISE, tensions.shape)
+    return q + rng.normal(0.0, ANGLE_NOISE, q.shape), q, lengths, tensions
+
+
+def check_postures(description, count=200, seed=3):
+    return np.random.default_rng(seed).uniform(description.joint_lower, description.joint_upper,
+                                               size=(count, len(description.joint_names)))
+
+
+def feed(learner, data, observed=None):
+    seen, _, lengths, tensions = data
+    observed = np.ones(seen.shape[1], dtype=bool) if observed is None else observed
+    for row in range(len(seen)):
+        learner.add_frame(seen[row], observed, lengths[row], tensions[row])
+
+
+def test_the_learner_recovers_a_known_map_and_compliance(arm):
+    description, start = arm
+    truth = known_map(start)
+    learner = MuscleMapLearner(start, BIAS, check_postures(description))
+    feed(learner, frames(description, truth, 3000))
+    model = learner.propose()
+    assert model is not None and learner.version == 1
+    # Held out: postures the frames did not contain, inside the region they covered.
+    _, q, _, _ = frames(description, truth, 500, seed=99)
+    before = np.sqrt(np.mean((start.lengths_batch(q) - truth.lengths_batch(q)) ** 2))
+    after = np.sqrt(np.mean((model.lengths_batch(q) - truth.lengths_batch(q)) ** 2))
+    assert before > 0.008                     # the known map is centimetres off the start
+    assert after < 0.05 * before, (before, after)
+    assert after < 1e-3
+    np.testing.assert_allclose(stretch_compliance(model), stretch_compliance(truth), rtol=0.15)
+    # The encoder length with the stretch taken out is what the polynomial predicts.
+    seen, q, lengths, tensions = frames(description, truth, 5, seed=4)
+    np.testing.assert_allclose(unstretched_lengths(model, lengths, tensions, BIAS),
+                               truth.lengths_batch(q), atol=3e-3)
+
+
+def test_a_muscle_learns_only_from_frames_that_saw_all_its_joints(arm):
+    description, start = arm
+    truth = known_map(start)
+    observed = np.array([name.startswith('shoulder') or name == 'elbow_pitch' for name in description.joint_names])
+    learner = MuscleMapLearner(start, BIAS, check_postures(description))
+    feed(learner, frames(description, truth, 1500), observed)
+    model = learner.propose()
+    assert model is not None
+    for i, joints in enumerate(start.muscle_joints):
+        sees_all = all(observed[description.joint_names.index(j)] for j in joints)
+        same = np.array_equal(model._muscles[i].coefficients, start._muscles[i].coefficients)
+        assert same != sees_all, start.muscle_names[i]
+
+
+def test_a_candidate_worse_on_the_held_out_frames_is_refused(arm):
+    description, start = arm
+    # The robot is the start model; a faulty batch (encoders 30 mm off) reaches the fit, then good frames fill
+    # the held-out window: the candidate is worse there than the model in force.
+    learner = MuscleMapLearner(start, BIAS, check_postures(description), held_out_samples=100)
+    feed(learner, frames(description, start, 600, offset=0.03))
+    feed(learner, frames(description, start, 100, seed=8))
+    assert learner.propose() is None
+    assert learner.current is start and learner.version == 0
+    assert len(learner.last_report['refused_muscles']) == len(start.muscle_names)
+
+
+def test_a_candidate_beyond_the_allowed_correction_never_reaches_the_controllers(arm):
+    description, start = arm
+    # Every frame says 0.3 m more than the model (a unit error upstream): better on the held-out frames, but
+    # beyond max_correction.
+    learner = MuscleMapLearner(start, BIAS, check_postures(description), max_correction=0.1)
+    feed(learner, frames(description, start, 800, offset=0.3))
+    assert learner.propose() is None
+    assert 'refused' in learner.last_report['decision'] and learner.current is start
+
+
+def test_check_model_refuses_non_finite_and_out_of_range_models(arm):
+    description, start = arm
+    postures = check_postures(description)
+    n = len(start.muscle_names)
+    nan = [np.full(3, np.nan) if i == 2 else None for i in range(n)]
+    with pytest.raises(ModelRefused, match='non-finite'):
+        check_model(with_correction(start, nan, np.zeros(n), {}), start, postures, 2.0, 0.1)
+    long = [np.array([2.5]) if i == 0 else None for i in range(n)]
+    with pytest.raises(ModelRefused, match='outside'):
+        check_model(with_correction(start, long, np.zeros(n), {}), start, postures, 2.0, 10.0)
+    with pytest.raises(ModelRefused, match='compliance'):
+        check_model(with_correction(start, [None] * n, np.full(n, np.inf), {}), start, postures, 2.0, 0.1)
+    check_model(with_correction(start, [None] * n, np.full(n, 1e-5), {}), start, postures, 2.0, 0.1)
+
+
+def test_non_finite_frames_are_dropped(arm):
+    description, start = arm
+    learner = MuscleMapLearner(start, BIAS, check_postures(description))
+    seen, _, lengths, tensions = frames(description, start, 3)
+    lengths[1, 0] = np.nan
+    for row in range(3):
+        learner.add_frame(seen[row], np.ones(seen.shape[1], dtype=bool), lengths[row], tensions[row])
+    assert learner.frames == 2
+
+
+def test_a_learned_model_survives_its_file(arm, tmp_path):
+    description, start = arm
+    truth = known_map(start)
+    path = tmp_path / 'learned.yaml'
+    truth.learned['version'] = 3
+    truth.save(path)
+    loaded = MusclePolynomialModel.load(path)
+    loaded.check_matches(description)       # a learned file is off the geometric model on purpose
+    q = check_postures(description, 20)
+    np.testing.assert_array_equal(loaded.lengths_batch(q), truth.lengths_batch(q))
+    np.testing.assert_array_equal(stretch_compliance(loaded), stretch_compliance(truth))
+    group_joints, group_muscles = description.muscle_groups()[0]
+    np.testing.assert_array_equal(stretch_compliance(loaded.subset(group_joints, group_muscles)),
+                                  stretch_compliance(truth)[group_muscles])
