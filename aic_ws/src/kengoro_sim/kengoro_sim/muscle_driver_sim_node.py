@@ -2,7 +2,10 @@
 
 Publishes every tick ``/muscle_states`` (aic_interfaces/MuscleState, header.stamp = sim time),
 ``/ground_truth/joint_states`` (sensor_msgs/JointState, position and velocity; for evaluation only, no
-controller may use it) and ``/clock``. Subscribes ``/muscle_commands`` (aic_interfaces/MuscleCommand): a
+controller may use it) and ``/clock``; and ``/vision/joint_states`` (sensor_msgs/JointState, position of the
+observed joints, header.stamp = the frame's capture time) as a camera tracking markers reports them
+(``kengoro_sim.vision``: ``vision_rate``, ``vision_latency``, ``vision_noise``, ``vision_dropout``,
+``vision_seed``, ``vision_joints``; a frame without markers has no names). Subscribes ``/muscle_commands`` (aic_interfaces/MuscleCommand): a
 command must name the description's muscles in order with one finite current within +-max_current (A) each
 and a well-formed stamp, and in real time a stamp not older than the newest applied; any other is dropped,
 logged (throttled) and counted in ``rejects``, and never applied.
@@ -55,9 +58,11 @@ from aic_common.validation import StampOrder, check_muscle_command, check_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
 from .muscle_module import STATUS_DERATED, STATUS_TENSION_LIMITED
+from . import vision
 from .simulation import MuscleRobotSim
 
 COMMAND_TOPIC = '/muscle_commands'
+VISION_TOPIC = '/vision/joint_states'
 _PUBLISH_TIMES_KEPT = 64
 """Ticks whose publication time is kept for the command latency (128 ms at 500 Hz)."""
 
@@ -90,6 +95,20 @@ class MuscleDriverSimNode(RobotNode):
                                        0.01, 10.0, read_only=True)
         viewer = declare(self, 'viewer', False, 'Open MuJoCo\'s passive viewer on the sim, the wires coloured '
                          'by tension (needs a display); drawn off the tick path.', read_only=True)
+        vision_rate = declare(self, 'vision_rate', vision.RATE, 'Frames per second of the vision stand-in '
+                              '(/vision/joint_states); 0 = no camera.', 0.0, 1000.0, read_only=True)
+        vision_latency = declare(self, 'vision_latency', vision.LATENCY, 'Vision: capture to release (s of sim '
+                                 'time).', 0.0, 10.0, read_only=True)
+        vision_noise = declare(self, 'vision_noise', vision.NOISE_STD, 'Vision: angle noise std (rad) per joint '
+                               'and frame.', 0.0, 1.0, read_only=True)
+        vision_dropout = declare(self, 'vision_dropout', vision.DROPOUT, 'Vision: probability that a frame sees '
+                                 'no marker.', 0.0, 1.0, read_only=True)
+        vision_seed = declare(self, 'vision_seed', 0, 'Seed of the vision noise and drop-outs.', 0, 2**31 - 1,
+                              read_only=True)
+        vision_joints = [name for name in declare(
+            self, 'vision_joints', '', "Comma-separated joints the camera's marker chain observes; '' = every "
+            'joint of the description (the arm: plates on the scapula, humerus and forearm).',
+            read_only=True).split(',') if name]
         self.start_wait_for = [name for name in declare(
             self, 'start_wait_for', '', 'Comma-separated node names (a recorder) that must be subscribed to '
             'every published topic before ~/start is accepted.', read_only=True).split(',') if name]
@@ -110,11 +129,21 @@ class MuscleDriverSimNode(RobotNode):
         self._state_out = CdrEncoder(MUSCLE_STATE, self.muscle_names)
         self._joint_out = CdrEncoder(JOINT_STATE, self.joint_names, filled_fields=('position', 'velocity'))
         self._clock_msg = Clock()
+        self.vision = None
+        if vision_rate > 0.0:
+            unknown = sorted(set(vision_joints) - set(self.joint_names))
+            if unknown:
+                raise ValueError(f'vision_joints names joints the description lacks: {unknown}')
+            self.vision_joint_names = vision_joints or list(self.joint_names)
+            self.vision = vision.VisionStandIn([self.joint_names.index(n) for n in self.vision_joint_names],
+                                               vision_rate, vision_latency, vision_noise, vision_dropout,
+                                               vision_seed)
 
         output_qos = control_publisher_qos(self.lockstep)
         self.state_pub = self.create_publisher(MuscleState, '/muscle_states', output_qos)
         self.joint_pub = self.create_publisher(JointState, '/ground_truth/joint_states', output_qos)
         self.clock_pub = self.create_publisher(Clock, '/clock', output_qos)
+        self.vision_pub = self.create_publisher(JointState, VISION_TOPIC, output_qos)
         self.raw_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command, self.muscle_names,
                               control_subscription_qos(self.lockstep))
         self.create_service(Trigger, '~/start', self._on_start)
@@ -276,6 +305,7 @@ class MuscleDriverSimNode(RobotNode):
 
     def diagnostic_counters(self) -> dict:
         return {'ignored_stamps': self.ignored_stamps, 'missed_ticks': self.missed_ticks,
+                'vision_frames': self.vision.frames_captured if self.vision is not None else 0,
                 'skipped_ticks': self._deadlines.skipped if self._deadlines is not None else 0,
                 'sim_time_s': f'{self.sim.time:.3f}'}
 
@@ -317,6 +347,14 @@ class MuscleDriverSimNode(RobotNode):
         self.clock_pub.publish(self._clock_msg)
         self.state_pub.publish(state.to_bytes())
         self.joint_pub.publish(joints.to_bytes())
+        if self.vision is not None:
+            for capture_ns, angles in self.vision.tick(stamp_ns, sim.joint_positions):
+                frame = JointState()
+                ns_to_stamp(capture_ns, frame.header.stamp)
+                if angles is not None:
+                    frame.name = self.vision_joint_names
+                    frame.position = angles.tolist()
+                self.vision_pub.publish(frame)
         self.ticks_published += 1
         self._last_publish_wall = time.monotonic()
         self._publish_wall.setdefault(stamp_ns, self._last_publish_wall)   # a re-send keeps the first time
