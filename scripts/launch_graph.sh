@@ -18,13 +18,17 @@
 # with --keep-going the others run on (fault tests kill and restart nodes; the first line of each node's
 # log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
 # --viewer opens MuJoCo's passive viewer on the sim (needs a display), wires coloured by tension.
+# --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
+# antagonist inhibition take its models (model_update_period); --polynomial-file FILE starts every model user
+# from FILE (a learned model) instead of config/muscle_polynomials/<model>.yaml; --learner-param sets one of
+# the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
-keep_going=0
+keep_going=0 learn='' polynomials='' learner_params=()
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -39,13 +43,17 @@ while (($#)); do
         --param) [[ ${2:-} == *:=* ]] || die "--param needs name:=value, got '${2:-}'"
                  node_params+=(-p "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
+        --learn) learn=${2:?--learn needs a file}; shift 2 ;;
+        --polynomial-file) polynomials=${2:?--polynomial-file needs a file}; shift 2 ;;
+        --learner-param) [[ ${2:-} == *:=* ]] || die "--learner-param needs name:=value, got '${2:-}'"
+                         learner_params+=(-p "$2"); shift 2 ;;
         --viewer) sim_params+=(-p viewer:=true); shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac
 done
 controller_nodes=(joint_angle_ekf geometric_model_server antagonist_inhibition joint_space_controller
-                  muscle_stiffness_controller motor_current_controller)
+                  muscle_stiffness_controller motor_current_controller muscle_model_learner)
 # The selected node names between commas (',a,b,'), for matching; empty: the whole graph.
 selected=''
 if [[ -n $nodes ]]; then
@@ -79,8 +87,14 @@ config_dir=$AIC_ROOT/config
 log_dir=${AIC_LOG_DIR:-$AIC_ROOT/results/logs/${model}_${controller:-sim}_$(date +%Y%m%d_%H%M%S)}
 stop_timeout=${AIC_STOP_TIMEOUT:-10}
 mkdir -p "$log_dir" || die "cannot create log dir $log_dir"
-polynomials=$config_dir/muscle_polynomials/$model.yaml
+polynomials=${polynomials:-$config_dir/muscle_polynomials/$model.yaml}
 [[ -f $polynomials ]] || echo "launch_graph: warning: no polynomial file $polynomials" >&2
+# The learner's decision period: one value for the learner and every node that takes its models.
+model_updates=''
+if [[ -n $learn ]]; then
+    mkdir -p "$(dirname "$learn")" && learn=$(cd "$(dirname "$learn")" && pwd)/$(basename "$learn")
+    model_updates="-p model_update_period:=0.1"
+fi
 if [[ -n $record ]]; then
     mkdir -p "$(dirname "$record")" && record=$(cd "$(dirname "$record")" && pwd)/$(basename "$record")
 fi
@@ -89,12 +103,13 @@ fi
 specs=()
 [[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p lockstep:=$lockstep -p output:=$record ${recorder_params[*]}")
 specs+=("muscle_driver_sim|kengoro_sim|muscle_driver_sim|-p lockstep:=$lockstep ${sim_params[*]}")
-specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
+specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p polynomial_file:=$polynomials $model_updates")
+[[ -n $learn ]] && specs+=("muscle_model_learner|aic_estimator|muscle_model_learner|-p lockstep:=$lockstep -p polynomial_file:=$polynomials $model_updates -p learned_model_file:=$learn ${learner_params[*]}")
 specs+=("geometric_model_server|aic_controller|geometric_model_server|-p lockstep:=$lockstep")
 if [[ $controller == jsc ]]; then
     specs+=("joint_space_controller|aic_controller|joint_space_controller|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
 else
-    specs+=("antagonist_inhibition|aic_controller|antagonist_inhibition|-p lockstep:=$lockstep -p mode:=$controller -p polynomial_file:=$polynomials")
+    specs+=("antagonist_inhibition|aic_controller|antagonist_inhibition|-p lockstep:=$lockstep -p mode:=$controller -p polynomial_file:=$polynomials $model_updates")
     specs+=("muscle_stiffness_controller|aic_msc|muscle_stiffness_controller|-p lockstep:=$lockstep")
 fi
 specs+=("motor_current_controller|aic_msc|motor_current_controller|-p lockstep:=$lockstep")

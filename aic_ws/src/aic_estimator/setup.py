@@ -20,6 +20,7 @@ setup(
     entry_points={
         'console_scripts': [
             'joint_angle_ekf = aic_estimator.joint_angle_ekf_node:main',
+            'muscle_model_learner = aic_estimator.muscle_model_learner_node:main',
         ],
     },
 )

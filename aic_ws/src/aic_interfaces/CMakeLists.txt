@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/MuscleCommand.msg"
   "msg/MuscleStiffness.msg"
   "msg/MuscleTension.msg"
+  "msg/MuscleModel.msg"
   "srv/GetMuscleTargets.srv"
   DEPENDENCIES std_msgs
 )

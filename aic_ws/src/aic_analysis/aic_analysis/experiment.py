@@ -60,6 +60,11 @@ class Experiment:
     """Parameters of the mcap_recorder for this experiment (``keep_every`` for long runs)."""
     step_times: tuple = ()
     """(move_time s, rest_time s, label) per waypoint; empty: the motion's move and rest times, no labels."""
+    learning: dict = field(default_factory=dict)
+    """The muscle-model learner (issue 17; docs/learning.md): ``learn`` (bool: run the learner, which writes
+    <controller>_learned_model.yaml beside the bags), ``start_model`` (a polynomial file every model user starts
+    from, e.g. a learned one; '' = config/muscle_polynomials/<robot>.yaml), ``then`` (experiment names run
+    after it with the learned model and with the geometric one) and ``then_controllers``."""
 
     def _step_times(self) -> list:
         return list(self.step_times) or [(self.move_time, self.rest_time, '')] * len(self.waypoints)
@@ -180,7 +185,19 @@ def parse_experiment(data: dict) -> Experiment:
                       start=start, waypoints=waypoints,
                       sim_parameters=dict(data.get('sim_parameters') or {}),
                       analysis=analysis,
-                      recorder_parameters=dict(data.get('recorder_parameters') or {}), step_times=tuple(step_times))
+                      recorder_parameters=dict(data.get('recorder_parameters') or {}), step_times=tuple(step_times),
+                      learning=_learning(data.get('learning')))
+
+
+def _learning(section) -> dict:
+    learning = dict(section or {})
+    unknown = sorted(set(learning) - {'learn', 'start_model', 'then', 'then_controllers', 'held_out'})
+    if unknown:
+        raise ValueError(f'learning: unknown keys {unknown}')
+    bad = [c for c in learning.get('then_controllers', []) if c not in CONTROLLERS]
+    if bad:
+        raise ValueError(f'learning.then_controllers: unknown controllers {bad}')
+    return learning
 
 
 def load_experiment(path) -> Experiment:

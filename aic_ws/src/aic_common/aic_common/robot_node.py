@@ -91,6 +91,34 @@ class RobotNode(Node):
                                        'geometric model at start-up', read_only=True)
         return load_or_fit(self.description, self.polynomial_file)
 
+    def model_updates(self, polynomial, on_decision=None):
+        """Declare ``model_update_period`` and follow the learner's decisions on ``/muscle_model``
+        (aic_common.model_updates): returns the ModelSchedule that says which model is in force at a tick,
+        starting with ``polynomial``. ``on_decision()`` is called after each decision taken (a node in
+        lockstep resumes the ticks it held back)."""
+        from aic_interfaces.msg import MuscleModel
+
+        from .model_updates import MODEL_TOPIC, ModelSchedule
+        from .qos import COMMAND_QOS
+        from .sync import stamp_to_ns
+        from .validation import MAX_MUSCLE_LENGTH, check_stamp
+        period = declare(self, 'model_update_period', 0.0, "s of sim time between the muscle-model learner's "
+                         'decisions on /muscle_model; 0 = no learner. In lockstep a tick at or after a decision '
+                         "slot waits for the slot's decision (every node swaps at the same tick).", 0.0, 60.0,
+                         read_only=True)
+        schedule = ModelSchedule(polynomial, period, getattr(self, 'lockstep', False), self.description.joint_lower,
+                                 self.description.joint_upper, MAX_MUSCLE_LENGTH)
+
+        def receive(msg) -> None:
+            error = check_stamp(msg.header.stamp) or schedule.receive(msg, stamp_to_ns(msg.header.stamp))
+            if error:
+                self.rejects.reject(MODEL_TOPIC, error)
+            if on_decision is not None:
+                on_decision()
+        # Latched and reliable, as the learner publishes it: a node started late gets the newest decisions.
+        self.create_subscription(MuscleModel, MODEL_TOPIC, receive, COMMAND_QOS)
+        return schedule
+
     def diagnostic_events(self) -> dict:
         """Safety events so far (name -> count): a new one makes the status WARN."""
         return {}

@@ -17,6 +17,13 @@ finite angles inside the joint range widened by ``JOINT_RANGE_MARGIN``; /muscle_
 (the same stamp again is a lockstep re-send). Targets are validated by ``TargetSchedule.receive`` and service
 answers by ``check_muscle_targets_answer``. A refused input is dropped before it is paired or scheduled,
 logged (throttled) and counted in ``rejects``.
+
+The muscle model: ``polynomial_file`` at start, then the learner's decisions on /muscle_model
+(aic_common.model_updates; ``model_update_period``), swapped between two ticks (in lockstep a tick at a
+decision slot waits for the slot's decision, as for a target's answer). The Jacobian at the estimate comes
+from the model in force; so do the target lengths once that model is a learned one (the service answers the
+geometric model): the MSC gets them in /muscle_stiffness, so the swap reaches it with this node's output of
+the same tick.
 """
 
 import time
@@ -64,6 +71,8 @@ class AntagonistInhibitionNode(TickNode):
             "inside the estimate's uncertainty, and the target's last change gives the direction",
             0.0, 0.1, read_only=True)
         self.polynomial = self.muscle_polynomial()
+        self.models = self.model_updates(self.polynomial, self.process_ticks)
+        self._learned_targets = (None, None, None)   # (model, target, its lengths): the last evaluated
         geometric_model = GeometricModel(self.description)
         self.calibration_lengths = geometric_model.muscle_lengths(self.description.calibration_vector())
         # jaic_load's gravity: the model's link masses at the estimated posture.
@@ -93,7 +102,15 @@ class AntagonistInhibitionNode(TickNode):
                                f'C={threshold}, t_k={ramp_time} s, lockstep={self.lockstep}')
 
     def diagnostic_counters(self) -> dict:
-        return {'mode': self.inhibition.mode}
+        return {'mode': self.inhibition.mode, 'model_version': self.models.version}
+
+    def learned_target(self, target) -> np.ndarray:
+        """The target's muscle lengths (m) by the learned model in force, evaluated once per model and target."""
+        model, known, lengths = self._learned_targets
+        if model is not self.polynomial or known is not target:
+            lengths = self.polynomial.lengths(target.posture)
+            self._learned_targets = (self.polynomial, target, lengths)
+        return lengths
 
     # --- callbacks: validate and store ------------------------------------------------------------
     def on_target(self, msg: JointState) -> None:
@@ -170,7 +187,7 @@ class AntagonistInhibitionNode(TickNode):
             if self.gate.check(stamp_ns) != 'new':
                 del self.ticks[stamp_ns]
                 continue
-            if self.schedule.blocks(stamp_ns):
+            if self.schedule.blocks(stamp_ns) or self.models.blocks(stamp_ns):
                 return
             estimate, muscle_states = self.ticks.pop(stamp_ns)
             self.update(stamp_ns, estimate, muscle_states)
@@ -178,6 +195,7 @@ class AntagonistInhibitionNode(TickNode):
     def update(self, stamp_ns, estimate, muscle_states) -> None:
         dt = 0.0 if self.gate.last_stamp_ns is None else (stamp_ns - self.gate.last_stamp_ns) * 1e-9
         target = self.schedule.activate(stamp_ns)
+        self.polynomial = self.models.model_at(stamp_ns)
         if target is None:
             stiffness, s = self.inhibition.no_target()
             target_lengths = self.calibration_lengths
@@ -186,7 +204,7 @@ class AntagonistInhibitionNode(TickNode):
             lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
             stiffness, s = self.inhibition.update(dt, self.polynomial.jacobian(theta), theta, target.posture,
                                                   lengths, target.data, self.holding_torque(theta))
-            target_lengths = target.data
+            target_lengths = target.data if self.polynomial.learned is None else self.learned_target(target)
         self.output.stiffness[:] = stiffness
         self.output.target_length[:] = target_lengths
         self.output.s[:] = s

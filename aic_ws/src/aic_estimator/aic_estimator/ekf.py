@@ -221,6 +221,14 @@ class GroupedJointAngleEKF:
             self._Q[:] = np.concatenate([q.ravel() for _, q in built])
             self._dt = dt
 
+    def set_polynomial(self, polynomial) -> None:
+        """Put another muscle model (the same muscles, joints and monomials: a learned one) in force from the
+        next step on; the state and the covariance are kept."""
+        for joints, muscles, ekf in self.filters:
+            ekf.polynomial = polynomial.subset(joints, muscles)
+        if self.compiled:
+            self._polynomials = tuple(ekf.polynomial.packed() for _, _, ekf in self.filters)
+
     @property
     def last_time_ns(self):
         """Stamp (ns) of the last measurement, None before the first."""

@@ -10,6 +10,12 @@ Bad input (docs/architecture.md, "Bad input"): a /muscle_states message with the
 arrays, NaN/inf, a value outside its documented range or a stamp older than the newest accepted is dropped
 before it reaches the filter, logged (throttled) and counted in ``rejects``. The same stamp again is a
 lockstep re-send and gets the cached estimate.
+
+The muscle model: ``polynomial_file`` at start, then the learner's decisions on /muscle_model
+(aic_common.model_updates; ``model_update_period``), swapped between two ticks. A learned model also says
+how far each wire stretches per newton (``stretch_compliance``): the measured lengths get that stretch
+added back, l + kappa (T - T_bias), before the filter compares them with the polynomials. In lockstep a tick
+at a decision slot waits (held, in stamp order) until the slot's decision is in.
 """
 
 import numpy as np
@@ -43,6 +49,12 @@ class JointAngleEkfNode(TickNode):
         initial_velocity_std = declare(self, 'initial_velocity_std', 0.1,
                                        'start uncertainty of the velocities (rad/s)', 1e-4, 100.0, read_only=True)
         polynomial = self.muscle_polynomial()
+        self.polynomial = polynomial
+        self.bias_tension = self.description.module.bias_tension
+        self.compliance = polynomial.stretch_compliance()
+        self.held = {}
+        """Lockstep: stamp_ns -> /muscle_states of ticks waiting for the learner's decision."""
+        self.models = self.model_updates(polynomial, self.process_held)
         self.ekf = GroupedJointAngleEKF(
             polynomial, self.description.joint_lower, self.description.joint_upper,
             self.description.calibration_vector(), self.description.muscle_groups(), length_noise=length_noise,
@@ -60,10 +72,30 @@ class JointAngleEkfNode(TickNode):
         stamp_ns = stamp_to_ns(msg.header.stamp)
         if not self.admit_tick(stamp_ns):
             return
+        if self.held or self.models.blocks(stamp_ns):
+            self.held[stamp_ns] = msg
+            return
         self.update(msg, stamp_ns)
 
+    def process_held(self) -> None:
+        """Run the held ticks, in stamp order, up to one the learner's decision still blocks."""
+        for stamp_ns in sorted(self.held):
+            if self.models.blocks(stamp_ns):
+                return
+            self.update(self.held.pop(stamp_ns), stamp_ns)
+
+    def diagnostic_counters(self) -> dict:
+        return {'model_version': self.models.version, 'model_swaps': self.models.swaps}
+
     def update(self, msg: MuscleState, stamp_ns: int) -> None:
-        angles, velocities = self.ekf.step(stamp_ns, np.asarray(msg.length), np.asarray(msg.velocity))
+        model = self.models.model_at(stamp_ns)
+        if model is not self.polynomial:
+            self.ekf.set_polynomial(model)
+            self.polynomial, self.compliance = model, model.stretch_compliance()
+        lengths = np.asarray(msg.length)
+        if self.compliance.any():
+            lengths = lengths + self.compliance * (np.asarray(msg.tension) - self.bias_tension)
+        angles, velocities = self.ekf.step(stamp_ns, lengths, np.asarray(msg.velocity))
         self.output.position[:] = angles
         self.output.velocity[:] = velocities
         self.publish_tick(stamp_ns)

@@ -94,9 +94,7 @@ def check_model(model: MusclePolynomialModel, reference: MusclePolynomialModel, 
 
 def stretch_compliance(model: MusclePolynomialModel) -> np.ndarray:
     """The model's compliance kappa (m/N) per muscle: zeros for a geometric model."""
-    learned = model.learned or {}
-    values = learned.get('stretch_compliance')
-    return np.zeros(len(model.muscle_names)) if values is None else np.asarray(values, dtype=float)
+    return model.stretch_compliance()
 
 
 def unstretched_lengths(model: MusclePolynomialModel, lengths, tensions, bias_tension: float) -> np.ndarray:
@@ -115,11 +113,7 @@ def with_correction(base: MusclePolynomialModel, corrections: list, compliance: 
         if correction is not None:
             c[:len(correction)] += correction
         coefficients.append(c)
-    model = MusclePolynomialModel(base.model_name, base.joint_names, base.muscle_names, base.muscle_joints,
-                                  [m.exponents for m in base._muscles], coefficients, base.centre, base.half_range,
-                                  base.degree, base.fit_report)
-    model.learned = {**info, 'stretch_compliance': [float(v) for v in compliance]}
-    return model
+    return base.with_coefficients(coefficients, {**info, 'stretch_compliance': [float(v) for v in compliance]})
 
 
 class MuscleMapLearner:

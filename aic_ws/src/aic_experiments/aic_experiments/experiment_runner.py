@@ -98,6 +98,13 @@ class ControllerRun:
                    '--sim-param', 'autostart:=false', '--sim-param', f'start_wait_for:={RECORDER_NODE}']
         for name, value in self.experiment.sim_parameters.items():
             command += ['--sim-param', f'{name}:={value}']
+        learning = self.experiment.learning
+        if learning.get('learn'):
+            command += ['--learn', str(self.bag_path.with_name(f'{self.controller}_learned_model.yaml'))]
+            if 'held_out' in learning:
+                command += ['--learner-param', f'held_out_frames:={int(learning["held_out"])}']
+        if learning.get('start_model'):
+            command += ['--polynomial-file', str(aic_root() / learning['start_model'])]
         for name, value in self.experiment.recorder_parameters.items():
             # A list goes as one word (the launcher passes each parameter as one argument).
             text = '[' + ','.join(str(v) for v in value) + ']' if isinstance(value, (list, tuple)) else value
@@ -379,8 +386,39 @@ def main(args=None):
     print(printed_summary(summary))
     print(f'\nsummary: {output_dir / "summary.md"}, {output_dir / "summary.json"}; '
           f'figure: {output_dir / (experiment.name + ".png")}')
+    if experiment.learning.get('then'):
+        run_follow_ups(experiment, output_dir, controllers[0], options, args)
     if not options.no_video:
         write_video(output_dir, controllers)
+
+
+def run_follow_ups(experiment, output_dir: Path, controller: str, options, args) -> None:
+    """A learning experiment's follow-ups (issue 17): each experiment of ``learning.then`` with the learned
+    model (``<name>_learned``) and with the geometric one (``<name>_geometric``), ``learning.then_controllers``
+    each, then the learning summary (aic_analysis.learning) into summary.json and learning.md."""
+    from aic_analysis.learning import summarise_learning, summary_table
+    learned = output_dir / f'{controller}_learned_model.yaml'
+    if not learned.exists():
+        sys.exit(f'{experiment.name}: the learner wrote no model ({learned}); no follow-ups')
+    runs = {}
+    for name in experiment.learning['then']:
+        for variant, start_model in (('geometric', ''), ('learned', str(learned))):
+            data = experiment_as_run(aic_root() / 'config/experiments' / f'{name}.yaml', options.sim_param)
+            data['learning'] = {'start_model': start_model} if start_model else {}
+            follow = parse_experiment(data)
+            follow_dir = output_dir / f'{name}_{variant}'
+            follow_dir.mkdir(parents=True, exist_ok=True)
+            (follow_dir / 'experiment.yaml').write_text(f'# {name} with the {variant} model (learning follow-up)\n'
+                                                        + yaml.safe_dump(data, sort_keys=False))
+            chosen = list(experiment.learning.get('then_controllers') or follow.controllers)
+            with graph_domain():
+                status = run_with_node('run_experiment', lambda node: [
+                    ControllerRun(follow, c, follow_dir, options).run(node) for c in chosen], (GraphError,), args)
+            if status:
+                sys.exit(status)
+            runs[(name, variant)] = (follow, follow_dir, run_analysis(follow, follow_dir, chosen))
+    summary = summarise_learning(experiment, output_dir, controller, runs)
+    print(summary_table(summary))
 
 
 def write_video(output_dir: Path, controllers) -> int:

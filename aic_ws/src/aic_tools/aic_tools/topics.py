@@ -12,12 +12,14 @@ TOPIC_TYPES = {
     '/muscle_commands': 'aic_interfaces/msg/MuscleCommand',
     '/clock': 'rosgraph_msgs/msg/Clock',
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
+    '/vision/joint_states': 'sensor_msgs/msg/JointState',
+    '/muscle_model': 'aic_interfaces/msg/MuscleModel',
 }
 """Every topic the recorder knows, with its type."""
 
 DEFAULT_RECORDED_TOPICS = list(TOPIC_TYPES)
 
-LATCHED_TOPICS = {'/target_posture'}
+LATCHED_TOPICS = {'/target_posture', '/muscle_model'}
 """Topics published transient local: the recorder subscribes transient local to catch latched messages."""
 
 

@@ -278,6 +278,24 @@ class MusclePolynomialModel:
             raise ValueError(f'expected {len(self.joint_names)} joint angles, got shape {q.shape}')
         return q
 
+    def stretch_compliance(self) -> np.ndarray:
+        """m/N per muscle: how much the encoder's length falls short of the polynomial per newton above T_bias
+        (the wire's stretch; ``learned['stretch_compliance']``), zeros for the geometric model's polynomials."""
+        values = (self.learned or {}).get('stretch_compliance')
+        return np.zeros(len(self.muscle_names)) if values is None else np.asarray(values, dtype=float)
+
+    def with_coefficients(self, coefficients, learned) -> 'MusclePolynomialModel':
+        """This model's muscles, joints and monomials with other ``coefficients`` (one array per muscle) and
+        ``learned`` (what a learned model carries besides, see ``learned``)."""
+        if len(coefficients) != len(self._muscles):
+            raise ValueError(f'{len(coefficients)} coefficient arrays for {len(self._muscles)} muscles')
+        for muscle, c in zip(self._muscles, coefficients):
+            if np.shape(c) != muscle.coefficients.shape:
+                raise ValueError(f'{muscle.name}: {np.size(c)} coefficients for {len(muscle.coefficients)} monomials')
+        return MusclePolynomialModel(self.model_name, self.joint_names, self.muscle_names, self.muscle_joints,
+                                     [m.exponents for m in self._muscles], coefficients, self.centre,
+                                     self.half_range, self.degree, self.fit_report, learned)
+
     def subset(self, joint_indices, muscle_indices) -> 'MusclePolynomialModel':
         """The model of some muscles over some joints (a muscle group: RobotDescription.muscle_groups), its
         vectors in the order of the indices given. Every chosen muscle's joints must be among the chosen
