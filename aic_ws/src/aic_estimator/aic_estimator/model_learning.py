@@ -38,8 +38,6 @@ them is not above the model in force (``propose``), and only if the whole candid
 the held-out window into the normal equations, oldest first.
 """
 
-from collections import deque
-
 import numpy as np
 
 from kengoro_description.muscle_polynomial import MusclePolynomialModel, monomial_exponents, monomials
@@ -63,20 +61,40 @@ class ModelRefused(ValueError):
     """A model that must not reach the controllers (non-finite, out of range)."""
 
 
-def check_model(model: MusclePolynomialModel, reference: MusclePolynomialModel, postures: np.ndarray,
-                max_length: float, max_correction: float, near_postures: np.ndarray = None) -> None:
+class PostureBases:
+    """The monomials of every muscle of a polynomial model at fixed postures, evaluated once: a model on the
+    same monomials then gives its lengths there with one matrix product per muscle (as ``lengths_batch``
+    computes them, bit for bit)."""
+
+    def __init__(self, matrices):
+        self.matrices = list(matrices)
+        """Per muscle, (postures, terms)."""
+
+    @classmethod
+    def at(cls, model: MusclePolynomialModel, postures) -> 'PostureBases':
+        x = (np.atleast_2d(np.asarray(postures, dtype=float)) - model.centre) / model.half_range
+        return cls(monomials(x[:, m.joint_indices], m.exponents) for m in model._muscles)
+
+    def lengths(self, model: MusclePolynomialModel) -> np.ndarray:
+        """(postures, muscles) lengths (m) of ``model``."""
+        return np.stack([b @ m.coefficients for b, m in zip(self.matrices, model._muscles)], axis=1)
+
+
+def check_model(model: MusclePolynomialModel, reference: MusclePolynomialModel, postures, max_length: float,
+                max_correction: float, near_postures=None) -> None:
     """Raise ModelRefused unless ``model`` has finite coefficients and compliances, finite lengths in
     (0, ``max_length``] m at every posture of ``postures`` and within ``max_correction`` m of ``reference``
     at every posture of ``near_postures`` (default ``postures``): where the data were, a larger correction
     than the robot's designed error is a fault, not a finding; far from them a polynomial's extrapolation
-    may be large, and only the range check applies."""
+    may be large, and only the range check applies. Postures as arrays (rad) or PostureBases."""
     for coefficients in (m.coefficients for m in model._muscles):
         if not np.all(np.isfinite(coefficients)):
             raise ModelRefused('non-finite polynomial coefficients')
     compliance = stretch_compliance(model)
     if not np.all(np.isfinite(compliance)) or np.any(compliance < 0.0):
         raise ModelRefused('non-finite or negative stretch compliance')
-    lengths = model.lengths_batch(postures)
+    bases = postures if isinstance(postures, PostureBases) else PostureBases.at(model, postures)
+    lengths = bases.lengths(model)
     if not np.all(np.isfinite(lengths)):
         raise ModelRefused('non-finite lengths')
     low, high = lengths.min(axis=0), lengths.max(axis=0)
@@ -84,8 +102,9 @@ def check_model(model: MusclePolynomialModel, reference: MusclePolynomialModel, 
     if low.min() <= 0.0 or high.max() > max_length:
         raise ModelRefused(f'{model.muscle_names[worst]}: lengths {low[worst]:.4f}..{high[worst]:.4f} m outside '
                            f'(0, {max_length}]')
-    near = postures if near_postures is None else near_postures
-    deviation = np.abs(model.lengths_batch(near) - reference.lengths_batch(near)).max(axis=0)
+    near = bases if near_postures is None else near_postures
+    near = near if isinstance(near, PostureBases) else PostureBases.at(model, near)
+    deviation = np.abs(near.lengths(model) - near.lengths(reference)).max(axis=0)
     if deviation.max() > max_correction:
         worst = int(np.argmax(deviation))
         raise ModelRefused(f'{model.muscle_names[worst]}: {deviation[worst] * 1e3:.1f} mm from the start model '
@@ -121,10 +140,16 @@ class MuscleMapLearner:
 
     ``start``: the MusclePolynomialModel to correct (its ``learned`` compliance, if any, is the start of
     kappa). ``bias_tension`` (N): T_bias, the tension of the calibration. ``check_postures`` (N, joints, rad):
-    where a candidate's lengths must lie in (0, ``max_length``] (``check_model``, best the whole joint range);
-    the same postures pulled into the box of the angles observed so far are where it must stay within
-    ``max_correction`` of the start model.
+    where a candidate's lengths must lie in (0, ``max_length``] (``check_model``, best the whole joint range).
+    Where the data were (the held-out frames and a thinned sample of the older ones, up to ``VISITED_KEPT``)
+    it must stay within ``max_correction`` of the start model.
+
+    Each frame's monomials are evaluated once, when it arrives: the fit, the held-out errors of any model and
+    the checks are then matrix products (a decision costs milliseconds, not a re-evaluation of every
+    polynomial at every frame).
     """
+
+    VISITED_KEPT = 600
 
     def __init__(self, start: MusclePolynomialModel, bias_tension: float, check_postures, max_length: float = 2.0,
                  max_correction: float = 0.1, correction_degree: int = CORRECTION_DEGREE,
@@ -138,28 +163,32 @@ class MuscleMapLearner:
         self.start = start
         self.current = start
         self.bias_tension = float(bias_tension)
-        self.check_postures = np.atleast_2d(np.asarray(check_postures, dtype=float))
+        self.check_bases = PostureBases.at(start, check_postures)
         self.max_length, self.max_correction = float(max_length), float(max_correction)
         self.held_out_samples, self.min_held_out = int(held_out_samples), int(min_held_out)
         self.start_compliance = stretch_compliance(start)
-        joint_index = {name: j for j, name in enumerate(start.joint_names)}
-        self._joints, self._exponents, self._normal, self._rhs, self._prior = [], [], [], [], []
+        self._terms, self._normal, self._rhs, self._prior = [], [], [], []
         for muscle, joints in zip(start._muscles, start.muscle_joints):
             e = monomial_exponents(len(joints), correction_degree)
             if not np.array_equal(muscle.exponents[:len(e)], e):
                 raise ValueError(f'{muscle.name}: the polynomial\'s basis does not start with the monomials of '
                                  f'degree <= {correction_degree}')
-            self._joints.append(np.array([joint_index[j] for j in joints], dtype=int))
-            self._exponents.append(e)
+            self._terms.append(len(e))
             p = len(e) + 1                                            # correction terms, then kappa
             self._normal.append(np.zeros((p, p)))
             self._rhs.append(np.zeros(p))
             # Ridge = Gaussian prior: (noise / prior std)^2 on the diagonal of the normal equations.
             self._prior.append(np.diag([(sample_noise / correction_prior) ** 2] * len(e)
                                        + [(sample_noise / compliance_prior) ** 2]))
-        self._held_out = deque()
-        self._seen_low = np.full(len(start.joint_names), np.inf)
-        self._seen_high = np.full(len(start.joint_names), -np.inf)
+        # The held-out frames in ring buffers (their order does not matter to an RMS), the thinned sample of
+        # the older ones in arrays: per muscle the monomials, and the frame's usable flags, lengths, tensions.
+        m, k = len(start.muscle_names), self.held_out_samples
+        self._held = [np.zeros((k, len(mu.coefficients))) for mu in start._muscles]
+        self._held_usable = np.zeros((k, m), dtype=bool)
+        self._held_lengths, self._held_tensions = np.zeros((k, m)), np.zeros((k, m))
+        self._held_count, self._held_next = 0, 0
+        self._visited = [np.zeros((self.VISITED_KEPT, len(mu.coefficients))) for mu in start._muscles]
+        self._visited_rows, self._visited_stride, self._visited_count = 0, 1, 0
         self.samples_fitted = np.zeros(len(start.muscle_names), dtype=int)
         """Per muscle, the frames in its normal equations."""
         self.frames = 0
@@ -177,31 +206,44 @@ class MuscleMapLearner:
         if not (np.all(np.isfinite(angles[observed])) and np.all(np.isfinite(lengths))
                 and np.all(np.isfinite(tensions))):
             return
-        usable = np.array([observed[j].all() for j in self._joints])
-        self._seen_low[observed] = np.minimum(self._seen_low[observed], angles[observed])
-        self._seen_high[observed] = np.maximum(self._seen_high[observed], angles[observed])
-        self._held_out.append((angles.copy(), usable, lengths.copy(), tensions.copy()))
+        usable = np.array([observed[m.joint_indices].all() for m in self.start._muscles])
+        # A joint not observed stands at its range's centre: only muscles that do not cross it use the frame.
+        x = (np.where(observed, angles, self.start.centre) - self.start.centre) / self.start.half_range
+        rows = [m._basis(x[m.joint_indices]) for m in self.start._muscles]
+        slot = self._held_next
+        if self._held_count == self.held_out_samples:
+            # The oldest held-out frame leaves for the fit.
+            self._fit_in([h[slot] for h in self._held], self._held_usable[slot], self._held_lengths[slot],
+                         self._held_tensions[slot])
+        for h, row in zip(self._held, rows):
+            h[slot] = row
+        self._held_usable[slot], self._held_lengths[slot], self._held_tensions[slot] = usable, lengths, tensions
+        self._held_next = (slot + 1) % self.held_out_samples
+        self._held_count = min(self._held_count + 1, self.held_out_samples)
         self.frames += 1
-        while len(self._held_out) > self.held_out_samples:
-            self._fit_in(*self._held_out.popleft())
 
-    def _features(self, i: int, angles: np.ndarray, tension: float) -> np.ndarray:
-        j = self._joints[i]
-        x = (angles[j] - self.start.centre[j]) / self.start.half_range[j]
-        return np.append(monomials(x[None, :], self._exponents[i])[0], -(tension - self.bias_tension))
-
-    def _residual_target(self, i: int, angles, length, tension) -> float:
-        """What the correction and the compliance explain: the encoder length minus the start model's."""
-        start_length = self.start._muscles[i].value(
-            (angles[self._joints[i]] - self.start.centre[self._joints[i]]) / self.start.half_range[self._joints[i]])
-        return length - start_length + self.start_compliance[i] * (tension - self.bias_tension)
-
-    def _fit_in(self, angles, usable, lengths, tensions) -> None:
+    def _fit_in(self, rows, usable, lengths, tensions) -> None:
         for i in np.nonzero(usable)[0]:
-            phi = self._features(i, angles, tensions[i])
+            stretch = tensions[i] - self.bias_tension
+            phi = np.append(rows[i][:self._terms[i]], -stretch)
+            # What the correction and the compliance explain: the encoder length minus the start model's.
+            target = lengths[i] - rows[i] @ self.start._muscles[i].coefficients + self.start_compliance[i] * stretch
             self._normal[i] += np.outer(phi, phi)
-            self._rhs[i] += phi * self._residual_target(i, angles, lengths[i], tensions[i])
+            self._rhs[i] += phi * target
             self.samples_fitted[i] += 1
+        # A deterministic thinned sample of where the data were: every stride-th frame, the stride doubling
+        # (and every other kept frame dropped) when full.
+        if self._visited_count % self._visited_stride == 0:
+            if self._visited_rows == self.VISITED_KEPT:
+                half = self.VISITED_KEPT // 2
+                for v in self._visited:
+                    v[:half] = v[:self.VISITED_KEPT:2].copy()
+                self._visited_rows, self._visited_stride = half, self._visited_stride * 2
+            if self._visited_count % self._visited_stride == 0:
+                for v, row in zip(self._visited, rows):
+                    v[self._visited_rows] = row
+                self._visited_rows += 1
+        self._visited_count += 1
 
     # --- candidates -------------------------------------------------------------------------------
     def solve(self):
@@ -212,28 +254,32 @@ class MuscleMapLearner:
             if self.samples_fitted[i] == 0:
                 corrections.append(None)
                 continue
-            beta = np.linalg.solve(self._normal[i] + self._prior[i], self._rhs[i])
+            system = self._normal[i] + self._prior[i]
+            beta = np.linalg.solve(system, self._rhs[i])
+            if self.start_compliance[i] + beta[-1] < 0.0:
+                # A wire does not shorten under load: the bound kappa >= 0 is active, kappa = 0 (the change
+                # -kappa_start), and the correction is the least-squares answer given it.
+                fixed = -self.start_compliance[i]
+                beta = np.append(np.linalg.solve(system[:-1, :-1], self._rhs[i][:-1] - system[:-1, -1] * fixed),
+                                 fixed)
             corrections.append(beta[:-1])
             compliance[i] = self.start_compliance[i] + beta[-1]
         return corrections, compliance
 
-    def near_postures(self) -> np.ndarray:
-        """``check_postures`` pulled into the box of the observed angles (a joint never observed: unchanged)."""
-        seen = self._seen_low <= self._seen_high
-        return np.where(seen, np.clip(self.check_postures, self._seen_low, self._seen_high), self.check_postures)
+    def near_bases(self) -> PostureBases:
+        """The monomials where the data were: the held-out frames and the thinned older ones."""
+        return PostureBases(np.vstack([v[:self._visited_rows], h[:self._held_count]])
+                            for v, h in zip(self._visited, self._held))
 
     def held_out_errors(self, model: MusclePolynomialModel) -> tuple:
         """(RMS error (m) per muscle of ``model`` on the held-out frames that observed it, frame count per
         muscle): encoder length against the model's length with the stretch of the frame's tension."""
-        m = len(model.muscle_names)
-        if not self._held_out:
+        m, n = len(model.muscle_names), self._held_count
+        if not n:
             return np.full(m, np.nan), np.zeros(m, dtype=int)
-        angles = np.stack([f[0] for f in self._held_out])
-        usable = np.stack([f[1] for f in self._held_out])
-        lengths = np.stack([f[2] for f in self._held_out])
-        tensions = np.stack([f[3] for f in self._held_out])
-        predicted = model.lengths_batch(np.where(np.isfinite(angles), angles, model.centre)) \
-            - stretch_compliance(model) * (tensions - self.bias_tension)
+        bases = PostureBases(h[:n] for h in self._held)
+        usable, lengths, tensions = self._held_usable[:n], self._held_lengths[:n], self._held_tensions[:n]
+        predicted = bases.lengths(model) - stretch_compliance(model) * (tensions - self.bias_tension)
         squared = np.where(usable, (predicted - lengths) ** 2, 0.0)
         counts = usable.sum(axis=0)
         with np.errstate(invalid='ignore', divide='ignore'):
@@ -272,8 +318,8 @@ class MuscleMapLearner:
             'version': self.version + 1, 'frames': self.frames, 'bias_tension': self.bias_tension,
             'samples_fitted': self.samples_fitted.tolist()})
         try:
-            check_model(model, self.start, self.check_postures, self.max_length, self.max_correction,
-                        self.near_postures())
+            check_model(model, self.start, self.check_bases, self.max_length, self.max_correction,
+                        self.near_bases())
         except ModelRefused as refusal:
             report['decision'] = f'refused: {refusal}'
             return None

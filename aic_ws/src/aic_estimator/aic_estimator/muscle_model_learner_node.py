@@ -66,7 +66,7 @@ class MuscleModelLearnerNode(RobotNode):
         self.next_slot = 1
         self.vision_order = StampOrder()
         self.update_ms = []
-        """Wall time (ms) of each decision (fit, checks, message)."""
+        """CPU time (ms, this thread) of each decision (fit, checks, message)."""
         self.publisher = self.create_publisher(MuscleModel, MODEL_TOPIC, COMMAND_QOS)
         self.raw_subscription(MuscleState, '/muscle_states', self.on_muscle_states, self.muscle_names,
                               control_subscription_qos(self.lockstep))
@@ -125,7 +125,7 @@ class MuscleModelLearnerNode(RobotNode):
                 self.learner.add_frame(angles, observed, *state)
 
     def decide(self) -> None:
-        started = time.perf_counter()
+        started = time.thread_time()
         model = self.learner.propose()
         if model is not None:
             self.model = model
@@ -133,7 +133,7 @@ class MuscleModelLearnerNode(RobotNode):
         fill_model_message(msg, self.model, self.learner.version, self.next_slot * self.period_ns,
                            self.learner.last_report.get('decision', 'too few frames yet'))
         self.publisher.publish(msg)
-        self.update_ms.append((time.perf_counter() - started) * 1e3)
+        self.update_ms.append((time.thread_time() - started) * 1e3)
         self.diagnostics.tick()
         if model is not None:
             self.get_logger().info(f'slot {self.next_slot}: {msg.report} ({self.learner.frames} frames)',
