@@ -1,6 +1,7 @@
 # Issue 17's learning run (docs/learning.md): the arm moves through 60 seeded random postures (not the test
 # postures of shoulder and arm_raise: every joint at once, around the region those two move in) with the
-# muscle-model learner on, for 5 minutes of sim time; then shoulder and arm_raise run with the learned model
+# muscle-model learner on, for 2.5 minutes of sim time (2 s moves, 0.5 s rests: a 5-minute run took over an
+# hour of wall time on the shared 2-core machine); then shoulder and arm_raise run with the learned model
 # and with the geometric one, JAIC and MSC. The waypoints were drawn once (numpy default_rng(17), uniform in
 # the ranges below, scapula_upward_rotation = shoulder_abduction / 2 +- 20 deg clipped to 0..60) and are
 # written out here, so the file is the experiment:
@@ -14,8 +15,8 @@ target_period: 0.05
 motion:
   start: {scapula_elevation: 0.0, scapula_abduction: 0.0, scapula_upward_rotation: 0.0,
           shoulder_abduction: 0.0, shoulder_flexion: 0.0, shoulder_rotation: 0.0, elbow_pitch: 0.0}
-  move_time: 3.0
-  rest_time: 2.0
+  move_time: 2.0
+  rest_time: 0.5
   waypoints:
     - {scapula_elevation: 21.1, scapula_abduction: -10.2, scapula_upward_rotation: 26.6, shoulder_abduction: 44.2, shoulder_flexion: -10.7, shoulder_rotation: -9.1, elbow_pitch: -57.2}
     - {scapula_elevation: 18.4, scapula_abduction: -14.5, scapula_upward_rotation: 17.7, shoulder_abduction: 72.5, shoulder_flexion: -22.5, shoulder_rotation: 39.8, elbow_pitch: -16.8}

@@ -226,7 +226,7 @@ def summary_table(summary: dict) -> str:
             lines.append(f'| {r["experiment"]} | {r["model"]} | {r["controller"]} | ' + ' | '.join(cells) + ' |')
     if 'update_ms' in learning:
         u = learning['update_ms']
-        lines += ['', f'Learner cost per decision (wall time, last {u["count"]}): mean {u["mean"]:.1f} ms, '
+        lines += ['', f'Learner cost per decision (CPU time of its thread, last {u["count"]}): mean {u["mean"]:.1f} ms, '
                   f'p99 {u["p99"]:.1f} ms, max {u["max"]:.1f} ms.']
     return '\n'.join(lines)
 

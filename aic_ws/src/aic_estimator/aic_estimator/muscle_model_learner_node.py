@@ -6,7 +6,8 @@ vision frame (its stamp is its capture time) is paired with the /muscle_states o
 
 Decisions: every ``model_update_period`` s of sim time (slot i at stamp i P), the learner decides, from the
 frames captured up to (i - 1) P, the model in force from tick i P on, and publishes it on /muscle_model
-(aic_interfaces/MuscleModel, latched: reliable, transient local), a new version or the one in force. A
+(aic_interfaces/MuscleModel, latched: reliable, transient local): a new version with its coefficients, or the
+version in force alone. A
 slot is decided once a frame captured after (i - 1) P has arrived (frames arrive in capture order, a frame
 without markers included) and every earlier frame has its muscle states: the decision depends on the data,
 never on when they arrived, so lockstep runs are bit-identical. Camera period plus latency must stay below
@@ -130,8 +131,14 @@ class MuscleModelLearnerNode(RobotNode):
         if model is not None:
             self.model = model
         msg = MuscleModel()
-        fill_model_message(msg, self.model, self.learner.version, self.next_slot * self.period_ns,
-                           self.learner.last_report.get('decision', 'too few frames yet'))
+        report = self.learner.last_report.get('decision', 'too few frames yet')
+        if model is not None or self.next_slot == 1:
+            fill_model_message(msg, self.model, self.learner.version, self.next_slot * self.period_ns, report)
+        else:
+            # The model in force again: its version alone (the arrays went out with it; a late node has them
+            # from the latched history).
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(self.next_slot * self.period_ns, 10**9)
+            msg.version, msg.report = self.learner.version, report
         self.publisher.publish(msg)
         self.update_ms.append((time.thread_time() - started) * 1e3)
         self.diagnostics.tick()

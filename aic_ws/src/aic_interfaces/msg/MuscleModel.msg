@@ -1,7 +1,8 @@
 # A decision of the muscle-model learner (aic_estimator muscle_model_learner): the muscle-length model in force
 # from the control tick of header.stamp (sim time) on. The learner sends one for every decision slot (every
-# model_update_period of sim time), a new model or the one in force, each complete, so that a node in lockstep
-# knows when it holds the decision for a tick and a node that starts late needs only the newest message.
+# model_update_period of sim time), so that a node in lockstep knows when it holds the decision for a tick: a
+# new version with its arrays, or the version in force with the arrays empty (a node that starts late gets
+# the arrays from the latched history).
 std_msgs/Header header
 uint32 version                  # the model's version: 0 = the start model, +1 per accepted update
 string[] muscle_name            # the description's muscles, in order
