@@ -289,7 +289,8 @@ class MuscleMapLearner:
     def propose(self):
         """Fit, judge and return the model to put in force, or None to keep the current one. A muscle's
         candidate replaces its current polynomial only if it is not worse on the held-out frames (and at least
-        ``min_held_out`` of them observed it); the whole result must pass ``check_model``. ``last_report``
+        ``min_held_out`` of them observed it) and its own lengths pass the range checks of ``check_model``;
+        the whole result must pass ``check_model``. ``last_report``
         says what was decided and why."""
         corrections, compliance = self.solve()
         candidate = with_correction(self.start, corrections, compliance, {})
@@ -298,13 +299,27 @@ class MuscleMapLearner:
         current_compliance = stretch_compliance(self.current)
         accept = (counts >= self.min_held_out) & np.isfinite(cand_rms) & (cand_rms <= curr_rms) \
             & np.array([c is not None for c in corrections])
-        report = {'frames': self.frames, 'held_out_rms_current': curr_rms.tolist(),
+        # A muscle whose candidate leaves the range somewhere (a cubic extrapolated to a corner of the joint
+        # ranges the robot never visited) keeps the coefficients in force; the others may still improve.
+        near = self.near_bases()
+        out_of_range = {}
+        for i in np.nonzero(accept)[0]:
+            c = candidate._muscles[i].coefficients
+            lengths = self.check_bases.matrices[i] @ c
+            deviation = np.abs(near.matrices[i] @ (c - self.start._muscles[i].coefficients))
+            if not (np.all(np.isfinite(lengths)) and lengths.min() > 0.0 and lengths.max() <= self.max_length
+                    and deviation.max() <= self.max_correction):
+                accept[i] = False
+                out_of_range[self.start.muscle_names[i]] = (float(np.min(lengths)), float(np.max(lengths)),
+                                                            float(deviation.max()))
+        report = {'frames': self.frames, 'out_of_range': out_of_range, 'held_out_rms_current': curr_rms.tolist(),
                   'held_out_rms_candidate': cand_rms.tolist(), 'accepted_muscles': int(accept.sum()),
                   'refused_muscles': [name for name, a, c in zip(self.start.muscle_names, accept, counts)
                                       if not a and c >= self.min_held_out]}
         self.last_report = report
         if not accept.any():
-            report['decision'] = 'kept: no muscle improved on the held-out frames'
+            report['decision'] = 'kept: no muscle improved on the held-out frames' + (
+                f' within the range checks ({len(out_of_range)} muscles out of range)' if out_of_range else '')
             return None
         # Muscles not accepted keep the coefficients and compliance in force.
         merged, merged_compliance = [], current_compliance.copy()
@@ -319,7 +334,7 @@ class MuscleMapLearner:
             'samples_fitted': self.samples_fitted.tolist()})
         try:
             check_model(model, self.start, self.check_bases, self.max_length, self.max_correction,
-                        self.near_bases())
+                        near)
         except ModelRefused as refusal:
             report['decision'] = f'refused: {refusal}'
             return None

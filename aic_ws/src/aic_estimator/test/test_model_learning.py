@@ -152,3 +152,19 @@ def test_a_learned_model_survives_its_file(arm, tmp_path):
     group_joints, group_muscles = description.muscle_groups()[0]
     np.testing.assert_array_equal(stretch_compliance(loaded.subset(group_joints, group_muscles)),
                                   stretch_compliance(truth)[group_muscles])
+
+
+def test_a_muscle_out_of_range_keeps_its_model_and_the_others_learn(arm):
+    description, start = arm
+    truth = known_map(start)
+    seen, q, lengths, tensions = frames(description, truth, 1500)
+    lengths[:, 0] += 0.3                     # trapezius_upper's encoder 0.3 m off: beyond max_correction
+    learner = MuscleMapLearner(start, BIAS, check_postures(description), max_correction=0.1)
+    feed(learner, (seen, q, lengths, tensions))
+    model = learner.propose()
+    assert model is not None
+    assert 'trapezius_upper' in learner.last_report['out_of_range']
+    np.testing.assert_array_equal(model._muscles[0].coefficients, start._muscles[0].coefficients)
+    _, q, _, _ = frames(description, truth, 300, seed=98)
+    error = np.abs(model.lengths_batch(q) - truth.lengths_batch(q))[:, 1:]
+    assert np.sqrt(np.mean(error ** 2)) < 2e-3
