@@ -109,8 +109,8 @@ def test_a_candidate_beyond_the_allowed_correction_never_reaches_the_controllers
     # beyond max_correction.
     learner = MuscleMapLearner(start, BIAS, check_postures(description), max_correction=0.1)
     feed(learner, frames(description, start, 800, offset=0.3))
-    assert learner.propose() is None
-    assert 'refused' in learner.last_report['decision'] and learner.current is start
+    assert learner.propose() is None and learner.current is start
+    assert set(learner.last_report['out_of_range']) == set(start.muscle_names)
 
 
 def test_check_model_refuses_non_finite_and_out_of_range_models(arm):
