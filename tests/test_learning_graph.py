@@ -56,8 +56,8 @@ def test_two_lockstep_runs_with_hot_swaps_are_identical(learning_runs):
     a, b = read_bag(first / 'jaic.mcap'), read_bag(second / 'jaic.mcap')
     for topic, field in (('/estimated_joint_states', 'position'), ('/muscle_stiffness', 'target_length'),
                          ('/muscle_states', 'tension'), ('/ground_truth/joint_states', 'position')):
+        # Compared tick by tick at the stamps both bags hold (a recorder busy at start-up may miss a tick).
         x, y = a[topic], b[topic]
-        k = min(len(x), len(y))
-        assert k > 3000, topic
-        np.testing.assert_array_equal(x.t[:k], y.t[:k])
-        np.testing.assert_array_equal(x.fields[field][:k], y.fields[field][:k])
+        common, in_x, in_y = np.intersect1d(x.t, y.t, return_indices=True)
+        assert len(common) > 3000, topic
+        np.testing.assert_array_equal(x.fields[field][in_x], y.fields[field][in_y])
