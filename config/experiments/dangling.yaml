@@ -3,11 +3,12 @@
 # stride, a twist, a side bend, a tuck, looking around). Paper (real Kengoro, AIC): the muscles did not heat
 # except during the pull-ups; the elbow could not bend fully in the pull-ups because the brachialis reached
 # its maximum tension. The run starts hanging (the grasp holds from the first tick; the paper's lifting of
-# the bar while raising the arms is not simulated). JAIC, JAIC with load sharing (docs/load_sharing.md)
-# and MSC, lockstep.
+# the bar while raising the arms is not simulated). JAIC and MSC, lockstep: each 14-minute run takes about
+# 35 min on two cores; CONTROLLERS="jaic jaic_ls msc" adds the load sharing (docs/load_sharing.md: it
+# held the same poses, and drove the vasti to the 50 kgf limiter and 48.8 degC).
 name: dangling
 robot_model: body
-controllers: [jaic, jaic_ls, msc]
+controllers: [jaic, msc]
 settle_time: 0.1
 target_period: 0.05
 motion:
