@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/MuscleTension.msg"
   "msg/MuscleModel.msg"
   "srv/GetMuscleTargets.srv"
+  "srv/CheckPublishersMatched.srv"
   DEPENDENCIES std_msgs
 )
 

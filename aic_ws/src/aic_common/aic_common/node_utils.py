@@ -185,6 +185,29 @@ def unmatched_subscriptions(node, publishers, required_nodes=()) -> str:
     return ', '.join(gaps)
 
 
+def unmatched_publishers(node, subscriptions_by_topic, expected) -> str:
+    """The reader's side of ``unmatched_subscriptions``: for each (topic, publisher node) of ``expected``,
+    'topic: no <node>' while ``node``'s graph does not show that publisher, and 'topic (matched of known)'
+    while the best-matched of ``node``'s subscriptions on the topic has matched fewer publishers than the
+    graph shows; '' when nothing. A recorder answers this before a run starts: a writer it has not matched
+    sends it nothing, and a writer not yet in its graph counts for neither side."""
+    gaps, topics = [], []
+    for topic, name in expected:
+        if topic not in subscriptions_by_topic:
+            gaps.append(f'{topic}: not subscribed')
+            continue
+        if topic not in topics:
+            topics.append(topic)
+        if name not in {info.node_name for info in node.get_publishers_info_by_topic(topic)}:
+            gaps.append(f'{topic}: no {name}')
+    for topic in topics:
+        known = node.count_publishers(topic)
+        matched = max(s.get_publisher_count() for s in subscriptions_by_topic[topic])
+        if matched < known:
+            gaps.append(f'{topic} ({matched} of {known})')
+    return ', '.join(gaps)
+
+
 class StopRequest:
     """A signal handler that only counts: SIGINT and SIGTERM set ``count`` and the spin loop ends at its
     next turn. Raising KeyboardInterrupt from the handler instead (as Python does by default) can land in the

@@ -211,3 +211,44 @@ def test_an_integer_on_the_command_line_sets_a_double_parameter():
     # An integer parameter keeps refusing a double (250.5 is no integer).
     with pytest.raises(InvalidParameterTypeException):
         declared(['-p', 'rate:=250.5'], 500)
+
+
+class _Info:
+    def __init__(self, node_name):
+        self.node_name = node_name
+
+
+class _Subscription:
+    def __init__(self, matched):
+        self.matched = matched
+
+    def get_publisher_count(self):
+        return self.matched
+
+
+class _Graph:
+    """A node's graph view: publisher node names per topic."""
+
+    def __init__(self, publishers):
+        self.publishers = publishers
+
+    def get_publishers_info_by_topic(self, topic):
+        return [_Info(n) for n in self.publishers.get(topic, [])]
+
+    def count_publishers(self, topic):
+        return len(self.publishers.get(topic, []))
+
+
+def test_unmatched_publishers_names_unseen_and_unmatched_writers_and_nothing_once_all_are_matched():
+    from aic_common.node_utils import unmatched_publishers
+    graph = _Graph({'/muscle_stiffness': ['aic', 'other'], '/target_posture': ['runner']})
+    # A latched topic has a transient-local and a volatile subscription; the better matched one counts.
+    subscriptions = {'/muscle_stiffness': [_Subscription(1)], '/target_posture': [_Subscription(0),
+                                                                                   _Subscription(1)]}
+    assert unmatched_publishers(graph, subscriptions, [('/muscle_stiffness', 'aic'), ('/muscle_stiffness', 'ekf'),
+                                                       ('/clock', 'sim'), ('/target_posture', 'runner')]) == (
+        '/muscle_stiffness: no ekf, /clock: not subscribed, /muscle_stiffness (1 of 2)')
+    subscriptions['/muscle_stiffness'][0].matched = 2
+    assert unmatched_publishers(graph, subscriptions, [('/muscle_stiffness', 'aic'),
+                                                       ('/target_posture', 'runner')]) == ''
+    assert unmatched_publishers(graph, subscriptions, []) == ''

@@ -5,8 +5,9 @@
 
 Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
 own process group; publish every stamped target of the experiment up front on /target_posture (transient
-local, deep enough for all of them); wait until the controller and the recorder have subscribed; call the
-sim's start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
+local, deep enough for all of them); wait until the controller and the recorder have subscribed and the
+recorder has matched every per-tick publisher the runner sees (its check_matched service); call the sim's
+start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
 its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
 analysis writes summary.md, summary.json and the figure, and the summary table is printed. The experiment as
 run (the file with any --sim-param applied) is kept as experiment.yaml beside the bags, for
@@ -34,15 +35,18 @@ from std_srvs.srv import Trigger
 
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
+from aic_common.diagnostics import DIAGNOSTICS_TOPIC
 from aic_common.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
-from aic_tools.topics import DEFAULT_RECORDED_TOPICS
+from aic_interfaces.srv import CheckPublishersMatched
+from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
 RECORDER_NODE = 'mcap_recorder'
 START_SERVICE = '/muscle_driver_sim/start'
+CHECK_MATCHED_SERVICE = f'/{RECORDER_NODE}/check_matched'
 POLL_PERIOD = 0.05
 """Wall time (s) between checks while waiting."""
 
@@ -162,23 +166,42 @@ class ControllerRun:
                    'the recorder to subscribe to every recorded topic', timeout)
         if not publisher.wait_for_all_acked(Duration(seconds=timeout)):
             raise GraphError(f'{self.controller}: the targets were not acknowledged within {timeout:.0f} s')
-        client = node.create_client(Trigger, START_SERVICE)
+        # The sim checks its own writers; the controllers' writers are checked from the recorder's side.
+        self._call_until_success(node, CheckPublishersMatched, CHECK_MATCHED_SERVICE,
+                                 lambda: self._matched_request(node, recorded), timeout)
+        # The sim refuses until it sees the recorder and every known subscription is matched.
+        self._call_until_success(node, Trigger, START_SERVICE, Trigger.Request, timeout)
+        self._follow_clock(node)
+
+    def _matched_request(self, node, recorded):
+        """The per-tick publishers the runner's graph shows on the recorded topics (every node but itself)."""
+        request = CheckPublishersMatched.Request()
+        for topic in recorded:
+            if topic in LATCHED_TOPICS or topic == DIAGNOSTICS_TOPIC:
+                continue  # the targets are acknowledged above; diagnostics need no first message
+            for info in node.get_publishers_info_by_topic(topic):
+                if info.node_name != node.get_name():
+                    request.topic.append(topic)
+                    request.publisher_node.append(info.node_name)
+        return request
+
+    def _call_until_success(self, node, service_type, name: str, make_request, timeout: float):
+        """Call ``name`` every POLL_PERIOD until it answers success (GraphError after ``timeout`` s)."""
+        client = node.create_client(service_type, name)
         try:
-            self._wait(node, lambda: client.service_is_ready(), f'the service {START_SERVICE}', timeout)
+            self._wait(node, lambda: client.service_is_ready(), f'the service {name}', timeout)
             deadline = time.monotonic() + timeout
             while True:
-                future = client.call_async(Trigger.Request())
-                self._wait(node, future.done, f'the answer of {START_SERVICE}', timeout)
+                future = client.call_async(make_request())
+                self._wait(node, future.done, f'the answer of {name}', timeout)
                 response = future.result()
                 if response.success:
-                    break
-                # The sim refuses until it sees the recorder and every known subscription is matched.
+                    return
                 if time.monotonic() > deadline:
-                    raise GraphError(f'{self.controller}: {START_SERVICE} refused: {response.message}')
+                    raise GraphError(f'{self.controller}: {name} refused: {response.message}')
                 time.sleep(POLL_PERIOD)
         finally:
             node.destroy_client(client)
-        self._follow_clock(node)
 
     def _follow_clock(self, node):
         duration = self.experiment.duration

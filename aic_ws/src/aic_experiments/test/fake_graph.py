@@ -36,8 +36,6 @@ class FakeNode(Node):
     def __init__(self, name):
         super().__init__(name, automatically_declare_parameters_from_overrides=True)
         self.targets = []
-        if name in ('muscle_driver_sim', 'antagonist_inhibition', 'joint_space_controller'):
-            self.create_subscription(JointState, '/target_posture', self.targets.append, COMMAND_QOS)
         if name == 'muscle_driver_sim':
             self.t_ns = 0
             self.running = bool(self.get_parameter_or('autostart', rclpy.Parameter('a', value=True)).value)
@@ -54,6 +52,9 @@ class FakeNode(Node):
             else:
                 self.out = self.create_publisher(MuscleTension, '/muscle_tension_targets', CONTROL_QOS)
             self.create_subscription(MuscleState, '/muscle_states', self.answer, CONTROL_QOS)
+        # Last, as the real nodes do: a runner that sees this subscription has been announced the writers.
+        if name in ('muscle_driver_sim', 'antagonist_inhibition', 'joint_space_controller'):
+            self.create_subscription(JointState, '/target_posture', self.targets.append, COMMAND_QOS)
         exit_after = os.environ.get('FAKE_EXIT_AFTER')
         if os.environ.get('FAKE_EXIT_NODE') == name and exit_after:
             self.create_timer(float(exit_after), lambda: os._exit(3))

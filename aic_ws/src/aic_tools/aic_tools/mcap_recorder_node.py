@@ -9,7 +9,11 @@ destroyed: a recorder stopped together with the graph still holds every message 
 /diagnostics): a 14-minute run of the 116-muscle body at 500 Hz would otherwise write some 10 GB. Ticks are
 told apart by their stamp (the header stamp, or /clock's time: the first field of every per-tick message),
 and a message with the stamp of the one before it is a lockstep re-send, not a tick: re-sends depend on wall
-time, so counting them made two identical lockstep runs keep different ticks. N = 1 records every message."""
+time, so counting them made two identical lockstep runs keep different ticks. N = 1 records every message.
+
+``~/check_matched`` (aic_interfaces/CheckPublishersMatched) answers whether the recorder has matched the
+publishers a caller names: a run started before that would lose the first messages of a writer the
+recorder has not matched (run_experiment asks before it starts the sim)."""
 
 import time
 
@@ -17,7 +21,8 @@ from rclpy.node import Node
 from rclpy.qos import ReliabilityPolicy
 
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
-from aic_common.node_utils import declare, declare_lockstep, spin_node
+from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_publishers
+from aic_interfaces.srv import CheckPublishersMatched
 from aic_common.qos import COMMAND_QOS, RECORDER_QOS, create_command_subscription, recorder_qos
 from aic_common.robot_node import declare_robot_model
 
@@ -73,8 +78,21 @@ class McapRecorder(Node):
                     qos.depth))
                 self._subscriptions_by_topic[topic] = [self.create_subscription(
                     message_type, topic, callback, qos, raw=True)]
+        self.create_service(CheckPublishersMatched, '~/check_matched', self._on_check_matched)
         self.diagnostics = NodeDiagnostics(self, counters=lambda: dict(self.bag.message_counts))
         self.get_logger().info(f'recording {len(self.topics)} topics to {self.output}')
+
+    def _on_check_matched(self, request, response):
+        if len(request.topic) != len(request.publisher_node):
+            response.success = False
+            response.message = (f'{len(request.topic)} topics but {len(request.publisher_node)} publisher '
+                                 'nodes: expected one node per topic')
+            return response
+        gaps = unmatched_publishers(self, self._subscriptions_by_topic,
+                                    list(zip(request.topic, request.publisher_node)))
+        response.success = not gaps
+        response.message = f'not yet matched: {gaps}' if gaps else 'matched'
+        return response
 
     def _callback_for(self, topic: str):
         every = 1 if topic in LATCHED_TOPICS or topic == DIAGNOSTICS_TOPIC else self.keep_every

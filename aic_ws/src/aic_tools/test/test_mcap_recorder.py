@@ -195,3 +195,44 @@ def test_keep_every_records_every_nth_tick_by_stamp_and_every_target(tmp_path):
         by_topic.setdefault(m.channel.topic, []).append(m.ros_msg)
     assert [m.clock.sec for m in by_topic['/clock']] == [0, 3, 6]
     assert [m.header.stamp.sec for m in by_topic['/target_posture']] == [1, 2]
+
+
+def _ask_matched(node, client, pairs):
+    from aic_interfaces.srv import CheckPublishersMatched
+    request = CheckPublishersMatched.Request(topic=[t for t, _ in pairs], publisher_node=[n for _, n in pairs])
+    future = client.call_async(request)
+    rclpy.spin_until_future_complete(node, future, timeout_sec=10.0)
+    assert future.done(), 'no answer from check_matched'
+    return future.result()
+
+
+def test_check_matched_says_when_the_first_message_of_a_named_publisher_will_be_recorded(tmp_path):
+    from aic_interfaces.srv import CheckPublishersMatched
+    output = tmp_path / 'bag.mcap'
+    with _publisher_node('recorder_check_publisher') as node, _recorder(output, ['/muscle_stiffness']) as recorder:
+        client = node.create_client(CheckPublishersMatched, '/mcap_recorder/check_matched')
+        assert client.wait_for_service(timeout_sec=30.0), 'recorder service never came up'
+        refused = _ask_matched(node, client, [('/muscle_stiffness', 'ghost_node'), ('/clock', 'ghost_node')])
+        assert not refused.success
+        assert '/muscle_stiffness: no ghost_node' in refused.message
+        assert '/clock: not subscribed' in refused.message
+        uneven = CheckPublishersMatched.Request(topic=['/muscle_stiffness'], publisher_node=[])
+        future = client.call_async(uneven)
+        rclpy.spin_until_future_complete(node, future, timeout_sec=10.0)
+        assert not future.result().success and 'expected one node per topic' in future.result().message
+
+        publisher = node.create_publisher(MuscleStiffness, '/muscle_stiffness', CONTROL_QOS)
+        end = time.monotonic() + 30.0
+        while not _ask_matched(node, client, [('/muscle_stiffness', 'recorder_check_publisher')]).success:
+            assert time.monotonic() < end, 'the recorder never matched the publisher'
+            time.sleep(0.02)
+        # No settling time: once the recorder says matched, the very first message must be recorded.
+        first = MuscleStiffness(name=['a'], stiffness=[1.0], target_length=[0.1], s=[-0.01])
+        first.header.stamp.nanosec = 42
+        publisher.publish(first)
+        time.sleep(1.0)
+        recorder.send_signal(signal.SIGINT)
+        out, _ = recorder.communicate(timeout=20)
+    assert recorder.returncode == 0, out
+    stamps = [m.ros_msg.header.stamp.nanosec for m in read_ros2_messages(str(output))]
+    assert stamps == [42]
