@@ -146,5 +146,7 @@ def test_grouped_filter_is_one_filter_per_independent_group():
                                    description.calibration_vector(), description.muscle_groups())
     lengths = GeometricModel(description).muscle_lengths(np.array([-0.5]))
     for k in range(5):
-        np.testing.assert_array_equal(plain.step(k * DT_NS, lengths, np.zeros(3))[0],
-                                      grouped.step(k * DT_NS, lengths, np.zeros(3))[0])
+        # The same filter, but the plain one sums in numpy's order and the grouped one in its compiled
+        # kernel's: 2.2e-16 rad apart on an AVX-512 machine, where OpenBLAS sums in another order.
+        np.testing.assert_allclose(plain.step(k * DT_NS, lengths, np.zeros(3))[0],
+                                   grouped.step(k * DT_NS, lengths, np.zeros(3))[0], rtol=0, atol=1e-12)

@@ -35,11 +35,11 @@ def measurements(polynomial, d, steps, seed=0):
         yield (k + 1) * DT_NS, lengths, velocities
 
 
-@pytest.mark.parametrize('model,steps,tolerance', [('elbow', 2000, 0.0), ('arm', 400, 1e-11), ('body', 150, 1e-11)])
-def test_compiled_step_matches_the_reference(model, steps, tolerance):
-    """The elbow's filter is the reference's bit for bit (one joint: the same BLAS and LAPACK calls and the
-    same sums); on the arm and the body the derivatives' sums differ by rounding, which the filter does not
-    amplify (tolerance in rad and rad/s)."""
+@pytest.mark.parametrize('model,steps', [('elbow', 2000), ('arm', 400), ('body', 150)])
+def test_compiled_step_matches_the_reference(model, steps, tolerance=1e-11):
+    """The compiled filter follows the reference: their sums differ by rounding (in the kernel's order, and
+    in the order OpenBLAS picks for the CPU: the elbow's was bit for bit on AVX2 machines and 1.3e-15 rad off
+    on an AVX-512 one), which the filter does not amplify (tolerance in rad and rad/s) over the run."""
     polynomial, d = random_model(model, 4)
     filters = [GroupedJointAngleEKF(polynomial, d.joint_lower, d.joint_upper, d.calibration_vector(),
                                     d.muscle_groups(), compiled=compiled, initial_angle_std=0.05,

@@ -9,8 +9,10 @@ from kengoro_description import MusclePolynomialModel, load_description
 from kengoro_description.muscle_polynomial import monomial_exponents
 
 RELATIVE = 1e-12
-"""Of the largest reference entry: the derivatives are summed in another order than BLAS's blocks (a few
-roundings of 1e-16 each over at most a few hundred terms)."""
+"""Of the largest reference entry: the kernel sums in another order than BLAS, and OpenBLAS picks its own
+summation by CPU (on an AVX-512 AMD EPYC even the lengths of the same BLAS call differed from the reference
+in the last bit, 2.8e-17 m; bit for bit on the AVX2 machines before). A few roundings of 1e-16 each over at
+most a few hundred terms."""
 
 
 def random_model(model: str, degree: int, seed: int = 0) -> MusclePolynomialModel:
@@ -29,19 +31,13 @@ def random_model(model: str, degree: int, seed: int = 0) -> MusclePolynomialMode
 def test_kernel_matches_the_numpy_reference(model, degree):
     polynomial, d = random_model(model, degree)
     rng = np.random.default_rng(1)
-    single_joint = all(len(m.joints) == 1 for m in d.muscles)
     for _ in range(40):
         q = rng.uniform(d.joint_lower, d.joint_upper)
         fast, reference = polynomial.evaluate(q), polynomial.evaluate_reference(q)
-        # The lengths take the reference's BLAS call: the same numbers.
-        np.testing.assert_array_equal(fast[0], reference[0])
-        for got, want in ((fast[1], reference[1]), (fast[2], reference[2]),
+        for got, want in ((fast[0], reference[0]), (fast[1], reference[1]), (fast[2], reference[2]),
                           (polynomial.jacobian(q), polynomial.jacobian_reference(q))):
-            if single_joint:
-                np.testing.assert_array_equal(got, want)   # ddot adds in monomial order, as the kernel
-            else:
-                np.testing.assert_allclose(got, want, rtol=0, atol=RELATIVE * np.max(np.abs(want)))
-        np.testing.assert_array_equal(fast[1], polynomial.jacobian(q))
+            np.testing.assert_allclose(got, want, rtol=0, atol=RELATIVE * np.max(np.abs(want)))
+        np.testing.assert_array_equal(fast[1], polynomial.jacobian(q))   # one kernel: the same numbers
 
 
 def test_kernel_on_a_subset_and_repeatable():
