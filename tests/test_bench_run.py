@@ -22,8 +22,8 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     bench = json.loads((tmp_path / 'bench.json').read_text())
     assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms',
-                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick']
-    assert bench['machine'] and bench['viewer'] is False
+                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning']
+    assert bench['machine'] and bench['viewer'] is False and bench['learning'] is False
     (lockstep,) = bench['lockstep']
     assert lockstep['model'] == 'elbow' and lockstep['muscles'] == 3 and lockstep['hops'] == 5
     assert lockstep['ticks_per_s'] > 0 and lockstep['baseline_ticks_per_s'] > 0

@@ -71,7 +71,10 @@ class ModelSchedule:
         self.period_ns = int(round(update_period * 1e9))
         self.lockstep = bool(lockstep)
         self.max_length = float(max_length)
-        self._check_postures = np.random.default_rng(0).uniform(lower, upper, size=(CHECK_POSTURES, len(lower)))
+        # Every received model shares the start's monomials: their values at the check postures are computed
+        # once (20 ms per received arm model before, most of what a swap cost the EKF and the AIC).
+        self._check_basis = start.batch_basis(
+            np.random.default_rng(0).uniform(lower, upper, size=(CHECK_POSTURES, len(lower))))
         self._decisions = []            # (stamp_ns, version, model), stamp order, not yet in force
         self.newest_stamp_ns = 0        # stamp of the newest decision received (0: none)
         self.swaps = 0
@@ -87,7 +90,7 @@ class ModelSchedule:
         if msg.version != known:
             model, error = model_from_message(self.current, msg, msg.version)
             if error is None:
-                lengths = model.lengths_batch(self._check_postures)
+                lengths = model.lengths_from_basis(self._check_basis)
                 if not np.all(np.isfinite(lengths)) or lengths.min() <= 0.0 or lengths.max() > self.max_length:
                     error = (f'lengths {np.nanmin(lengths):.3f}..{np.nanmax(lengths):.3f} m outside '
                              f'(0, {self.max_length}] m or non-finite')

@@ -76,3 +76,19 @@ def test_a_decision_for_another_polynomial_is_refused(elbow):
     other = MusclePolynomialModel.fit(description, degree=3, samples=200, held_out=20)
     error = schedule(description, model).receive(message(other, 1, SLOT_NS), SLOT_NS)
     assert error is not None and 'term_count' in error
+
+
+def test_lengths_from_a_shared_basis_are_each_models_own():
+    """The range check evaluates every received model on the start model's monomials (computed once): for a
+    model of the same basis with other coefficients they are that model's lengths, bit for bit."""
+    description = load_description('arm')
+    start = MusclePolynomialModel.fit(description, degree=3, samples=300, held_out=20)
+    rng = np.random.default_rng(5)
+    other = start.with_coefficients([m.coefficients + 1e-3 * rng.standard_normal(m.coefficients.shape)
+                                     for m in start._muscles], {'stretch_compliance': [0.0] * 18})
+    q = rng.uniform(description.joint_lower, description.joint_upper, size=(16, len(description.joint_names)))
+    basis = start.batch_basis(q)
+    np.testing.assert_array_equal(other.lengths_from_basis(basis), other.lengths_batch(q))
+    assert np.max(np.abs(other.lengths_from_basis(basis) - start.lengths_batch(q))) > 1e-4
+    for k in range(4):   # and lengths_batch is each posture's lengths
+        np.testing.assert_allclose(other.lengths_batch(q)[k], other.lengths(q[k]), rtol=0, atol=1e-12)

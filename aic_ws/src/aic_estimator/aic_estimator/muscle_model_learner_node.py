@@ -14,8 +14,14 @@ never on when they arrived, so lockstep runs are bit-identical. Camera period pl
 P (30 Hz and 50 ms: 83 ms < 100 ms), or the graph in lockstep, waiting at slot i P, never gets the frame
 that decides it.
 
-``learned_model_file``: each accepted model is written there (MusclePolynomialModel YAML with ``learned``),
-for ``polynomial_file`` of any later run. Bad input is refused as everywhere (docs/architecture.md).
+``learned_model_file``: the newest accepted model is written there (MusclePolynomialModel YAML with
+``learned``), for ``polynomial_file`` of any later run: at most every SAVE_PERIOD s of wall time, and at the
+stop (a SIGKILL loses what was accepted since the last write). Bad input is refused as everywhere
+(docs/architecture.md).
+
+The learning layer is off the tick path: the process starts on the default scheduler at niceness
+LEARNER_NICENESS (every thread: the middleware's are created after), so that on a loaded CPU the control
+loop comes first. A ``sched_priority`` given to the learner itself still applies after that.
 """
 
 import time
@@ -27,7 +33,7 @@ import yaml
 from sensor_msgs.msg import JointState
 
 from aic_common.model_updates import MODEL_TOPIC, fill_model_message
-from aic_common.node_utils import declare, declare_lockstep, spin_node
+from aic_common.node_utils import declare, declare_lockstep, leave_realtime_scheduling, spin_node
 from aic_common.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.robot_node import RobotNode
 from aic_common.sync import stamp_to_ns
@@ -37,6 +43,14 @@ from aic_interfaces.msg import MuscleModel, MuscleState
 from .model_learning import HELD_OUT_SAMPLES, MIN_HELD_OUT, MuscleMapLearner
 
 VISION_TOPIC = '/vision/joint_states'
+SAVE_PERIOD = 5.0
+"""Wall time (s) between writes of the learned model file. Measured 2026-12-19 (arm, real time at 125 Hz,
+``run_bench --learn``): writing the arm's model (85 kB of YAML) costs 111 ms of CPU against 7.4 ms for the
+decision itself; written at every accepted decision (10 Hz) it made the learner 5.9 ms of CPU per tick and
+the loop missed 14.6 % of its ticks (0.01 % without the learner)."""
+LEARNER_NICENESS = 10
+"""Niceness of the learner's process: at 10 the kernel gives a nice-0 control node about nine times its
+share of a contended core (weights 1024 and 110)."""
 STATES_KEPT_S = 2.0
 """s of sim time of /muscle_states kept for pairing (a frame is at most its latency older than the newest)."""
 
@@ -68,6 +82,8 @@ class MuscleModelLearnerNode(RobotNode):
         self.vision_order = StampOrder()
         self.update_ms = []
         """CPU time (ms, this thread) of each decision (fit, checks, message)."""
+        self.unsaved = None                   # the newest accepted model, not yet written
+        self.next_save = time.monotonic()
         self.publisher = self.create_publisher(MuscleModel, MODEL_TOPIC, COMMAND_QOS)
         self.raw_subscription(MuscleState, '/muscle_states', self.on_muscle_states, self.muscle_names,
                               control_subscription_qos(self.lockstep))
@@ -145,11 +161,20 @@ class MuscleModelLearnerNode(RobotNode):
         if model is not None:
             self.get_logger().info(f'slot {self.next_slot}: {msg.report} ({self.learner.frames} frames)',
                                    throttle_duration_sec=5.0)
-            self.save(model)
+            self.unsaved = model
+        if self.unsaved is not None and time.monotonic() >= self.next_save:
+            self.save()
         self.next_slot += 1
 
-    def save(self, model) -> None:
-        if not self.output_file:
+    def destroy_node(self):
+        self.save()
+        return super().destroy_node()
+
+    def save(self) -> None:
+        """Write the newest accepted model, if any is unwritten."""
+        model, self.unsaved = self.unsaved, None
+        self.next_save = time.monotonic() + SAVE_PERIOD
+        if not self.output_file or model is None:
             return
         path = Path(self.output_file)
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -163,6 +188,8 @@ class MuscleModelLearnerNode(RobotNode):
 
 
 def main(args=None):
+    # A learner started by a SCHED_FIFO process would inherit its policy.
+    leave_realtime_scheduling(LEARNER_NICENESS)
     spin_node(MuscleModelLearnerNode, args)
 
 

@@ -24,7 +24,8 @@
 The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
 bench adds no per-tick subscriber to the graph but in the latency-budget window. With --viewer every graph
 runs with the sim's live viewer open (launch_graph.sh --viewer; needs a display): the same tables with and
-without it show what the viewer costs the control loop. Writes ``bench.json``
+without it show what the viewer costs the control loop; --learn does the same for the muscle-model learner
+(launch_graph.sh --learn). Writes ``bench.json``
 (layout below, read by other tools), ``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
 
     {"machine": "...", "viewer": false,
@@ -36,7 +37,8 @@ without it show what the viewer costs the control loop. Writes ``bench.json``
      "latency_budget_ms": [{"model", "muscles", "rate_hz", "topic", "ticks", "p50", "p99"}],
      "rate_search": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
      "max_realtime_rate_hz": [{"model", "muscles", "rate_hz"}],
-     "node_cpu_ms_per_tick": [{"model", "muscles", "mode", "node", "cpu_ms_per_tick"}]}
+     "node_cpu_ms_per_tick": [{"model", "muscles", "mode", "node", "cpu_ms_per_tick"}],
+     "learning": false}
 
 ``baseline_ticks_per_s`` is the typed relay chain (message objects), ``raw_baseline_ticks_per_s`` the chain
 passing serialized bytes as the graph's nodes do. ``max_realtime_rate_hz`` is null for a model that held
@@ -245,6 +247,8 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     command = [options.launcher, '--model', model, '--controller', 'jaic', '--mode', mode]
     if options.viewer:
         command.append('--viewer')
+    if options.learn:
+        command += ['--learn', str(log_dir / 'learned_model.yaml')]
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={float(rate)}']
     command += node_param_arguments(options)
@@ -315,11 +319,12 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
 
 
 def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
-               rate_search: list = (), node_cpu: list = (), viewer: bool = False) -> dict:
+               rate_search: list = (), node_cpu: list = (), viewer: bool = False, learning: bool = False) -> dict:
     """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
     return {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
             'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
-            'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu)}
+            'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu),
+            'learning': learning}
 
 
 def max_realtime_rates(trials) -> list:
@@ -479,7 +484,7 @@ def run(node, options, output_dir: Path) -> dict:
                 start = trial_row(model, muscles, options.rate, window)
             trials += search_rates(node, model, muscles, start, options, output_dir / 'logs')
     return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu,
-                      options.viewer)
+                      options.viewer, options.learn)
 
 
 def build_parser():
@@ -500,6 +505,9 @@ def build_parser():
                         help='the rates (Hz) the search may try')
     parser.add_argument('--viewer', action='store_true',
                         help='run every graph with the sim\'s live viewer open (needs a display)')
+    parser.add_argument('--learn', action='store_true',
+                        help='run every graph with the muscle-model learner on (launch_graph.sh --learn): what '
+                             'online learning costs the control loop')
     return parser
 
 
@@ -516,8 +524,9 @@ def main(args=None):
     (output_dir / 'bench.json').write_text(json.dumps(result, indent=2))
     plot(result, output_dir / 'bench.png')
     table = summary_table(result)
-    viewer = ', the live viewer open' if result['viewer'] else ''
-    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]}{viewer})\n\n{table}\n')
+    extras = ''.join(text for key, text in (('viewer', ', the live viewer open'), ('learning', ', the learner on'))
+                     if result[key])
+    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]}{extras})\n\n{table}\n')
     print(table)
     print(f'\n{output_dir / "bench.json"}, {output_dir / "bench.png"}, {output_dir / "bench.md"}')
 

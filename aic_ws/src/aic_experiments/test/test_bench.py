@@ -34,8 +34,9 @@ COSTS = [{'node': 'joint_angle_ekf', 'muscles': 3, 'p50': 0.2, 'p99': 0.5},
 def test_bench_json_has_the_layout_other_tools_read():
     bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS, rate_search=TRIALS)))
     assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms',
-                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick']
+                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning']
     assert bench['viewer'] is False      # measured without the live viewer unless --viewer
+    assert bench['learning'] is False    # and without the learner unless --learn
     assert set(bench['lockstep'][0]) == {'model', 'muscles', 'hops', 'ticks_per_s', 'baseline_ticks_per_s',
                                          'raw_baseline_ticks_per_s'}
     assert bench['max_realtime_rate_hz'] == [{'model': 'elbow', 'muscles': 3, 'rate_hz': 800.0},

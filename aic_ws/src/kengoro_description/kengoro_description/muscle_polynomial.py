@@ -207,9 +207,18 @@ class MusclePolynomialModel:
 
     def lengths_batch(self, q_samples) -> np.ndarray:
         """Muscle lengths (m) for samples (N, n_joints) -> (N, n_muscles)."""
+        return self.lengths_from_basis(self.batch_basis(q_samples))
+
+    def batch_basis(self, q_samples) -> list:
+        """Per muscle, its monomials at samples (N, n_joints): (N, n_terms) each. They depend on the
+        monomials and the scaling only, so they serve every model of the same basis (``with_coefficients``):
+        computing them is most of ``lengths_batch``'s cost (1 ms per arm muscle at 64 samples)."""
         x = (np.asarray(q_samples, dtype=float) - self.centre) / self.half_range
-        return np.stack([monomials(x[:, m.joint_indices], m.exponents) @ m.coefficients for m in self._muscles],
-                        axis=1)
+        return [monomials(x[:, m.joint_indices], m.exponents) for m in self._muscles]
+
+    def lengths_from_basis(self, basis) -> np.ndarray:
+        """Muscle lengths (m), (N, n_muscles), from ``batch_basis`` of this model's basis."""
+        return np.stack([b @ m.coefficients for b, m in zip(basis, self._muscles)], axis=1)
 
     def jacobian(self, q) -> np.ndarray:
         """G = dl/dtheta (m/rad), muscles x joints: the analytic derivative of the polynomials; zero in the
