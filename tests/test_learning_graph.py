@@ -34,7 +34,9 @@ def test_the_learner_decides_every_slot_and_its_models_are_swapped_in(learning_r
     # The saved model is a learned one, loadable as any node's polynomial_file.
     model = MusclePolynomialModel.load(out / 'jaic_learned_model.yaml')
     model.check_matches(load_description('arm'))
-    assert model.learned['version'] == versions[-1]
+    # The newest model the learner accepted: at least the last recorded (a decision taken as the graph stops
+    # may come after the recorder's end).
+    assert model.learned['version'] >= versions[-1]
     assert np.all(stretch_compliance(model) >= 0.0)
     # After the first swap the AIC's target lengths are the learned model's, not the geometric model's.
     first_swap = min(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in made if m.version >= 1)

@@ -104,25 +104,23 @@ def apply_scheduling(logger, priority: int, cpus: str) -> None:
         except OSError as error:
             for tid in threads:     # all or none: a half real-time process only inverts priorities
                 try:
-                    os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
+                    os.sched_setscheduler(tid, policy, os.sched_param(0))
                 except OSError:
                     pass
             logger.warning(f'SCHED_FIFO priority {priority} refused ({error}): running on the default '
                            'scheduler; the process needs CAP_SYS_NICE or an rtprio limit (ulimit -r)')
 
 
-def leave_realtime_scheduling(niceness: int = None) -> None:
-    """Put every thread of this process on the default time-sharing scheduler, at priority 0 (a process may
-    always lower its own), and at ``niceness`` if given (threads started later inherit the caller's). A
-    process a SCHED_FIFO node starts inherits the node's policy; a helper off the tick path (the live viewer,
-    drawing in software) would then take the CPU from the graph at the graph's own priority, whatever its
-    niceness. Linux keeps a niceness per thread, so the threads a library started at import (OpenBLAS's) are
+def leave_realtime_scheduling(policy: int = os.SCHED_OTHER) -> None:
+    """Put every thread of this process on ``policy``: the default time-sharing scheduler, at priority 0 (a
+    process may always lower its own), or SCHED_IDLE (only the CPU time no other thread wants). A process a
+    SCHED_FIFO node starts inherits the node's policy; a helper off the tick path (the live viewer, drawing
+    in software) would then take the CPU from the graph at the graph's own priority, whatever its niceness.
+    Threads started later inherit the caller's policy; those a library started at import (OpenBLAS's) are
     set one by one."""
     for tid in process_threads():
         try:
-            os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
-            if niceness is not None:
-                os.setpriority(os.PRIO_PROCESS, tid, niceness)
+            os.sched_setscheduler(tid, policy, os.sched_param(0))
         except OSError:     # a thread that has just exited
             pass
 

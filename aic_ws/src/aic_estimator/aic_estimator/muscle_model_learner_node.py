@@ -19,11 +19,13 @@ that decides it.
 stop (a SIGKILL loses what was accepted since the last write). Bad input is refused as everywhere
 (docs/architecture.md).
 
-The learning layer is off the tick path: the process starts on the default scheduler at niceness
-LEARNER_NICENESS (every thread: the middleware's are created after), so that on a loaded CPU the control
-loop comes first. A ``sched_priority`` given to the learner itself still applies after that.
+The learning layer is off the tick path: every thread of the process runs at LEARNER_POLICY (SCHED_IDLE),
+so that on a loaded CPU the control loop comes first and a decision waits instead (in lockstep the graph
+waits for it, and the CPU is then free). A ``sched_priority`` given to the learner itself still applies
+after that.
 """
 
+import os
 import time
 from collections import OrderedDict, deque
 from pathlib import Path
@@ -48,9 +50,11 @@ SAVE_PERIOD = 5.0
 ``run_bench --learn``): writing the arm's model (85 kB of YAML) costs 111 ms of CPU against 7.4 ms for the
 decision itself; written at every accepted decision (10 Hz) it made the learner 5.9 ms of CPU per tick and
 the loop missed 14.6 % of its ticks (0.01 % without the learner)."""
-LEARNER_NICENESS = 10
-"""Niceness of the learner's process: at 10 the kernel gives a nice-0 control node about nine times its
-share of a contended core (weights 1024 and 110)."""
+LEARNER_POLICY = os.SCHED_IDLE
+"""The learner's scheduling policy: it takes only the CPU the control loop leaves. Measured 2026-12-19 (arm,
+``run_bench --learn``, one 60 s run each, after the write throttle and the cached range check): missed
+ticks at 125 Hz 0.01 % without the learner, 1.04 % with it at niceness 10, 0.60 % at SCHED_IDLE; at 500 Hz
+(the loop saturates both cores) 41.8 %, 67.1 %, 51.2 %."""
 STATES_KEPT_S = 2.0
 """s of sim time of /muscle_states kept for pairing (a frame is at most its latency older than the newest)."""
 
@@ -189,7 +193,7 @@ class MuscleModelLearnerNode(RobotNode):
 
 def main(args=None):
     # A learner started by a SCHED_FIFO process would inherit its policy.
-    leave_realtime_scheduling(LEARNER_NICENESS)
+    leave_realtime_scheduling(LEARNER_POLICY)
     spin_node(MuscleModelLearnerNode, args)
 
 

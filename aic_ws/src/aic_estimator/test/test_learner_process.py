@@ -12,18 +12,18 @@ PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
 
 def _thread_scheduling(pid: int) -> list:
-    """(niceness, scheduling policy) of every thread of ``pid``, from /proc (stat fields 19 and 41)."""
+    """The scheduling policy of every thread of ``pid``, from /proc (stat field 41)."""
     result = []
     for task in Path(f'/proc/{pid}/task').iterdir():
         try:
             fields = (task / 'stat').read_text().rsplit(')', 1)[1].split()
         except OSError:     # a thread that has just exited
             continue
-        result.append((int(fields[16]), int(fields[38])))
+        result.append(int(fields[38]))
     return result
 
 
-def test_the_learner_runs_every_thread_niced_on_the_default_scheduler():
+def test_the_learner_runs_every_thread_at_the_idle_policy():
     env = dict(os.environ, PYTHONPATH=f'{PACKAGE_DIR}:{os.environ.get("PYTHONPATH", "")}')
     learner = subprocess.Popen([sys.executable, '-m', 'aic_estimator.muscle_model_learner_node', '--ros-args',
                                 '-p', 'robot_model:=elbow'], env=env, stdout=subprocess.PIPE,
@@ -35,9 +35,9 @@ def test_the_learner_runs_every_thread_niced_on_the_default_scheduler():
             assert time.monotonic() < deadline and learner.poll() is None, ''.join(lines)
             lines.append(learner.stdout.readline())
         threads = _thread_scheduling(learner.pid)
-        # The middleware's threads too (there are several by now), all below the nice-0 control nodes.
+        # The middleware's and OpenBLAS's threads too (there are several by now): only idle CPU for them.
         assert len(threads) > 1
-        assert threads == [(10, os.SCHED_OTHER)] * len(threads)
+        assert threads == [os.SCHED_IDLE] * len(threads)
         learner.send_signal(signal.SIGINT)
         assert learner.wait(timeout=30) == 0
     finally:

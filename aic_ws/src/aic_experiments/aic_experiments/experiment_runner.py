@@ -45,6 +45,10 @@ from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
 RECORDER_NODE = 'mcap_recorder'
+LEARNER_NODE = 'muscle_model_learner'
+LEARNER_INPUTS = ('/muscle_states', '/vision/joint_states')
+"""What the learner learns from: a run started before it takes them learns from other frames than the next
+run (a lockstep learning run started without it was not bit-identical to the next)."""
 START_SERVICE = '/muscle_driver_sim/start'
 CHECK_MATCHED_SERVICE = f'/{RECORDER_NODE}/check_matched'
 POLL_PERIOD = 0.05
@@ -161,6 +165,9 @@ class ControllerRun:
         timeout = self.options.startup_timeout
         self._wait(node, lambda: bool(self._subscribers(node, '/target_posture') & set(TARGET_SUBSCRIBERS)),
                    'the controller to subscribe to /target_posture', timeout)
+        if self.experiment.learning.get('learn'):
+            self._wait(node, lambda: all(LEARNER_NODE in self._subscribers(node, t) for t in LEARNER_INPUTS),
+                       f'the learner to subscribe to {", ".join(LEARNER_INPUTS)}', timeout)
         recorded = self.experiment.recorder_parameters.get('topics') or DEFAULT_RECORDED_TOPICS
         self._wait(node, lambda: all(RECORDER_NODE in self._subscribers(node, t) for t in recorded),
                    'the recorder to subscribe to every recorded topic', timeout)
