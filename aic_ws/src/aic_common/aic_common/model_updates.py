@@ -24,6 +24,8 @@ of the joint ranges: a model that gives non-finite or out-of-range lengths never
 import numpy as np
 
 MODEL_TOPIC = '/muscle_model'
+VISION_TOPIC = '/vision/joint_states'
+"""The camera's joint angles the learner learns from (the sim's stand-in, or a real tracker)."""
 CHECK_POSTURES = 64
 """Seeded postures of the joint ranges at which a received model's lengths are checked."""
 

@@ -104,7 +104,7 @@ def apply_scheduling(logger, priority: int, cpus: str) -> None:
         except OSError as error:
             for tid in threads:     # all or none: a half real-time process only inverts priorities
                 try:
-                    os.sched_setscheduler(tid, policy, os.sched_param(0))
+                    os.sched_setscheduler(tid, os.SCHED_OTHER, os.sched_param(0))
                 except OSError:
                     pass
             logger.warning(f'SCHED_FIFO priority {priority} refused ({error}): running on the default '

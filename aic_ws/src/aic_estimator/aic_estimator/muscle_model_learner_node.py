@@ -34,7 +34,7 @@ import numpy as np
 import yaml
 from sensor_msgs.msg import JointState
 
-from aic_common.model_updates import MODEL_TOPIC, fill_model_message
+from aic_common.model_updates import MODEL_TOPIC, VISION_TOPIC, fill_model_message
 from aic_common.node_utils import declare, declare_lockstep, leave_realtime_scheduling, spin_node
 from aic_common.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.robot_node import RobotNode
@@ -44,7 +44,6 @@ from aic_interfaces.msg import MuscleModel, MuscleState
 
 from .model_learning import HELD_OUT_SAMPLES, MIN_HELD_OUT, MuscleMapLearner
 
-VISION_TOPIC = '/vision/joint_states'
 SAVE_PERIOD = 5.0
 """Wall time (s) between writes of the learned model file. Measured 2026-12-19 (arm, real time at 125 Hz,
 ``run_bench --learn``): writing the arm's model (85 kB of YAML) costs 111 ms of CPU against 7.4 ms for the

@@ -36,6 +36,7 @@ from std_srvs.srv import Trigger
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC
+from aic_common.model_updates import VISION_TOPIC
 from aic_common.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
@@ -46,7 +47,7 @@ TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
 RECORDER_NODE = 'mcap_recorder'
 LEARNER_NODE = 'muscle_model_learner'
-LEARNER_INPUTS = ('/muscle_states', '/vision/joint_states')
+LEARNER_INPUTS = ('/muscle_states', VISION_TOPIC)
 """What the learner learns from: a run started before it takes them learns from other frames than the next
 run (a lockstep learning run started without it was not bit-identical to the next)."""
 START_SERVICE = '/muscle_driver_sim/start'

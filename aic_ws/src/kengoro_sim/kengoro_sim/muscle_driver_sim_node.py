@@ -49,6 +49,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
+from aic_common.model_updates import VISION_TOPIC
 from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_subscriptions
 from aic_common.qos import control_publisher_qos, control_subscription_qos
 from aic_common.robot_node import RobotNode
@@ -62,7 +63,6 @@ from . import vision
 from .simulation import MuscleRobotSim
 
 COMMAND_TOPIC = '/muscle_commands'
-VISION_TOPIC = '/vision/joint_states'
 _PUBLISH_TIMES_KEPT = 64
 """Ticks whose publication time is kept for the command latency (128 ms at 500 Hz)."""
 
