@@ -77,6 +77,10 @@ def test_a_user_controller_replaces_the_antagonist_inhibition(tmp_path):
         band = math.radians(8.0)
         assert wait_for(node, lambda: abs(node.truth - TARGET) < band, 60.0), \
             f'elbow at {math.degrees(node.truth):.1f} deg'
+        # The step's swing first: the band is first reached on the way through (once 8.4 deg out again
+        # right after, in real time), and "stays" is about the ticks after it.
+        settled = node.diagnostics.ticks + 500
+        assert wait_for(node, lambda: node.diagnostics.ticks > settled, 30.0), 'the user controller stopped answering'
         worst = {'deg': 0.0}
 
         def answered_500_more_ticks(start=node.diagnostics.ticks):
