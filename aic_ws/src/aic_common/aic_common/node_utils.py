@@ -193,16 +193,13 @@ def unmatched_publishers(node, subscriptions_by_topic, expected) -> str:
     while the best-matched of ``node``'s subscriptions on the topic has matched fewer publishers than the
     graph shows; '' when nothing. A recorder answers this before a run starts: a writer it has not matched
     sends it nothing, and a writer not yet in its graph counts for neither side."""
-    gaps, topics = [], []
+    gaps = []
     for topic, name in expected:
         if topic not in subscriptions_by_topic:
             gaps.append(f'{topic}: not subscribed')
-            continue
-        if topic not in topics:
-            topics.append(topic)
-        if name not in {info.node_name for info in node.get_publishers_info_by_topic(topic)}:
+        elif name not in {info.node_name for info in node.get_publishers_info_by_topic(topic)}:
             gaps.append(f'{topic}: no {name}')
-    for topic in topics:
+    for topic in dict.fromkeys(t for t, _ in expected if t in subscriptions_by_topic):
         known = node.count_publishers(topic)
         matched = max(s.get_publisher_count() for s in subscriptions_by_topic[topic])
         if matched < known:

@@ -11,15 +11,14 @@ from pathlib import Path
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
 
-def _thread_scheduling(pid: int) -> list:
-    """The scheduling policy of every thread of ``pid``, from /proc (stat field 41)."""
+def _thread_policies(pid: int) -> list:
+    """The scheduling policy of every thread of ``pid`` (thread ids are system-wide)."""
     result = []
     for task in Path(f'/proc/{pid}/task').iterdir():
         try:
-            fields = (task / 'stat').read_text().rsplit(')', 1)[1].split()
+            result.append(os.sched_getscheduler(int(task.name)))
         except OSError:     # a thread that has just exited
             continue
-        result.append(int(fields[38]))
     return result
 
 
@@ -34,7 +33,7 @@ def test_the_learner_runs_every_thread_at_the_idle_policy():
         while not any('muscle_model_learner for elbow' in line for line in lines):
             assert time.monotonic() < deadline and learner.poll() is None, ''.join(lines)
             lines.append(learner.stdout.readline())
-        threads = _thread_scheduling(learner.pid)
+        threads = _thread_policies(learner.pid)
         # The middleware's and OpenBLAS's threads too (there are several by now): only idle CPU for them.
         assert len(threads) > 1
         assert threads == [os.SCHED_IDLE] * len(threads)
