@@ -1,10 +1,28 @@
 """Shared by every test under this directory (aic_ws/src/*/test and tests/): each test runs on a ROS domain
 of its own (aic_common/ros_domain.py), with discovery limited to this host. In-process rclpy contexts and the
-processes a test starts read it from the environment."""
+processes a test starts read it from the environment.
+
+Every process a test starts carries the test's marker in its environment, and whatever still runs when the
+test ends is stopped (SIGTERM, then SIGKILL), with a warning that names it. The graph tools start their
+graphs in sessions of their own (so that Ctrl-C reaches the tool, not the nodes), so a tool killed at a
+test's timeout leaves its nodes behind; the marker finds them. A left-over graph took the CPU from every
+later test: CI stop 23 hung at test_faults for the rest of its 90 minutes."""
+
+import os
+import signal
+import time
+import uuid
+import warnings
+from pathlib import Path
 
 import pytest
 
 from aic_common.ros_domain import isolated_ros_environment
+
+TEST_MARKER_VARIABLE = 'AIC_TEST_MARKER'
+STOP_GRACE_S = 3.0
+"""How long left-over processes get to stop on SIGTERM before SIGKILL (s): a node's clean shutdown takes
+well under a second; launch_graph.sh's own stop waits longer, but it is stopped with its nodes."""
 
 
 @pytest.fixture(autouse=True)
@@ -12,3 +30,53 @@ def ros_domain():
     """The ROS domain id reserved for this test."""
     with isolated_ros_environment() as domain_id:
         yield domain_id
+
+
+def processes_marked(marker: str) -> dict:
+    """pid -> command line of the processes whose environment holds ``TEST_MARKER_VARIABLE=marker``."""
+    needle = f'{TEST_MARKER_VARIABLE}={marker}'.encode()
+    found = {}
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            if needle in (entry / 'environ').read_bytes().split(b'\0'):
+                found[int(entry.name)] = (entry / 'cmdline').read_bytes().replace(b'\0', b' ').decode(
+                    errors='replace').strip()
+        except OSError:     # exited meanwhile, or not ours to read
+            continue
+    return found
+
+
+def _signal_all(pids, signum) -> None:
+    for pid in pids:
+        try:
+            os.kill(pid, signum)
+        except ProcessLookupError:
+            pass
+
+
+@pytest.fixture(autouse=True)
+def stop_left_over_processes(monkeypatch):
+    """Mark the processes this test starts; stop those that outlive it."""
+    marker = uuid.uuid4().hex
+    monkeypatch.setenv(TEST_MARKER_VARIABLE, marker)
+    yield
+    left = {pid: command for pid, command in processes_marked(marker).items()
+            if not _is_zombie(pid)}
+    if not left:
+        return
+    _signal_all(left, signal.SIGTERM)
+    deadline = time.monotonic() + STOP_GRACE_S
+    while time.monotonic() < deadline and any(not _is_zombie(pid) for pid in processes_marked(marker)):
+        time.sleep(0.1)
+    _signal_all(processes_marked(marker), signal.SIGKILL)
+    warnings.warn(f'{len(left)} processes outlived the test and were stopped: '
+                  + '; '.join(f'{pid}: {command[:120]}' for pid, command in sorted(left.items())))
+
+
+def _is_zombie(pid: int) -> bool:
+    try:
+        return Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] == 'Z'
+    except (OSError, IndexError):
+        return True

@@ -14,4 +14,7 @@ echo "[test] ROS_DOMAIN_ID=$ROS_DOMAIN_ID" >&2
 # Test directories hold helper modules next to the tests (pytest's importlib mode does not add them).
 for dir in aic_ws/src/*/test tests; do PYTHONPATH=$ROOT/$dir:$PYTHONPATH; done
 export PYTHONPATH
-exec python -m pytest -p no:cacheprovider --import-mode=importlib -q -rs aic_ws/src/*/test tests "$@"
+# A test (its fixtures included) that runs for 15 minutes is hung: the longest, a module's graph runs, take
+# 1-2 minutes. It fails with every thread's stack, and the rest of the suite runs on.
+exec python -m pytest -p no:cacheprovider --import-mode=importlib -q -rs --timeout=900 \
+  aic_ws/src/*/test tests "$@"

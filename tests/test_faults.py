@@ -16,17 +16,17 @@ from graph_runs import ROOT
 RUN_FAULTS = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_faults'
 STALLED_SIM_RATE_HZ = 100.0
 """Below this many of its 250 ticks/s over the outage, the sim stalled (below)."""
-SCHED_PRIORITY = 50
-"""SCHED_FIFO priority of the graph and the runner: any, above the default scheduler's processes."""
 
 
 def run_scenarios(output):
-    # SCHED_FIFO for the graph and the runner, as on a robot: at the default scheduler a busy machine took
-    # the CPU from the sim and the runner for up to a second at a time (docs/notebook.md, "The stall after a
-    # SIGKILL"). Where the priority is refused, every process says so and runs on as before.
+    # The default scheduler, not run_faults --sched-priority: at SCHED_FIFO this graph and its runner took
+    # 150-200 % of this 2-core machine's CPU (ps, 2026-12-19), so on a slower machine, or where a graph
+    # outlives its run, every other test would get the 5 % that real-time throttling leaves; CI stop 23
+    # hung at this test. FIFO fault runs are `make faults`'s to do (docs/notebook.md, "The stall after a
+    # SIGKILL", with the 20 runs at priority 50).
     command = [str(RUN_FAULTS), '--scenarios', 'motor_current_controller', 'muscle_stiffness_controller',
                '--control-rate', '250', '--settle', '3', '--outage', '4', '--recover', '6',
-               '--sched-priority', str(SCHED_PRIORITY), '--output', str(output)]
+               '--output', str(output)]
     result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=240)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return result, {s['killed']: s for s in json.loads((output / 'faults.json').read_text())['scenarios']}
@@ -35,9 +35,9 @@ def run_scenarios(output):
 def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
     # A 4 s outage. At the default scheduler, on a machine busy with other work, the sim and this runner went
     # without CPU for up to a second at a time, before the kill as much as after it (the runner then saw 3-90
-    # states a second of 250; docs/notebook.md, "The stall after a SIGKILL"); the graph and the runner run at
-    # SCHED_FIFO for that. A run that still stalls (the priority refused, say) is reported as a warning and
-    # run once more; every assertion below applies to the run kept, and a second stall fails the test.
+    # states a second of 250; docs/notebook.md, "The stall after a SIGKILL"). Such a run is reported as a
+    # warning and run once more; every assertion below applies to the run kept, and a second stall fails
+    # the test.
     result, scenarios = run_scenarios(tmp_path / 'first')
     stalled = {k: (round(s['sim_rate_hz'], 1), s['sim_speed']) for k, s in scenarios.items()
                if s['sim_rate_hz'] <= STALLED_SIM_RATE_HZ}
