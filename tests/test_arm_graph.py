@@ -1,6 +1,7 @@
 """The upper-limb graph in lockstep, every node a process: the same nodes as the elbow's, on the arm's
 18 muscles and 7 joints."""
 
+import numpy as np
 import pytest
 
 from aic_analysis.bag import read_bag
@@ -23,8 +24,10 @@ def test_the_arm_graph_carries_every_muscle_and_joint(arm_run):
         assert bag[topic].names == description.muscle_names, topic
     for topic in ('/ground_truth/joint_states', '/estimated_joint_states'):
         assert bag[topic].names == description.joint_names, topic
-    # Lockstep: one state per 2 ms tick from 0 to the end of the experiment (5 s).
-    assert len(bag['/muscle_states']) == pytest.approx(5.0 / 0.002, abs=2)
+    # Lockstep: one state per 2 ms tick from 0 to the end of the experiment (5 s). The runner stops the graph
+    # once the clock has passed the end, so a slow stop records a few ticks more (32 on a loaded machine).
+    stamps = bag['/muscle_states'].t
+    assert np.count_nonzero(stamps <= 5.0 + 1e-9) == pytest.approx(5.0 / 0.002 + 1, abs=2)
 
 
 def test_jaic_raises_the_arm_without_saturating_a_wire(arm_run):

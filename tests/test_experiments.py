@@ -55,17 +55,19 @@ def test_jaic_avoids_the_internal_tension_msc_builds(short_runs):
 
 
 def test_lockstep_runs_are_identical(short_runs, tmp_path):
-    """A second JAIC run of the same experiment gives bitwise the same tensions and angles."""
+    """A second JAIC run of the same experiment gives bitwise the same tensions and angles, tick by tick.
+
+    Compared at the ticks both bags hold: the recorder is not in the lockstep loop, and on a loaded machine
+    it lost the oldest messages of its queue once (a bag starting at 0.002 s; fresh clone of 2026-12-19)."""
     first_dir, _ = short_runs
     run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', tmp_path, controllers=['jaic'])
     first, second = read_bag(first_dir / 'jaic.mcap'), read_bag(tmp_path / 'jaic.mcap')
     for topic, field in (('/muscle_states', 'tension'), ('/muscle_states', 'length'),
                          ('/ground_truth/joint_states', 'position'), ('/muscle_commands', 'current')):
         a, b = first[topic], second[topic]
-        n = min(len(a), len(b))
-        assert n > 1000
-        np.testing.assert_array_equal(a.t[:n], b.t[:n])
-        np.testing.assert_array_equal(a.fields[field][:n], b.fields[field][:n])
+        common, in_a, in_b = np.intersect1d(a.t, b.t, return_indices=True)
+        assert len(common) > 0.95 * max(len(a), len(b)) and len(common) > 1000, (topic, len(a), len(b))
+        np.testing.assert_array_equal(a.fields[field][in_a], b.fields[field][in_b])
 
 
 def test_zero_model_error_builds_no_internal_tension(tmp_path):

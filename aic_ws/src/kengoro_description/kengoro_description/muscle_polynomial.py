@@ -94,24 +94,45 @@ class _MusclePolynomial:
         n_vars = len(self.joint_indices)
         self.exponents = np.asarray(exponents, dtype=int).reshape(-1, n_vars)
         self.coefficients = np.asarray(coefficients, dtype=float)
-        scale = np.asarray(scale, dtype=float)
+        self.scale = np.asarray(scale, dtype=float)
+        """1 / half range (1/rad) per crossed joint: d/dtheta = scale * d/dx."""
         max_power = int(self.exponents.max()) if self.exponents.size else 0
         self._powers = np.arange(max_power + 1)[None, :]
         self._variables = np.arange(n_vars)[None, :]
         self.hessian_index = np.ix_(self.joint_indices, self.joint_indices)
         """Where this muscle's Hessian goes in the (joints x joints) matrix."""
-        gradient = np.zeros((n_vars, len(self.exponents)))
-        hessian = np.zeros((n_vars, n_vars, len(self.exponents)))
-        (g_var, g_term, g_source, g_factor), (h_var, h_var2, h_term, h_source, h_factor, h_factor2) = \
-            _derivative_maps(self.exponents.tobytes(), self.exponents.shape)
+        self.derivative_maps = _derivative_maps(self.exponents.tobytes(), self.exponents.shape)
+        """Where each coefficient lands in the derivatives (``_derivative_maps``), shared by every muscle of
+        these monomials."""
+
+    def sibling(self, coefficients) -> '_MusclePolynomial':
+        """This muscle's joints, monomials and scaling with other ``coefficients``: no table is rebuilt (a
+        learned model arrives ten times a second, docs/learning.md)."""
+        other = object.__new__(_MusclePolynomial)
+        other.__dict__.update({key: value for key, value in self.__dict__.items()
+                               if key not in ('coefficients', '_gradient_matrix', '_hessian_matrix')})
+        other.coefficients = np.asarray(coefficients, dtype=float)
+        return other
+
+    @functools.cached_property
+    def _gradient_matrix(self) -> np.ndarray:
+        """dl/dtheta's coefficients (m/rad) over the monomials, (vars, terms)."""
+        (g_var, g_term, g_source, g_factor), _ = self.derivative_maps
+        gradient = np.zeros((len(self.joint_indices), len(self.exponents)))
         # Each derivative coefficient comes from exactly one monomial: plain assignment, in the loop's
-        # arithmetic (c e_j, then times the lowered exponent), so that a model built from new coefficients
-        # (a learned one, many times a minute) costs a few vector operations.
+        # arithmetic (c e_j, then times the lowered exponent).
         gradient[g_var, g_term] = self.coefficients[g_source] * g_factor
-        hessian[h_var, h_var2, h_term] = self.coefficients[h_source] * h_factor * h_factor2
         # d/dtheta = scale * d/dx: folded in here, not per tick.
-        self._gradient_matrix = gradient * scale[:, None]
-        self._hessian_matrix = hessian * np.outer(scale, scale)[:, :, None]
+        return gradient * self.scale[:, None]
+
+    @functools.cached_property
+    def _hessian_matrix(self) -> np.ndarray:
+        """d2l/dtheta2's coefficients (m/rad^2) over the monomials, (vars, vars, terms)."""
+        _, (h_var, h_var2, h_term, h_source, h_factor, h_factor2) = self.derivative_maps
+        n_vars = len(self.joint_indices)
+        hessian = np.zeros((n_vars, n_vars, len(self.exponents)))
+        hessian[h_var, h_var2, h_term] = self.coefficients[h_source] * h_factor * h_factor2
+        return hessian * np.outer(self.scale, self.scale)[:, :, None]
 
     def _basis(self, x: np.ndarray) -> np.ndarray:
         """The monomials at one scaled point x (n_vars,)."""
@@ -139,24 +160,37 @@ class _MuscleGroup:
 
     def __init__(self, rows, members):
         first = members[0]
+        self.members = members
         self.rows = np.asarray(rows, dtype=int)
         """The members' positions in muscle order."""
         self.joint_indices = first.joint_indices
+        self.exponents = first.exponents
         self.basis = first._basis
         self.coefficients = np.stack([m.coefficients for m in members])           # (muscles, terms)
-        self.gradient = np.stack([m._gradient_matrix for m in members])           # (muscles, vars, terms)
-        self.hessian = np.stack([m._hessian_matrix for m in members])             # (muscles, vars, vars, terms)
         self.jacobian_index = np.ix_(self.rows, self.joint_indices)
         self.hessian_index = np.ix_(self.rows, self.joint_indices, self.joint_indices)
+        (_, g_term, _, _), (_, _, h_term, _, _, _) = first.derivative_maps
+        # The monomials any derivative coefficient lands on, by the basis alone (ordered by degree: those of
+        # degree < d for the gradient, < d - 1 for the Hessian; 84 and 28 of the 210 of 6 joints at degree 4).
+        self.gradient_terms = int(g_term.max()) + 1 if len(g_term) else 0
+        self.hessian_terms = int(h_term.max()) + 1 if len(h_term) else 0
+
+    @functools.cached_property
+    def gradient(self) -> np.ndarray:
+        return np.stack([m._gradient_matrix for m in self.members])                # (muscles, vars, terms)
+
+    @functools.cached_property
+    def hessian(self) -> np.ndarray:
+        return np.stack([m._hessian_matrix for m in self.members])                 # (muscles, vars, vars, terms)
 
 
-def _groups(muscles) -> list:
-    """The muscles grouped by (crossed joints, monomials), in order of first appearance."""
+def _group_rows(muscles) -> list:
+    """Rows of the muscles that share (crossed joints, monomials), groups in order of first appearance."""
     grouped = {}
     for row, m in enumerate(muscles):
         key = (tuple(m.joint_indices), m.exponents.shape, m.exponents.tobytes())
-        grouped.setdefault(key, []).append((row, m))
-    return [_MuscleGroup([row for row, _ in members], [m for _, m in members]) for members in grouped.values()]
+        grouped.setdefault(key, []).append(row)
+    return list(grouped.values())
 
 
 class MusclePolynomialModel:
@@ -187,8 +221,29 @@ class MusclePolynomialModel:
         for name, joints, e, c in zip(self.muscle_names, self.muscle_joints, exponents, coefficients):
             idx = [index[j] for j in joints]
             self._muscles.append(_MusclePolynomial(name, idx, e, c, 1.0 / self.half_range[idx]))
-        self._groups = _groups(self._muscles)
+        self._group_rows = _group_rows(self._muscles)
+        self._family = {'layout': None, 'subsets': {}}
+        """Shared by this model and every model of its muscles, joints and monomials (``with_coefficients``):
+        the packing layout and the subsets' templates, built once for all of them."""
         self._packed = None
+
+    def _sibling(self, coefficients, learned) -> 'MusclePolynomialModel':
+        """This model with other ``coefficients`` (one array per muscle, shapes checked by the caller) and
+        ``learned``: the muscles' tables, the grouping, the packing layout and the subsets' templates are
+        this model's (a swap of a learned arm model cost 4 ms of the tick thread in each of the EKF and the
+        AIC when they were rebuilt, docs/learning.md)."""
+        other = object.__new__(MusclePolynomialModel)
+        other.__dict__.update({key: value for key, value in self.__dict__.items()
+                               if key not in ('_muscles', 'learned', '_groups', '_packed')})
+        other.learned = None if learned is None else dict(learned)
+        other._muscles = [m.sibling(c) for m, c in zip(self._muscles, coefficients)]
+        other._packed = None
+        return other
+
+    @functools.cached_property
+    def _groups(self) -> list:
+        """The muscles grouped by (crossed joints, monomials) (``_MuscleGroup``), built at first use."""
+        return [_MuscleGroup(rows, [self._muscles[r] for r in rows]) for rows in self._group_rows]
 
     # --- evaluation -------------------------------------------------------------------------------
     def _scaled(self, q) -> np.ndarray:
@@ -271,9 +326,12 @@ class MusclePolynomialModel:
         return lengths, jac, hess
 
     def packed(self) -> tuple:
-        """The model as polynomial_kernel's flat arrays, built at the first call and kept."""
+        """The model as polynomial_kernel's flat arrays, built at the first call and kept: the layout once per
+        family of models (``_family``), then only the coefficient arrays per model (``PackLayout``)."""
         if self._packed is None:
-            self._packed = polynomial_kernel.pack(self)
+            if self._family['layout'] is None:
+                self._family['layout'] = polynomial_kernel.PackLayout(self)
+            self._packed = self._family['layout'].pack([m.coefficients for m in self._muscles])
         return self._packed
 
     def _checked(self, q) -> np.ndarray:
@@ -301,9 +359,7 @@ class MusclePolynomialModel:
         for muscle, c in zip(self._muscles, coefficients):
             if np.shape(c) != muscle.coefficients.shape:
                 raise ValueError(f'{muscle.name}: {np.size(c)} coefficients for {len(muscle.coefficients)} monomials')
-        return MusclePolynomialModel(self.model_name, self.joint_names, self.muscle_names, self.muscle_joints,
-                                     [m.exponents for m in self._muscles], coefficients, self.centre,
-                                     self.half_range, self.degree, self.fit_report, learned)
+        return self._sibling(coefficients, learned)
 
     def subset(self, joint_indices, muscle_indices) -> 'MusclePolynomialModel':
         """The model of some muscles over some joints (a muscle group: RobotDescription.muscle_groups), its
@@ -315,18 +371,25 @@ class MusclePolynomialModel:
             missing = set(self.muscle_joints[i]) - set(joints)
             if missing:
                 raise ValueError(f'{self.muscle_names[i]} crosses {sorted(missing)}, outside the subset')
-        chosen = [self._muscles[i] for i in muscle_indices]
-        report = {self.muscle_names[i]: self.fit_report[self.muscle_names[i]] for i in muscle_indices
-                  if self.muscle_names[i] in self.fit_report}
         learned = None
         if self.learned is not None:
             learned = dict(self.learned)
             if 'stretch_compliance' in learned:
                 learned['stretch_compliance'] = [learned['stretch_compliance'][i] for i in muscle_indices]
-        return MusclePolynomialModel(self.model_name, joints, [m.name for m in chosen],
-                                     [self.muscle_joints[i] for i in muscle_indices], [m.exponents for m in chosen],
-                                     [m.coefficients for m in chosen], self.centre[joint_indices],
-                                     self.half_range[joint_indices], self.degree, report, learned)
+        chosen = [self._muscles[i] for i in muscle_indices]
+        key = (tuple(joint_indices), tuple(muscle_indices))
+        template = self._family['subsets'].get(key)
+        if template is not None:
+            return template._sibling([m.coefficients for m in chosen], learned)
+        report = {self.muscle_names[i]: self.fit_report[self.muscle_names[i]] for i in muscle_indices
+                  if self.muscle_names[i] in self.fit_report}
+        subset = MusclePolynomialModel(self.model_name, joints, [m.name for m in chosen],
+                                       [self.muscle_joints[i] for i in muscle_indices],
+                                       [m.exponents for m in chosen], [m.coefficients for m in chosen],
+                                       self.centre[joint_indices], self.half_range[joint_indices], self.degree,
+                                       report, learned)
+        self._family['subsets'][key] = subset
+        return subset
 
     # --- fitting ----------------------------------------------------------------------------------
     @classmethod

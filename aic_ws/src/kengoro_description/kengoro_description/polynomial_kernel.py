@@ -46,12 +46,12 @@ def pack(model) -> tuple:
         arrays = [np.ascontiguousarray(a, dtype=dtype).ravel() for a in arrays]
         return np.concatenate(arrays) if arrays else np.zeros(0, dtype=dtype)
 
-    # The derivative matrices, truncated to the monomials any of them uses (the monomials are ordered by
-    # degree, so a degree-d model's gradient needs those of degree < d and its Hessian those of degree < d - 1:
-    # 84 and 28 of the 210 monomials of 6 joints at degree 4) and stored term-major, (muscles, terms, vars)
-    # and (muscles, terms, vars, vars), for the kernel's loop over the terms.
-    grad_terms = [_used_terms(g.gradient) for g in groups]
-    hess_terms = [_used_terms(g.hessian) for g in groups]
+    # The derivative matrices, truncated to the monomials any of them uses (``_MuscleGroup.gradient_terms``,
+    # ``hessian_terms``: by the basis, not by the values, so that every model of the same monomials has the
+    # same layout) and stored term-major, (muscles, terms, vars) and (muscles, terms, vars, vars), for the
+    # kernel's loop over the terms.
+    grad_terms = [g.gradient_terms for g in groups]
+    hess_terms = [g.hessian_terms for g in groups]
     gradients = [np.moveaxis(g.gradient[..., :u], -1, 1) for g, u in zip(groups, grad_terms)]
     hessians = [np.moveaxis(g.hessian[..., :u], -1, 1) for g, u in zip(groups, hess_terms)]
     index = np.int64
@@ -59,25 +59,73 @@ def pack(model) -> tuple:
             np.array(row_ptr, dtype=index), flat([g.rows for g in groups], index),
             np.array(var_ptr, dtype=index), flat([g.joint_indices for g in groups], index),
             np.array([g.coefficients.shape[1] for g in groups], dtype=index),
-            np.array(exp_ptr, dtype=index), flat([_group_exponents(g) for g in groups], index),
+            np.array(exp_ptr, dtype=index), flat([g.exponents for g in groups], index),
             np.array(coef_ptr, dtype=index), flat([g.coefficients for g in groups], float),
             np.array(grad_terms, dtype=index), pointers(gradients), flat(gradients, float),
             np.array(hess_terms, dtype=index), pointers(hessians), flat(hessians, float))
 
 
-def _used_terms(matrices) -> int:
-    """1 + the last monomial (last axis) with a non-zero coefficient in any of ``matrices``."""
-    used = np.nonzero(np.any(matrices.reshape(-1, matrices.shape[-1]) != 0.0, axis=0))[0]
-    return int(used[-1]) + 1 if len(used) else 0
+COEFFICIENTS, GRADIENT, HESSIAN = 10, 13, 16
+"""Positions in ``pack``'s tuple of the arrays that depend on the coefficients; the others depend on the
+muscles, joints and monomials only."""
+
+
+class PackLayout:
+    """``pack`` for every model of the same muscles, joints and monomials (a learned model and the one it
+    corrects): the arrays of the basis are kept, and a model's coefficient arrays are gathered into their
+    places with the arithmetic of ``_MusclePolynomial``'s derivative tables, (c e_j) s_j and
+    ((c e_j) e_k)(s_j s_k), so that ``PackLayout(a).pack(coefficients of b)`` equals ``pack(b)`` bit for bit
+    (test_polynomial_kernel.py) at a few vector operations instead of a rebuild."""
+
+    def __init__(self, model):
+        self.template = pack(model)
+        offsets = np.concatenate([[0], np.cumsum([len(m.coefficients) for m in model._muscles])])
+        coefficient_source, grad_maps, hess_maps = [], [], []
+        for g in model._groups:
+            first = g.members[0]
+            v, t = len(first.joint_indices), len(first.exponents)
+            (g_var, g_term, g_source, g_factor), (h_var, h_var2, h_term, h_source, h_f1, h_f2) = \
+                first.derivative_maps
+            u, w = g.gradient_terms, g.hessian_terms
+            for row, m in zip(g.rows, g.members):
+                coefficient_source.append(offsets[row] + np.arange(t))
+                # Flat position in the (muscles, u, vars) and (muscles, w, vars, vars) blocks, C order.
+                grad_maps.append((((g_term * v) + g_var), offsets[row] + g_source, g_factor,
+                                  m.scale[g_var], u * v))
+                hess_maps.append((((h_term * v) + h_var) * v + h_var2, offsets[row] + h_source, h_f1, h_f2,
+                                  np.outer(m.scale, m.scale)[h_var, h_var2], w * v * v))
+        self._coefficient_source = np.concatenate(coefficient_source).astype(np.int64)
+        self._grad = self._concatenated(grad_maps, 3)
+        self._hess = self._concatenated(hess_maps, 4)
+
+    @staticmethod
+    def _concatenated(maps, values: int):
+        # Each member's block follows the previous member's: shift its positions by the blocks before it.
+        sizes = [m[-1] for m in maps]
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        positions = np.concatenate([m[0] + s for m, s in zip(maps, starts)]).astype(np.int64)
+        columns = [np.concatenate([m[1 + i] for m in maps]) for i in range(values)]
+        return (positions, columns[0].astype(np.int64), *[c.astype(float) for c in columns[1:]],
+                int(sum(sizes)))
+
+    def pack(self, coefficients) -> tuple:
+        """``pack`` of the model with these coefficient arrays (one per muscle, in muscle order)."""
+        flat = np.concatenate([np.asarray(c, dtype=float) for c in coefficients])
+        packed = list(self.template)
+        packed[COEFFICIENTS] = flat[self._coefficient_source]
+        positions, source, factor, scale, size = self._grad
+        gradient = np.zeros(size)
+        gradient[positions] = (flat[source] * factor) * scale
+        packed[GRADIENT] = gradient
+        positions, source, factor, factor2, scale2, size = self._hess
+        hessian = np.zeros(size)
+        hessian[positions] = ((flat[source] * factor) * factor2) * scale2
+        packed[HESSIAN] = hessian
+        return tuple(packed)
 
 
 def pointers(arrays) -> np.ndarray:
     return np.concatenate([[0], np.cumsum([a.size for a in arrays])]).astype(np.int64)
-
-
-def _group_exponents(group) -> np.ndarray:
-    # The group's members share their monomials: the first member's exponents (what its basis evaluates).
-    return group.basis.__self__.exponents
 
 
 @numba.njit(cache=True)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from kengoro_description import MusclePolynomialModel, load_description
+from kengoro_description import polynomial_kernel
 from kengoro_description.muscle_polynomial import monomial_exponents
 
 RELATIVE = 1e-12
@@ -74,3 +75,42 @@ def test_read_only_angles_run_the_kernel_the_set_up_compiled():
     for got, want in zip(polynomial.evaluate(q), expected[1]):
         np.testing.assert_array_equal(got, want)
     assert len(polynomial_kernel.evaluate.signatures) == count
+
+
+def fresh_model(like: MusclePolynomialModel, coefficients) -> MusclePolynomialModel:
+    """``like``'s muscles, joints and monomials with ``coefficients``, built from scratch (no shared tables)."""
+    return MusclePolynomialModel(like.model_name, like.joint_names, like.muscle_names, like.muscle_joints,
+                                 [m.exponents for m in like._muscles], coefficients, like.centre,
+                                 like.half_range, like.degree)
+
+
+@pytest.mark.parametrize('model,degree', [('elbow', 4), ('arm', 5), ('body', 3)])
+def test_a_model_with_new_coefficients_packs_as_one_built_from_scratch(model, degree):
+    # A learned model takes its start model's layout (PackLayout) instead of rebuilding the derivative tables;
+    # the kernel's arrays must be those a model built from nothing has, bit for bit, for the whole model and
+    # for the EKF's subsets taken from it. Coefficients exactly 0 in the top monomials included: the layout
+    # is the basis's, not the values'.
+    start, d = random_model(model, degree)
+    start.packed()
+    rng = np.random.default_rng(5)
+    for trial in range(3):
+        coefficients = [m.coefficients * (1.0 + 0.1 * rng.standard_normal(m.coefficients.shape))
+                        for m in start._muscles]
+        if trial == 2:
+            for c in coefficients:
+                c[len(c) // 2:] = 0.0
+        learned = start.with_coefficients(coefficients, {'stretch_compliance': [1e-5] * len(coefficients)})
+        scratch = fresh_model(start, coefficients)
+        for got, want in zip(learned.packed(), polynomial_kernel.pack(scratch)):
+            np.testing.assert_array_equal(got, want)
+        q = rng.uniform(d.joint_lower, d.joint_upper)
+        for got, want in zip(learned.evaluate(q), scratch.evaluate_reference(q)):
+            np.testing.assert_allclose(got, want, rtol=0, atol=RELATIVE * np.max(np.abs(want)))
+        for joints, muscles in d.muscle_groups():
+            start.subset(joints, muscles).packed()       # the template, as the EKF builds it at start-up
+            got_subset = learned.subset(joints, muscles)
+            want_subset = scratch.subset(joints, muscles)
+            assert got_subset.muscle_names == want_subset.muscle_names
+            assert got_subset.stretch_compliance().tolist() == [1e-5] * len(muscles)
+            for got, want in zip(got_subset.packed(), polynomial_kernel.pack(want_subset)):
+                np.testing.assert_array_equal(got, want)
