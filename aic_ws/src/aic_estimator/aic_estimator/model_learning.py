@@ -26,9 +26,10 @@ muscle's own joints fits the arm's whole workspace to 5 % of its RMS error (meas
 at most 84 coefficients per muscle; the problem is then linear in its unknowns, so the fit is one
 regularised least-squares solve of the accumulated normal equations (the batch form of recursive least
 squares: the same answer, exact, whatever the order of the samples), with no learning rate, no local
-minima and a cost that does not grow with the data. The prior (ridge) pulls unobserved directions to the
-geometric model, so postures the robot did not visit keep the geometric model's answer instead of a
-network's arbitrary extrapolation; the muscle Jacobian stays the analytic derivative.
+minima and a cost that does not grow with the data. The prior, on the correction's values over the whole
+joint ranges (``correction_prior_precision``), pulls what the data do not determine to the geometric model,
+so postures the robot did not visit keep nearly the geometric model's answer instead of a polynomial's (or a
+network's) arbitrary extrapolation; the muscle Jacobian stays the analytic derivative.
 
 Samples: a vision frame (joint angles of the observed joints) paired with the muscle states of the same
 tick. A muscle learns only from frames that observed every joint it crosses. The newest
@@ -46,7 +47,8 @@ CORRECTION_DEGREE = 3
 """Total degree of the learned correction: 5 % of the arm's RMS model error left over its whole workspace
 (degree 2: 11 %, 4: 3 % with 210 coefficients for the 6-joint muscles; docs/learning.md)."""
 CORRECTION_PRIOR = 0.02
-"""m: prior standard deviation of a correction coefficient (the arm's errors reach 53 mm, its RMS 1-25 mm)."""
+"""m: prior standard deviation of the correction's value at a posture of the joint ranges (the arm's designed
+errors reach 53 mm, their RMS per muscle is 1-25 mm: docs/arm_model.md)."""
 COMPLIANCE_PRIOR = 5e-5
 """m/N: prior standard deviation of the compliance (the arm's wires: rest length / (E A) = 0.5-2.7e-5 m/N)."""
 SAMPLE_NOISE = 1e-3
@@ -55,6 +57,27 @@ HELD_OUT_SAMPLES = 150
 """Newest frames kept out of the fit to judge a candidate: 5 s of a 30 Hz camera."""
 MIN_HELD_OUT = 30
 """A muscle with fewer held-out frames that observed it is not updated (its candidate cannot be judged)."""
+
+
+def correction_prior_precision(exponents) -> np.ndarray:
+    """Precision (in units of 1 / prior variance) of the prior on a correction d(x) = sum_t a_t b_t(x) with
+    monomials ``exponents`` (terms, vars): the one under which d's mean square over the joint ranges (x
+    uniform on [-1, 1]^vars, the polynomials' scaled box) is the prior variance, whatever the direction in
+    function space: t G, with G_st = E[b_s b_t] the monomials' Gram matrix over the box, exact
+    (E[x^n] = 1 / (n + 1) for even n, 0 for odd) and t the number of terms (then E_a[d(x)^2] averages to
+    tr(G^-1 G) / t = 1).
+
+    Why over the box and not per coefficient: the learning motion covers a part of the ranges (on the arm the
+    girdle's three joints moved together, correlation 0.74-0.84), and the correction is determined there only.
+    Elsewhere the posterior is what the prior says. A prior per coefficient (a ridge) left the girdle muscles'
+    cubic corrections large off the visited postures, since the monomials are far from orthogonal on the box;
+    this one keeps a correction the data do not ask for small everywhere in the ranges (docs/learning.md,
+    measured on a recorded learning run: 1.17 -> 0.61 of the geometric model's RMS error in the box of the
+    learning postures)."""
+    exponents = np.asarray(exponents, dtype=int)
+    total = exponents[:, None, :] + exponents[None, :, :]
+    moments = np.where(total % 2 == 0, 1.0 / (total + 1.0), 0.0)
+    return len(exponents) * np.prod(moments, axis=2)
 
 
 class ModelRefused(ValueError):
@@ -177,9 +200,12 @@ class MuscleMapLearner:
             p = len(e) + 1                                            # correction terms, then kappa
             self._normal.append(np.zeros((p, p)))
             self._rhs.append(np.zeros(p))
-            # Ridge = Gaussian prior: (noise / prior std)^2 on the diagonal of the normal equations.
-            self._prior.append(np.diag([(sample_noise / correction_prior) ** 2] * len(e)
-                                       + [(sample_noise / compliance_prior) ** 2]))
+            # Gaussian priors, as (noise / prior std)^2 times their precision in the normal equations: on the
+            # correction as a function (correction_prior_precision), on kappa as a number.
+            prior = np.zeros((p, p))
+            prior[:-1, :-1] = (sample_noise / correction_prior) ** 2 * correction_prior_precision(e)
+            prior[-1, -1] = (sample_noise / compliance_prior) ** 2
+            self._prior.append(prior)
         # The held-out frames in ring buffers (their order does not matter to an RMS), the thinned sample of
         # the older ones in arrays: per muscle the monomials, and the frame's usable flags, lengths, tensions.
         m, k = len(start.muscle_names), self.held_out_samples
