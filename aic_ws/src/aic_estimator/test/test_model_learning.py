@@ -2,11 +2,13 @@
 known wire compliance stand for the actual robot; frames are its lengths at random postures, seen through a
 noisy camera. The expected values are the known map itself (it made the data), never the learner's output."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from aic_estimator.model_learning import (ModelRefused, MuscleMapLearner, check_model, stretch_compliance,
-                                          unstretched_lengths, with_correction)
+from aic_estimator.model_learning import (ModelRefused, MuscleMapLearner, check_model, correction_prior_precision,
+                                          stretch_compliance, unstretched_lengths, with_correction)
 from kengoro_description import MusclePolynomialModel, load_description
 from kengoro_description.muscle_polynomial import monomial_exponents
 
@@ -168,3 +170,49 @@ def test_a_muscle_out_of_range_keeps_its_model_and_the_others_learn(arm):
     _, q, _, _ = frames(description, truth, 300, seed=98)
     error = np.abs(model.lengths_batch(q) - truth.lengths_batch(q))[:, 1:]
     assert np.sqrt(np.mean(error ** 2)) < 2e-3
+
+
+def test_the_correction_prior_is_the_monomials_mean_square_over_the_joint_ranges():
+    # Independent of the closed form: Gauss-Legendre quadrature of b_s b_t over [-1, 1]^2, divided by the
+    # box's area (x uniform), times the number of terms.
+    exponents = monomial_exponents(2, 3)
+    nodes, weights = np.polynomial.legendre.leggauss(8)
+    x, y = np.meshgrid(nodes, nodes, indexing='ij')
+    w = np.outer(weights, weights) / 4.0
+    basis = np.stack([x ** a * y ** b for a, b in exponents])              # (terms, 8, 8)
+    expected = len(exponents) * np.einsum('sij,tij,ij->st', basis, basis, w)
+    np.testing.assert_allclose(correction_prior_precision(exponents), expected, rtol=1e-12, atol=1e-15)
+    # Under this prior a correction's mean square over the box is the prior variance, in expectation:
+    # E[a^T G a] = tr(G (t G)^-1) = 1.
+    gram = expected / len(exponents)
+    assert np.trace(gram @ np.linalg.inv(expected)) == pytest.approx(1.0, rel=1e-9)
+
+
+def test_learned_on_part_of_the_ranges_the_model_is_better_over_all_of_them():
+    """The actual arm (MuJoCo's wrapped routes, the designed model error), frames only in the inner 35 % of a
+    box of arm postures: the learned model must also be better than the geometric one in the rest of the box,
+    where no frame was. Measured here: 0.27 of the geometric model's RMS error with the prior over the joint
+    ranges, 0.38 with the former ridge per coefficient (which this test then fails)."""
+    from aic_analysis.learning import true_compliance, true_lengths
+    from kengoro_description.muscle_polynomial import load_or_fit
+    description = load_description('arm')
+    start = load_or_fit(description, str(Path(__file__).resolve().parents[4] / 'config/muscle_polynomials/arm.yaml'))
+    low = np.radians([0, -15, 0, 0, -30, -40, -100])          # the learning experiment's box, joint order
+    high = np.radians([25, 15, 60, 120, 60, 40, 0])
+    assert description.joint_names[0] == 'scapula_elevation' and description.joint_names[-1] == 'elbow_pitch'
+    rng = np.random.default_rng(1)
+    centre, half = (low + high) / 2, (high - low) / 2 * 0.35
+    visited = rng.uniform(centre - half, centre + half, size=(3000, len(low)))
+    tensions = rng.uniform(BIAS, 300.0, size=(len(visited), len(description.muscle_names)))
+    lengths = true_lengths(description, visited) - true_compliance(description) * (tensions - BIAS) \
+        + rng.normal(0.0, ENCODER_NOISE, tensions.shape)
+    learner = MuscleMapLearner(start, BIAS, check_postures(description))
+    feed(learner, (visited + rng.normal(0.0, ANGLE_NOISE, visited.shape), visited, lengths, tensions))
+    model = learner.propose()
+    assert model is not None
+    box = np.random.default_rng(5).uniform(low, high, size=(400, len(low)))
+    truth = true_lengths(description, box)
+    before = np.sqrt(np.mean((start.lengths_batch(box) - truth) ** 2))
+    after = np.sqrt(np.mean((model.lengths_batch(box) - truth) ** 2))
+    assert before > 0.01                      # the arm's designed error: centimetres
+    assert after < 0.35 * before, (before, after)
