@@ -3,9 +3,11 @@ rejection logging, and the Jazzy spin/shutdown idiom."""
 
 import os
 import signal
+import time
 
 import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
@@ -235,6 +237,24 @@ def make_executor(kind: str = None, context=None):
     raise ValueError(f'{EXECUTOR_VARIABLE} must be single or events, not {kind!r}')
 
 
+FLUSH_TIMEOUT = 2.0
+"""s: how long a stopping node waits, over all its publishers, for its reliable readers to acknowledge what
+it sent (``flush_publishers``); a reader that died never does."""
+
+
+def flush_publishers(node, timeout: float = FLUSH_TIMEOUT) -> bool:
+    """Wait until every reliable reader has acknowledged what ``node``'s publishers sent (best-effort
+    publishers return at once), ``timeout`` s in all; whether they all did. A node destroyed right after
+    its last publish takes what it had not yet delivered with it: a lockstep graph stopped at the end of a
+    run left the recorder without the last 0.5 s of ticks (test_graph_tools, 1 run in 10)."""
+    deadline = time.monotonic() + timeout
+    acknowledged = True
+    for publisher in list(node.publishers):
+        remaining = max(0.0, deadline - time.monotonic())
+        acknowledged = publisher.wait_for_all_acked(Duration(nanoseconds=int(remaining * 1e9))) and acknowledged
+    return acknowledged
+
+
 def spin_node(node_class, args=None, drain=False) -> None:
     """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom).
 
@@ -256,6 +276,8 @@ def spin_node(node_class, args=None, drain=False) -> None:
             executor.spin_once(timeout_sec=WAKE_PERIOD)
         if drain and rclpy.ok():
             node.drain(executor, lambda: stop.count > 1)
+        if rclpy.ok():
+            flush_publishers(node)
     except ExternalShutdownException:
         pass
     finally:

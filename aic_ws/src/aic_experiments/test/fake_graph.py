@@ -14,13 +14,12 @@ import os
 import sys
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.node_utils import unmatched_subscriptions
+from aic_common.node_utils import spin_node, unmatched_subscriptions
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
@@ -106,18 +105,9 @@ class FakeNode(Node):
 
 
 def main():
+    # The real nodes' loop and stop (signals, drain-free flush of the reliable writers, shutdown).
     name = sys.argv[1]
-    rclpy.init(args=sys.argv)
-    node = None
-    try:
-        node = FakeNode(name)
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    spin_node(lambda: FakeNode(name), args=sys.argv)
 
 
 if __name__ == '__main__':
