@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from aic_common.node_utils import alive
 from aic_common.ros_domain import isolated_ros_environment
 
 TEST_MARKER_VARIABLE = 'AIC_TEST_MARKER'
@@ -62,21 +63,14 @@ def stop_left_over_processes(monkeypatch):
     marker = uuid.uuid4().hex
     monkeypatch.setenv(TEST_MARKER_VARIABLE, marker)
     yield
-    left = {pid: command for pid, command in processes_marked(marker).items()
-            if not _is_zombie(pid)}
+    left = {pid: command for pid, command in processes_marked(marker).items() if alive(pid)}
     if not left:
         return
     _signal_all(left, signal.SIGTERM)
     deadline = time.monotonic() + STOP_GRACE_S
-    while time.monotonic() < deadline and any(not _is_zombie(pid) for pid in processes_marked(marker)):
+    while time.monotonic() < deadline and any(alive(pid) for pid in processes_marked(marker)):
         time.sleep(0.1)
     _signal_all(processes_marked(marker), signal.SIGKILL)
     warnings.warn(f'{len(left)} processes outlived the test and were stopped: '
                   + '; '.join(f'{pid}: {command[:120]}' for pid, command in sorted(left.items())))
 
-
-def _is_zombie(pid: int) -> bool:
-    try:
-        return Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] == 'Z'
-    except (OSError, IndexError):
-        return True

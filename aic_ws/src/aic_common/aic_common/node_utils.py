@@ -81,6 +81,19 @@ def process_threads() -> list:
     return sorted(int(tid) for tid in os.listdir('/proc/self/task'))
 
 
+def alive(pid: int) -> bool:
+    """Whether process ``pid`` runs (a zombie has exited; Linux /proc)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:
+        with open(f'/proc/{pid}/stat') as stat:
+            return stat.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except (FileNotFoundError, IndexError):
+        return False
+
+
 def apply_scheduling(logger, priority: int, cpus: str) -> None:
     """Give every thread of the process (the executor's, the sim's tick loop, the middleware's receive and
     event threads: a sample waits for the slowest of them) the SCHED_FIFO ``priority`` (0: leave the

@@ -49,7 +49,7 @@ from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
-from aic_common.node_utils import apply_scheduling
+from aic_common.node_utils import alive, apply_scheduling
 from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
 from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
@@ -127,17 +127,6 @@ def node_pids(launcher_log: Path) -> dict:
             name, rest = line[len('launch_graph: started '):].split(' (pid ', 1)
             pids[name] = int(rest.split(')', 1)[0])
     return pids
-
-
-def alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    try:  # a zombie has exited
-        return Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0] != 'Z'
-    except FileNotFoundError:
-        return False
 
 
 def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
