@@ -19,12 +19,13 @@
 # log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
 # --viewer opens MuJoCo's passive viewer on the sim (needs a display), wires coloured by tension.
 # --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
-# antagonist inhibition take its models (model_update_period); --polynomial-file FILE starts every model user
+# antagonist inhibition take its models (model_update_period). With --record or --learn the sim starts once
+# the recorder or the learner is subscribed (start_wait_for); --polynomial-file FILE starts every model user
 # from FILE (a learned model) instead of config/muscle_polynomials/<model>.yaml; --learner-param sets one of
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,25p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
@@ -99,10 +100,19 @@ if [[ -n $record ]]; then
     mkdir -p "$(dirname "$record")" && record=$(cd "$(dirname "$record")" && pwd)/$(basename "$record")
 fi
 
+# The sim starts once it sees these subscribed (a --sim-param start_wait_for overrides): the recorder on every
+# per-tick topic, so the bag holds every tick; the learner on its inputs, of which it must not miss one in
+# lockstep (a lost vision frame left its first decision slot open and the graph waiting for it).
+start_wait_for=()
+[[ -n $record ]] && start_wait_for+=(mcap_recorder)
+[[ -n $learn ]] && start_wait_for+=(muscle_model_learner@/muscle_states muscle_model_learner@/vision/joint_states)
+sim_start=''
+((${#start_wait_for[@]})) && sim_start="-p start_wait_for:=$(IFS=,; echo "${start_wait_for[*]}")"
+
 # name|package|executable|extra arguments (one word each)
 specs=()
 [[ -n $record ]] && specs+=("mcap_recorder|aic_tools|mcap_recorder|-p lockstep:=$lockstep -p output:=$record ${recorder_params[*]}")
-specs+=("muscle_driver_sim|kengoro_sim|muscle_driver_sim|-p lockstep:=$lockstep ${sim_params[*]}")
+specs+=("muscle_driver_sim|kengoro_sim|muscle_driver_sim|-p lockstep:=$lockstep $sim_start ${sim_params[*]}")
 specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p polynomial_file:=$polynomials $model_updates")
 [[ -n $learn ]] && specs+=("muscle_model_learner|aic_estimator|muscle_model_learner|-p lockstep:=$lockstep -p polynomial_file:=$polynomials $model_updates -p learned_model_file:=$learn ${learner_params[*]}")
 specs+=("geometric_model_server|aic_controller|geometric_model_server|-p lockstep:=$lockstep")

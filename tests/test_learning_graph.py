@@ -19,7 +19,10 @@ def learning_runs(tmp_path_factory):
 
 
 def decisions(out):
-    return [m for _, m in read_messages(out / 'jaic.mcap', ['/muscle_model'])['/muscle_model']]
+    """The learner's decisions in the bag, in stamp order (the recorder's volatile twin reader can receive the
+    first decision after the second: aic_analysis.learning.model_decisions)."""
+    made = [m for _, m in read_messages(out / 'jaic.mcap', ['/muscle_model'])['/muscle_model']]
+    return sorted(made, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec))
 
 
 def test_the_learner_decides_every_slot_and_its_models_are_swapped_in(learning_runs):

@@ -184,21 +184,41 @@ class RejectCounter:
         return sum(self.counts.values())
 
 
-def unmatched_subscriptions(node, publishers, required_nodes=()) -> str:
+def parse_start_wait_for(text: str, every_topic) -> list:
+    """``start_wait_for`` ('mcap_recorder,muscle_model_learner@/vision/joint_states'), as the
+    ``required`` of ``unmatched_subscriptions``: a bare node name must be subscribed to each topic of
+    ``every_topic``, 'node@/topic' to that topic."""
+    required = []
+    for entry in filter(None, (item.strip() for item in text.split(','))):
+        name, at, topic = entry.partition('@')
+        if not name or (at and not topic.startswith('/')):
+            raise ValueError(f"start_wait_for entry {entry!r} is neither 'node' nor 'node@/topic'")
+        required.append((name, (topic,) if at else tuple(every_topic)))
+    return required
+
+
+def unmatched_subscriptions(node, publishers, required=()) -> str:
     """What keeps ``publishers`` from reaching their subscribers: topics with fewer matched readers than
-    ``node``'s graph shows subscriptions ('topic (matched of known)'), and nodes of ``required_nodes`` that
-    ``node`` does not yet see subscribed to a topic ('topic: no <name>'); '' when nothing. A node that
-    starts a run on request checks this first: a recorder not yet discovered, or discovered but not yet
-    matched, would miss the first messages."""
+    ``node``'s graph shows subscriptions ('topic (matched of known)'), and for each (name, topics) of
+    ``required`` the topics on which ``node`` does not yet see that node subscribed ('topic: no <name>');
+    '' when nothing. A node that starts a run on request checks this first: a subscriber not yet
+    discovered, or discovered but not yet matched, would miss the first messages. The graph
+    (ros_discovery_info) and the matching (DDS discovery) arrive separately, and a subscriber this node's
+    graph does not show yet counts for neither side: a subscriber that must not miss a message is named in
+    ``required``."""
     gaps = []
+    published = {publisher.topic_name for publisher in publishers}
+    for name, topics in required:
+        for topic in topics:
+            if topic not in published:
+                gaps.append(f'{topic}: not published by {node.get_name()} (required for {name})')
+            elif name not in {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}:
+                gaps.append(f'{topic}: no {name}')
     for publisher in publishers:
-        topic = publisher.topic_name
-        subscribers = {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}
-        gaps += [f'{topic}: no {name}' for name in required_nodes if name not in subscribers]
-        known = node.count_subscribers(topic)
+        known = node.count_subscribers(publisher.topic_name)
         matched = publisher.get_subscription_count()
         if matched < known:
-            gaps.append(f'{topic} ({matched} of {known})')
+            gaps.append(f'{publisher.topic_name} ({matched} of {known})')
     return ', '.join(gaps)
 
 

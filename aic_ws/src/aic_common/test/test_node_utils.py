@@ -12,7 +12,7 @@ import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
-from aic_common.node_utils import RejectCounter, apply_scheduling, declare, parse_cpu_list
+from aic_common.node_utils import RejectCounter, apply_scheduling, declare, parse_cpu_list, parse_start_wait_for
 from aic_common.validation import StampOrder
 
 
@@ -252,3 +252,13 @@ def test_unmatched_publishers_names_unseen_and_unmatched_writers_and_nothing_onc
     assert unmatched_publishers(graph, subscriptions, [('/muscle_stiffness', 'aic'),
                                                        ('/target_posture', 'runner')]) == ''
     assert unmatched_publishers(graph, subscriptions, []) == ''
+
+
+def test_start_wait_for_names_a_subscriber_on_every_topic_or_on_one():
+    every = ('/muscle_states', '/clock')
+    assert parse_start_wait_for('', every) == []
+    assert parse_start_wait_for('mcap_recorder, muscle_model_learner@/vision/joint_states', every) == [
+        ('mcap_recorder', ('/muscle_states', '/clock')), ('muscle_model_learner', ('/vision/joint_states',))]
+    for bad in ('learner@', 'learner@vision', '@/clock'):
+        with pytest.raises(ValueError, match=bad):
+            parse_start_wait_for(bad, every)

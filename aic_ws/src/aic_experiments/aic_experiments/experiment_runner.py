@@ -36,7 +36,6 @@ from std_srvs.srv import Trigger
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC
-from aic_common.model_updates import VISION_TOPIC
 from aic_common.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
@@ -46,10 +45,6 @@ from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
 RECORDER_NODE = 'mcap_recorder'
-LEARNER_NODE = 'muscle_model_learner'
-LEARNER_INPUTS = ('/muscle_states', VISION_TOPIC)
-"""What the learner learns from: a run started before it takes them learns from other frames than the next
-run (a lockstep learning run started without it was not bit-identical to the next)."""
 START_SERVICE = '/muscle_driver_sim/start'
 CHECK_MATCHED_SERVICE = f'/{RECORDER_NODE}/check_matched'
 POLL_PERIOD = 0.05
@@ -104,7 +99,7 @@ class ControllerRun:
             self.bag_path.unlink()
         command = [self.options.launcher, '--model', self.experiment.robot_model, '--controller', self.controller,
                    '--mode', self.options.mode, '--record', str(self.bag_path),
-                   '--sim-param', 'autostart:=false', '--sim-param', f'start_wait_for:={RECORDER_NODE}']
+                   '--sim-param', 'autostart:=false']
         for name, value in self.experiment.sim_parameters.items():
             command += ['--sim-param', f'{name}:={value}']
         learning = self.experiment.learning
@@ -166,9 +161,6 @@ class ControllerRun:
         timeout = self.options.startup_timeout
         self._wait(node, lambda: bool(self._subscribers(node, '/target_posture') & set(TARGET_SUBSCRIBERS)),
                    'the controller to subscribe to /target_posture', timeout)
-        if self.experiment.learning.get('learn'):
-            self._wait(node, lambda: all(LEARNER_NODE in self._subscribers(node, t) for t in LEARNER_INPUTS),
-                       f'the learner to subscribe to {", ".join(LEARNER_INPUTS)}', timeout)
         recorded = self.experiment.recorder_parameters.get('topics') or DEFAULT_RECORDED_TOPICS
         self._wait(node, lambda: all(RECORDER_NODE in self._subscribers(node, t) for t in recorded),
                    'the recorder to subscribe to every recorded topic', timeout)

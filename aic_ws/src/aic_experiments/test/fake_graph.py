@@ -19,7 +19,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.node_utils import spin_node, unmatched_subscriptions
+from aic_common.node_utils import parse_start_wait_for, spin_node, unmatched_subscriptions
 from aic_common.qos import COMMAND_QOS, CONTROL_QOS
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
@@ -38,11 +38,12 @@ class FakeNode(Node):
         if name == 'muscle_driver_sim':
             self.t_ns = 0
             self.running = bool(self.get_parameter_or('autostart', rclpy.Parameter('a', value=True)).value)
-            self.start_wait_for = [n for n in str(self.get_parameter_or(
-                'start_wait_for', rclpy.Parameter('w', value='')).value).split(',') if n]
             self.clock_pub = self.create_publisher(Clock, '/clock', CONTROL_QOS)
             self.state_pub = self.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
             self.truth_pub = self.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
+            self.start_required = parse_start_wait_for(
+                str(self.get_parameter_or('start_wait_for', rclpy.Parameter('w', value='')).value),
+                ('/clock', '/muscle_states', '/ground_truth/joint_states'))
             self.create_service(Trigger, '/muscle_driver_sim/start', self.start)
             self.create_timer(0.002, self.step)
         elif name in ('antagonist_inhibition', 'joint_space_controller'):
@@ -61,7 +62,7 @@ class FakeNode(Node):
     def start(self, request, response):
         # As the real sim: refuse until every subscription it knows of is matched (the recorder's).
         unmatched = unmatched_subscriptions(self, (self.clock_pub, self.state_pub, self.truth_pub),
-                                            self.start_wait_for)
+                                            self.start_required)
         # Unlike the real lockstep sim, this one runs on its own timer (a 2 s run in 0.4 s of wall time):
         # started before the fake controller is subscribed, the run could end with no answer recorded.
         answering = {info.node_name for info in self.get_subscriptions_info_by_topic('/muscle_states')}

@@ -35,9 +35,11 @@ logged (throttled) and counted in ``rejects``, and never applied.
   taken under the tick's lock by a thread of its own (``aic_render.viewer.VIEWER_RATE_HZ`` times a second):
   a tick never waits for a frame.
 - ``autostart: false``: nothing is published or stepped until ``~/start`` (std_srvs/Trigger) is called.
-  It refuses (success false, retry) while a node named in ``start_wait_for`` is not yet seen subscribed
-  to every published topic, or a subscription this node's graph shows is not yet matched to its
-  publisher: a recorder not yet discovered or matched would miss the first ticks.
+  It refuses (success false, retry) while a subscriber named in ``start_wait_for`` is not yet seen (a
+  recorder on every per-tick topic, the learner on /vision/joint_states and /muscle_states), or a
+  subscription this node's graph shows is not yet matched to its publisher: a recorder not yet discovered
+  or matched would miss the first ticks, and a learner that misses a vision frame in lockstep would never
+  decide its first slot (the graph waited for it forever in CI, 2026-12-20).
 """
 
 import threading
@@ -50,7 +52,8 @@ from std_srvs.srv import Trigger
 
 from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
 from aic_common.model_updates import VISION_TOPIC
-from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_subscriptions
+from aic_common.node_utils import (declare, declare_lockstep, parse_start_wait_for, spin_node,
+                                   unmatched_subscriptions)
 from aic_common.qos import control_publisher_qos, control_subscription_qos
 from aic_common.robot_node import RobotNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
@@ -88,8 +91,8 @@ class MuscleDriverSimNode(RobotNode):
                               read_only=True)
         self.resend_period = declare(self, 'lockstep_resend_period', 0.5, 'Wall time (s) after which '
                                      'lockstep re-publishes the tick it waits on.', 0.01, 60.0, read_only=True)
-        autostart = declare(self, 'autostart', True, 'Start at once; otherwise wait for ~/start.',
-                            read_only=True)
+        autostart = declare(self, 'autostart', True, 'Start at once (once every start_wait_for subscriber is '
+                            'seen and matched); otherwise wait for ~/start.', read_only=True)
         self.command_timeout = declare(self, 'command_timeout', 0.5, 'Real time: wall time (s) without a '
                                        'valid command after which every module falls back to safe hold.',
                                        0.01, 10.0, read_only=True)
@@ -109,9 +112,10 @@ class MuscleDriverSimNode(RobotNode):
             self, 'vision_joints', '', "Comma-separated joints the camera's marker chain observes; '' = every "
             'joint of the description (the arm: plates on the scapula, humerus and forearm).',
             read_only=True).split(',') if name]
-        self.start_wait_for = [name for name in declare(
-            self, 'start_wait_for', '', 'Comma-separated node names (a recorder) that must be subscribed to '
-            'every published topic before ~/start is accepted.', read_only=True).split(',') if name]
+        self.start_wait_for = declare(
+            self, 'start_wait_for', '', "Comma-separated subscribers that must be seen before ~/start is "
+            "accepted: 'node' (a recorder) on every per-tick topic (/muscle_states, /ground_truth/joint_states, "
+            "/clock), 'node@/topic' (the learner on /vision/joint_states) on that topic.", read_only=True)
 
         self.control_period = 1.0 / self.control_rate
         substeps = self.control_period / physics_timestep
@@ -146,6 +150,8 @@ class MuscleDriverSimNode(RobotNode):
         self.vision_pub = self.create_publisher(JointState, VISION_TOPIC, output_qos)
         self.raw_subscription(MuscleCommand, COMMAND_TOPIC, self._on_command, self.muscle_names,
                               control_subscription_qos(self.lockstep))
+        self.start_required = parse_start_wait_for(
+            self.start_wait_for, (self.state_pub.topic_name, self.joint_pub.topic_name, self.clock_pub.topic_name))
         self.create_service(Trigger, '~/start', self._on_start)
         self.command_order = StampOrder()
         """Real time: the newest stamp of an applied command; an older one is out of order."""
@@ -188,16 +194,33 @@ class MuscleDriverSimNode(RobotNode):
             self._viewer = LiveViewer(self.robot_model, model_error_scale, self.sim.model.nq, n,
                                       self._viewer_snapshot, self.get_logger().info, self.get_logger().warning)
             self._viewer.start()
-        if autostart:
+        self._autostart_timer = None
+        if autostart and self.start_required:
+            self.get_logger().info(f'starting once subscribed: {self.start_wait_for}')
+            self._autostart_timer = self.create_timer(0.1, self._on_autostart_timer)
+        elif autostart:
             self.start()
         else:
             self.get_logger().info('waiting for ~/start')
 
     # --- start ----------------------------------------------------------------------------------------------
+    def _unmatched(self) -> str:
+        return unmatched_subscriptions(self, (self.state_pub, self.joint_pub, self.clock_pub, self.vision_pub),
+                                       self.start_required)
+
+    def _on_autostart_timer(self) -> None:
+        unmatched = self._unmatched()
+        if unmatched:
+            self.get_logger().info(f'not started: {unmatched}', throttle_duration_sec=5.0)
+            return
+        self.destroy_timer(self._autostart_timer)
+        self.start()
+
     def _on_start(self, request, response):
-        unmatched = '' if self.started else unmatched_subscriptions(
-            self, (self.state_pub, self.joint_pub, self.clock_pub), self.start_wait_for)
-        if self.started:
+        unmatched = '' if self.started or self._autostart_timer is not None else self._unmatched()
+        if self._autostart_timer is not None and not self.started:
+            response.success, response.message = False, 'autostart: starts by itself once subscribed'
+        elif self.started:
             response.success, response.message = False, 'already started'
         elif unmatched:
             response.success, response.message = False, f'subscriptions not yet matched: {unmatched}'

@@ -214,3 +214,41 @@ def test_realtime_ticks_run_on_their_own_loop_and_stop_with_the_node():
     published = len(stamps)
     time.sleep(0.05)
     assert len(stamps) == published
+
+
+def test_autostart_waits_for_the_named_subscriber_of_the_vision_frames():
+    """With ``start_wait_for`` naming the learner on /vision/joint_states, the lockstep sim publishes
+    nothing until that node is seen subscribed and matched (a frame lost before then left the learner's
+    first slot undecided and the whole lockstep graph waiting, CI 2026-12-20); then it starts at tick 0 on
+    its own. An entry that is neither 'node' nor 'node@/topic' is refused at start-up."""
+    from sensor_msgs.msg import JointState
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=true',
+                     '-p', 'start_wait_for:=late_learner@/vision/joint_states'])
+    n = MuscleDriverSimNode()
+    stamps = []
+    n.state_pub.publish = lambda data: stamps.append(typed(data).header.stamp.sec * 10**9
+                                                     + typed(data).header.stamp.nanosec)
+    learner = None
+    try:
+        deadline = time.monotonic() + 1.0
+        while time.monotonic() < deadline:
+            rclpy.spin_once(n, timeout_sec=0.05)
+        assert stamps == [] and not n.started
+        learner = rclpy.create_node('late_learner')
+        learner.create_subscription(JointState, '/vision/joint_states', lambda msg: None, 10)
+        deadline = time.monotonic() + 20.0
+        while not n.started and time.monotonic() < deadline:
+            rclpy.spin_once(n, timeout_sec=0.05)
+        assert n.started and stamps[:1] == [0]
+        assert n.vision_pub.get_subscription_count() >= 1
+    finally:
+        if learner is not None:
+            learner.destroy_node()
+        n.destroy_node()
+        rclpy.try_shutdown()
+    rclpy.init(args=['--ros-args', '-p', 'start_wait_for:=learner@vision'])
+    try:
+        with pytest.raises(ValueError, match="neither 'node' nor 'node@/topic'"):
+            MuscleDriverSimNode()
+    finally:
+        rclpy.try_shutdown()
