@@ -3,6 +3,10 @@
 KGF = 9.80665
 """N per kilogram-force (standard gravity): the tensions of the paper and of the tables are in kgf."""
 
+PAPER_STIFFNESS = 10.0 * KGF / 0.01
+"""N/m: the agonists' muscle stiffness k of the paper's experiments (section 5: k = 10, in kgf/cm), the
+antagonist inhibition's ``stiffness`` default."""
+
 LOCKSTEP_DEFAULT = False
 """Every node's ``lockstep`` parameter (the sim's included): real time unless told otherwise, as a robot
 runs. Nodes started one by one from their config files (`ros2 run ... --params-file config/<node>.yaml`) then

@@ -32,7 +32,7 @@ import time
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
 from aic_common.node_utils import declare, spin_node
 from aic_common.qos import create_command_subscription
 from aic_common.robot_node import TickNode
@@ -61,7 +61,7 @@ class AntagonistInhibitionNode(TickNode):
                        "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
                        "among the agonists (docs/load_sharing.md), maic: muscle-based AIC, "
                        'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
-        stiffness = declare(self, 'stiffness', 9806.65,
+        stiffness = declare(self, 'stiffness', PAPER_STIFFNESS,
                             "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
                             "paper's k = 10", 0.0, 1e7, read_only=True)
         threshold = declare(self, 'threshold', 0.0, 'antagonist threshold C: K = k if s < C (unit of s: m/rad '

@@ -44,7 +44,7 @@ k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 """
 
 import numpy as np
-from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
 
 MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'maic', 'msc')
 
@@ -112,7 +112,7 @@ class AntagonistInhibition:
     runs one tick with a target; ``no_target`` one tick before the first target (K = 0, s = 0).
     ``groups``: (joint indices, muscle indices) per muscle group, None for one group of everything."""
 
-    def __init__(self, n_muscles, mode='jaic', k=9806.65, threshold=0.0, ramp_time=1.0,
+    def __init__(self, n_muscles, mode='jaic', k=PAPER_STIFFNESS, threshold=0.0, ramp_time=1.0,
                  length_uncertainty=MUSCLE_LENGTH_UNCERTAINTY, groups=None):
         if mode not in MODES:
             raise ValueError(f'mode {mode!r} must be one of {MODES}')

@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
 from aic_controller.inhibition import AntagonistInhibition
 from aic_estimator.ekf import GroupedJointAngleEKF
 from aic_msc.current_law import CurrentController, CurrentGains
@@ -48,7 +48,7 @@ def build(model: str):
     ekf = GroupedJointAngleEKF(poly, d.joint_lower, d.joint_upper, d.calibration_vector(), d.muscle_groups(),
                                length_noise=MUSCLE_LENGTH_UNCERTAINTY, velocity_noise=1e-2,
                                acceleration_noise=50.0, initial_angle_std=0.05, initial_velocity_std=0.1)
-    aic = AntagonistInhibition(len(d.muscle_names), 'jaic', 9806.65, 0.0, 1.0, MUSCLE_LENGTH_UNCERTAINTY,
+    aic = AntagonistInhibition(len(d.muscle_names), 'jaic', PAPER_STIFFNESS, 0.0, 1.0, MUSCLE_LENGTH_UNCERTAINTY,
                                d.muscle_groups())
     current = CurrentController(len(d.muscle_names), CurrentGains(
         tension_per_current=spec.tension_per_current(), current_limit=spec.max_current,

@@ -15,6 +15,12 @@ flexors can give at the 50 kgf limit, at the pull-up's postures. No rclpy.
   sum_flexors G_i T_limit; ``net_available`` subtracts the extensors held at T_bias.
 - The bound: the largest elbow flexion along the pull-up at which the needed torque is within the net
   available one (``flexion_bound``).
+- What the paper's stiffness law gives (N m, per elbow; ``stiffness_law_torque``): the elbow's flexors as
+  agonists, T_i = T_bias + k max(0, l_i(q) - l_i(q_target)), the extensors inhibited at T_bias, with the
+  lengths of the geometric model (an exact model: the actual robot's error left out) and q_target the
+  commanded pulled posture; k is ``PAPER_STIFFNESS``. Where it falls below the need, a stiffness
+  controller holds the elbow (its equilibrium, ``flexion_bound(rows, side, 'stiffness_law')``), however the
+  load is shared among the flexors: sharing that keeps the law's joint torque keeps this.
 - The same for every joint of the arm (``available_torque``: the muscles crossing it at the limit, in the
   direction the joint needs, each counted at that joint alone): an upper bound of what the arm can hold,
   which says which joint gives out first.
@@ -31,6 +37,7 @@ import math
 
 import mujoco
 import numpy as np
+from aic_common.constants import PAPER_STIFFNESS
 from kengoro_description import GeometricModel, build_mjcf, load_description
 
 PULLED = {'elbow_pitch': -90.0, 'shoulder_abduction': 60.0, 'scapula_upward_rotation': 20.0}
@@ -122,6 +129,17 @@ def elbow_flexor_torque(description, geometric_model, q, joint, tension_bias=Non
     return available, available + float(np.sum(column[column < 0.0]) * bias)
 
 
+def stiffness_law_torque(description, geometric_model, q, q_target, joint, stiffness=PAPER_STIFFNESS):
+    """Flexion torque (N m; < 0 extends) at ``joint`` from the stiffness law at posture ``q`` (rad) with the
+    target ``q_target``: the joint's flexors (G > 0 at q) at T_bias + ``stiffness`` (N/m) times their length
+    above the target length, its extensors at T_bias, every other muscle left out."""
+    column = geometric_model.muscle_jacobian(q)[:, description.joint_index()[joint]]
+    stretch = geometric_model.muscle_lengths(q) - geometric_model.muscle_lengths(q_target)
+    bias = description.module.bias_tension
+    tension = np.where(column > 0.0, bias + stiffness * np.clip(stretch, 0.0, None), bias)
+    return float(np.sum(column[column != 0.0] * tension[column != 0.0]))
+
+
 ARM_JOINTS = ('scapula_elevation', 'scapula_abduction', 'scapula_upward_rotation', 'shoulder_abduction',
               'shoulder_flexion', 'shoulder_rotation', 'elbow_pitch')
 
@@ -162,6 +180,7 @@ def bound_table(model='body', steps=19, model_error_scale=1.0, held=None):
     rows = []
     postures = (held_postures(description, held, np.linspace(0.0, 90.0, steps)) if held else
                 pullup_postures(description, np.linspace(0.0, 1.0, steps)))
+    commanded = pullup_postures(description, [1.0])[0]
     for q in postures:
         tau, residual = body.joint_torques(q)
         row = {'flexion_deg': -math.degrees(q[index['right_elbow_pitch']]), 'pelvis_residual': residual}
@@ -170,6 +189,8 @@ def bound_table(model='body', steps=19, model_error_scale=1.0, held=None):
             available, net = elbow_flexor_torque(description, body.geometric_model, q, joint)
             needed = -float(tau[index[joint]])  # flexion is negative elbow_pitch; < 0: the load flexes it
             row[side] = {'needed': needed, 'available': available, 'net_available': net,
+                         'stiffness_law': stiffness_law_torque(description, body.geometric_model, q, commanded,
+                                                               joint),
                          'joints': {j: (float(tau[index[f'{side}_{j}']]),
                                         available_torque(description, body.geometric_model, q, f'{side}_{j}',
                                                          tau[index[f'{side}_{j}']]))
@@ -178,16 +199,17 @@ def bound_table(model='body', steps=19, model_error_scale=1.0, held=None):
     return rows
 
 
-def flexion_bound(rows, side):
-    """The largest flexion (deg) of ``rows`` up to which the needed torque never exceeded the net available,
-    linearly interpolated between the last feasible row and the first infeasible one."""
+def flexion_bound(rows, side, supply='net_available'):
+    """The largest flexion (deg) of ``rows`` up to which the needed torque never exceeded ``supply`` (the
+    net available torque, or 'stiffness_law': the stiffness law's equilibrium), linearly interpolated
+    between the last feasible row and the first infeasible one."""
     last = None
     for row in rows:
-        margin = row[side]['net_available'] - row[side]['needed']
+        margin = row[side][supply] - row[side]['needed']
         if margin < 0.0:
             if last is None:
                 return 0.0
-            m0 = last[side]['net_available'] - last[side]['needed']
+            m0 = last[side][supply] - last[side]['needed']
             x0, x1 = last['flexion_deg'], row['flexion_deg']
             return x0 + (x1 - x0) * m0 / (m0 - margin)
         last = row
@@ -206,14 +228,16 @@ def main(argv=None):
     held = {name: float(value) for name, value in (item.split('=') for item in args.hold)}
     rows = bound_table(args.model, args.steps, args.model_error_scale, held)
     print('| elbow flexion (deg) | needed R / L (N m) | flexors at 50 kgf R / L (N m) | net of T_bias R / L (N m) '
-          '| pelvis residual |')
-    print('|---|---|---|---|---|')
+          '| stiffness law R / L (N m) | pelvis residual |')
+    print('|---|---|---|---|---|---|')
     for r in rows:
         print(f"| {r['flexion_deg']:.0f} | {r['right']['needed']:.1f} / {r['left']['needed']:.1f} | "
               f"{r['right']['available']:.1f} / {r['left']['available']:.1f} | "
-              f"{r['right']['net_available']:.1f} / {r['left']['net_available']:.1f} | {r['pelvis_residual']:.2g} |")
+              f"{r['right']['net_available']:.1f} / {r['left']['net_available']:.1f} | "
+              f"{r['right']['stiffness_law']:.1f} / {r['left']['stiffness_law']:.1f} | {r['pelvis_residual']:.2g} |")
     for side in ('right', 'left'):
-        print(f'{side}: bound {flexion_bound(rows, side):.1f} deg')
+        print(f"{side}: bound {flexion_bound(rows, side):.1f} deg, stiffness law's equilibrium "
+              f"{flexion_bound(rows, side, 'stiffness_law'):.1f} deg")
     print()
     print('| elbow flexion (deg) | ' + ' | '.join(ARM_JOINTS) + ' |')
     print('|---|' + '---|' * len(ARM_JOINTS))
