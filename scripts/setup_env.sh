@@ -13,8 +13,9 @@ WS=$ROOT/aic_ws
 log() { printf '[setup] %s\n' "$*" >&2; }
 
 # Debian packages: Mesa's EGL and its software renderer for the videos' offscreen rendering (aic_render),
-# a virtual X server and xwininfo for the live viewer's test. Installed when missing (as root), else named.
-debian_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 xvfb x11-utils)
+# a virtual X server and xwininfo for the live viewer's test, iproute2 (ip netns) for the two-host test.
+# Installed when missing (as root), else named.
+debian_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libglx-mesa0 xvfb x11-utils iproute2)
 if command -v dpkg-query >/dev/null; then
   missing=()
   for package in "${debian_packages[@]}"; do
@@ -25,7 +26,7 @@ if command -v dpkg-query >/dev/null; then
     apt-get update -qq >&2
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
   elif ((${#missing[@]})); then
-    log "videos and the viewer need the Debian packages ${missing[*]}: sudo apt-get install them"
+    log "videos, the viewer and the two-host test need the Debian packages ${missing[*]}: sudo apt-get install them"
   fi
 fi
 

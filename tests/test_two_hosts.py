@@ -41,7 +41,8 @@ def missing_privileges():
 
 
 # Issue 14 asks for this skip: `make test` must pass for a developer without root, and network namespaces
-# cannot be made without it. The reason is printed (run_tests.sh passes -rs); CI runs as root and runs it.
+# cannot be made without it. The reason is printed (run_tests.sh passes -rs); CI runs as root and runs it
+# (set-up installs iproute2 as root, so there the skip cannot hide a missing `ip`).
 pytestmark = pytest.mark.skipif(missing_privileges() is not None, reason=str(missing_privileges()))
 
 

@@ -9,6 +9,10 @@
 # with the raised arm). The first 60 are the 2.5-minute run's of 2026-12-17 and 2026-12-19.
 #   scapula_elevation 0..25, scapula_abduction -15..15, scapula_upward_rotation 0..60, shoulder_abduction
 #   0..120, shoulder_flexion -30..60, shoulder_rotation -40..40, elbow_pitch -100..0 deg.
+# Why these ranges: upward rotation and abduction span what the follow-ups move through (arm_raise's 0..60 and
+# 0..120; the shoulder's 0..90 lies inside); every other joint gets a band of its description range kept
+# clear of its stops (elevation -10..40, scapula abduction -25..25, flexion -57..80, rotation -70..70, elbow
+# -145..5). Set with the first 60 waypoints on 2026-12-17, before any learning run, and not changed since.
 name: learning
 robot_model: arm
 controllers: [jaic]

@@ -218,10 +218,10 @@ class MuscleDriverSimNode(RobotNode):
 
     def _on_start(self, request, response):
         unmatched = '' if self.started or self._autostart_timer is not None else self._unmatched()
-        if self._autostart_timer is not None and not self.started:
-            response.success, response.message = False, 'autostart: starts by itself once subscribed'
-        elif self.started:
+        if self.started:
             response.success, response.message = False, 'already started'
+        elif self._autostart_timer is not None:
+            response.success, response.message = False, 'autostart: starts by itself once subscribed'
         elif unmatched:
             response.success, response.message = False, f'subscriptions not yet matched: {unmatched}'
         else:

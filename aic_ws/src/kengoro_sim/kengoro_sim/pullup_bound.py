@@ -137,7 +137,7 @@ def stiffness_law_torque(description, geometric_model, q, q_target, joint, stiff
     stretch = geometric_model.muscle_lengths(q) - geometric_model.muscle_lengths(q_target)
     bias = description.module.bias_tension
     tension = np.where(column > 0.0, bias + stiffness * np.clip(stretch, 0.0, None), bias)
-    return float(np.sum(column[column != 0.0] * tension[column != 0.0]))
+    return float(column @ tension)
 
 
 ARM_JOINTS = ('scapula_elevation', 'scapula_abduction', 'scapula_upward_rotation', 'shoulder_abduction',
