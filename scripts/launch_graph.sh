@@ -2,8 +2,10 @@
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
 #   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
-#                           [--param name:=value ...] [--nodes LIST] [--keep-going] [--viewer]
-# --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim.
+#                           [--param name:=value ...] [--controller-param name:=value ...] [--nodes LIST]
+#                           [--keep-going] [--viewer]
+# --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim,
+# --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc).
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record.
@@ -25,11 +27,11 @@
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,25p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
-keep_going=0 learn='' polynomials='' learner_params=()
+keep_going=0 learn='' polynomials='' learner_params=() controller_params=()
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -43,6 +45,8 @@ while (($#)); do
                           recorder_params+=(-p "$2"); shift 2 ;;
         --param) [[ ${2:-} == *:=* ]] || die "--param needs name:=value, got '${2:-}'"
                  node_params+=(-p "$2"); shift 2 ;;
+        --controller-param) [[ ${2:-} == *:=* ]] || die "--controller-param needs name:=value, got '${2:-}'"
+                            controller_params+=(-p "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
         --learn) learn=${2:?--learn needs a file}; shift 2 ;;
         --polynomial-file) polynomials=${2:?--polynomial-file needs a file}; shift 2 ;;
@@ -117,9 +121,9 @@ specs+=("joint_angle_ekf|aic_estimator|joint_angle_ekf|-p lockstep:=$lockstep -p
 [[ -n $learn ]] && specs+=("muscle_model_learner|aic_estimator|muscle_model_learner|-p lockstep:=$lockstep -p polynomial_file:=$polynomials $model_updates -p learned_model_file:=$learn ${learner_params[*]}")
 specs+=("geometric_model_server|aic_controller|geometric_model_server|-p lockstep:=$lockstep")
 if [[ $controller == jsc ]]; then
-    specs+=("joint_space_controller|aic_controller|joint_space_controller|-p lockstep:=$lockstep -p polynomial_file:=$polynomials")
+    specs+=("joint_space_controller|aic_controller|joint_space_controller|-p lockstep:=$lockstep -p polynomial_file:=$polynomials ${controller_params[*]}")
 else
-    specs+=("antagonist_inhibition|aic_controller|antagonist_inhibition|-p lockstep:=$lockstep -p mode:=$controller -p polynomial_file:=$polynomials $model_updates")
+    specs+=("antagonist_inhibition|aic_controller|antagonist_inhibition|-p lockstep:=$lockstep -p mode:=$controller -p polynomial_file:=$polynomials $model_updates ${controller_params[*]}")
     specs+=("muscle_stiffness_controller|aic_msc|muscle_stiffness_controller|-p lockstep:=$lockstep")
 fi
 specs+=("motor_current_controller|aic_msc|motor_current_controller|-p lockstep:=$lockstep")

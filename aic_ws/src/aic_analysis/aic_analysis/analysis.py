@@ -469,6 +469,7 @@ def analyze_experiment(experiment, bags: dict) -> dict:
     and two or more bags, also the peaks over that joint's common range (``common_range_peaks``)."""
     summary = {'experiment': experiment.name, 'robot_model': experiment.robot_model,
                'duration': experiment.duration, 'sim_parameters': dict(experiment.sim_parameters),
+               'controller_parameters': dict(experiment.controller_parameters),
                'antagonist_pair': experiment.analysis.get('antagonist_pair'),
                'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
     if experiment.analysis.get('paper_peak_kgf'):

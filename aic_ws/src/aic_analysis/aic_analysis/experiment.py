@@ -58,6 +58,9 @@ class Experiment:
     analysis: dict = field(default_factory=dict)
     recorder_parameters: dict = field(default_factory=dict)
     """Parameters of the mcap_recorder for this experiment (``keep_every`` for long runs)."""
+    controller_parameters: dict = field(default_factory=dict)
+    """Parameters of the controller node (antagonist_inhibition, or joint_space_controller for jsc) for this
+    experiment, e.g. the learning run's ``posture_servo_rate``; empty: the nodes' defaults."""
     step_times: tuple = ()
     """(move_time s, rest_time s, label) per waypoint; empty: the motion's move and rest times, no labels."""
     learning: dict = field(default_factory=dict)
@@ -185,7 +188,8 @@ def parse_experiment(data: dict) -> Experiment:
                       start=start, waypoints=waypoints,
                       sim_parameters=dict(data.get('sim_parameters') or {}),
                       analysis=analysis,
-                      recorder_parameters=dict(data.get('recorder_parameters') or {}), step_times=tuple(step_times),
+                      recorder_parameters=dict(data.get('recorder_parameters') or {}),
+                      controller_parameters=dict(data.get('controller_parameters') or {}), step_times=tuple(step_times),
                       learning=_learning(data.get('learning')))
 
 

@@ -213,3 +213,32 @@ def test_model_server_counts_refused_requests():
         server.destroy_node()
     finally:
         rclpy.try_shutdown()
+
+
+def test_the_posture_servo_shifts_the_target_lengths_the_msc_gets():
+    """With posture_servo_rate, an estimate that stays short of the target makes the node send the model's
+    lengths at a target shifted past the command by rate * error * time (hand calculation); without it the
+    geometric model's lengths at the command."""
+    rate, flex, short = 2.0, -0.6, 0.1     # the estimate stays 0.1 rad short of a 0.6 rad flexion
+    with nodes_alone(AntagonistInhibitionNode,
+                     args=['--ros-args', '-p', 'lockstep:=true', '-p', f'posture_servo_rate:={rate}']) as (aic,):
+        t0, dt = 1_000_000_000, 10_000_000
+        aic.on_target(target(t0, flex))
+        pending = aic.unsent[0]
+        answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
+                                 target_length=GEOMETRIC.muscle_lengths([flex]).tolist())
+        aic.on_answer(pending, SimpleNamespace(result=lambda: answer))
+        for k in range(51):
+            aic.on_estimate(estimate(t0 + k * dt, flex + short))
+        assert len(aic.published) == 51
+        # The first tick has dt = 0; the next 50 integrate 2/s * -0.1 rad * 10 ms each: -0.1 rad in all.
+        shifted = flex - rate * short * 50 * dt * 1e-9
+        np.testing.assert_allclose(aic.published[-1].target_length, aic.polynomial.lengths([shifted]),
+                                   atol=1e-12)
+        assert abs(shifted - flex) == pytest.approx(0.1)
+        first = np.array(aic.published[0].target_length)
+        np.testing.assert_allclose(first, aic.polynomial.lengths([flex]), atol=1e-12)
+        # Flexing further shortens the flexors (brachialis, biceps) and lengthens the triceps.
+        last = np.array(aic.published[-1].target_length)
+        assert last[MUSCLES.index('brachialis')] < first[MUSCLES.index('brachialis')] - 1e-3
+        assert last[MUSCLES.index('triceps_brachii')] > first[MUSCLES.index('triceps_brachii')] + 1e-3

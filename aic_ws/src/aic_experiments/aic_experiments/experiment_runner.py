@@ -102,6 +102,8 @@ class ControllerRun:
                    '--sim-param', 'autostart:=false']
         for name, value in self.experiment.sim_parameters.items():
             command += ['--sim-param', f'{name}:={value}']
+        for name, value in self.experiment.controller_parameters.items():
+            command += ['--controller-param', f'{name}:={value}']
         learning = self.experiment.learning
         if learning.get('learn'):
             command += ['--learn', str(self.bag_path.with_name(f'{self.controller}_learned_model.yaml'))]
