@@ -37,8 +37,8 @@ from aic_common.node_utils import declare, spin_node
 from aic_common.qos import create_command_subscription
 from aic_common.robot_node import TickNode
 from aic_common.sync import StampPairing, stamp_to_ns
-from aic_common.validation import (check_joint_states, check_muscle_states, check_muscle_targets_answer,
-                                   check_stamp)
+from aic_common.validation import (check_interval, check_joint_states, check_muscle_states,
+                                   check_muscle_targets_answer, check_stamp)
 from aic_interfaces.msg import MuscleState, MuscleStiffness
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel
@@ -125,8 +125,27 @@ class AntagonistInhibitionNode(TickNode):
         """The target's muscle lengths (m) by the learned model in force, evaluated once per model and target."""
         model, known, lengths = self._learned_targets
         if model is not self.polynomial or known is not target:
-            lengths = self.polynomial.lengths(target.posture)
+            lengths = self.model_lengths(target.posture, target)
             self._learned_targets = (self.polynomial, target, lengths)
+        return lengths
+
+    def length_error(self, lengths) -> str:
+        """Why the MSC would refuse these target lengths (m), or None: each must lie in (0, max_length]."""
+        return check_interval(self.muscle_names, lengths, 0.0, self.limits.max_length, 'target_length', 'm',
+                              lower_open=True)
+
+    def model_lengths(self, posture, target) -> np.ndarray:
+        """The muscle lengths (m) by the model in force at ``posture`` (rad). A muscle whose length the MSC
+        would refuse (a learned polynomial far from its data) gets the geometric model's length at the command
+        instead (the service's answer), and the refusal is counted: a message the MSC refuses would leave its
+        tick unanswered."""
+        lengths = self.polynomial.lengths(posture)
+        error = self.length_error(lengths)
+        if error:
+            outside = ~((lengths > 0.0) & (lengths <= self.limits.max_length))
+            lengths = np.where(outside, target.data, lengths)
+            self.rejects.reject('model lengths', f'{error} at {np.round(posture, 4).tolist()} rad; the geometric '
+                                                 "model's length at the command used instead")
         return lengths
 
     # --- callbacks: validate and store ------------------------------------------------------------
@@ -222,8 +241,9 @@ class AntagonistInhibitionNode(TickNode):
             jacobian = self.polynomial.jacobian(theta)
             if self.servo.enabled:
                 # The law is given the shifted posture, and its lengths by the model in force.
-                posture = self.servo.step(target.posture, theta, dt)
-                target_lengths = self.polynomial.lengths(posture)
+                posture = self.servo.step(target.posture, theta, dt, usable=lambda p: self.length_error(
+                    self.polynomial.lengths(p)) is None)
+                target_lengths = self.model_lengths(posture, target)
             else:
                 posture = target.posture
                 target_lengths = target.data if self.polynomial.learned is None else self.learned_target(target)

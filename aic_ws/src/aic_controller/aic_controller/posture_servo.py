@@ -50,11 +50,16 @@ class PostureServo:
     def enabled(self) -> bool:
         return self.rate > 0.0 and self.limit > 0.0
 
-    def step(self, theta_target, theta, dt):
+    def step(self, theta_target, theta, dt, usable=None):
         """The shifted target (rad) for this tick, from the command, the estimate (rad) and dt (s) since the
-        previous tick."""
+        previous tick. ``usable(posture) -> bool``, when given, may refuse the new shift (the node refuses one
+        where the muscle model gives a length its consumers would refuse): the shift then stays as it was,
+        clipped to the range around the new command."""
         theta_target = np.asarray(theta_target, dtype=float)
         error = theta_target - np.asarray(theta, dtype=float)
         offset = np.clip(self.offset + self.rate * error * max(float(dt), 0.0), -self.limit, self.limit)
-        self.offset = np.clip(offset, self.lower - theta_target, self.upper - theta_target)
+        offset = np.clip(offset, self.lower - theta_target, self.upper - theta_target)
+        if usable is not None and not usable(theta_target + offset):
+            offset = np.clip(self.offset, self.lower - theta_target, self.upper - theta_target)
+        self.offset = offset
         return theta_target + self.offset

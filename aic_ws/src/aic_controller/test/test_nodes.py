@@ -242,3 +242,40 @@ def test_the_posture_servo_shifts_the_target_lengths_the_msc_gets():
         last = np.array(aic.published[-1].target_length)
         assert last[MUSCLES.index('brachialis')] < first[MUSCLES.index('brachialis')] - 1e-3
         assert last[MUSCLES.index('triceps_brachii')] > first[MUSCLES.index('triceps_brachii')] + 1e-3
+
+
+def test_a_model_length_the_msc_would_refuse_is_never_sent():
+    """A model whose brachialis length is negative beyond 0.65 rad of flexion (as a learned polynomial can be
+    far from its data): the servo's shift stops short of it; where the model is wrong at the command itself,
+    the geometric model's length at the command goes out instead, and the refusal is counted."""
+    flex, short = -0.6, 0.1
+    brachialis = MUSCLES.index('brachialis')
+    with nodes_alone(AntagonistInhibitionNode,
+                     args=['--ros-args', '-p', 'lockstep:=true', '-p', 'posture_servo_rate:=2.0']) as (aic,):
+        exact = aic.polynomial.lengths
+        beyond = {'angle': -0.65}
+
+        def wrong_beyond(posture):
+            lengths = np.array(exact(posture))
+            if posture[0] < beyond['angle']:
+                lengths[brachialis] = -0.01
+            return lengths
+        aic.polynomial.lengths = wrong_beyond
+        t0, dt = 1_000_000_000, 10_000_000
+        aic.on_target(target(t0, flex))
+        answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
+                                 target_length=GEOMETRIC.muscle_lengths([flex]).tolist())
+        aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda: answer))
+        for k in range(101):
+            aic.on_estimate(estimate(t0 + k * dt, flex + short))
+        # Unrefused, the shift would reach 0.2 rad (flex - 0.2 = -0.8); it stops at the last step above -0.65.
+        assert -0.65 <= aic.servo.offset[0] + flex < -0.65 + 2.0 * short * dt * 1e-9 + 1e-12
+        assert all(min(m.target_length) > 0.0 for m in aic.published)
+        assert aic.rejects.counts == {}
+
+        beyond['angle'] = 0.0   # now wrong at the command too
+        aic.on_estimate(estimate(t0 + 101 * dt, flex + short))
+        sent = np.array(aic.published[-1].target_length)
+        assert sent[brachialis] == pytest.approx(GEOMETRIC.muscle_lengths([flex])[brachialis], abs=1e-12)
+        assert aic.rejects.counts == {'model lengths': 1}
+        assert 'target_length of brachialis = -0.01 m outside' in aic.rejects.last_reason['model lengths']

@@ -69,3 +69,12 @@ def test_refuses_negative_gains():
         PostureServo(rate=-1.0, limit=0.1, lower=LOWER, upper=UPPER)
     with pytest.raises(ValueError):
         PostureServo(rate=1.0, limit=-0.1, lower=LOWER, upper=UPPER)
+
+
+def test_a_refused_shift_keeps_the_previous_one():
+    """``usable`` refuses postures beyond 0.25 rad on joint 0: the shift stops where it last was usable."""
+    servo = PostureServo(rate=10.0, limit=0.5, lower=LOWER, upper=UPPER)
+    for _ in range(100):
+        shifted = servo.step([0.0, 0.0], [-0.3, 0.0], 0.01, usable=lambda p: p[0] <= 0.25)
+    # Steps of 10/s * 0.3 rad * 10 ms = 0.03 rad: 0.24 is the last usable one.
+    np.testing.assert_allclose(shifted, [0.24, 0.0], atol=1e-12)
