@@ -46,7 +46,6 @@ from kengoro_description import GeometricModel
 from .geometric_model_server_node import SERVICE
 from .inhibition import MODES, AntagonistInhibition
 from .load_sharing import module_capacity, shared_target_lengths
-from .posture_servo import POSTURE_SERVO_LIMIT, PostureServo
 from .targets import TargetSchedule
 
 REQUEST_RETRY = 1.0
@@ -74,15 +73,6 @@ class AntagonistInhibitionNode(TickNode):
             'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
             "inside the estimate's uncertainty, and the target's last change gives the direction",
             0.0, 0.1, read_only=True)
-        servo_rate = declare(self, 'posture_servo_rate', 0.0,
-                             'posture servo (ours, not the paper\'s; posture_servo.py): integral gain (1/s) '
-                             'that shifts the target the law is given until the estimate reaches the '
-                             'command; 0: off, the paper\'s controllers', 0.0, 100.0, read_only=True)
-        servo_limit = declare(self, 'posture_servo_limit', POSTURE_SERVO_LIMIT,
-                              'posture servo: largest shift (rad) of the target per joint', 0.0, 3.2,
-                              read_only=True)
-        self.servo = PostureServo(servo_rate, servo_limit, self.description.joint_lower,
-                                  self.description.joint_upper)
         self.polynomial = self.muscle_polynomial()
         self.models = self.model_updates(self.polynomial, self.process_ticks)
         self._learned_targets = (None, None, None)   # (model, target, its lengths): the last evaluated
@@ -114,38 +104,29 @@ class AntagonistInhibitionNode(TickNode):
             self.tick_input(MuscleState, '/muscle_states', self.on_muscle_states)
         # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
         self.create_timer(0.2, self.send_unsent)
-        servo = (f', posture servo {servo_rate} 1/s up to {servo_limit} rad' if self.servo.enabled else '')
         self.get_logger().info(f'antagonist_inhibition ({mode}) for {self.robot_model}: k={stiffness} N/m, '
-                               f'C={threshold}, t_k={ramp_time} s{servo}, lockstep={self.lockstep}')
+                               f'C={threshold}, t_k={ramp_time} s, lockstep={self.lockstep}')
 
     def diagnostic_counters(self) -> dict:
         return {'mode': self.inhibition.mode, 'model_version': self.models.version}
 
     def learned_target(self, target) -> np.ndarray:
-        """The target's muscle lengths (m) by the learned model in force, evaluated once per model and target."""
+        """The target's muscle lengths (m) by the learned model in force, evaluated once per model and target.
+        A muscle whose length the MSC would refuse, outside (0, max_length] (a learned polynomial far from its
+        data), gets the geometric model's length there instead (the service's answer), and the refusal is
+        counted: a message the MSC refuses would leave its tick unanswered (seen on 2026-12-20 in a trial that
+        shifted the targets, docs/learning.md: the lockstep graph stopped)."""
         model, known, lengths = self._learned_targets
         if model is not self.polynomial or known is not target:
-            lengths = self.model_lengths(target.posture, target)
+            lengths = self.polynomial.lengths(target.posture)
+            error = check_interval(self.muscle_names, lengths, 0.0, self.limits.max_length, 'target_length', 'm',
+                                   lower_open=True)
+            if error:
+                outside = ~((lengths > 0.0) & (lengths <= self.limits.max_length))
+                lengths = np.where(outside, target.data, lengths)
+                self.rejects.reject('learned lengths', f'{error} at {np.round(target.posture, 4).tolist()} rad; '
+                                                       "the geometric model's length there used instead")
             self._learned_targets = (self.polynomial, target, lengths)
-        return lengths
-
-    def length_error(self, lengths) -> str:
-        """Why the MSC would refuse these target lengths (m), or None: each must lie in (0, max_length]."""
-        return check_interval(self.muscle_names, lengths, 0.0, self.limits.max_length, 'target_length', 'm',
-                              lower_open=True)
-
-    def model_lengths(self, posture, target) -> np.ndarray:
-        """The muscle lengths (m) by the model in force at ``posture`` (rad). A muscle whose length the MSC
-        would refuse (a learned polynomial far from its data) gets the geometric model's length at the command
-        instead (the service's answer), and the refusal is counted: a message the MSC refuses would leave its
-        tick unanswered."""
-        lengths = self.polynomial.lengths(posture)
-        error = self.length_error(lengths)
-        if error:
-            outside = ~((lengths > 0.0) & (lengths <= self.limits.max_length))
-            lengths = np.where(outside, target.data, lengths)
-            self.rejects.reject('model lengths', f'{error} at {np.round(posture, 4).tolist()} rad; the geometric '
-                                                 "model's length at the command used instead")
         return lengths
 
     # --- callbacks: validate and store ------------------------------------------------------------
@@ -239,16 +220,9 @@ class AntagonistInhibitionNode(TickNode):
             theta = np.asarray(estimate.position, dtype=float)
             lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
             jacobian = self.polynomial.jacobian(theta)
-            if self.servo.enabled:
-                # The law is given the shifted posture, and its lengths by the model in force.
-                posture = self.servo.step(target.posture, theta, dt, usable=lambda p: self.length_error(
-                    self.polynomial.lengths(p)) is None)
-                target_lengths = self.model_lengths(posture, target)
-            else:
-                posture = target.posture
-                target_lengths = target.data if self.polynomial.learned is None else self.learned_target(target)
-            stiffness, s = self.inhibition.update(dt, jacobian, theta, posture, lengths, target_lengths,
+            stiffness, s = self.inhibition.update(dt, jacobian, theta, target.posture, lengths, target.data,
                                                   self.holding_torque(theta))
+            target_lengths = target.data if self.polynomial.learned is None else self.learned_target(target)
             if self.load_sharing:
                 module = self.description.module
                 capacity = module_capacity(np.asarray(muscle_states.temperature, dtype=float), module)

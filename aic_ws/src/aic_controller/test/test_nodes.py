@@ -215,67 +215,34 @@ def test_model_server_counts_refused_requests():
         rclpy.try_shutdown()
 
 
-def test_the_posture_servo_shifts_the_target_lengths_the_msc_gets():
-    """With posture_servo_rate, an estimate that stays short of the target makes the node send the model's
-    lengths at a target shifted past the command by rate * error * time (hand calculation); without it the
-    geometric model's lengths at the command."""
-    rate, flex, short = 2.0, -0.6, 0.1     # the estimate stays 0.1 rad short of a 0.6 rad flexion
-    with nodes_alone(AntagonistInhibitionNode,
-                     args=['--ros-args', '-p', 'lockstep:=true', '-p', f'posture_servo_rate:={rate}']) as (aic,):
-        t0, dt = 1_000_000_000, 10_000_000
-        aic.on_target(target(t0, flex))
-        pending = aic.unsent[0]
-        answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
-                                 target_length=GEOMETRIC.muscle_lengths([flex]).tolist())
-        aic.on_answer(pending, SimpleNamespace(result=lambda: answer))
-        for k in range(51):
-            aic.on_estimate(estimate(t0 + k * dt, flex + short))
-        assert len(aic.published) == 51
-        # The first tick has dt = 0; the next 50 integrate 2/s * -0.1 rad * 10 ms each: -0.1 rad in all.
-        shifted = flex - rate * short * 50 * dt * 1e-9
-        np.testing.assert_allclose(aic.published[-1].target_length, aic.polynomial.lengths([shifted]),
-                                   atol=1e-12)
-        assert abs(shifted - flex) == pytest.approx(0.1)
-        first = np.array(aic.published[0].target_length)
-        np.testing.assert_allclose(first, aic.polynomial.lengths([flex]), atol=1e-12)
-        # Flexing further shortens the flexors (brachialis, biceps) and lengthens the triceps.
-        last = np.array(aic.published[-1].target_length)
-        assert last[MUSCLES.index('brachialis')] < first[MUSCLES.index('brachialis')] - 1e-3
-        assert last[MUSCLES.index('triceps_brachii')] > first[MUSCLES.index('triceps_brachii')] + 1e-3
 
-
-def test_a_model_length_the_msc_would_refuse_is_never_sent():
-    """A model whose brachialis length is negative beyond 0.65 rad of flexion (as a learned polynomial can be
-    far from its data): the servo's shift stops short of it; where the model is wrong at the command itself,
-    the geometric model's length at the command goes out instead, and the refusal is counted."""
-    flex, short = -0.6, 0.1
+def test_a_learned_length_the_msc_would_refuse_is_never_sent():
+    """A learned model whose brachialis length is negative beyond 0.5 rad of flexion (as a polynomial can be
+    far from its data): at a target there the geometric model's length goes out for that muscle (the
+    service's answer), the others keep the learned ones, and the refusal is counted."""
     brachialis = MUSCLES.index('brachialis')
-    with nodes_alone(AntagonistInhibitionNode,
-                     args=['--ros-args', '-p', 'lockstep:=true', '-p', 'posture_servo_rate:=2.0']) as (aic,):
-        exact = aic.polynomial.lengths
-        beyond = {'angle': -0.65}
+    with nodes_alone(AntagonistInhibitionNode, args=['--ros-args', '-p', 'lockstep:=true']) as (aic,):
+        model = aic.polynomial
+        exact = model.lengths
 
         def wrong_beyond(posture):
             lengths = np.array(exact(posture))
-            if posture[0] < beyond['angle']:
+            if posture[0] < -0.5:
                 lengths[brachialis] = -0.01
             return lengths
-        aic.polynomial.lengths = wrong_beyond
+        model.lengths = wrong_beyond
+        model.learned = {'stretch_compliance': [0.0] * len(MUSCLES)}
         t0, dt = 1_000_000_000, 10_000_000
-        aic.on_target(target(t0, flex))
-        answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
-                                 target_length=GEOMETRIC.muscle_lengths([flex]).tolist())
-        aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda: answer))
-        for k in range(101):
-            aic.on_estimate(estimate(t0 + k * dt, flex + short))
-        # Unrefused, the shift would reach 0.2 rad (flex - 0.2 = -0.8); it stops at the last step above -0.65.
-        assert -0.65 <= aic.servo.offset[0] + flex < -0.65 + 2.0 * short * dt * 1e-9 + 1e-12
-        assert all(min(m.target_length) > 0.0 for m in aic.published)
-        assert aic.rejects.counts == {}
-
-        beyond['angle'] = 0.0   # now wrong at the command too
-        aic.on_estimate(estimate(t0 + 101 * dt, flex + short))
-        sent = np.array(aic.published[-1].target_length)
-        assert sent[brachialis] == pytest.approx(GEOMETRIC.muscle_lengths([flex])[brachialis], abs=1e-12)
-        assert aic.rejects.counts == {'model lengths': 1}
-        assert 'target_length of brachialis = -0.01 m outside' in aic.rejects.last_reason['model lengths']
+        for k, angle in enumerate((-0.3, -0.6)):
+            aic.on_target(target(t0 + k * dt, angle))
+            answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
+                                     target_length=GEOMETRIC.muscle_lengths([angle]).tolist())
+            aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda a=answer: a))
+            aic.on_estimate(estimate(t0 + k * dt, 0.0))
+        first, second = (np.array(m.target_length) for m in aic.published)
+        np.testing.assert_allclose(first, exact([-0.3]), atol=1e-12)
+        assert second[brachialis] == pytest.approx(GEOMETRIC.muscle_lengths([-0.6])[brachialis], abs=1e-12)
+        others = [i for i in range(len(MUSCLES)) if i != brachialis]
+        np.testing.assert_allclose(second[others], exact([-0.6])[others], atol=1e-12)
+        assert aic.rejects.counts == {'learned lengths': 1}
+        assert 'target_length of brachialis = -0.01 m outside' in aic.rejects.last_reason['learned lengths']

@@ -43,9 +43,13 @@ import numpy as np
 
 from kengoro_description.muscle_polynomial import MusclePolynomialModel, monomial_exponents, monomials
 
-CORRECTION_DEGREE = 3
-"""Total degree of the learned correction: 5 % of the arm's RMS model error left over its whole workspace
-(degree 2: 11 %, 4: 3 % with 210 coefficients for the 6-joint muscles; docs/learning.md)."""
+CORRECTION_DEGREE = 2
+"""Total degree of the learned correction. Fitted over the arm's whole workspace a cubic would leave 5 % of the
+RMS model error (degree 2: 11 %, 4: 3 %), but a robot's own motion covers only part of it (the arm's girdle
+joints move together), and off the data a cubic's extra terms are poorly determined. Measured on two recorded
+5-minute learning runs of different trajectories, replayed through this learner (docs/learning.md,
+2026-12-20): length_error_ratio 0.454 / 0.283 / 0.404 for degree 1 / 2 / 3 on the first, 0.338 (2) against
+0.625 (3) on the second."""
 CORRECTION_PRIOR = 0.02
 """m: prior standard deviation of the correction's value at a posture of the joint ranges (the arm's designed
 errors reach 53 mm, their RMS per muscle is 1-25 mm: docs/arm_model.md)."""

@@ -24,13 +24,19 @@ def arm():
 
 
 def known_map(start, seed=5):
-    """The 'actual robot': a cubic correction of up to a few cm per muscle and a compliance of 0.5-3e-5 m/N."""
+    """The 'actual robot': a quadratic correction (the learner's degree) of up to a few cm per muscle and a
+    compliance of 0.5-3e-5 m/N. A muscle's correction is scaled down where it would take the muscle below half
+    its shortest start length somewhere in the joint ranges (a wire has a length)."""
     rng = np.random.default_rng(seed)
-    corrections = [rng.normal(0.0, 0.015, len(monomial_exponents(len(j), 3))) for j in start.muscle_joints]
+    corrections = [rng.normal(0.0, 0.015, len(monomial_exponents(len(j), 2))) for j in start.muscle_joints]
     for c in corrections:
         c[0] = 0.0
     compliance = rng.uniform(0.5e-5, 3e-5, len(start.muscle_names))
-    return with_correction(start, corrections, compliance, {})
+    box = start.centre + start.half_range * rng.uniform(-1.0, 1.0, size=(2000, len(start.centre)))
+    shortest = start.lengths_batch(box).min(axis=0)
+    change = with_correction(start, corrections, compliance, {}).lengths_batch(box) - start.lengths_batch(box)
+    scale = np.minimum(1.0, 0.5 * shortest / np.abs(change).max(axis=0))
+    return with_correction(start, [c * f for c, f in zip(corrections, scale)], compliance, {})
 
 
 def frames(description, truth, count, seed=7, offset=0.0):
@@ -69,7 +75,7 @@ def test_the_learner_recovers_a_known_map_and_compliance(arm):
     _, q, _, _ = frames(description, truth, 500, seed=99)
     before = np.sqrt(np.mean((start.lengths_batch(q) - truth.lengths_batch(q)) ** 2))
     after = np.sqrt(np.mean((model.lengths_batch(q) - truth.lengths_batch(q)) ** 2))
-    assert before > 0.008                     # the known map is centimetres off the start
+    assert before > 0.006                     # the known map is millimetres to centimetres off the start
     assert after < 0.05 * before, (before, after)
     assert after < 1e-3
     np.testing.assert_allclose(stretch_compliance(model), stretch_compliance(truth), rtol=0.15)
@@ -191,8 +197,9 @@ def test_the_correction_prior_is_the_monomials_mean_square_over_the_joint_ranges
 def test_learned_on_part_of_the_ranges_the_model_is_better_over_all_of_them():
     """The actual arm (MuJoCo's wrapped routes, the designed model error), frames only in the inner 35 % of a
     box of arm postures: the learned model must also be better than the geometric one in the rest of the box,
-    where no frame was. Measured here: 0.27 of the geometric model's RMS error with the prior over the joint
-    ranges, 0.38 with the former ridge per coefficient (which this test then fails)."""
+    where no frame was. Measured here: 0.13 of the geometric model's RMS error with the quadratic correction
+    (0.27 with the former cubic one, 0.38 with the cubic and the former ridge per coefficient, which this test
+    then fails)."""
     from aic_analysis.learning import true_compliance, true_lengths
     from kengoro_description.muscle_polynomial import load_or_fit
     description = load_description('arm')
