@@ -21,9 +21,10 @@ first in its basis) plus ``learned['stretch_compliance']``: every consumer evalu
 already has, the numba kernel included, and a file of it starts any node through ``polynomial_file``.
 
 Why this model and not a network: the error of the actual robot is smooth in the angles (wraps, guides, a
-shifted centre of rotation, offsets of the attachments: docs/arm_model.md), and a cubic correction over a
-muscle's own joints fits the arm's whole workspace to 5 % of its RMS error (measured: docs/learning.md) with
-at most 84 coefficients per muscle; the problem is then linear in its unknowns, so the fit is one
+shifted centre of rotation, offsets of the attachments: docs/arm_model.md), and a low-degree correction over a
+muscle's own joints fits it (over the arm's whole workspace: 11 % of the RMS error left by a quadratic, 5 % by a
+cubic; a quadratic extrapolates better from the part a robot's own motion covers: ``CORRECTION_DEGREE``) with
+at most 28 coefficients per muscle; the problem is then linear in its unknowns, so the fit is one
 regularised least-squares solve of the accumulated normal equations (the batch form of recursive least
 squares: the same answer, exact, whatever the order of the samples), with no learning rate, no local
 minima and a cost that does not grow with the data. The prior, on the correction's values over the whole

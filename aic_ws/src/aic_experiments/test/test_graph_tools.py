@@ -91,6 +91,23 @@ def test_run_experiment_sets_sim_parameters_over_the_file_and_keeps_what_it_ran(
     assert 'sim: model_error_scale 0.25, sensor_seed 3' in (results / 'summary.md').read_text()
 
 
+def test_an_experiment_file_sets_parameters_of_the_controller_node(tmp_path, fake_env):
+    """``controller_parameters`` of the file reach the controller node (antagonist_inhibition for jaic, the
+    joint-space controller for jsc) and no other, and the summary keeps them."""
+    experiment = tmp_path / 'short.yaml'
+    experiment.write_text(SHORT_EXPERIMENT + 'controller_parameters: {threshold: 0.002}\n')
+    result = subprocess.run([sys.executable, '-m', 'aic_experiments.experiment_runner', '--experiment', str(experiment),
+                             '--output', str(tmp_path / 'results'), '--startup-timeout', '30', '--controllers',
+                             'jaic'], env=fake_env, capture_output=True, text=True, timeout=180)
+    assert result.returncode == 0, result.stdout + result.stderr
+    logs = tmp_path / 'results' / 'logs' / 'jaic'
+    assert '-p threshold:=0.002' in (logs / 'antagonist_inhibition.log').read_text().splitlines()[0]
+    for other in ('muscle_driver_sim', 'joint_angle_ekf', 'muscle_stiffness_controller'):
+        assert 'threshold' not in (logs / f'{other}.log').read_text().splitlines()[0]
+    summary = json.loads((tmp_path / 'results' / 'summary.json').read_text())
+    assert summary['controller_parameters'] == {'threshold': 0.002}
+
+
 def test_run_experiment_refuses_a_malformed_sim_parameter(tmp_path, fake_env):
     result = _run_experiment(tmp_path, fake_env, '--sim-param', 'model_error_scale=0.25')
     assert result.returncode == 2
