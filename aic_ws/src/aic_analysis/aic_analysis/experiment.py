@@ -60,7 +60,7 @@ class Experiment:
     """Parameters of the mcap_recorder for this experiment (``keep_every`` for long runs)."""
     controller_parameters: dict = field(default_factory=dict)
     """Parameters of the controller node (antagonist_inhibition, or joint_space_controller for jsc) for this
-    experiment, e.g. the learning run's ``posture_servo_rate``; empty: the nodes' defaults."""
+    experiment, e.g. ``{threshold: 0.002}``; empty: the nodes' defaults."""
     step_times: tuple = ()
     """(move_time s, rest_time s, label) per waypoint; empty: the motion's move and rest times, no labels."""
     learning: dict = field(default_factory=dict)

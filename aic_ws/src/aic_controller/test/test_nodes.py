@@ -215,7 +215,6 @@ def test_model_server_counts_refused_requests():
         rclpy.try_shutdown()
 
 
-
 def test_a_learned_length_the_msc_would_refuse_is_never_sent():
     """A learned model whose brachialis length is negative beyond 0.5 rad of flexion (as a polynomial can be
     far from its data): at a target there the geometric model's length goes out for that muscle (the
