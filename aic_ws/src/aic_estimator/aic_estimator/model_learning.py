@@ -11,6 +11,7 @@ length f(theta) and a wire of stiffness k, in the quasi-static limit
 form and learns, per muscle i,
 
     f_i(theta) = p_i(theta) + d_i(theta),     d_i = sum_t a_it b_t(x),  degree <= ``correction_degree``
+                                              (the polynomial's degree for a one-joint muscle)
     l_encoder_i = f_i(theta) - kappa_i (T_i - T_bias)
 
 with p_i the start polynomial (fitted to the geometric model, or a learned file), b_t the monomials of the
@@ -50,7 +51,9 @@ RMS model error (degree 2: 11 %, 4: 3 %), but a robot's own motion covers only p
 joints move together), and off the data a cubic's extra terms are poorly determined. Measured on two recorded
 5-minute learning runs of different trajectories, replayed through this learner (docs/learning.md,
 2026-12-20): length_error_ratio 0.454 / 0.283 / 0.404 for degree 1 / 2 / 3 on the first, 0.338 (2) against
-0.625 (3) on the second."""
+0.625 (3) on the second. A muscle that crosses one joint takes the start polynomial's degree instead
+(``MuscleMapLearner.degrees``): there the data cover the whole domain, and the quadratic left the triceps at
+1.8 mm RMS against the cubic's 0.2 (0.279 and 0.336 on the two runs with it)."""
 CORRECTION_PRIOR = 0.02
 """m: prior standard deviation of the correction's value at a posture of the joint ranges (the arm's designed
 errors reach 53 mm, their RMS per muscle is 1-25 mm: docs/arm_model.md)."""
@@ -196,11 +199,17 @@ class MuscleMapLearner:
         self.held_out_samples, self.min_held_out = int(held_out_samples), int(min_held_out)
         self.start_compliance = stretch_compliance(start)
         self._terms, self._normal, self._rhs, self._prior = [], [], [], []
+        self.degrees = []
+        """The correction's degree per muscle: ``correction_degree``, or the start polynomial's own for a muscle
+        that crosses one joint (any motion of that joint covers its whole domain, the joint's range, so the
+        reason for a low degree, extrapolation off the data, does not apply)."""
         for muscle, joints in zip(start._muscles, start.muscle_joints):
-            e = monomial_exponents(len(joints), correction_degree)
+            degree = start.degree if len(joints) == 1 else correction_degree
+            self.degrees.append(degree)
+            e = monomial_exponents(len(joints), degree)
             if not np.array_equal(muscle.exponents[:len(e)], e):
                 raise ValueError(f'{muscle.name}: the polynomial\'s basis does not start with the monomials of '
-                                 f'degree <= {correction_degree}')
+                                 f'degree <= {degree}')
             self._terms.append(len(e))
             p = len(e) + 1                                            # correction terms, then kappa
             self._normal.append(np.zeros((p, p)))

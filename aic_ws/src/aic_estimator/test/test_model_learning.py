@@ -85,6 +85,35 @@ def test_the_learner_recovers_a_known_map_and_compliance(arm):
                                truth.lengths_batch(q), atol=3e-3)
 
 
+def test_a_one_joint_muscle_learns_a_correction_beyond_the_quadratic(arm):
+    """The triceps crosses the elbow alone: a cubic-plus-quartic error in the elbow angle (1 cm at the range's
+    ends) is learned to under 5 % of its RMS, which a quadratic correction cannot do (its best fit leaves
+    40 %, by least squares on the same postures, computed here; the learner leaves 3.3 %)."""
+    description, start = arm
+    triceps = start.muscle_names.index('triceps_brachii')
+    exponents = start._muscles[triceps].exponents[:, 0]
+    correction = np.zeros(4 + 1)
+    correction[[3, 4]] = [0.008, 0.002]            # x^3 and x^4 of the scaled elbow angle (m)
+    assert list(exponents[:5]) == [0, 1, 2, 3, 4]
+    corrections = [None] * len(start.muscle_names)
+    corrections[triceps] = correction
+    truth = with_correction(start, corrections, stretch_compliance(start), {})
+    learner = MuscleMapLearner(start, BIAS, check_postures(description))
+    feed(learner, frames(description, truth, 2000))
+    model = learner.propose()
+    assert model is not None
+    _, q, _, _ = frames(description, truth, 500, seed=99)
+    error_before = start.lengths_batch(q)[:, triceps] - truth.lengths_batch(q)[:, triceps]
+    error_after = model.lengths_batch(q)[:, triceps] - truth.lengths_batch(q)[:, triceps]
+    rms = lambda e: np.sqrt(np.mean(e ** 2))
+    elbow = description.joint_names.index('elbow_pitch')
+    x = (q[:, elbow] - start.centre[elbow]) / start.half_range[elbow]
+    quadratic = np.vander(x, 3)
+    residual = error_before - quadratic @ np.linalg.lstsq(quadratic, error_before, rcond=None)[0]
+    assert rms(residual) > 0.3 * rms(error_before)        # a quadratic could not follow it
+    assert rms(error_after) < 0.05 * rms(error_before), (rms(error_before), rms(error_after))
+
+
 def test_a_muscle_learns_only_from_frames_that_saw_all_its_joints(arm):
     description, start = arm
     truth = known_map(start)
