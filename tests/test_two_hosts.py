@@ -11,8 +11,6 @@ import threading
 import time
 from pathlib import Path
 
-import shutil
-
 import numpy as np
 import pytest
 from mcap.reader import make_reader
@@ -31,19 +29,17 @@ SIM_TOPICS = ('/muscle_states', '/ground_truth/joint_states', '/clock')
 
 
 def missing_privileges():
-    """Why this machine cannot make network namespaces (scripts/two_hosts.sh needs root and iproute2), or
-    None."""
+    """Why this process cannot make network namespaces (scripts/two_hosts.sh needs root), or None. A missing
+    `ip` as root is not a reason to skip: set-up installs iproute2 as root, so the test then fails on it."""
     if os.geteuid() != 0:
         return 'needs root for network namespaces (ip netns); run `make test` as root (CI does) to include it'
-    if shutil.which('ip') is None:
-        return 'needs iproute2 (the ip command) for network namespaces'
     return None
 
 
 # Issue 14 asks for this skip: `make test` must pass for a developer without root, and network namespaces
-# cannot be made without it. The reason is printed (run_tests.sh passes -rs); CI runs as root and runs it
-# (set-up installs iproute2 as root, so there the skip cannot hide a missing `ip`).
-pytestmark = pytest.mark.skipif(missing_privileges() is not None, reason=str(missing_privileges()))
+# cannot be made without it. The reason is printed (run_tests.sh passes -rs); CI runs as root and runs it.
+SKIP_REASON = missing_privileges()
+pytestmark = pytest.mark.skipif(SKIP_REASON is not None, reason=str(SKIP_REASON))
 
 
 def netns_inode(path) -> int:

@@ -119,13 +119,13 @@ class AntagonistInhibitionNode(TickNode):
         model, known, lengths = self._learned_targets
         if model is not self.polynomial or known is not target:
             lengths = self.polynomial.lengths(target.posture)
-            error = check_interval(self.muscle_names, lengths, 0.0, self.limits.max_length, 'target_length', 'm',
-                                   lower_open=True)
-            if error:
-                outside = ~((lengths > 0.0) & (lengths <= self.limits.max_length))
-                lengths = np.where(outside, target.data, lengths)
+            outside = ~((lengths > 0.0) & (lengths <= self.limits.max_length))   # NaN is outside too
+            if outside.any():
+                error = check_interval(self.muscle_names, lengths, 0.0, self.limits.max_length, 'target_length',
+                                       'm', lower_open=True)
                 self.rejects.reject('learned lengths', f'{error} at {np.round(target.posture, 4).tolist()} rad; '
                                                        "the geometric model's length there used instead")
+                lengths = np.where(outside, target.data, lengths)
             self._learned_targets = (self.polynomial, target, lengths)
         return lengths
 

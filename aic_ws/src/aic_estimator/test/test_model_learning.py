@@ -33,8 +33,9 @@ def known_map(start, seed=5):
         c[0] = 0.0
     compliance = rng.uniform(0.5e-5, 3e-5, len(start.muscle_names))
     box = start.centre + start.half_range * rng.uniform(-1.0, 1.0, size=(2000, len(start.centre)))
-    shortest = start.lengths_batch(box).min(axis=0)
-    change = with_correction(start, corrections, compliance, {}).lengths_batch(box) - start.lengths_batch(box)
+    start_lengths = start.lengths_batch(box)
+    shortest = start_lengths.min(axis=0)
+    change = with_correction(start, corrections, compliance, {}).lengths_batch(box) - start_lengths
     scale = np.minimum(1.0, 0.5 * shortest / np.abs(change).max(axis=0))
     return with_correction(start, [c * f for c, f in zip(corrections, scale)], compliance, {})
 

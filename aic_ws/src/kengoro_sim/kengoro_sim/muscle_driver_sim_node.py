@@ -217,12 +217,11 @@ class MuscleDriverSimNode(RobotNode):
         self.start()
 
     def _on_start(self, request, response):
-        unmatched = '' if self.started or self._autostart_timer is not None else self._unmatched()
         if self.started:
             response.success, response.message = False, 'already started'
         elif self._autostart_timer is not None:
             response.success, response.message = False, 'autostart: starts by itself once subscribed'
-        elif unmatched:
+        elif unmatched := self._unmatched():
             response.success, response.message = False, f'subscriptions not yet matched: {unmatched}'
         else:
             self.start()
