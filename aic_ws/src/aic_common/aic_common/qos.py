@@ -54,15 +54,18 @@ def recorder_qos(lockstep: bool) -> QoSProfile:
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 """/target_posture as our tools publish it: latched, so targets sent before a controller starts (or
-restarts) still reach it; deep enough to hold a whole experiment's stamped targets published up front.
-Subscribers take it with ``create_command_subscription``, which also takes any client's volatile
-commands."""
+restarts) still reach it. A tool that publishes more up front deepens its writer to their number
+(run_experiment: the learning run's 4920). Subscribers take it with ``create_command_subscription``: every
+message, however many (``command_subscription_qos``), and any client's volatile commands."""
 
-VOLATILE_COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-"""The second subscription of a command topic: a TRANSIENT_LOCAL reader does not match a VOLATILE writer
-(the messages are dropped), and rclpy's default publisher, `ros2 topic pub`, rqt and most users' nodes
-publish volatile. A volatile reader matches writers of both durabilities."""
+def command_subscription_qos(durability: DurabilityPolicy) -> QoSProfile:
+    """A command topic's subscription: reliable and KEEP_ALL, whatever the writer's depth. A KEEP_LAST reader
+    keeps at most its depth of what it has not yet taken: a 1000-deep reader of 5000 targets latched before
+    it spun got the last 1000 (measured 2026-12-20), and which ones a reader that spins while they arrive
+    loses depends on its speed, so a lockstep run with more targets than the depth (the learning run's
+    4920) lost about half of them, differently in each run. A reliable KEEP_ALL reader acknowledges only
+    what it has stored; the writer keeps and resends the rest (history is no part of QoS matching)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE, durability=durability)
 
 
 RECORDER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
@@ -99,21 +102,21 @@ class TwinFilter:
         return True
 
 
-def create_command_subscription(node, msg_type, topic: str, callback, depth: int = COMMAND_QOS.depth,
-                                raw: bool = False):
+def create_command_subscription(node, msg_type, topic: str, callback, raw: bool = False):
     """Subscribe ``callback(msg)`` to a command topic with both durabilities (latched history from our
-    tools, live commands from any client), each message once (``TwinFilter``). Both subscriptions take the
+    tools, live commands from any client), each message once (``TwinFilter``). Two, because a
+    TRANSIENT_LOCAL reader does not match a VOLATILE writer (the messages are dropped), and rclpy's default
+    publisher, `ros2 topic pub`, rqt and most users' nodes publish volatile. Both subscriptions take the
     serialized bytes, which are the twins' key (rclpy's serialize_message of a received message appends
     stray bytes, so a typed message is no key); ``raw`` False deserializes what is admitted. Returns the two
     subscriptions."""
-    twins = TwinFilter(capacity=max(4096, 4 * depth))
+    twins = TwinFilter()
 
     def on_message(subscription):
         def deliver(data: bytes):
             if twins.admit(subscription, data, time.monotonic()):
                 callback(data if raw else deserialize_message(data, msg_type))
         return deliver
-    return [node.create_subscription(msg_type, topic, on_message(index),
-                                     QoSProfile(history=qos.history, depth=depth, reliability=qos.reliability,
-                                                durability=qos.durability), raw=True)
-            for index, qos in enumerate((COMMAND_QOS, VOLATILE_COMMAND_QOS))]
+    return [node.create_subscription(msg_type, topic, on_message(index), command_subscription_qos(durability),
+                                     raw=True)
+            for index, durability in enumerate((DurabilityPolicy.TRANSIENT_LOCAL, DurabilityPolicy.VOLATILE))]

@@ -3,7 +3,7 @@
 import time
 
 import rclpy
-from rclpy.qos import DurabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile
 from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import make_executor
@@ -52,6 +52,38 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
         spin_until(lambda: False, timeout=0.3)
         # Each once, though the latched writer matched both subscriptions; the client's repeat is kept.
         assert sorted(received) == [-0.3, -0.3, -0.2, -0.1]
+        executor.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+def test_every_latched_target_reaches_a_late_subscriber_however_many():
+    """3000 stamped targets latched before the subscriber exists (three times COMMAND_QOS's depth; the
+    learning run publishes 4920 up front, its writer deepened to their number as run_experiment does), and a
+    subscriber that starts taking them only 1 s later: it gets each of them once, in order. A KEEP_LAST
+    reader of COMMAND_QOS's depth got the last 1000 (the bug this guards against)."""
+    count = 3 * COMMAND_QOS.depth
+    rclpy.init()
+    try:
+        node = rclpy.create_node('command_qos_many_test')
+        deep = QoSProfile(history=COMMAND_QOS.history, depth=count, reliability=COMMAND_QOS.reliability,
+                          durability=COMMAND_QOS.durability)
+        latched = node.create_publisher(JointState, '/target_posture', deep)
+        for k in range(count):
+            message = JointState(name=['elbow_pitch'], position=[-0.001 * k])
+            message.header.stamp.sec = k
+            latched.publish(message)
+        received = []
+        create_command_subscription(node, JointState, '/target_posture',
+                                    lambda m: received.append(m.header.stamp.sec))
+        executor = make_executor()
+        executor.add_node(node)
+        time.sleep(1.0)                                       # a node still starting up
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and len(received) < count:
+            executor.spin_once(timeout_sec=0.05)
+        assert received == list(range(count))
         executor.shutdown()
         node.destroy_node()
     finally:

@@ -66,11 +66,10 @@ class McapRecorder(Node):
             message_type, callback = import_message_type(TOPIC_TYPES[topic]), self._callback_for(topic)
             if topic in LATCHED_TOPICS:
                 # Both durabilities: the targets published before the recorder started, and any client's.
-                depth = max(RECORDER_QOS.depth, COMMAND_QOS.depth)
                 self.bag.add_topic(topic, TOPIC_TYPES[topic],
-                                   qos_metadata_yaml('reliable', 'transient_local', depth))
+                                   qos_metadata_yaml('reliable', 'transient_local', COMMAND_QOS.depth))
                 self._subscriptions_by_topic[topic] = create_command_subscription(
-                    self, message_type, topic, callback, depth=depth, raw=True)
+                    self, message_type, topic, callback, raw=True)
             else:
                 qos = tick_qos if topic != DIAGNOSTICS_TOPIC else RECORDER_QOS
                 self.bag.add_topic(topic, TOPIC_TYPES[topic], qos_metadata_yaml(
