@@ -146,6 +146,12 @@ motion:
     - {scapula_elevation: 12.4, scapula_abduction: 1.5, scapula_upward_rotation: 18.7, shoulder_abduction: 13.3, shoulder_flexion: -11.8, shoulder_rotation: -2.6, elbow_pitch: -30.5}
 sim_parameters:
   model_error_scale: 1.0
+# Exploration: the targets' muscle lengths from the geometric model, the EKF's and the Jacobian's from the model
+# the learner puts in force. With the learned model's target lengths the girdle stayed where the data already
+# were (scapula upward rotation never above 30 deg in 5 minutes; the learned trapezius upper 22 mm too long at
+# the waypoints above 40 deg, where it had no data): docs/learning.md, "The learning run's targets".
+controller_parameters:
+  target_lengths: geometric_model
 learning:
   learn: true
   then: [shoulder, arm_raise]

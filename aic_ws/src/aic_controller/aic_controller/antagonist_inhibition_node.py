@@ -24,7 +24,8 @@ The muscle model: ``polynomial_file`` at start, then the learner's decisions on 
 decision slot waits for the slot's decision, as for a target's answer). The Jacobian at the estimate comes
 from the model in force; so do the target lengths once that model is a learned one (the service answers the
 geometric model): the MSC gets them in /muscle_stiffness, so the swap reaches it with this node's output of
-the same tick.
+the same tick. ``target_lengths:=geometric_model`` keeps the service's target lengths with a learned model
+in force (a learning run's exploration).
 """
 
 import time
@@ -51,6 +52,9 @@ from .targets import TargetSchedule
 REQUEST_RETRY = 1.0
 """Wall time (s) after which an unanswered service request is sent again."""
 
+TARGET_LENGTH_SOURCES = ('model_in_force', 'geometric_model')
+"""Values of the ``target_lengths`` parameter."""
+
 
 class AntagonistInhibitionNode(TickNode):
 
@@ -73,6 +77,14 @@ class AntagonistInhibitionNode(TickNode):
             'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
             "inside the estimate's uncertainty, and the target's last change gives the direction",
             0.0, 0.1, read_only=True)
+        target_lengths = declare(
+            self, 'target_lengths', 'model_in_force',
+            "where the target muscle lengths come from: model_in_force (the learned model once one is in force, "
+            "else the geometric model service), geometric_model (the service's answer always; the Jacobian still "
+            "comes from the model in force). A learning run takes geometric_model: its targets lie where the "
+            'learned model has no data yet, and there its extrapolation held the girdle back (docs/learning.md, '
+            '"The learning run\'s targets")', read_only=True, choices=TARGET_LENGTH_SOURCES)
+        self.targets_from_model = target_lengths == 'model_in_force'
         self.polynomial = self.muscle_polynomial()
         self.models = self.model_updates(self.polynomial, self.process_ticks)
         self._learned_targets = (None, None, None)   # (model, target, its lengths): the last evaluated
@@ -222,7 +234,8 @@ class AntagonistInhibitionNode(TickNode):
             jacobian = self.polynomial.jacobian(theta)
             stiffness, s = self.inhibition.update(dt, jacobian, theta, target.posture, lengths, target.data,
                                                   self.holding_torque(theta))
-            target_lengths = target.data if self.polynomial.learned is None else self.learned_target(target)
+            learned = self.targets_from_model and self.polynomial.learned is not None
+            target_lengths = self.learned_target(target) if learned else target.data
             if self.load_sharing:
                 module = self.description.module
                 capacity = module_capacity(np.asarray(muscle_states.temperature, dtype=float), module)

@@ -245,3 +245,31 @@ def test_a_learned_length_the_msc_would_refuse_is_never_sent():
         np.testing.assert_allclose(second[others], exact([-0.6])[others], atol=1e-12)
         assert aic.rejects.counts == {'learned lengths': 1}
         assert 'target_length of brachialis = -0.01 m outside' in aic.rejects.last_reason['learned lengths']
+
+
+@pytest.mark.parametrize('source', ['model_in_force', 'geometric_model'])
+def test_target_lengths_from_the_learned_or_the_geometric_model(source):
+    """With a learned model in force (here the elbow's polynomial 5 mm longer for every muscle), the default
+    sends its lengths at the target; ``target_lengths:=geometric_model`` (a learning run) sends the geometric
+    service's answer, while the Jacobian at the estimate, and so K, still come from the model in force."""
+    args = ['--ros-args', '-p', 'lockstep:=true', '-p', f'target_lengths:={source}']
+    with nodes_alone(AntagonistInhibitionNode, args=args) as (aic,):
+        model = aic.polynomial
+        exact = model.lengths
+        model.lengths = lambda posture: np.array(exact(posture)) + 0.005
+        model.learned = {'stretch_compliance': [0.0] * len(MUSCLES)}
+        t0, angle = 1_000_000_000, -0.8
+        aic.on_target(target(t0, angle))
+        answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
+                                 target_length=GEOMETRIC.muscle_lengths([angle]).tolist())
+        aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda: answer))
+        aic.on_estimate(estimate(t0, -0.2))
+        aic.on_estimate(estimate(t0 + 2 * 10**9, -0.2))    # past the ramp t_k = 1 s: K is k or 0
+        sent = np.array(aic.published[-1].target_length)
+        expected = exact([angle]) + 0.005 if source == 'model_in_force' else GEOMETRIC.muscle_lengths([angle])
+        np.testing.assert_allclose(sent, expected, atol=1e-12)
+        # Flexing (the target is below the estimate): a muscle the model shortens with flexion is an agonist.
+        flexors = model.jacobian(np.array([-0.2]))[:, 0] > 0
+        assert flexors.any() and not flexors.all()
+        assert np.array(aic.published[-1].stiffness)[flexors] == pytest.approx(K)
+        assert not aic.rejects.counts
