@@ -149,7 +149,8 @@ sim_parameters:
 # Exploration: the targets' muscle lengths from the geometric model, the EKF's and the Jacobian's from the model
 # the learner puts in force. With the learned model's target lengths the girdle stayed where the data already
 # were (scapula upward rotation never above 30 deg in 5 minutes; the learned trapezius upper 22 mm too long at
-# the waypoints above 40 deg, where it had no data): docs/learning.md, "The learning run's targets".
+# the waypoints above 40 deg, where it had no data), and length_error_ratio came out 0.325 against 0.190:
+# docs/learning.md, "The learning run's targets".
 controller_parameters:
   target_lengths: geometric_model
 learning:
