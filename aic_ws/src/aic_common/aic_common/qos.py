@@ -58,6 +58,13 @@ restarts) still reach it. A tool that publishes more up front deepens its writer
 (run_experiment: the learning run's 4920). Subscribers take it with ``create_command_subscription``: every
 message, however many (``command_subscription_qos``), and any client's volatile commands."""
 
+
+def command_qos(count: int) -> QoSProfile:
+    """COMMAND_QOS for a writer that publishes ``count`` commands up front: deepened to keep them all for a
+    subscriber that starts later."""
+    return QoSProfile(history=COMMAND_QOS.history, depth=max(COMMAND_QOS.depth, count),
+                      reliability=COMMAND_QOS.reliability, durability=COMMAND_QOS.durability)
+
 def command_subscription_qos(durability: DurabilityPolicy) -> QoSProfile:
     """A command topic's subscription: reliable and KEEP_ALL, whatever the writer's depth. A KEEP_LAST reader
     keeps at most its depth of what it has not yet taken: a 1000-deep reader of 5000 targets latched before

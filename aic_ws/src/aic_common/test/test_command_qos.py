@@ -3,11 +3,11 @@
 import time
 
 import rclpy
-from rclpy.qos import DurabilityPolicy, QoSProfile
+from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import make_executor
-from aic_common.qos import COMMAND_QOS, TwinFilter, create_command_subscription
+from aic_common.qos import COMMAND_QOS, TwinFilter, command_qos, create_command_subscription
 
 
 def test_a_message_on_both_subscriptions_is_admitted_once_and_repeats_on_one_always():
@@ -60,16 +60,15 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
 
 def test_every_latched_target_reaches_a_late_subscriber_however_many():
     """3000 stamped targets latched before the subscriber exists (three times COMMAND_QOS's depth; the
-    learning run publishes 4920 up front, its writer deepened to their number as run_experiment does), and a
-    subscriber that starts taking them only 1 s later: it gets each of them once, in order. A KEEP_LAST
-    reader of COMMAND_QOS's depth got the last 1000 (the bug this guards against)."""
+    learning run publishes 4920 up front, its writer deepened to their number by ``command_qos``, as
+    run_experiment does), and a subscriber that starts taking them only 1 s later: it gets each of them
+    once, in order. A KEEP_LAST reader of COMMAND_QOS's depth got the last 1000 (the bug this guards
+    against)."""
     count = 3 * COMMAND_QOS.depth
     rclpy.init()
     try:
         node = rclpy.create_node('command_qos_many_test')
-        deep = QoSProfile(history=COMMAND_QOS.history, depth=count, reliability=COMMAND_QOS.reliability,
-                          durability=COMMAND_QOS.durability)
-        latched = node.create_publisher(JointState, '/target_posture', deep)
+        latched = node.create_publisher(JointState, '/target_posture', command_qos(count))
         for k in range(count):
             message = JointState(name=['elbow_pitch'], position=[-0.001 * k])
             message.header.stamp.sec = k

@@ -215,28 +215,38 @@ def test_model_server_counts_refused_requests():
         rclpy.try_shutdown()
 
 
+def learned_model_in_force(aic, lengths):
+    """Make the AIC's model a learned one whose lengths are ``lengths(posture, exact_lengths)`` (m); returns
+    the model's own (exact) length function."""
+    model = aic.polynomial
+    exact = model.lengths
+    model.lengths = lambda posture: lengths(posture, np.array(exact(posture)))
+    model.learned = {'stretch_compliance': [0.0] * len(MUSCLES)}
+    return exact
+
+
+def command(aic, ns, angle):
+    """Send the AIC a target and the geometric service's answer for it."""
+    aic.on_target(target(ns, angle))
+    answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
+                             target_length=GEOMETRIC.muscle_lengths([angle]).tolist())
+    aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda: answer))
+
+
 def test_a_learned_length_the_msc_would_refuse_is_never_sent():
     """A learned model whose brachialis length is negative beyond 0.5 rad of flexion (as a polynomial can be
     far from its data): at a target there the geometric model's length goes out for that muscle (the
     service's answer), the others keep the learned ones, and the refusal is counted."""
     brachialis = MUSCLES.index('brachialis')
     with nodes_alone(AntagonistInhibitionNode, args=['--ros-args', '-p', 'lockstep:=true']) as (aic,):
-        model = aic.polynomial
-        exact = model.lengths
-
-        def wrong_beyond(posture):
-            lengths = np.array(exact(posture))
+        def wrong_beyond(posture, lengths):
             if posture[0] < -0.5:
                 lengths[brachialis] = -0.01
             return lengths
-        model.lengths = wrong_beyond
-        model.learned = {'stretch_compliance': [0.0] * len(MUSCLES)}
+        exact = learned_model_in_force(aic, wrong_beyond)
         t0, dt = 1_000_000_000, 10_000_000
         for k, angle in enumerate((-0.3, -0.6)):
-            aic.on_target(target(t0 + k * dt, angle))
-            answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
-                                     target_length=GEOMETRIC.muscle_lengths([angle]).tolist())
-            aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda a=answer: a))
+            command(aic, t0 + k * dt, angle)
             aic.on_estimate(estimate(t0 + k * dt, 0.0))
         first, second = (np.array(m.target_length) for m in aic.published)
         np.testing.assert_allclose(first, exact([-0.3]), atol=1e-12)
@@ -254,22 +264,16 @@ def test_target_lengths_from_the_learned_or_the_geometric_model(source):
     service's answer, while the Jacobian at the estimate, and so K, still come from the model in force."""
     args = ['--ros-args', '-p', 'lockstep:=true', '-p', f'target_lengths:={source}']
     with nodes_alone(AntagonistInhibitionNode, args=args) as (aic,):
-        model = aic.polynomial
-        exact = model.lengths
-        model.lengths = lambda posture: np.array(exact(posture)) + 0.005
-        model.learned = {'stretch_compliance': [0.0] * len(MUSCLES)}
+        exact = learned_model_in_force(aic, lambda posture, lengths: lengths + 0.005)
         t0, angle = 1_000_000_000, -0.8
-        aic.on_target(target(t0, angle))
-        answer = SimpleNamespace(success=True, message='', muscle_name=list(MUSCLES),
-                                 target_length=GEOMETRIC.muscle_lengths([angle]).tolist())
-        aic.on_answer(aic.unsent[0], SimpleNamespace(result=lambda: answer))
+        command(aic, t0, angle)
         aic.on_estimate(estimate(t0, -0.2))
         aic.on_estimate(estimate(t0 + 2 * 10**9, -0.2))    # past the ramp t_k = 1 s: K is k or 0
         sent = np.array(aic.published[-1].target_length)
         expected = exact([angle]) + 0.005 if source == 'model_in_force' else GEOMETRIC.muscle_lengths([angle])
         np.testing.assert_allclose(sent, expected, atol=1e-12)
         # Flexing (the target is below the estimate): a muscle the model shortens with flexion is an agonist.
-        flexors = model.jacobian(np.array([-0.2]))[:, 0] > 0
+        flexors = aic.polynomial.jacobian(np.array([-0.2]))[:, 0] > 0
         assert flexors.any() and not flexors.all()
         assert np.array(aic.published[-1].stiffness)[flexors] == pytest.approx(K)
         assert not aic.rejects.counts

@@ -28,7 +28,6 @@ import rclpy
 import yaml
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
-from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -36,7 +35,7 @@ from std_srvs.srv import Trigger
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC
-from aic_common.qos import COMMAND_QOS, control_subscription_qos
+from aic_common.qos import command_qos, control_subscription_qos
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
 from aic_interfaces.srv import CheckPublishersMatched
@@ -64,12 +63,6 @@ def target_messages(experiment) -> list:
         ns_to_stamp(round(target.stamp * 1e9), message.header.stamp)
         messages.append(message)
     return messages
-
-
-def target_qos(count: int) -> QoSProfile:
-    """COMMAND_QOS, deepened if the experiment has more targets than it keeps."""
-    return QoSProfile(history=COMMAND_QOS.history, depth=max(COMMAND_QOS.depth, count),
-                      reliability=COMMAND_QOS.reliability, durability=COMMAND_QOS.durability)
 
 
 def _tail(path: Path, lines: int = 25) -> str:
@@ -141,7 +134,7 @@ class ControllerRun:
 
     def run(self, node):
         targets = target_messages(self.experiment)
-        publisher = node.create_publisher(JointState, '/target_posture', target_qos(len(targets)))
+        publisher = node.create_publisher(JointState, '/target_posture', command_qos(len(targets)))
         # The clock's QoS of the mode: reliable in lockstep, as the sim's writer; best effort in real time.
         clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock,
                                                       control_subscription_qos(self.options.mode == 'lockstep'))
