@@ -92,9 +92,24 @@ def in_a_thread(function):
     return result['value']
 
 
+# A joined thread's task can outlive join() by a moment: a thread that is gone between the listing and the
+# query is no thread of the process any more, and is left out.
+THREAD_LISTING = """
+def living_threads(query):
+    found = {}
+    for tid in os.listdir('/proc/self/task'):
+        try:
+            found[int(tid)] = query(int(tid))
+        except ProcessLookupError:
+            pass
+    return found
+"""
+
+
 SCHEDULING_PROCESS = """
 import json, os, threading
 from aic_common.node_utils import apply_scheduling
+""" + THREAD_LISTING + """
 
 class Logger:
     lines = []
@@ -107,10 +122,12 @@ threading.Thread(target=stop.wait, daemon=True).start()
 apply_scheduling(Logger(), 10, '0')
 late = {}
 thread = threading.Thread(target=lambda: late.update(policy=os.sched_getscheduler(0),
-                                                     cpus=sorted(os.sched_getaffinity(0))))
+                                                     cpus=sorted(os.sched_getaffinity(0)),
+                                                     tid=threading.get_native_id()))
 thread.start(); thread.join()
-threads = {int(t): (os.sched_getscheduler(int(t)), sorted(os.sched_getaffinity(int(t))))
-           for t in os.listdir('/proc/self/task')}
+# The late thread was not there when the call counted the threads.
+threads = living_threads(lambda tid: (os.sched_getscheduler(tid), sorted(os.sched_getaffinity(tid))))
+threads.pop(late['tid'], None)
 print(json.dumps({'lines': Logger.lines, 'threads': list(threads.values()), 'late': late}))
 """
 
@@ -139,6 +156,7 @@ def test_scheduling_reaches_every_thread_of_the_process_or_is_refused_with_one_w
 LEAVING_PROCESS = """
 import json, os, threading
 from aic_common.node_utils import leave_realtime_scheduling
+""" + THREAD_LISTING + """
 
 # As the live viewer starts: a child of a SCHED_FIFO node, with a thread of its own (numpy's, say).
 try:
@@ -153,7 +171,7 @@ late = {}
 thread = threading.Thread(target=lambda: late.update(policy=os.sched_getscheduler(0)))
 thread.start(); thread.join()
 print(json.dumps({'inherited': inherited, 'late': late['policy'],
-                  'threads': [os.sched_getscheduler(int(t)) for t in os.listdir('/proc/self/task')]}))
+                  'threads': list(living_threads(os.sched_getscheduler).values())}))
 """
 
 
