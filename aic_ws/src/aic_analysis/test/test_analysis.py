@@ -2,6 +2,7 @@
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -191,6 +192,22 @@ def test_temperature_heating_in_and_outside_the_exertion():
     assert result['heating_outside_exertion_k'] == pytest.approx(0.5, abs=0.01)
     assert result['derated_muscles'] == ['m1'] and result['tension_limited_muscles'] == ['m2']
 
+
+
+def test_a_muscle_missing_from_some_messages_reports_no_flag_there():
+    """The bag's status arrays are float with NaN where a message did not carry the muscle: those ticks
+    report no flag (NaN cast to an integer is whatever the platform makes of it, numpy warns), and the
+    flags that were reported still count."""
+    experiment = _labelled_experiment()
+    t = np.arange(0.0, 21.0, 0.1)
+    temperature = np.full((len(t), 2), 25.0)
+    status = np.zeros((len(t), 2))
+    status[:100, 1] = np.nan
+    status[120, 0] = 4.0
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        result = temperature_metrics(t, ['m1', 'm2'], temperature, status, experiment, ['pull-up'])
+    assert result['derated_muscles'] == ['m1'] and result['tension_limited_muscles'] == []
 
 def test_pose_held_judges_the_joints_the_waypoint_commands():
     experiment = _labelled_experiment()
