@@ -193,7 +193,6 @@ def test_temperature_heating_in_and_outside_the_exertion():
     assert result['derated_muscles'] == ['m1'] and result['tension_limited_muscles'] == ['m2']
 
 
-
 def test_a_muscle_missing_from_some_messages_reports_no_flag_there():
     """The bag's status arrays are float with NaN where a message did not carry the muscle: those ticks
     report no flag (NaN cast to an integer is whatever the platform makes of it, numpy warns), and the
@@ -208,6 +207,7 @@ def test_a_muscle_missing_from_some_messages_reports_no_flag_there():
         warnings.simplefilter('error')
         result = temperature_metrics(t, ['m1', 'm2'], temperature, status, experiment, ['pull-up'])
     assert result['derated_muscles'] == ['m1'] and result['tension_limited_muscles'] == []
+
 
 def test_pose_held_judges_the_joints_the_waypoint_commands():
     experiment = _labelled_experiment()
