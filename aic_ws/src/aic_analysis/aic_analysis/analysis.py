@@ -328,8 +328,7 @@ def temperature_metrics(t, names, temperature, status, experiment, exertion_labe
     result['heating_outside_exertion_k'], result['heating_outside_exertion_where'] = heating['other']
     if status is not None and np.asarray(status).size:
         # A muscle a message did not carry reads NaN (bag.named_series fills with it): no flag reported there.
-        status = np.asarray(status, dtype=float)
-        status = np.where(np.isfinite(status), status, 0.0).astype(np.int64)
+        status = np.nan_to_num(np.asarray(status, dtype=float), nan=0.0).astype(np.int64)
         result['derated_muscles'] = [n for i, n in enumerate(names) if np.any(status[:, i] & STATUS_DERATED)]
         result['tension_limited_muscles'] = [n for i, n in enumerate(names)
                                              if np.any(status[:, i] & STATUS_TENSION_LIMITED)]

@@ -95,11 +95,13 @@ def in_a_thread(function):
 # A joined thread's task can outlive join() by a moment: a thread that is gone between the listing and the
 # query is no thread of the process any more, and is left out.
 THREAD_LISTING = """
+from aic_common.node_utils import process_threads
+
 def living_threads(query):
     found = {}
-    for tid in os.listdir('/proc/self/task'):
+    for tid in process_threads():
         try:
-            found[int(tid)] = query(int(tid))
+            found[tid] = query(tid)
         except ProcessLookupError:
             pass
     return found
