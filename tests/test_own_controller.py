@@ -4,6 +4,7 @@ node is plain muscle stiffness control written out (every muscle stiff, the geom
 for -60 deg): the elbow must get there and stay. Without the user's stiffness the muscle stiffness controller
 would hold every muscle at T_bias and the forearm would hang."""
 
+import gc
 import math
 import os
 import re
@@ -69,6 +70,13 @@ def test_a_user_controller_replaces_the_antagonist_inhibition(tmp_path):
     env = dict(os.environ, AIC_LOG_DIR=str(tmp_path / 'logs'))
     launcher = subprocess.Popen(['bash', '-c', 'exec ' + command], cwd=ROOT, env=env, stdout=subprocess.PIPE,
                                 stderr=subprocess.STDOUT, start_new_session=True)
+    # The user's node runs in the test process, which carries the heap of every test before it. A garbage
+    # collection over it stops the node's answers; past the muscle stiffness controller's watchdog
+    # (stiffness_timeout, 0.1 s) every muscle gets T_bias and the forearm falls: 14.4 deg out in one fresh
+    # `make test`, 16.3 deg with 8 million objects added to this test's process alone (a full collection of
+    # those: 0.56 s here), 2.7 deg with them frozen. A user's own process has no such heap; freezing it
+    # keeps what is there out of the collections while the graph runs.
+    gc.freeze()
     rclpy.init()
     node = UserStiffnessController()
     try:
@@ -91,6 +99,7 @@ def test_a_user_controller_replaces_the_antagonist_inhibition(tmp_path):
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+        gc.unfreeze()
         os.killpg(launcher.pid, signal.SIGTERM)
         output = launcher.communicate(timeout=60)[0].decode(errors='replace')
     assert launcher.returncode == 0, output
