@@ -3,7 +3,7 @@
 #   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
 #                           [--param name:=value ...] [--controller-param name:=value ...] [--nodes LIST]
-#                           [--keep-going] [--viewer]
+#                           [--keep-going] [--viewer] [--compose] [--container NAME=NODE,NODE,...]
 # --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim,
 # --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc).
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
@@ -20,6 +20,14 @@
 # with --keep-going the others run on (fault tests kill and restart nodes; the first line of each node's
 # log is its command line, for a restart) until Ctrl-C / SIGTERM or until every node has exited.
 # --viewer opens MuJoCo's passive viewer on the sim (needs a display), wires coloured by tension.
+# --container NAME=NODE,NODE,... runs those nodes (names as for --nodes, groups included; those not in this
+# graph are left out) in one process, aic_common's component_container, on one executor; its output goes
+# to NAME.log, and a signal, a crash or a kill of the container is one for all its nodes. Repeatable; a
+# node in none runs alone. --compose is the default layout, measured fastest (docs/architecture.md,
+# "Composition"): --container controllers=joint_angle_ekf,antagonist_inhibition,joint_space_controller,
+# muscle_stiffness_controller,motor_current_controller,geometric_model_server (the sim apart, as a robot's
+# drivers are another machine; the learner and the recorder apart). Without either, $AIC_LAYOUT chooses:
+# composed (as --compose) or separate (every node its own process, the default).
 # --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
 # antagonist inhibition take its models (model_update_period). With --record or --learn the sim starts once
 # the recorder or the learner is subscribed (start_wait_for); --polynomial-file FILE starts every model user
@@ -27,11 +35,13 @@
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,36p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
+# --compose: the tick path's controllers and the geometric model server in one process.
+composed_default=joint_angle_ekf,antagonist_inhibition,joint_space_controller,muscle_stiffness_controller,motor_current_controller,geometric_model_server
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
-keep_going=0 learn='' polynomials='' learner_params=() controller_params=()
+keep_going=0 learn='' polynomials='' learner_params=() controller_params=() containers=()
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -53,29 +63,59 @@ while (($#)); do
         --learner-param) [[ ${2:-} == *:=* ]] || die "--learner-param needs name:=value, got '${2:-}'"
                          learner_params+=(-p "$2"); shift 2 ;;
         --viewer) sim_params+=(-p viewer:=true); shift ;;
+        --container) [[ ${2:-} == ?*=?* ]] || die "--container needs NAME=NODE,NODE,..., got '${2:-}'"
+                     containers+=("$2"); shift 2 ;;
+        --compose) containers+=("controllers=$composed_default"); shift ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac
 done
 controller_nodes=(joint_angle_ekf geometric_model_server antagonist_inhibition joint_space_controller
                   muscle_stiffness_controller motor_current_controller muscle_model_learner)
-# The selected node names between commas (',a,b,'), for matching; empty: the whole graph.
-selected=''
-if [[ -n $nodes ]]; then
-    IFS=, read -r -a wanted <<<"$nodes"
+# node_list OPTION LIST: the node names of a comma-separated LIST of names and groups, between commas
+# (',a,b,'), for matching.
+node_list() {
+    local option=$1 name list=''
+    IFS=, read -r -a wanted <<<"$2"
     for name in "${wanted[@]}"; do
         case " sim controllers muscle_driver_sim mcap_recorder ${controller_nodes[*]} " in
             *" $name "*) ;;
-            *) die "--nodes: unknown node or group '$name'" ;;
+            *) die "$option: unknown node or group '$name'" ;;
         esac
         case $name in
-            sim) selected+=,muscle_driver_sim ;;
-            controllers) selected+=$(printf ',%s' "${controller_nodes[@]}") ;;
-            *) selected+=,$name ;;
+            sim) list+=,muscle_driver_sim ;;
+            controllers) list+=$(printf ',%s' "${controller_nodes[@]}") ;;
+            *) list+=,$name ;;
         esac
     done
-    selected+=,
-fi
+    echo "$list,"
+}
+# The selected node names between commas; empty: the whole graph.
+selected=''
+[[ -n $nodes ]] && { selected=$(node_list --nodes "$nodes") || exit 2; }
+case ${AIC_LAYOUT:-separate} in
+    separate) ;;
+    composed) ((${#containers[@]})) || containers=("controllers=$composed_default") ;;
+    *) die "AIC_LAYOUT must be composed or separate, not '$AIC_LAYOUT'" ;;
+esac
+# The container of each node that runs in one, and the containers in the order given.
+declare -A container_of=()
+container_names=()
+for entry in "${containers[@]}"; do
+    container=${entry%%=*}
+    [[ $container =~ ^[A-Za-z_][A-Za-z0-9_]*$ ]] || die "--container: '$container' is no name (letters, digits, _)"
+    for known in "${container_names[@]}"; do [[ $known != "$container" ]] || die "--container $container given twice"; done
+    case " muscle_driver_sim mcap_recorder ${controller_nodes[*]} " in
+        *" $container "*) die "--container: '$container' is a node's name; name the container otherwise" ;;
+    esac
+    container_names+=("$container")
+    members=$(node_list --container "${entry#*=}") || exit 2
+    IFS=, read -r -a member_list <<<"${members#,}"
+    for name in "${member_list[@]}"; do
+        [[ -z ${container_of[$name]:-} ]] || die "--container: $name is in ${container_of[$name]} and $container"
+        container_of[$name]=$container
+    done
+done
 is_selected() { [[ -z $selected || $selected == *",$1,"* ]]; }
 needs_controller=0
 for name in "${controller_nodes[@]}"; do is_selected "$name" && needs_controller=1; done
@@ -134,11 +174,13 @@ for spec in "${all_specs[@]}"; do
 done
 ((${#specs[@]} > 0)) || die "--nodes '$nodes' selects no node of the ${controller:-} graph"
 
+container_executable=$install_dir/aic_common/lib/aic_common/component_container
 missing=()
 for spec in "${specs[@]}"; do
     IFS='|' read -r name pkg exe _ <<<"$spec"
     [[ -x $install_dir/$pkg/lib/$pkg/$exe ]] || missing+=("$install_dir/$pkg/lib/$pkg/$exe")
 done
+((${#container_names[@]} == 0)) || [[ -x $container_executable ]] || missing+=("$container_executable")
 ((${#missing[@]} == 0)) || die "not built (run the workspace build first): ${missing[*]}"
 
 # Job control: every node gets its own process group, so a terminal Ctrl-C reaches only this script,
@@ -148,19 +190,42 @@ declare -A node_of_pid=() log_of_pid=()
 stop_requested=0
 trap 'stop_requested=1' INT TERM
 
-for spec in "${specs[@]}"; do
-    IFS='|' read -r name pkg exe extra <<<"$spec"
+# The arguments of a node: its params file, the robot, its own and every node's parameters.
+node_arguments() {
+    local name=$1 extra=$2
     args=(--ros-args)
     [[ -f $config_dir/$name.yaml ]] && args+=(--params-file "$config_dir/$name.yaml")
     args+=(-p "robot_model:=$model")
     # shellcheck disable=SC2206  # extra holds whitespace-free words by construction
     args+=($extra "${node_params[@]}")
-    log=$log_dir/$name.log
-    echo "$install_dir/$pkg/lib/$pkg/$exe ${args[*]}" >"$log"
-    "$install_dir/$pkg/lib/$pkg/$exe" "${args[@]}" >>"$log" 2>&1 &
+}
+# start NAME COMMAND...: in the background, output to NAME.log (its first line the command, for a restart).
+start() {
+    local name=$1 log=$log_dir/$1.log
+    shift
+    echo "$*" >"$log"
+    "$@" >>"$log" 2>&1 &
     node_of_pid[$!]=$name
     log_of_pid[$!]=$log
-    echo "launch_graph: started $name (pid $!), log $log"
+}
+declare -A container_args=() container_members=()
+for spec in "${specs[@]}"; do
+    IFS='|' read -r name pkg exe extra <<<"$spec"
+    node_arguments "$name" "$extra"
+    container=${container_of[$name]:-}
+    if [[ -n $container ]]; then
+        container_args[$container]+=" --node $exe ${args[*]} --"
+        container_members[$container]+=" $name"
+        continue
+    fi
+    start "$name" "$install_dir/$pkg/lib/$pkg/$exe" "${args[@]}"
+    echo "launch_graph: started $name (pid $!), log ${log_of_pid[$!]}"
+done
+for container in "${container_names[@]}"; do
+    [[ -n ${container_args[$container]:-} ]] || continue     # none of its nodes is in this graph
+    # shellcheck disable=SC2206  # whitespace-free words by construction
+    start "$container" "$container_executable" ${container_args[$container]}
+    echo "launch_graph: started $container (pid $!), log ${log_of_pid[$!]}: container of${container_members[$container]}"
 done
 echo "launch_graph: ${controller:+$controller }graph of $model in $mode mode running${nodes:+ (nodes $nodes)}; Ctrl-C to stop"
 

@@ -17,5 +17,7 @@ setup(
     description='Shared pieces of the AIC nodes.',
     license='Apache-2.0',
     tests_require=['pytest'],
-    entry_points={'console_scripts': []},
+    entry_points={'console_scripts': [
+        'component_container = aic_common.component_container:main',
+    ]},
 )

@@ -17,11 +17,17 @@ setup(
     description='Experiment runner, fault scenarios and the benchmark: start graphs and measure them.',
     license='Apache-2.0',
     tests_require=['pytest'],
-    entry_points={'console_scripts': [
-        'run_experiment = aic_experiments.experiment_runner:main',
-        'run_faults = aic_experiments.fault_runner:main',
-        'run_bench = aic_experiments.bench:main',
-        'bench_relay = aic_experiments.relay_chain_node:main',
-        'relay_chain = aic_experiments.relay_chain:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'run_experiment = aic_experiments.experiment_runner:main',
+            'run_faults = aic_experiments.fault_runner:main',
+            'run_bench = aic_experiments.bench:main',
+            'bench_relay = aic_experiments.relay_chain_node:main',
+            'relay_chain = aic_experiments.relay_chain:main',
+        ],
+        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        'aic_common.components': [
+            'bench_relay = aic_experiments.relay_chain_node:BenchRelay',
+        ],
+    },
 )

@@ -17,8 +17,15 @@ setup(
     description='Muscle stiffness control and the motor current controller.',
     license='Apache-2.0',
     tests_require=['pytest'],
-    entry_points={'console_scripts': [
-        'muscle_stiffness_controller = aic_msc.muscle_stiffness_controller:main',
-        'motor_current_controller = aic_msc.motor_current_controller:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'muscle_stiffness_controller = aic_msc.muscle_stiffness_controller:main',
+            'motor_current_controller = aic_msc.motor_current_controller:main',
+        ],
+        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        'aic_common.components': [
+            'muscle_stiffness_controller = aic_msc.muscle_stiffness_controller:MuscleStiffnessController',
+            'motor_current_controller = aic_msc.motor_current_controller:MotorCurrentController',
+        ],
+    },
 )

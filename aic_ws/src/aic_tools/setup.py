@@ -17,8 +17,14 @@ setup(
     description='Runtime tools next to the graph: MCAP recorder and posture sender.',
     license='Apache-2.0',
     tests_require=['pytest'],
-    entry_points={'console_scripts': [
-        'mcap_recorder = aic_tools.mcap_recorder_node:main',
-        'send_posture = aic_tools.send_posture_node:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'mcap_recorder = aic_tools.mcap_recorder_node:main',
+            'send_posture = aic_tools.send_posture_node:main',
+        ],
+        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        'aic_common.components': [
+            'mcap_recorder = aic_tools.mcap_recorder_node:McapRecorder',
+        ],
+    },
 )

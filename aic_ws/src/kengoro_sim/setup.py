@@ -17,7 +17,13 @@ setup(
     description='MuJoCo-backed stand-in for the muscle-module drivers.',
     license='Apache-2.0',
     tests_require=['pytest'],
-    entry_points={'console_scripts': [
-        'muscle_driver_sim = kengoro_sim.muscle_driver_sim_node:main',
-    ]},
+    entry_points={
+        'console_scripts': [
+            'muscle_driver_sim = kengoro_sim.muscle_driver_sim_node:main',
+        ],
+        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        'aic_common.components': [
+            'muscle_driver_sim = kengoro_sim.muscle_driver_sim_node:MuscleDriverSimNode',
+        ],
+    },
 )

@@ -126,6 +126,27 @@ def apply_scheduling(logger, priority: int, cpus: str) -> None:
                            'scheduler; the process needs CAP_SYS_NICE or an rtprio limit (ulimit -r)')
 
 
+_process_scheduling = {}
+"""The scheduling the first node of this process asked for: {'priority', 'cpus', 'node'} (empty before)."""
+
+
+def apply_node_scheduling(node_name: str, logger, priority: int, cpus: str) -> None:
+    """``apply_scheduling`` for a node's ``sched_priority`` and ``cpu_affinity``. Linux schedules threads, not
+    nodes: both apply to the whole process, so every node of a process (a component container's) must ask
+    for the same. The first node sets them; a later node that asks for the same applies them again (threads
+    started since get them too), one that asks for other values is refused with ValueError naming both
+    nodes: silently the last would win and, say, put a node meant to be real-time on the default
+    scheduler."""
+    if _process_scheduling and (_process_scheduling['priority'], _process_scheduling['cpus']) != (priority, cpus):
+        raise ValueError(
+            f"node {node_name} asks for sched_priority {priority} and cpu_affinity {cpus!r}, but node "
+            f"{_process_scheduling['node']} of the same process asked for {_process_scheduling['priority']} and "
+            f"{_process_scheduling['cpus']!r}: both apply to the whole process (every node of a container), so "
+            'give every node of the process the same')
+    _process_scheduling.update(priority=priority, cpus=cpus, node=_process_scheduling.get('node', node_name))
+    apply_scheduling(logger, priority, cpus)
+
+
 def leave_realtime_scheduling(policy: int = os.SCHED_OTHER) -> None:
     """Put every thread of this process on ``policy``: the default time-sharing scheduler, at priority 0 (a
     process may always lower its own), or SCHED_IDLE (only the CPU time no other thread wants). A process a
@@ -289,32 +310,57 @@ def flush_publishers(node, timeout: float = FLUSH_TIMEOUT) -> bool:
 
 
 def spin_node(node_class, args=None, drain=False) -> None:
-    """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom).
+    """Run a node until Ctrl-C or SIGTERM, then clean up (the Jazzy idiom): ``spin_nodes`` with one node,
+    built by ``node_class()``."""
+    spin_nodes([node_class], args, drain)
+
+
+def spin_nodes(factories, args=None, drain=False, on_error=None) -> int:
+    """Build a node with each of ``factories`` (callables returning a node, in order) in one rclpy context,
+    spin them on one executor until Ctrl-C or SIGTERM, then clean up; the exit status: 0.
 
     Neither signal interrupts a callback: rclpy installs no handler, StopRequest counts the signal, and the
     executor is turned with a WAKE_PERIOD timeout so that an idle node sees the request promptly (rclpy's
     own SIGTERM handling sometimes left spin blocked in its wait set, seen with rclpy 7.1 on Jazzy). The
-    context is still up after the stop, so with ``drain`` the node's ``drain(executor, aborted)`` takes what
-    is already queued in its subscriptions before the node is destroyed (the recorder: every message up to
-    the stop ends in the file); ``aborted()`` turns true at a second signal."""
+    context is still up after the stop, so with ``drain`` each node that has a ``drain(executor, aborted)``
+    takes what is already queued in its subscriptions before the nodes are destroyed (the recorder: every
+    message up to the stop ends in the file); ``aborted()`` turns true at a second signal.
+
+    ``on_error(error)``: called with an exception a callback raised out of the executor (rclpy has logged it
+    with the node's name); it returns the exit status, and the nodes stop as at a signal, their publishers
+    not flushed (a node whose callback failed half-way may hold a half-written output). Without it the
+    exception propagates, after the clean-up, as it does from rclpy.spin."""
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = StopRequest()
     stop.install()
     executor = make_executor()
-    node = None
+    nodes = []
+    status = 0
     try:
-        node = node_class()
-        executor.add_node(node)
-        while not stop.count and rclpy.ok():
-            executor.spin_once(timeout_sec=WAKE_PERIOD)
-        if drain and rclpy.ok():
-            node.drain(executor, lambda: stop.count > 1)
-        if rclpy.ok():
-            flush_publishers(node)
+        for factory in factories:
+            nodes.append(factory())
+            executor.add_node(nodes[-1])
+        try:
+            while not stop.count and rclpy.ok():
+                executor.spin_once(timeout_sec=WAKE_PERIOD)
+        except ExternalShutdownException:
+            raise
+        except Exception as error:      # noqa: BLE001  (any callback's exception, whatever its type)
+            if on_error is None:
+                raise
+            status = on_error(error)
+        if status == 0 and drain and rclpy.ok():
+            for node in nodes:
+                if hasattr(node, 'drain'):
+                    node.drain(executor, lambda: stop.count > 1)
+        if status == 0 and rclpy.ok():
+            for node in nodes:
+                flush_publishers(node)
     except ExternalShutdownException:
         pass
     finally:
         executor.shutdown(timeout_sec=0)
-        if node is not None:
+        for node in reversed(nodes):
             node.destroy_node()
         rclpy.try_shutdown()
+    return status

@@ -26,7 +26,7 @@ from rclpy.node import Node
 
 from .cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
 from .diagnostics import NodeDiagnostics
-from .node_utils import RejectCounter, apply_scheduling, declare, declare_lockstep
+from .node_utils import RejectCounter, apply_node_scheduling, declare, declare_lockstep
 from .qos import control_publisher_qos, control_subscription_qos
 from .sync import TickGate
 from .validation import MuscleLimits, StampOrder
@@ -50,20 +50,23 @@ class RobotNode(Node):
     """A node of one robot: ``description``, ``muscle_names``, ``joint_names``, ``limits`` (the module's
     ranges for input checks), ``rejects`` and ``diagnostics``."""
 
-    def __init__(self, node_name: str):
-        super().__init__(node_name)
+    def __init__(self, node_name: str, **node_options):
+        """``node_options``: rclpy.node.Node's keyword arguments (``cli_args``: the node's own
+        ``--ros-args``, as a component container gives each of its nodes)."""
+        super().__init__(node_name, **node_options)
         self.robot_model = declare_robot_model(self)
         self.description = load_description(self.robot_model)
         self.muscle_names = self.description.muscle_names
         self.joint_names = self.description.joint_names
         self.limits = MuscleLimits.from_module(self.description.module)
         self.rejects = RejectCounter(self)
-        apply_scheduling(self.get_logger(), declare(
+        apply_node_scheduling(node_name, self.get_logger(), declare(
             self, 'sched_priority', 0, "SCHED_FIFO priority (1-99) of every thread of the node's process (the "
             "executor, the sim's tick loop, the middleware's threads); 0 = the default scheduler. Where the "
-            'process may not set it, a warning says so and the node runs on.', 0, 99, read_only=True),
+            'process may not set it, a warning says so and the node runs on. Every node of a component '
+            'container must have the same (it is the process\'s).', 0, 99, read_only=True),
             declare(self, 'cpu_affinity', '', "CPUs every thread of the node's process runs on, e.g. '1' or "
-                    "'0-1'; '' = any.",
+                    "'0-1'; '' = any. Every node of a component container must have the same.",
                     read_only=True))
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=self.robot_model,
                                            events=self.diagnostic_events, counters=self.diagnostic_counters,
@@ -136,9 +139,10 @@ class TickNode(RobotNode):
     """A RobotNode answering the sim's ticks with one output message per tick, computed by the subclass's
     ``update`` method (which the base times: every subclass defines one)."""
 
-    def __init__(self, node_name: str, lockstep_effect: str):
-        """``lockstep_effect``: what the ``lockstep`` parameter changes in this node (its description)."""
-        super().__init__(node_name)
+    def __init__(self, node_name: str, lockstep_effect: str, **node_options):
+        """``lockstep_effect``: what the ``lockstep`` parameter changes in this node (its description);
+        ``node_options`` as RobotNode's."""
+        super().__init__(node_name, **node_options)
         self.lockstep = declare_lockstep(self, lockstep_effect)
         self.input_order = {}
         """Topic -> StampOrder of the accepted inputs: an older stamp than the newest is refused."""

@@ -58,8 +58,8 @@ TARGET_LENGTH_SOURCES = ('model_in_force', 'geometric_model')
 
 class AntagonistInhibitionNode(TickNode):
 
-    def __init__(self):
-        super().__init__('antagonist_inhibition', 'pair /muscle_states by equal stamp instead of the newest')
+    def __init__(self, **node_options):
+        super().__init__('antagonist_inhibition', 'pair /muscle_states by equal stamp instead of the newest', **node_options)
         mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
                        "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
                        "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "

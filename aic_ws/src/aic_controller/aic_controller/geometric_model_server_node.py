@@ -44,8 +44,8 @@ def answer_request(description, geometric, joint_names, joint_positions, respons
 
 class GeometricModelServer(RobotNode):
 
-    def __init__(self):
-        super().__init__('geometric_model_server')
+    def __init__(self, **node_options):
+        super().__init__('geometric_model_server', **node_options)
         self.geometric = GeometricModel(self.description)
         self.requests = 0
         self.create_service(GetMuscleTargets, SERVICE, self.on_request)

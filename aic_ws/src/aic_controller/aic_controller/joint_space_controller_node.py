@@ -27,8 +27,8 @@ from .targets import TargetSchedule
 
 class JointSpaceControllerNode(TickNode):
 
-    def __init__(self):
-        super().__init__('joint_space_controller', 'chooses the input QoS')
+    def __init__(self, **node_options):
+        super().__init__('joint_space_controller', 'chooses the input QoS', **node_options)
         module = self.description.module
         kp = declare(self, 'kp', 20.0, 'joint stiffness gain Kp (N m/rad)', 0.0, 1e4, read_only=True)
         kd = declare(self, 'kd', 1.0, 'joint damping gain Kd (N m s/rad)', 0.0, 1e3, read_only=True)

@@ -33,8 +33,8 @@ from .ekf import GroupedJointAngleEKF
 
 class JointAngleEkfNode(TickNode):
 
-    def __init__(self):
-        super().__init__('joint_angle_ekf', 'chooses the input QoS')
+    def __init__(self, **node_options):
+        super().__init__('joint_angle_ekf', 'chooses the input QoS', **node_options)
         length_noise = declare(self, 'length_noise', MUSCLE_LENGTH_UNCERTAINTY,
                                'muscle length measurement noise std (m): encoder and model error',
                                1e-7, 1.0, read_only=True)

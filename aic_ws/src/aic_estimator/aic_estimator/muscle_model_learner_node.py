@@ -60,8 +60,8 @@ STATES_KEPT_S = 2.0
 
 class MuscleModelLearnerNode(RobotNode):
 
-    def __init__(self):
-        super().__init__('muscle_model_learner')
+    def __init__(self, **node_options):
+        super().__init__('muscle_model_learner', **node_options)
         self.lockstep = declare_lockstep(self, 'chooses the input QoS (queued and reliable in lockstep)')
         period = declare(self, 'model_update_period', 0.1, "s of sim time between decisions (the paper's "
                          'learning layer: 10 Hz); must exceed the camera period plus its latency', 0.01, 60.0,

@@ -12,8 +12,8 @@ from aic_interfaces.msg import MuscleState
 
 
 class BenchRelay(Node):
-    def __init__(self):
-        super().__init__('bench_relay')
+    def __init__(self, **node_options):
+        super().__init__('bench_relay', **node_options)
         input_topic = declare(self, 'input_topic', '/bench/hop0', 'Topic the MuscleState messages come in on.',
                               read_only=True)
         output_topic = declare(self, 'output_topic', '/bench/hop1', 'Topic they are republished on.',

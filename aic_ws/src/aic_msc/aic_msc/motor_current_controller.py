@@ -37,9 +37,9 @@ def validate_targets(msg, muscle_names, load_cell_limit) -> str:
 
 class MotorCurrentController(TickNode):
 
-    def __init__(self):
+    def __init__(self, **node_options):
         super().__init__('motor_current_controller', 'pair /muscle_tension_targets with /muscle_states of the '
-                         'same stamp; real time also holds T_bias on stale targets')
+                         'same stamp; real time also holds T_bias on stale targets', **node_options)
         spec = self.description.module
         kp = declare(self, 'kp', DEFAULT_KP, 'Proportional gain on the tension error (A/N).', 0.0, 1.0,
                      read_only=True)

@@ -41,9 +41,9 @@ def validate_stiffness(msg, muscle_names) -> str:
 
 class MuscleStiffnessController(TickNode):
 
-    def __init__(self):
+    def __init__(self, **node_options):
         super().__init__('muscle_stiffness_controller', 'pair /muscle_stiffness with /muscle_states by stamp, '
-                         'see pipelined')
+                         'see pipelined', **node_options)
         module = self.description.module
         self.max_target_tension = declare(
             self, 'max_target_tension', module.tension_limit, 'Upper limit of the target tension (N); the '

@@ -39,8 +39,8 @@ DRAIN_TIMEOUT = 5.0
 
 
 class McapRecorder(Node):
-    def __init__(self):
-        super().__init__('mcap_recorder')
+    def __init__(self, **node_options):
+        super().__init__('mcap_recorder', **node_options)
         self.output = declare(self, 'output', 'recording.mcap', 'Path of the MCAP file to write (overwritten).',
                               read_only=True)
         self.topics = list(declare(self, 'topics', list(DEFAULT_RECORDED_TOPICS),

@@ -77,8 +77,8 @@ class MuscleDriverSimNode(RobotNode):
         """'lockstep' or 'realtime', for the logs."""
         return 'lockstep' if self.lockstep else 'realtime'
 
-    def __init__(self):
-        super().__init__('muscle_driver_sim')
+    def __init__(self, **node_options):
+        super().__init__('muscle_driver_sim', **node_options)
         self.lockstep = declare_lockstep(self, 'advance one tick per answered command; real time steps on the '
                                          'wall clock with the newest command')
         self.control_rate = declare(self, 'control_rate', 500.0, 'Control tick rate (Hz).', 1.0, 10000.0,
