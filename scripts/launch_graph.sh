@@ -3,7 +3,8 @@
 #   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
 #                           [--param name:=value ...] [--controller-param name:=value ...] [--nodes LIST]
-#                           [--keep-going] [--viewer] [--compose] [--container NAME=NODE,NODE,...]
+#                           [--keep-going] [--viewer] [--layout composed|separate] [--compose]
+#                           [--container NAME=NODE,NODE,...]
 # --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim,
 # --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc).
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
@@ -23,11 +24,13 @@
 # --container NAME=NODE,NODE,... runs those nodes (names as for --nodes, groups included; those not in this
 # graph are left out) in one process, aic_common's component_container, on one executor; its output goes
 # to NAME.log, and a signal, a crash or a kill of the container is one for all its nodes. Repeatable; a
-# node in none runs alone. --compose is the default layout, measured fastest (docs/architecture.md,
-# "Composition"): --container controllers=joint_angle_ekf,antagonist_inhibition,joint_space_controller,
-# muscle_stiffness_controller,motor_current_controller,geometric_model_server (the sim apart, as a robot's
-# drivers are another machine; the learner and the recorder apart). Without either, $AIC_LAYOUT chooses:
-# composed (as --compose) or separate (every node its own process, the default).
+# node in none runs alone. --layout composed (the default; --compose says it too) is the layout measured
+# fastest (docs/architecture.md, "Composition"): --container controllers=joint_angle_ekf,
+# antagonist_inhibition,joint_space_controller,muscle_stiffness_controller,motor_current_controller,
+# geometric_model_server (the sim apart, as a robot's drivers are another machine; the learner and the
+# recorder apart). --layout separate runs every node in its own process. $AIC_LAYOUT (composed or
+# separate) replaces the default, e.g. to run the test suite in the other layout; with --container and
+# no --layout the nodes not named run alone.
 # --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
 # antagonist inhibition take its models (model_update_period). With --record or --learn the sim starts once
 # the recorder or the learner is subscribed (start_wait_for); --polynomial-file FILE starts every model user
@@ -35,13 +38,13 @@
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,36p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,38p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 # --compose: the tick path's controllers and the geometric model server in one process.
 composed_default=joint_angle_ekf,antagonist_inhibition,joint_space_controller,muscle_stiffness_controller,motor_current_controller,geometric_model_server
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
-keep_going=0 learn='' polynomials='' learner_params=() controller_params=() containers=()
+layout='' keep_going=0 learn='' polynomials='' learner_params=() controller_params=() containers=()
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -65,7 +68,8 @@ while (($#)); do
         --viewer) sim_params+=(-p viewer:=true); shift ;;
         --container) [[ ${2:-} == ?*=?* ]] || die "--container needs NAME=NODE,NODE,..., got '${2:-}'"
                      containers+=("$2"); shift 2 ;;
-        --compose) containers+=("controllers=$composed_default"); shift ;;
+        --compose) layout=composed; shift ;;
+        --layout) layout=${2:?--layout needs composed or separate}; shift 2 ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
     esac
@@ -93,10 +97,12 @@ node_list() {
 # The selected node names between commas; empty: the whole graph.
 selected=''
 [[ -n $nodes ]] && { selected=$(node_list --nodes "$nodes") || exit 2; }
-case ${AIC_LAYOUT:-separate} in
+# --layout composed adds its container to those of --container; without either, $AIC_LAYOUT chooses.
+[[ -n $layout || ${#containers[@]} -gt 0 ]] || layout=${AIC_LAYOUT:-composed}
+case ${layout:-separate} in
     separate) ;;
-    composed) ((${#containers[@]})) || containers=("controllers=$composed_default") ;;
-    *) die "AIC_LAYOUT must be composed or separate, not '$AIC_LAYOUT'" ;;
+    composed) containers+=("controllers=$composed_default") ;;
+    *) die "--layout (and AIC_LAYOUT) must be composed or separate, not '$layout'" ;;
 esac
 # The container of each node that runs in one, and the containers in the order given.
 declare -A container_of=()

@@ -7,8 +7,10 @@ import subprocess
 import time
 from pathlib import Path
 
+import numpy as np
 import rclpy
 import yaml
+from aic_analysis.bag import NAMED_ARRAY_FIELDS, read_bag
 from aic_common.ros_domain import isolated_ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,13 +27,16 @@ def wait_for(node, predicate, timeout: float) -> bool:
     return False
 
 
-def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300, video=False):
+def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300, video=False, layout=None):
     """Run an experiment file through the real graph (lockstep) and return its summary.json. With
     ``video`` the run renders its video and stills, as a user's does; the tests that do not look at them
-    skip it (the short body run would take a minute more)."""
+    skip it (the short body run would take a minute more). ``layout``: run_experiment's --layout (composed
+    or separate; None: the launcher's default, or $AIC_LAYOUT)."""
     command = [str(RUN_EXPERIMENT), '--experiment', str(experiment), '--output', str(output)]
     if controllers:
         command += ['--controllers', *controllers]
+    if layout:
+        command += ['--layout', layout]
     if not video:
         command.append('--no-video')
     # Module-scoped fixtures call this before any test's own domain exists: the run takes a domain too.
@@ -58,6 +63,33 @@ def _run(command, env, output: Path, timeout: float) -> dict:
     assert runner.returncode == 0, (f'run_experiment failed:\n{stdout[-3000:]}\n{stderr[-3000:]}\n'
                                     f'{node_log_tails(output)}')
     return json.loads((output / 'summary.json').read_text())
+
+
+def other_layout(environ=os.environ) -> str:
+    """The layout the suite does not run by default ($AIC_LAYOUT, else launch_graph.sh's composed)."""
+    return 'separate' if environ.get('AIC_LAYOUT', 'composed') == 'composed' else 'composed'
+
+
+def assert_bags_equal_tick_by_tick(first: Path, second: Path, min_ticks: int) -> None:
+    """Every per-tick topic and /target_posture of two lockstep bags hold bitwise the same values at every
+    stamp both hold, names and every array field, and both hold at least 95 % of the other's stamps (and
+    ``min_ticks``). /diagnostics (wall-clock rates) and the camera stand-in are left out.
+
+    Compared at the stamps both bags hold: the recorder is not in the lockstep loop, and on a loaded machine
+    it lost the oldest messages of its queue once (a bag starting at 0.002 s; fresh clone of 2026-12-19)."""
+    a, b = read_bag(first), read_bag(second)
+    for topic in NAMED_ARRAY_FIELDS:
+        if not (a.has(topic) or b.has(topic)):
+            continue
+        x, y = a[topic], b[topic]
+        common, in_x, in_y = np.intersect1d(x.t, y.t, return_indices=True)
+        assert len(common) >= 0.95 * max(len(x), len(y)) and len(common) >= min(min_ticks, len(x)), \
+            (topic, len(x), len(y), len(common))
+        assert x.names == y.names, topic
+        for field in x.fields:
+            np.testing.assert_array_equal(x.fields[field][in_x], y.fields[field][in_y], err_msg=f'{topic} {field}')
+    common_clock = np.intersect1d(a.clock, b.clock)
+    assert len(common_clock) >= 0.95 * max(len(a.clock), len(b.clock))
 
 
 def node_log_tails(output: Path, lines: int = 8, pattern: str = 'logs/*/*.log') -> str:

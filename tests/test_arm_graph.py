@@ -1,11 +1,10 @@
-"""The upper-limb graph in lockstep, every node a process: the same nodes as the elbow's, on the arm's
-18 muscles and 7 joints."""
+"""The upper-limb graph in lockstep: the same nodes as the elbow's, on the arm's 18 muscles and 7 joints."""
 
 import numpy as np
 import pytest
 
 from aic_analysis.bag import read_bag
-from graph_runs import ROOT, run_experiment
+from graph_runs import ROOT, assert_bags_equal_tick_by_tick, other_layout, run_experiment
 from kengoro_description import load_description
 
 
@@ -51,3 +50,11 @@ def test_the_ekf_follows_the_arm(arm_run):
     for joint, error in summary['controllers']['jaic']['estimation_error'].items():
         assert error['rms_deg'] < 3.0, joint
         assert error['max_deg'] < 10.0, joint
+
+
+def test_a_lockstep_run_in_the_other_layout_is_identical_tick_by_tick(arm_run, tmp_path):
+    """As the elbow's (tests/test_experiments.py): the controllers composed or each in its own process, the
+    same bag."""
+    out, _ = arm_run
+    run_experiment(ROOT / 'tests/experiments/short_arm.yaml', tmp_path, timeout=600, layout=other_layout())
+    assert_bags_equal_tick_by_tick(out / 'jaic.mcap', tmp_path / 'jaic.mcap', min_ticks=2500)

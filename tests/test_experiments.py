@@ -1,4 +1,4 @@
-"""Whole-graph runs in lockstep through run_experiment (every node a separate process, as in the demo)."""
+"""Whole-graph runs in lockstep through run_experiment (in the launcher's layout, as in the demo)."""
 
 import json
 from pathlib import Path
@@ -9,7 +9,7 @@ import pytest
 
 from aic_analysis.bag import read_bag
 from aic_common.constants import KGF
-from graph_runs import ROOT, run_experiment, write_experiment
+from graph_runs import ROOT, assert_bags_equal_tick_by_tick, other_layout, run_experiment, write_experiment
 from kengoro_description import GeometricModel, load_description
 
 
@@ -54,20 +54,13 @@ def test_jaic_avoids_the_internal_tension_msc_builds(short_runs):
     assert abs(jaic['tracking_error'][-1]['error_deg']['elbow_pitch']) < 5.0
 
 
-def test_lockstep_runs_are_identical(short_runs, tmp_path):
-    """A second JAIC run of the same experiment gives bitwise the same tensions and angles, tick by tick.
-
-    Compared at the ticks both bags hold: the recorder is not in the lockstep loop, and on a loaded machine
-    it lost the oldest messages of its queue once (a bag starting at 0.002 s; fresh clone of 2026-12-19)."""
+def test_a_lockstep_run_in_the_other_layout_is_identical_tick_by_tick(short_runs, tmp_path):
+    """A second JAIC run of the same experiment, with the controllers in one process if the first had each in
+    its own or the other way round (launch_graph.sh --layout), gives bitwise the same bag, tick by tick: the
+    same run twice, whichever nodes share a process."""
     first_dir, _ = short_runs
-    run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', tmp_path, controllers=['jaic'])
-    first, second = read_bag(first_dir / 'jaic.mcap'), read_bag(tmp_path / 'jaic.mcap')
-    for topic, field in (('/muscle_states', 'tension'), ('/muscle_states', 'length'),
-                         ('/ground_truth/joint_states', 'position'), ('/muscle_commands', 'current')):
-        a, b = first[topic], second[topic]
-        common, in_a, in_b = np.intersect1d(a.t, b.t, return_indices=True)
-        assert len(common) > 0.95 * max(len(a), len(b)) and len(common) > 1000, (topic, len(a), len(b))
-        np.testing.assert_array_equal(a.fields[field][in_a], b.fields[field][in_b])
+    run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', tmp_path, controllers=['jaic'], layout=other_layout())
+    assert_bags_equal_tick_by_tick(first_dir / 'jaic.mcap', tmp_path / 'jaic.mcap', min_ticks=1000)
 
 
 def test_zero_model_error_builds_no_internal_tension(tmp_path):

@@ -130,6 +130,14 @@ _process_scheduling = {}
 """The scheduling the first node of this process asked for: {'priority', 'cpus', 'node'} (empty before)."""
 
 
+def _cpu_set(cpus: str):
+    """The CPUs of a ``cpu_affinity`` text ('0,1' and '0-1' are the same), or the text if it is none."""
+    try:
+        return frozenset(parse_cpu_list(cpus))
+    except ValueError:
+        return cpus
+
+
 def apply_node_scheduling(node_name: str, logger, priority: int, cpus: str) -> None:
     """``apply_scheduling`` for a node's ``sched_priority`` and ``cpu_affinity``. Linux schedules threads, not
     nodes: both apply to the whole process, so every node of a process (a component container's) must ask
@@ -137,7 +145,8 @@ def apply_node_scheduling(node_name: str, logger, priority: int, cpus: str) -> N
     started since get them too), one that asks for other values is refused with ValueError naming both
     nodes: silently the last would win and, say, put a node meant to be real-time on the default
     scheduler."""
-    if _process_scheduling and (_process_scheduling['priority'], _process_scheduling['cpus']) != (priority, cpus):
+    if _process_scheduling and (_process_scheduling['priority'], _cpu_set(_process_scheduling['cpus'])) != (
+            priority, _cpu_set(cpus)):
         raise ValueError(
             f"node {node_name} asks for sched_priority {priority} and cpu_affinity {cpus!r}, but node "
             f"{_process_scheduling['node']} of the same process asked for {_process_scheduling['priority']} and "

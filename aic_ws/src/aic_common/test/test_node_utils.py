@@ -12,7 +12,9 @@ import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
-from aic_common.node_utils import RejectCounter, apply_scheduling, declare, parse_cpu_list, parse_start_wait_for
+from aic_common import node_utils
+from aic_common.node_utils import (RejectCounter, apply_node_scheduling, apply_scheduling, declare, parse_cpu_list,
+                                   parse_start_wait_for)
 from aic_common.validation import StampOrder
 
 
@@ -196,6 +198,21 @@ def test_a_cpu_the_machine_lacks_is_refused_and_the_affinity_kept():
     lines, before, after = in_a_thread(apply_and_read)
     assert after == before
     assert len(lines) == 1 and lines[0][0] == 'warning' and "CPU affinity '4096' refused" in lines[0][1]
+
+
+def test_the_nodes_of_one_process_must_ask_for_the_same_scheduling(monkeypatch):
+    # As in a component container: the first node's request is the process's; the same CPUs written
+    # otherwise are the same request, another priority is refused naming both nodes.
+    monkeypatch.setattr(node_utils, '_process_scheduling', {})
+    every_cpu = sorted(os.sched_getaffinity(0))
+    as_range, as_list = f'{every_cpu[0]}-{every_cpu[-1]}', ','.join(map(str, every_cpu))
+
+    def apply_twice_then_conflict():
+        apply_node_scheduling('first', RecordingLogger(), 0, as_range)
+        apply_node_scheduling('second', RecordingLogger(), 0, as_list)
+        with pytest.raises(ValueError, match=r'node third asks for sched_priority 10 .* node first'):
+            apply_node_scheduling('third', RecordingLogger(), 10, as_range)
+    in_a_thread(apply_twice_then_conflict)
 
 
 def test_cpu_lists():

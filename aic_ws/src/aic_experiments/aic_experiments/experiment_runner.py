@@ -108,7 +108,7 @@ class ControllerRun:
             # A list goes as one word (the launcher passes each parameter as one argument).
             text = '[' + ','.join(str(v) for v in value) + ']' if isinstance(value, (list, tuple)) else value
             command += ['--recorder-param', f'{name}:={text}']
-        command += node_param_arguments(self.options)
+        command += launcher_arguments(self.options)
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
         with open(self.launcher_log, 'w') as log:
             # Its own process group: a Ctrl-C on the terminal reaches only this runner, which stops the
@@ -335,20 +335,28 @@ def experiment_as_run(path, sim_parameters) -> dict:
     return data
 
 
+LAYOUTS = ('composed', 'separate')
+"""launch_graph.sh's --layout: which nodes share a process."""
+
+
 def add_graph_tool_arguments(parser, results: str) -> None:
     """The options every tool that starts its own graph has: --output (default results/``results``),
-    --launcher, --startup-timeout, --param (``node_param_arguments`` passes them on)."""
+    --launcher, --startup-timeout, --param, --layout (``launcher_arguments`` passes them on)."""
     parser.add_argument('--output', help=f'results directory (default results/{results})')
     parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
     parser.add_argument('--startup-timeout', type=float, default=60.0,
                         help='wall seconds to wait for the graph to come up')
     parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
                         help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=50')
+    parser.add_argument('--layout', choices=LAYOUTS,
+                        help="composed: the controllers in one process; separate: every node its own; default: "
+                             "the launcher's (composed, or $AIC_LAYOUT)")
 
 
-def node_param_arguments(options) -> list:
-    """The launcher's arguments for ``--param``: each one to every node."""
-    return [word for parameter in options.node_param for word in ('--param', parameter)]
+def launcher_arguments(options) -> list:
+    """The launcher's arguments for ``--param`` (each one to every node) and ``--layout``."""
+    words = [word for parameter in options.node_param for word in ('--param', parameter)]
+    return words + (['--layout', options.layout] if getattr(options, 'layout', None) else [])
 
 
 def parse_graph_tool_options(parser, args):
