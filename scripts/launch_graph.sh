@@ -4,7 +4,7 @@
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
 #                           [--param name:=value ...] [--controller-param name:=value ...] [--nodes LIST]
 #                           [--keep-going] [--viewer] [--layout composed|separate] [--compose]
-#                           [--container NAME=NODE,NODE,...]
+#                           [--container NAME=NODE,NODE,...] [--own-node COMPONENT ...]
 # --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim,
 # --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc).
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
@@ -31,6 +31,10 @@
 # recorder apart). --layout separate runs every node in its own process. $AIC_LAYOUT (composed or
 # separate) replaces the default, e.g. to run the test suite in the other layout; with --container and
 # no --layout the nodes not named run alone.
+# --own-node COMPONENT adds a node of your own, a class given as package.module:Class (README, "Your own
+# controller"), with robot_model, lockstep and every --param: in the first container (the controllers'
+# of --layout composed), or alone in a container of its own; its log is own_node_<n>.log when alone.
+# Repeatable.
 # --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
 # antagonist inhibition take its models (model_update_period). With --record or --learn the sim starts once
 # the recorder or the learner is subscribed (start_wait_for); --polynomial-file FILE starts every model user
@@ -38,13 +42,13 @@
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,38p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,42p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 # --compose: the tick path's controllers and the geometric model server in one process.
 composed_default=joint_angle_ekf,antagonist_inhibition,joint_space_controller,muscle_stiffness_controller,motor_current_controller,geometric_model_server
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
-layout='' keep_going=0 learn='' polynomials='' learner_params=() controller_params=() containers=()
+layout='' keep_going=0 learn='' polynomials='' learner_params=() controller_params=() containers=() own_nodes=()
 while (($#)); do
     case $1 in
         --model) model=${2:?--model needs a value}; shift 2 ;;
@@ -69,6 +73,7 @@ while (($#)); do
         --container) [[ ${2:-} == ?*=?* ]] || die "--container needs NAME=NODE,NODE,..., got '${2:-}'"
                      containers+=("$2"); shift 2 ;;
         --compose) layout=composed; shift ;;
+        --own-node) own_nodes+=("${2:?--own-node needs package.module:Class}"); shift 2 ;;
         --layout) layout=${2:?--layout needs composed or separate}; shift 2 ;;
         -h|--help) usage; exit 0 ;;
         *) usage >&2; die "unknown argument '$1'" ;;
@@ -178,15 +183,21 @@ all_specs=("${specs[@]}") specs=()
 for spec in "${all_specs[@]}"; do
     is_selected "${spec%%|*}" && specs+=("$spec")
 done
+# A node of the user's: no package of ours, the component given as it is.
+for index in "${!own_nodes[@]}"; do
+    specs+=("own_node_$((index + 1))||${own_nodes[$index]}|-p lockstep:=$lockstep")
+    ((${#container_names[@]})) && container_of[own_node_$((index + 1))]=${container_names[0]}
+done
 ((${#specs[@]} > 0)) || die "--nodes '$nodes' selects no node of the ${controller:-} graph"
 
 container_executable=$install_dir/aic_common/lib/aic_common/component_container
 missing=()
 for spec in "${specs[@]}"; do
     IFS='|' read -r name pkg exe _ <<<"$spec"
-    [[ -x $install_dir/$pkg/lib/$pkg/$exe ]] || missing+=("$install_dir/$pkg/lib/$pkg/$exe")
+    [[ -z $pkg || -x $install_dir/$pkg/lib/$pkg/$exe ]] || missing+=("$install_dir/$pkg/lib/$pkg/$exe")
 done
-((${#container_names[@]} == 0)) || [[ -x $container_executable ]] || missing+=("$container_executable")
+((${#container_names[@]} == 0 && ${#own_nodes[@]} == 0)) || [[ -x $container_executable ]] ||
+    missing+=("$container_executable")
 ((${#missing[@]} == 0)) || die "not built (run the workspace build first): ${missing[*]}"
 
 # Job control: every node gets its own process group, so a terminal Ctrl-C reaches only this script,
@@ -224,7 +235,11 @@ for spec in "${specs[@]}"; do
         container_members[$container]+=" $name"
         continue
     fi
-    start "$name" "$install_dir/$pkg/lib/$pkg/$exe" "${args[@]}"
+    if [[ -z $pkg ]]; then      # a node of the user's, alone: a container of one
+        start "$name" "$container_executable" --node "$exe" "${args[@]}"
+    else
+        start "$name" "$install_dir/$pkg/lib/$pkg/$exe" "${args[@]}"
+    fi
     echo "launch_graph: started $name (pid $!), log ${log_of_pid[$!]}"
 done
 for container in "${container_names[@]}"; do

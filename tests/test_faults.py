@@ -1,11 +1,14 @@
-"""Crash a controller node in a real-time run and restart it (aic_experiments run_faults, the same scenarios as
-`make faults`, shortened): nothing else dies, the muscles end at T_bias with taut wires while the node is
-gone, and the graph takes control again after the restart.
+"""Crash a controller process in a real-time run and restart it (aic_experiments run_faults, the same scenarios
+as `make faults`, shortened): nothing else dies, the muscles end at T_bias with taut wires while the process
+is gone, and the graph takes control again after the restart.
 
-- The current controller: nobody commands the driver any more, so its watchdog puts every module in the
-  firmware's safe hold (status SAFE_HOLD) at T_bias.
-- The MSC: the current controller's targets go stale, so it regulates every muscle to T_bias itself (no
-  driver safe hold)."""
+- The current controller (alone in its process, launch_graph's separate layout): nobody commands the driver
+  any more, so its watchdog puts every module in the firmware's safe hold (status SAFE_HOLD) at T_bias.
+- The MSC (alone): the current controller's targets go stale, so it regulates every muscle to T_bias itself
+  (no driver safe hold).
+- The container of the composed layout (every controller in one process): every controller dies at once and
+  only the sim runs on; as with the current controller, the driver's watchdog puts every module in safe hold
+  at T_bias, and the restarted container takes control again."""
 
 import json
 import subprocess
@@ -25,9 +28,10 @@ def run_scenarios(output):
     # hung at this test. FIFO fault runs are `make faults`'s to do (docs/notebook.md, "The stall after a
     # SIGKILL", with the 20 runs at priority 50).
     command = [str(RUN_FAULTS), '--scenarios', 'motor_current_controller', 'muscle_stiffness_controller',
-               '--control-rate', '250', '--settle', '3', '--outage', '4', '--recover', '6',
+               'controllers', '--control-rate', '250', '--settle', '3', '--outage', '4', '--recover', '6',
                '--output', str(output)]
-    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=240)
+    # About 30 s a scenario here (start-up, settle, outage, a restart of 3-8 s, recover, stop); 120 s each.
+    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=360)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return result, {s['killed']: s for s in json.loads((output / 'faults.json').read_text())['scenarios']}
 
@@ -47,8 +51,12 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
         warnings.warn(f'the graph stalled after the SIGKILL (states received per s over the outage, sim speed: '
                       f'{stalled}); running the scenarios once more')
         result, scenarios = run_scenarios(tmp_path / 'second')
+    assert set(scenarios) == {'motor_current_controller', 'muscle_stiffness_controller', 'controllers'}
     for killed, scenario in scenarios.items():
         report = f'{killed}: {scenario}'
+        # The nodes alone, the container with every controller in it (launch_graph's layouts).
+        assert scenario['layout'] == ('composed' if killed == 'controllers' else 'separate'), report
+        # Every other process (for the container: the sim) still runs, and so does the restarted one.
         assert scenario['others_alive'] and scenario['restarted_alive'], report
         assert scenario['sim_rate_hz'] > STALLED_SIM_RATE_HZ, report          # the sim kept publishing
         assert scenario['safe_tension_after_s'] is not None, report           # every module reached T_bias
@@ -60,8 +68,11 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path):
         assert scenario['output_back_s'] is not None, report                  # the restarted node publishes
         assert scenario['restart_attempts'] <= 3, report
         assert scenario['posture_back_s'] is not None, report                 # and the elbow is lifted back
+    # Nobody commands the driver, whether the current controller died alone or with every other controller.
     assert scenarios['motor_current_controller']['driver_safe_hold'] is True
+    assert scenarios['controllers']['driver_safe_hold'] is True
     # With the MSC killed the current controller holds T_bias itself, and the driver's safe hold is not
     # needed; it is not asserted off: in one run of five the sim stalled for 1 s right after the SIGKILL
     # (its watchdog then saw a 1 s old command and tripped, the fail-safe answer to a stall; docs/notebook.md).
     assert '| motor_current_controller | jaic | yes |' in result.stdout
+    assert '| controllers | jaic | yes |' in result.stdout

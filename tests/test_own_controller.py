@@ -10,11 +10,14 @@ import os
 import re
 import signal
 import subprocess
+import time
+from pathlib import Path
 
 from aic_common.robot_node import TickNode
 from aic_common.sync import stamp_to_ns
 from aic_common.validation import check_joint_states
 from aic_interfaces.msg import MuscleStiffness
+from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 
@@ -27,11 +30,11 @@ STIFFNESS = 9806.65
 """N/m, the paper's k = 10 (kgf/cm)."""
 
 
-def readme_command(section: str) -> str:
-    """The first code block of the README's ``section``, joined over its backslash-continued lines."""
+def readme_command(section: str, index: int = 0) -> str:
+    """The code block ``index`` of the README's ``section``, joined over its backslash-continued lines."""
     text = (ROOT / 'README.md').read_text()
     body = text.split(f'## {section}\n', 1)[1].split('\n## ', 1)[0]
-    block = re.search(r'```\n(.*?)```', body, re.S).group(1)
+    block = re.findall(r'```\n(.*?)```', body, re.S)[index]
     return block.replace('\\\n', ' ')
 
 
@@ -39,8 +42,8 @@ class UserStiffnessController(TickNode):
     """A user's controller as the README describes it: K = STIFFNESS for every muscle, the target lengths of
     the geometric model at TARGET."""
 
-    def __init__(self):
-        super().__init__('user_stiffness_controller', 'chooses the input QoS')
+    def __init__(self, **node_options):
+        super().__init__('user_stiffness_controller', 'chooses the input QoS', **node_options)
         self.truth = None
         self.tick_output(MuscleStiffness, '/muscle_stiffness')
         self.output.stiffness[:] = STIFFNESS        # the same every tick: written once
@@ -102,4 +105,49 @@ def test_a_user_controller_replaces_the_antagonist_inhibition(tmp_path):
         gc.unfreeze()
         os.killpg(launcher.pid, signal.SIGTERM)
         output = launcher.communicate(timeout=60)[0].decode(errors='replace')
+    assert launcher.returncode == 0, output
+
+
+class Truth(Node):
+    """The test's eyes on the elbow: the sim's ground truth."""
+
+    def __init__(self):
+        super().__init__('own_node_test_truth')
+        self.angle = None
+        self.create_subscription(JointState, '/ground_truth/joint_states', self.on_truth, qos_profile_sensor_data)
+
+    def on_truth(self, msg):
+        self.angle = msg.position[0]
+
+
+def test_a_user_controller_composed_into_the_controllers_process_holds_the_elbow(tmp_path):
+    # The README's second command: the user's class in the container of the controllers (--own-node),
+    # here this module's UserStiffnessController, found on the PYTHONPATH as a user's package is.
+    command = readme_command('Your own controller', 1)
+    assert '--own-node' in command and 'antagonist_inhibition' not in command
+    command = re.sub(r'--own-node \S+', f'--own-node {Path(__file__).stem}:UserStiffnessController', command)
+    env = dict(os.environ, AIC_LOG_DIR=str(tmp_path / 'logs'))
+    launcher = subprocess.Popen(['bash', '-c', 'exec ' + command], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+    rclpy.init()
+    node = Truth()
+    try:
+        band = math.radians(8.0)
+        assert wait_for(node, lambda: node.angle is not None and abs(node.angle - TARGET) < band, 90.0), \
+            f'elbow at {node.angle if node.angle is None else math.degrees(node.angle)} (rad -> deg)'
+        worst = {'deg': 0.0}
+        samples = {'n': 0}
+
+        def three_more_seconds(end=time.monotonic() + 3.0):
+            worst['deg'] = max(worst['deg'], abs(math.degrees(node.angle - TARGET)))
+            samples['n'] += 1
+            return time.monotonic() > end
+        wait_for(node, three_more_seconds, 10.0)
+        assert samples['n'] > 100 and worst['deg'] < 8.0, f'the elbow left -60 deg by {worst["deg"]:.1f} deg'
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        os.killpg(launcher.pid, signal.SIGTERM)
+        output = launcher.communicate(timeout=60)[0].decode(errors='replace')
+    assert 'container of joint_angle_ekf' in output and 'own_node_1' in output, output
     assert launcher.returncode == 0, output

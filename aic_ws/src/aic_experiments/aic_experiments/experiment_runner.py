@@ -339,18 +339,20 @@ LAYOUTS = ('composed', 'separate')
 """launch_graph.sh's --layout: which nodes share a process."""
 
 
-def add_graph_tool_arguments(parser, results: str) -> None:
+def add_graph_tool_arguments(parser, results: str, layout: bool = True) -> None:
     """The options every tool that starts its own graph has: --output (default results/``results``),
-    --launcher, --startup-timeout, --param, --layout (``launcher_arguments`` passes them on)."""
+    --launcher, --startup-timeout, --param and, with ``layout``, --layout (``launcher_arguments`` passes
+    them on; a tool whose graphs each choose their layout has none)."""
     parser.add_argument('--output', help=f'results directory (default results/{results})')
     parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
     parser.add_argument('--startup-timeout', type=float, default=60.0,
                         help='wall seconds to wait for the graph to come up')
     parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
                         help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=50')
-    parser.add_argument('--layout', choices=LAYOUTS,
-                        help="composed: the controllers in one process; separate: every node its own; default: "
-                             "the launcher's (composed, or $AIC_LAYOUT)")
+    if layout:
+        parser.add_argument('--layout', choices=LAYOUTS,
+                            help="composed: the controllers in one process; separate: every node its own; "
+                                 "default: the launcher's (composed, or $AIC_LAYOUT)")
 
 
 def launcher_arguments(options) -> list:

@@ -1,32 +1,49 @@
-"""run_faults: crash each controller node in the middle of a real-time run, restart it, and measure what the
-muscle modules did and how long the graph took to recover. `make faults` runs every scenario.
+"""run_faults: crash each controller process in the middle of a real-time run, restart it, and measure what
+the muscle modules did and how long the graph took to recover. `make faults` runs every scenario.
 
-    run_faults [--scenarios motor_current_controller ...] [--sched-priority 50] [--output results/faults]
+    run_faults [--scenarios motor_current_controller controllers ...] [--sched-priority 50]
+               [--output results/faults]
+
+Scenarios (SCENARIOS), one per process that can crash:
+
+- a controller node alone: joint_angle_ekf, antagonist_inhibition, muscle_stiffness_controller,
+  joint_space_controller, motor_current_controller, each in the graph of launch_graph.sh ``--layout
+  separate`` (every node its own process: the scenario is about one node dying while the rest run on);
+- ``controllers``: the container of ``--layout composed`` (aic_common's component_container), which runs
+  every controller of the tick path (joint_angle_ekf, antagonist_inhibition, muscle_stiffness_controller,
+  motor_current_controller) and the geometric model server in one process: killing it kills them all at
+  once, and only the sim runs on.
+
+Each scenario chooses its layout and passes it to the launcher, whatever ``$AIC_LAYOUT`` says: the
+runner has no ``--layout`` of its own, as the other graph tools have (the process killed decides it).
 
 Each scenario is a fresh real-time elbow graph (scripts/launch_graph.sh --keep-going, so the others run on
-when one node dies):
+when one process dies):
 
 1. settle: the elbow is commanded to ``--target`` deg; once within ``--tolerance`` of it, held for
    ``--settle`` s;
-2. kill: SIGKILL to the node's process group (a crash: no clean-up, no last message);
+2. kill: SIGKILL to the process's group (a crash: no clean-up, no last message);
 3. outage: ``--outage`` s without it;
-4. restart: the node again, with its own command line (the first line of its log, as launch_graph wrote it),
-   and again if it has no output after ``--restart-retry`` s (``restart_attempts`` in the report);
-5. recover: from the node's first output after the restart (at most ``--startup-timeout`` s), ``--recover``
-   s more.
+4. restart: the process again, with its own command line (the first line of its log, ``<killed>.log``, as
+   launch_graph wrote it: the container's is the whole container's), and again if it has no output after
+   ``--restart-retry`` s (``restart_attempts`` in the report);
+5. recover: from the first output after the restart (at most ``--startup-timeout`` s), ``--recover`` s more.
 
-Measured from what this runner receives (/muscle_states, the killed node's output topic, the ground-truth
-elbow angle): whether every other node still runs, the sim's tick rate during the outage, when every module
-settled at T_bias (and whether the driver reported its own safe hold), the peak tension during the outage,
-and after the restart when the node's output came back and when the elbow was back within ``--tolerance``
-deg of the target. Writes ``faults.json`` and ``faults.md`` and prints the table.
+Measured from what this runner receives (/muscle_states, the killed process's output topic: for the
+container, /muscle_commands of its last node on the tick path; the ground-truth elbow angle): whether every
+other process still runs (for the container: the sim), the sim's tick rate during the outage, when every
+module settled at T_bias (and whether the driver reported its own safe hold), the peak tension during the
+outage, and after the restart when the process's output came back and when the elbow was back within
+``--tolerance`` deg of the target. Writes ``faults.json`` and ``faults.md`` and prints the table.
 
 Expected behaviour (docs/architecture.md): a dead EKF or AIC leaves the MSC without fresh stiffness, so after
 its ``stiffness_timeout`` it commands T_bias to every muscle; a dead MSC or JSC leaves the current controller
 without fresh target tensions, so after its ``target_timeout`` it regulates every muscle to T_bias; a dead
 current controller leaves the driver without commands, so after ``command_timeout`` the modules' firmware
-holds T_bias (safe hold). In every case the elbow goes limp with taut wires, and control resumes when the
-node is back.
+holds T_bias (safe hold). A dead container is every controller dead at once: none is left to fall back,
+and nobody commands the driver, so, as after a dead current controller, the driver's command watchdog puts
+every module in safe hold at T_bias after ``command_timeout``. In every case the elbow goes limp with taut
+wires, and control resumes when the process is back.
 
 ``--sched-priority N`` runs this runner and every node of the graph (the restarted one too) at SCHED_FIFO
 priority N, as a robot's controllers would run: on a machine busy with other work, processes of the default
@@ -55,18 +72,22 @@ from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .experiment_runner import (add_graph_tool_arguments, node_param_arguments, parse_graph_tool_options,
+from .experiment_runner import (add_graph_tool_arguments, launcher_arguments, parse_graph_tool_options,
                                 results_dir, run_with_node, spin_for, stop_launched)
 
 SCENARIOS = {
-    # killed node: (controller of the graph, the node's output topic)
-    'joint_angle_ekf': ('jaic', '/estimated_joint_states'),
-    'antagonist_inhibition': ('jaic', '/muscle_stiffness'),
-    'muscle_stiffness_controller': ('jaic', '/muscle_tension_targets'),
-    'joint_space_controller': ('jsc', '/muscle_tension_targets'),
-    'motor_current_controller': ('jaic', '/muscle_commands'),
+    # killed process (launch_graph's name for it): (controller of the graph, its output topic, the layout)
+    'joint_angle_ekf': ('jaic', '/estimated_joint_states', 'separate'),
+    'antagonist_inhibition': ('jaic', '/muscle_stiffness', 'separate'),
+    'muscle_stiffness_controller': ('jaic', '/muscle_tension_targets', 'separate'),
+    'joint_space_controller': ('jsc', '/muscle_tension_targets', 'separate'),
+    'motor_current_controller': ('jaic', '/muscle_commands', 'separate'),
+    # The composed layout's container of every controller: its last node on the tick path is the current
+    # controller, so its output is /muscle_commands (and the driver's watchdog must trip without it).
+    'controllers': ('jaic', '/muscle_commands', 'composed'),
 }
-"""Every controller node that can be killed, the graph it is killed in and the topic it publishes."""
+"""Every controller process that can be killed: the graph it is killed in, the topic it publishes and the
+layout of launch_graph.sh that makes it a process of its own (a node alone, or the container)."""
 MODEL = 'elbow'
 JOINT = 'elbow_pitch'
 SAFE_TENSION = load_description(MODEL).module.bias_tension
@@ -120,7 +141,8 @@ class Observer:
 
 
 def node_pids(launcher_log: Path) -> dict:
-    """node name -> pid, from launch_graph's 'started NAME (pid N)' lines."""
+    """process name -> pid, from launch_graph's 'started NAME (pid N)' lines: a node alone, or a container
+    ('started controllers (pid N), log PATH: container of ...')."""
     pids = {}
     for line in launcher_log.read_text(errors='replace').splitlines():
         if line.startswith('launch_graph: started '):
@@ -130,15 +152,15 @@ def node_pids(launcher_log: Path) -> dict:
 
 
 def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
-    controller, output_topic = SCENARIOS[killed]
+    controller, output_topic, layout = SCENARIOS[killed]
     log_dir = output_dir / 'logs' / killed
     log_dir.mkdir(parents=True, exist_ok=True)
     launcher_log = log_dir / 'launch_graph.log'
     command = [options.launcher, '--model', MODEL, '--controller', controller, '--mode', 'realtime',
-               '--keep-going', '--sim-param', f'control_rate:={options.control_rate}']
+               '--keep-going', '--layout', layout, '--sim-param', f'control_rate:={options.control_rate}']
     if options.sched_priority:
         command += ['--param', f'sched_priority:={options.sched_priority}']
-    command += node_param_arguments(options)
+    command += launcher_arguments(options)
     env = dict(os.environ, AIC_LOG_DIR=str(log_dir))
     target = math.radians(options.target)
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
@@ -175,6 +197,8 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         spin_for(node, options.settle, check_launcher, POLL)
 
         pids = node_pids(launcher_log)
+        if killed not in pids:
+            raise ScenarioError(f'{killed}: no such process in {launcher_log} (started: {", ".join(pids)})')
         kill_time = time.monotonic()
         os.killpg(pids[killed], signal.SIGKILL)
         spin_for(node, options.outage, check_launcher, POLL)
@@ -192,8 +216,9 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
                                         start_new_session=True)
 
         restarted, attempts = restart(1), 1
-        # A restart takes as long as the node's start-up (imports, description, DDS discovery): several
-        # seconds on a busy machine. Wait for its first output, then watch the recovery for --recover s.
+        # A restart takes as long as the process's start-up (imports, description, DDS discovery; for the
+        # container, every node's): several seconds on a busy machine. Wait for its first output, then watch
+        # the recovery for --recover s.
         # A restarted node that is up but has no output after --restart-retry s is restarted again, as a
         # supervisor would: now and then (1 run in about 10) a node restarted after a SIGKILL exchanged no
         # data with the graph for a minute (Fast DDS over UDPv4; not understood, docs/notebook.md "Reliability").
@@ -224,7 +249,8 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
                         tension_t=tension.t, tension=tension.values, status_t=status.t, status=status.values,
                         sim_time_t=sim_time.t, sim_time=sim_time.values,
                         angle_t=angle.t, angle=angle.values, output_times=np.asarray(observer.output_times))
-    result = {'killed': killed, 'controller': controller, 'others_alive': all(others.values()),
+    result = {'killed': killed, 'controller': controller, 'layout': layout,
+              'others_alive': all(others.values()),
               'dead_others': sorted(name for name, ok in others.items() if not ok),
               'restarted_alive': restarted_alive, 'restart_attempts': attempts,
               'outage_s': restart_time - kill_time,
@@ -249,10 +275,10 @@ def _fmt(value, digits=2, unit=''):
 
 
 def fault_table(results) -> str:
-    lines = ['| killed node | graph | others alive | sim during outage (ticks/s) | every module at T_bias after (s) '
-             '| driver safe hold | tensions at end of outage (kgf) | peak tension in outage (kgf) '
-             '| elbow at end of outage (deg) | output back after restart (s) | elbow near target after restart (s) '
-             '| elbow at the end (deg) |',
+    lines = ['| killed process | graph | others alive | sim during outage (ticks/s) '
+             '| every module at T_bias after (s) | driver safe hold | tensions at end of outage (kgf) '
+             '| peak tension in outage (kgf) | elbow at end of outage (deg) | output back after restart (s) '
+             '| elbow near target after restart (s) | elbow at the end (deg) |',
              '|---|---|---|---|---|---|---|---|---|---|---|---|']
     for r in results:
         others = 'yes' if r['others_alive'] else 'NO: ' + ', '.join(r['dead_others'])
@@ -268,8 +294,9 @@ def fault_table(results) -> str:
 def build_parser():
     parser = argparse.ArgumentParser(prog='run_faults', description=__doc__.split('\n\n')[0])
     parser.add_argument('--scenarios', nargs='+', choices=list(SCENARIOS), default=list(SCENARIOS),
-                        help='nodes to kill, one scenario each (default: all)')
-    add_graph_tool_arguments(parser, 'faults')
+                        help='processes to kill, one scenario each (default: all); controllers is the '
+                             "composed layout's container of every controller")
+    add_graph_tool_arguments(parser, 'faults', layout=False)
     parser.add_argument('--control-rate', type=float, default=500.0, help='control rate of the sim (Hz)')
     parser.add_argument('--target', type=float, default=-45.0, help='elbow target (deg)')
     parser.add_argument('--tolerance', type=float, default=10.0,
@@ -294,7 +321,8 @@ def _run_scenarios(node, options, output_dir, results: list) -> None:
 
 
 def main(args=None):
-    options = parse_graph_tool_options(build_parser(), args)
+    parser = build_parser()
+    options = parse_graph_tool_options(parser, args)
     output_dir = results_dir(options, 'faults')
     results = []
     with graph_domain() as domain_id:
