@@ -96,3 +96,21 @@ def started_here(pid: str, marker) -> bool:
             return str(marker) in f.read().decode(errors='replace')
     except OSError:
         return False  # already gone
+
+
+def test_the_launcher_refuses_a_wrong_layout_before_it_starts_a_node(tmp_path):
+    env = dict(os.environ, AIC_LOG_DIR=str(tmp_path / 'logs'))
+    cases = [
+        (['--container', 'ctl=joint_angle_ekf,no_such_node'], "--container: unknown node or group 'no_such_node'"),
+        (['--container', 'a=joint_angle_ekf', '--container', 'b=controllers'],
+         '--container: joint_angle_ekf is in a and b'),
+        (['--container', 'joint_angle_ekf=joint_angle_ekf'], "'joint_angle_ekf' is a node's name"),
+        (['--container', 'a=joint_angle_ekf', '--container', 'a=motor_current_controller'], '--container a given twice'),
+        (['--container', 'joint_angle_ekf'], '--container needs NAME=NODE,NODE,...'),
+        (['--layout', 'mixed'], "--layout (and AIC_LAYOUT) must be composed or separate, not 'mixed'"),
+    ]
+    for arguments, message in cases:
+        result = subprocess.run([str(ROOT / 'scripts/launch_graph.sh'), '--model', 'elbow', '--controller', 'jaic',
+                                 *arguments], cwd=ROOT, env=env, capture_output=True, text=True, timeout=60)
+        assert result.returncode == 2 and message in result.stderr, (arguments, result.stdout, result.stderr)
+        assert 'started' not in result.stdout, arguments

@@ -1,7 +1,13 @@
 """``make bench``: the graph's speed measured side by side with what the ROS 2 transport itself allows.
 
+Every graph measurement runs in each layout of ``--layouts`` (launch_graph.sh's --layout; default both):
+``composed`` (the controllers in one process, ``controllers``), ``separate`` (every node its own), so that
+the two show side by side, every row with its ``layout``.
+
 1. Baseline: a bare lockstep relay chain of rclpy processes with the graph's number of hops, passing
-   MuscleState messages of each model's size (``relay_chain``).
+   MuscleState messages of each model's size (``relay_chain``): typed, raw (serialized bytes) and composed
+   raw (its relays the nodes of one component_container, as the composed layout's controllers; the
+   transport's baseline for the composed graph).
 2. The graph in lockstep (sim, EKF, AIC in JAIC mode, MSC, current controller; no recorder), holding a
    target posture: ticks per second, and the ratio graph / baseline.
 3. The graph in real time at ``--rate`` Hz for ``--realtime-seconds``: missed ticks (ticks at which the
@@ -9,12 +15,13 @@
    because it fell behind its rate) and the latency from a state's publication to
    the arrival at the sim of the command answering it (p50, p99, max; the sim's own histogram since its
    start, so the first answers after start-up are in it).
-4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics, and its
-   process's whole CPU time per tick (from /proc) in lockstep and in real time.
-5. The highest rate each model holds: from ``--rate`` up the ladder ``--search-rates`` while the rate held,
-   or down it until one holds; a rate holds when under ``HELD_MISSED_FRACTION`` of its due ticks are missed
-   over ``--search-seconds``. A trial gives up as soon as its missed ticks exceed that share of the whole
-   window (it cannot hold any more), so the rates that fail cost little.
+4. Per node, the wall time of its update step per tick (p50, p99), from the nodes' /diagnostics, and per
+   process its whole CPU time per tick (from /proc) in lockstep and in real time; in the composed layout
+   the controllers are one process, ``controllers``.
+5. The highest rate each model holds in each layout: from ``--rate`` up the ladder ``--search-rates`` while
+   the rate held, or down it until one holds; a rate holds when under ``HELD_MISSED_FRACTION`` of its due
+   ticks are missed over ``--search-seconds``. A trial gives up as soon as its missed ticks exceed that
+   share of the whole window (it cannot hold any more), so the rates that fail cost little.
 6. In real time, after that window, the latency budget of a tick over ``BUDGET_SECONDS``: for each topic on
    the tick's path, the time from the sim's publication of a /muscle_states tick to the publication of
    that topic's message of the same stamp (the writers' source timestamps; raw, best-effort subscriptions
@@ -25,27 +32,31 @@ The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read
 bench adds no per-tick subscriber to the graph but in the latency-budget window. With --viewer every graph
 runs with the sim's live viewer open (launch_graph.sh --viewer; needs a display): the same tables with and
 without it show what the viewer costs the control loop; --learn does the same for the muscle-model learner
-(launch_graph.sh --learn). Writes ``bench.json``
-(layout below, read by other tools), ``bench.png`` and prints a table. A benchmark, not a test: nothing here asserts a speed.
+(launch_graph.sh --learn). Writes ``bench.json`` (layout below, read by other tools), ``bench.png`` and
+``bench.md``, and prints the tables. A benchmark, not a test: nothing here asserts a speed.
 
     {"machine": "...", "viewer": false,
-     "lockstep": [{"model", "muscles", "hops", "ticks_per_s", "baseline_ticks_per_s",
-                   "raw_baseline_ticks_per_s"}],
-     "realtime": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks",
+     "lockstep": [{"model", "muscles", "layout", "hops", "ticks_per_s", "baseline_ticks_per_s",
+                   "raw_baseline_ticks_per_s", "composed_raw_baseline_ticks_per_s"}],
+     "realtime": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks",
                    "latency_ms": {"p50", "p99", "max"}}],
-     "node_cost_ms": [{"node", "muscles", "p50", "p99"}],
-     "latency_budget_ms": [{"model", "muscles", "rate_hz", "topic", "ticks", "p50", "p99"}],
-     "rate_search": [{"model", "muscles", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
-     "max_realtime_rate_hz": [{"model", "muscles", "rate_hz"}],
-     "node_cpu_ms_per_tick": [{"model", "muscles", "mode", "node", "cpu_ms_per_tick"}],
+     "node_cost_ms": [{"node", "muscles", "layout", "p50", "p99"}],
+     "latency_budget_ms": [{"model", "muscles", "layout", "rate_hz", "topic", "ticks", "p50", "p99"}],
+     "rate_search": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
+     "max_realtime_rate_hz": [{"model", "muscles", "layout", "rate_hz"}],
+     "node_cpu_ms_per_tick": [{"model", "muscles", "layout", "mode", "node", "cpu_ms_per_tick"}],
      "learning": false}
 
+``layout`` is ``composed`` or ``separate``; the rows of one model are in the order of ``--layouts``.
 ``baseline_ticks_per_s`` is the typed relay chain (message objects), ``raw_baseline_ticks_per_s`` the chain
-passing serialized bytes as the graph's nodes do. ``max_realtime_rate_hz`` is null for a model that held
-none of the ladder's rates. ``node_cpu_ms_per_tick`` is each node process's whole CPU time (every thread,
-from /proc) over a window divided by the ticks run: its update step (``node_cost_ms``) plus what it pays
-per message (the executor, taking, checking and publishing, the middleware's threads); their sum times the
-ticks per second is the cores the graph needs at that rate.
+passing serialized bytes as the graph's nodes do, ``composed_raw_baseline_ticks_per_s`` that chain with its
+relays in one process (the baselines are the model's, the same in the rows of both layouts).
+``max_realtime_rate_hz`` is per model and layout, null for one that held none of the ladder's rates.
+``node_cpu_ms_per_tick`` is each process's whole CPU time (every thread, from /proc) over a window divided
+by the ticks run, ``node`` the name launch_graph.sh started it under: a node's (its update step,
+``node_cost_ms``, plus what it pays per message: the executor, taking, checking and publishing, the
+middleware's threads), or a container's (``controllers``, every node in it); their sum times the ticks per
+second is the cores the graph needs at that rate.
 """
 
 import argparse
@@ -53,6 +64,7 @@ import json
 import math
 import os
 import platform
+import re
 import struct
 import subprocess
 import sys
@@ -72,7 +84,7 @@ from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .experiment_runner import (add_graph_tool_arguments, node_param_arguments, parse_graph_tool_options,
+from .experiment_runner import (LAYOUTS, add_graph_tool_arguments, launcher_arguments, parse_graph_tool_options,
                                 results_dir, run_with_node, spin_for, spin_until, stop_launched)
 from .relay_chain import measure_relay_chain
 
@@ -201,24 +213,27 @@ def wait_for(node, condition, timeout: float, what: str, launcher) -> None:
         raise BenchError(f'no {what} within {timeout:.0f} s')
 
 
-def node_cpu_seconds(launcher_pid: int) -> dict:
-    """CPU time (s, user + system, every thread) of each node the launcher started, by executable name,
-    from /proc (the launcher's children)."""
+STARTED = re.compile(r'^launch_graph: started (\S+) \(pid (\d+)\)', re.MULTILINE)
+"""launch_graph.sh's line for each process it starts: a node's name, or a container's (``controllers``)."""
+
+
+def launched_processes(log_text: str) -> dict:
+    """pid -> name of every process launch_graph.sh reports started in its output ``log_text``."""
+    return {int(pid): name for name, pid in STARTED.findall(log_text)}
+
+
+def node_cpu_seconds(processes: dict) -> dict:
+    """CPU time (s, user + system, every thread) of each process of ``processes`` (pid -> name) still
+    running, by name, from /proc."""
     tick = os.sysconf('SC_CLK_TCK')
     found = {}
-    for entry in Path('/proc').iterdir():
-        if not entry.name.isdigit():
-            continue
+    for pid, name in processes.items():
         try:
-            fields = (entry / 'stat').read_text().rsplit(')', 1)[1].split()
-            command = (entry / 'cmdline').read_bytes().split(b'\0')
+            fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
         except (FileNotFoundError, ProcessLookupError, IndexError):
             continue
         # Fields after the name: state, ppid, ..., utime and stime are the 12th and 13th.
-        if int(fields[1]) == launcher_pid and len(command) > 1:
-            executable = next((Path(part.decode()).name for part in command[:2] if b'/lib/' in part), None)
-            if executable:
-                found[executable] = (int(fields[11]) + int(fields[12])) / tick
+        found[name] = (int(fields[11]) + int(fields[12])) / tick
     return found
 
 
@@ -234,10 +249,15 @@ def missed_between(first: dict, last: dict, rate: float, elapsed: float) -> floa
     return float(last['missed_ticks']) - float(first['missed_ticks']) + max(0.0, rate * elapsed - ticks)
 
 
-def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: Path, rate: float = None,
-                 give_up: bool = False, budget: bool = True) -> dict:
-    """Run the JAIC graph of ``model`` in ``mode``, hold HOLD_POSTURES[model], and measure ``seconds`` of
-    wall time after a warm-up: the sim's ticks and missed ticks over the window (from two of its
+def with_layout(options, layout: str):
+    """``options`` with launch_graph's ``--layout`` set to ``layout``."""
+    return argparse.Namespace(**{**vars(options), 'layout': layout})
+
+
+def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: Path, layout: str,
+                 rate: float = None, give_up: bool = False, budget: bool = True) -> dict:
+    """Run the JAIC graph of ``model`` in ``mode`` and ``layout``, hold HOLD_POSTURES[model], and measure
+    ``seconds`` of wall time after a warm-up: the sim's ticks and missed ticks over the window (from two of its
     diagnostics statuses), its command latency and every timed node's compute time (latest statuses).
     In real time at ``rate`` Hz (default ``options.rate``); with ``give_up`` the window ends as soon as more
     than HELD_MISSED_FRACTION of its due ticks are missed (``gave_up`` in the result); with ``budget`` the
@@ -251,7 +271,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         command += ['--learn', str(log_dir / 'learned_model.yaml')]
     if mode == 'realtime':
         command += ['--sim-param', f'control_rate:={float(rate)}']
-    command += node_param_arguments(options)
+    command += launcher_arguments(with_layout(options, layout))
     watch = DiagnosticsWatch(node)
     arrivals = None
     publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
@@ -272,7 +292,9 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         first = watch.latest[SIM]
         wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
-        cpu_before = node_cpu_seconds(launcher.pid)
+        # Every process is started before the nodes report: the launcher's output names them all by now.
+        processes = launched_processes((log_dir / 'launch_graph.log').read_text())
+        cpu_before = node_cpu_seconds(processes)
         running = graph_running(launcher)
         allowed = HELD_MISSED_FRACTION * rate * seconds
 
@@ -289,7 +311,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         except GaveUp:
             gave_up = True
         last = watch.latest[SIM]
-        cpu_after = node_cpu_seconds(launcher.pid)
+        cpu_after = node_cpu_seconds(processes)
         if mode == 'realtime' and budget and not gave_up:
             # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz,
             # 2026-12-17: 55 % of the ticks missed without them, 85 % with them).
@@ -318,6 +340,11 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
             'latency_budget_ms': latency_budget, 'gave_up': gave_up}
 
 
+BASELINES = (('baseline_ticks_per_s', False, False), ('raw_baseline_ticks_per_s', True, False),
+             ('composed_raw_baseline_ticks_per_s', True, True))
+"""The relay chains a lockstep row is compared with: its key, raw, composed (measure_relay_chain)."""
+
+
 def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
                rate_search: list = (), node_cpu: list = (), viewer: bool = False, learning: bool = False) -> dict:
     """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
@@ -328,11 +355,12 @@ def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, la
 
 
 def max_realtime_rates(trials) -> list:
-    """Per model (in the order of ``trials``), the highest rate of its trials that held; None if none held."""
+    """Per model and layout (in the order of ``trials``), the highest rate of its trials that held; None if
+    none held."""
     best = {}
     for trial in trials:
-        entry = best.setdefault(trial['model'], {'model': trial['model'], 'muscles': trial['muscles'],
-                                                 'rate_hz': None})
+        entry = best.setdefault((trial['model'], trial['layout']), {
+            'model': trial['model'], 'muscles': trial['muscles'], 'layout': trial['layout'], 'rate_hz': None})
         if trial['held'] and (entry['rate_hz'] is None or trial['rate_hz'] > entry['rate_hz']):
             entry['rate_hz'] = trial['rate_hz']
     return list(best.values())
@@ -351,138 +379,222 @@ def held(window: dict, rate: float) -> bool:
     return not window['gave_up'] and window['missed_ticks'] < HELD_MISSED_FRACTION * due
 
 
-def summary_table(bench: dict) -> str:
-    lines = ['| model | muscles | hops | lockstep ticks/s | typed chain ticks/s | raw chain ticks/s | '
-             'graph / typed chain | graph / raw chain |', '|---|---|---|---|---|---|---|---|']
+def missed_percent(row: dict) -> float:
+    """A real-time row's missed ticks in percent of its due ticks."""
+    return 100.0 * row['missed_ticks'] / max(row['rate_hz'] * row['duration_s'], 1.0)
+
+
+def cpu_totals(bench: dict) -> dict:
+    """(model, layout, mode) -> ms of CPU per tick of all the graph's processes, in the rows' order."""
+    totals = {}
+    for row in bench.get('node_cpu_ms_per_tick', ()):
+        key = (row['model'], row['layout'], row['mode'])
+        totals[key] = totals.get(key, 0.0) + row['cpu_ms_per_tick']
+    return totals
+
+
+def _ratio(value: float, baseline) -> str:
+    return f'{value / baseline:.2f}' if baseline else '-'
+
+
+def layouts_table(bench: dict) -> list:
+    """The layouts side by side: per model and layout, the lockstep rate against the composed raw chain, the
+    CPU per lockstep tick, the real-time window's missed ticks and latency, the highest rate held."""
+    realtime = {(row['model'], row['layout']): row for row in bench['realtime']}
+    best = {(row['model'], row['layout']): row['rate_hz'] for row in bench['max_realtime_rate_hz']}
+    totals = cpu_totals(bench)
+    lines = ['| model | muscles | layout | lockstep ticks/s | graph / composed raw chain | CPU per lockstep tick (ms) '
+             '| real-time missed (%) | latency p50 (ms) | highest rate held (Hz) |',
+             '|---|---|---|---|---|---|---|---|---|']
     for row in bench['lockstep']:
-        raw = row.get('raw_baseline_ticks_per_s')
-        raw_columns = f'{raw:.0f} | {row["ticks_per_s"] / raw:.2f}' if raw else '- | -'
-        raw_rate, raw_ratio = raw_columns.split(' | ')
-        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["hops"]} | {row["ticks_per_s"]:.0f} | '
-                     f'{row["baseline_ticks_per_s"]:.0f} | {raw_rate} | '
-                     f'{row["ticks_per_s"] / row["baseline_ticks_per_s"]:.2f} | {raw_ratio} |')
-    lines += ['', '| model | muscles | rate (Hz) | duration (s) | ticks | missed | missed (%) | '
-              'latency p50 / p99 / max (ms) |', '|---|---|---|---|---|---|---|---|']
+        key = (row['model'], row['layout'])
+        cpu = totals.get((*key, 'lockstep'))
+        window = realtime.get(key)
+        missed = f'{missed_percent(window):.2f} at {window["rate_hz"]:g} Hz' if window else '-'
+        latency = f'{window["latency_ms"]["p50"]:.2f}' if window else '-'
+        rate = best.get(key, '-')
+        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["ticks_per_s"]:.0f} | '
+                     f'{_ratio(row["ticks_per_s"], row.get("composed_raw_baseline_ticks_per_s"))} | '
+                     f'{"-" if cpu is None else f"{cpu:.3f}"} | {missed} | {latency} | '
+                     f'{"none" if rate is None else f"{rate:g}" if rate != "-" else rate} |')
+    return lines
+
+
+def summary_table(bench: dict) -> str:
+    lines = layouts_table(bench)
+    lines += ['', '| model | muscles | layout | hops | lockstep ticks/s | typed chain ticks/s | raw chain ticks/s | '
+              'composed raw chain ticks/s | graph / typed chain | graph / raw chain | graph / composed raw chain |',
+              '|---|---|---|---|---|---|---|---|---|---|---|']
+    for row in bench['lockstep']:
+        chains = [row.get(key) for key, _, _ in BASELINES]
+        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["hops"]} | '
+                     f'{row["ticks_per_s"]:.0f} | '
+                     + ' | '.join('-' if chain is None else f'{chain:.0f}' for chain in chains) + ' | '
+                     + ' | '.join(_ratio(row['ticks_per_s'], chain) for chain in chains) + ' |')
+    lines += ['', '| model | muscles | layout | rate (Hz) | duration (s) | ticks | missed | missed (%) | '
+              'latency p50 / p99 / max (ms) |', '|---|---|---|---|---|---|---|---|---|']
     for row in bench['realtime']:
         latency = row['latency_ms']
-        missed_percent = 100.0 * row['missed_ticks'] / max(row['rate_hz'] * row['duration_s'], 1.0)   # of due ticks
-        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["rate_hz"]:g} | {row["duration_s"]:.0f} | '
-                     f'{row["ticks"]} | {row["missed_ticks"]} | {missed_percent:.2f} | '
+        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["rate_hz"]:g} | '
+                     f'{row["duration_s"]:.0f} | {row["ticks"]} | {row["missed_ticks"]} | {missed_percent(row):.2f} | '
                      f'{latency["p50"]:.2f} / {latency["p99"]:.2f} / {latency["max"]:.1f} |')
-    lines += ['', '| node | muscles | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|']
+    lines += ['', '| node | muscles | layout | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|---|']
     for row in bench['node_cost_ms']:
-        lines.append(f'| {row["node"]} | {row["muscles"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
+        lines.append(f'| {row["node"]} | {row["muscles"]} | {row["layout"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
     if bench.get('node_cpu_ms_per_tick'):
-        lines += ['', '| model | mode | node | CPU per tick (ms) |', '|---|---|---|---|']
-        totals = {}
+        lines += ['', '| model | layout | mode | process | CPU per tick (ms) |', '|---|---|---|---|---|']
         for row in bench['node_cpu_ms_per_tick']:
-            lines.append(f'| {row["model"]} | {row["mode"]} | {row["node"]} | {row["cpu_ms_per_tick"]:.3f} |')
-            key = (row['model'], row['mode'])
-            totals[key] = totals.get(key, 0.0) + row['cpu_ms_per_tick']
-        lines += [f'| {model} | {mode} | all nodes | {total:.3f} |' for (model, mode), total in totals.items()]
+            lines.append(f'| {row["model"]} | {row["layout"]} | {row["mode"]} | {row["node"]} | '
+                         f'{row["cpu_ms_per_tick"]:.3f} |')
+        lines += [f'| {model} | {layout} | {mode} | all processes | {total:.3f} |'
+                  for (model, layout, mode), total in cpu_totals(bench).items()]
     if bench.get('rate_search'):
-        lines += ['', '| model | muscles | rate (Hz) | seconds | ticks | missed | held |', '|---|---|---|---|---|---|---|']
+        lines += ['', '| model | muscles | layout | rate (Hz) | seconds | ticks | missed | held |',
+                  '|---|---|---|---|---|---|---|---|']
         for row in bench['rate_search']:
-            lines.append(f'| {row["model"]} | {row["muscles"]} | {row["rate_hz"]:g} | {row["duration_s"]:.0f} | '
-                         f'{row["ticks"]} | {row["missed_ticks"]} | {"yes" if row["held"] else "no"} |')
-        best = ', '.join(f'{row["model"]} {row["rate_hz"]:g} Hz' if row['rate_hz'] else f'{row["model"]} none'
+            lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["rate_hz"]:g} | '
+                         f'{row["duration_s"]:.0f} | {row["ticks"]} | {row["missed_ticks"]} | '
+                         f'{"yes" if row["held"] else "no"} |')
+        best = ', '.join(f'{row["model"]} {row["layout"]} ' + (f'{row["rate_hz"]:g} Hz' if row['rate_hz'] else 'none')
                          for row in bench['max_realtime_rate_hz'])
         lines += ['', f'Highest rate held (under {100 * HELD_MISSED_FRACTION:g} % missed): {best}']
     if bench.get('latency_budget_ms'):
-        lines += ['', '| model | rate (Hz) | after /muscle_states: topic | ticks | p50 (ms) | p99 (ms) |',
-                  '|---|---|---|---|---|---|']
+        lines += ['', '| model | layout | rate (Hz) | after /muscle_states: topic | ticks | p50 (ms) | p99 (ms) |',
+                  '|---|---|---|---|---|---|---|']
         for row in bench['latency_budget_ms']:
-            lines.append(f'| {row["model"]} | {row["rate_hz"]:g} | {row["topic"]} | {row["ticks"]} | '
+            lines.append(f'| {row["model"]} | {row["layout"]} | {row["rate_hz"]:g} | {row["topic"]} | {row["ticks"]} | '
                          f'{row["p50"]:.2f} | {row["p99"]:.2f} |')
     return '\n'.join(lines)
 
 
+LAYOUT_STYLES = {'composed': ('-', 'o'), 'separate': ('--', 'x')}
+"""The plot's line style and marker of each layout."""
+
+
 def plot(bench: dict, path: Path) -> None:
+    """Three panels, the layouts side by side: lockstep ticks/s of the relay chains and of the graph in each
+    layout; each process's CPU per lockstep tick, stacked, per model and layout; each node's update step."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, (rate_ax, cost_ax) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (rate_ax, cpu_ax, cost_ax) = plt.subplots(1, 3, figsize=(17, 5))
     rows = bench['lockstep']
-    x = range(len(rows))
-    rate_ax.bar([i - 0.2 for i in x], [r['baseline_ticks_per_s'] for r in rows], 0.4, label='bare relay chain')
-    rate_ax.bar([i + 0.2 for i in x], [r['ticks_per_s'] for r in rows], 0.4, label='AIC graph (JAIC)')
-    rate_ax.set_xticks(list(x), [f'{r["model"]}\n{r["muscles"]} muscles' for r in rows])
+    models = list(dict.fromkeys(row['model'] for row in rows))
+    first = {row['model']: row for row in reversed(rows)}
+    graph = {(row['model'], row['layout']): row['ticks_per_s'] for row in rows}
+    series = [(label, [first[model].get(key) or 0.0 for model in models])
+              for (key, _, _), label in zip(BASELINES, ('typed relay chain', 'raw relay chain',
+                                                        'composed raw relay chain'))]
+    series += [(f'AIC graph (JAIC), {layout}', [graph.get((model, layout), 0.0) for model in models])
+               for layout in dict.fromkeys(row['layout'] for row in rows)]
+    width = 0.8 / len(series)
+    for k, (label, values) in enumerate(series):
+        rate_ax.bar([i + (k - (len(series) - 1) / 2) * width for i in range(len(models))], values, width,
+                    label=label)
+    rate_ax.set_xticks(range(len(models)), [f'{model}\n{first[model]["muscles"]} muscles' for model in models])
     rate_ax.set_ylabel('lockstep ticks/s')
     rate_ax.set_title(f'lockstep, {HOPS} hops')
-    rate_ax.legend()
-    for name in sorted({r['node'] for r in bench['node_cost_ms']}):
-        points = sorted((r['muscles'], r['p50'], r['p99']) for r in bench['node_cost_ms'] if r['node'] == name)
-        line, = cost_ax.plot([p[0] for p in points], [p[1] for p in points], 'o-', label=f'{name} p50')
-        cost_ax.plot([p[0] for p in points], [p[2] for p in points], 'x--', color=line.get_color())
+    rate_ax.legend(fontsize=7)
+    cpu = [row for row in bench.get('node_cpu_ms_per_tick', ()) if row['mode'] == 'lockstep']
+    bars = list(dict.fromkeys((row['model'], row['layout']) for row in cpu))
+    bottom = [0.0] * len(bars)
+    for name in dict.fromkeys(row['node'] for row in cpu):
+        heights = [sum(row['cpu_ms_per_tick'] for row in cpu if (row['model'], row['layout']) == bar
+                       and row['node'] == name) for bar in bars]
+        cpu_ax.bar(range(len(bars)), heights, 0.6, bottom=bottom, label=name)
+        bottom = [b + h for b, h in zip(bottom, heights)]
+    cpu_ax.set_xticks(range(len(bars)), [f'{model}\n{layout}' for model, layout in bars])
+    cpu_ax.set_ylabel('CPU per lockstep tick (ms, every thread)')
+    cpu_ax.set_title('CPU per tick by process')
+    if bars:
+        cpu_ax.legend(fontsize=7)
+    costs = bench['node_cost_ms']
+    for name in sorted({row['node'] for row in costs}):
+        color = None
+        for layout in dict.fromkeys(row['layout'] for row in costs):
+            points = sorted((row['muscles'], row['p50']) for row in costs
+                            if row['node'] == name and row['layout'] == layout)
+            if points:
+                style, marker = LAYOUT_STYLES.get(layout, (':', '.'))
+                line, = cost_ax.plot([p[0] for p in points], [p[1] for p in points], style, marker=marker,
+                                     color=color, label=f'{name}, {layout}')
+                color = line.get_color()
     cost_ax.set_xlabel('muscles')
-    cost_ax.set_ylabel('compute per tick (ms; o p50, x p99)')
+    cost_ax.set_ylabel('update step per tick, p50 (ms)')
     cost_ax.set_yscale('log')
-    cost_ax.set_title('update step per tick')
-    cost_ax.legend(fontsize=7)
+    cost_ax.set_title('update step per tick (o composed, x separate)')
+    cost_ax.legend(fontsize=6)
     fig.suptitle(bench['machine'], fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def search_rates(node, model: str, muscles: int, start: dict, options, log_dir: Path) -> list:
-    """The search's trials of ``model`` after the window at ``options.rate`` (``start``, one of them)."""
+def search_rates(node, model: str, muscles: int, layout: str, start: dict, options, log_dir: Path) -> list:
+    """The search's trials of ``model`` in ``layout`` after the window at ``options.rate`` (``start``, one of
+    them)."""
     trials = [start]
     for rate in rates_to_try(options.search_rates, options.rate, start['held']):
-        print(f'[bench] {model}: rate search, {rate:g} Hz for up to {options.search_seconds:g} s', flush=True)
+        print(f'[bench] {model}, {layout}: rate search, {rate:g} Hz for up to {options.search_seconds:g} s',
+              flush=True)
         window = graph_window(node, model, 'realtime', options.search_seconds, options,
-                              log_dir / f'{model}_search_{rate:g}', rate=rate, give_up=True, budget=False)
-        trials.append(trial_row(model, muscles, rate, window))
+                              log_dir / f'{model}_{layout}_search_{rate:g}', layout, rate=rate, give_up=True,
+                              budget=False)
+        trials.append(trial_row(model, muscles, layout, rate, window))
         if trials[-1]['held'] != start['held']:
             break
     return trials
 
 
-def cpu_rows(model: str, muscles: int, mode: str, window: dict) -> list:
-    return [{'model': model, 'muscles': muscles, 'mode': mode, 'node': name, 'cpu_ms_per_tick': cpu}
-            for name, cpu in sorted(window['cpu_per_tick_ms'].items())]
+def cpu_rows(model: str, muscles: int, layout: str, mode: str, window: dict) -> list:
+    return [{'model': model, 'muscles': muscles, 'layout': layout, 'mode': mode, 'node': name,
+             'cpu_ms_per_tick': cpu} for name, cpu in sorted(window['cpu_per_tick_ms'].items())]
 
 
-def trial_row(model: str, muscles: int, rate: float, window: dict) -> dict:
-    return {'model': model, 'muscles': muscles, 'rate_hz': rate, 'duration_s': window['elapsed_s'],
-            'ticks': window['ticks'], 'missed_ticks': window['missed_ticks'], 'held': held(window, rate)}
+def trial_row(model: str, muscles: int, layout: str, rate: float, window: dict) -> dict:
+    return {'model': model, 'muscles': muscles, 'layout': layout, 'rate_hz': rate,
+            'duration_s': window['elapsed_s'], 'ticks': window['ticks'], 'missed_ticks': window['missed_ticks'],
+            'held': held(window, rate)}
 
 
 def run(node, options, output_dir: Path) -> dict:
     lockstep, realtime, node_cost, budget, trials, node_cpu = [], [], [], [], [], []
+    logs = output_dir / 'logs'
     for model in options.models:
         muscles = len(load_description(model).muscle_names)
-        print(f'[bench] {model}: relay chains (typed, raw), {HOPS} hops, {muscles} muscles', flush=True)
-        baseline = measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node)
-        raw_baseline = measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node, raw=True)
-        print(f'[bench] {model}: graph in lockstep, {options.lockstep_seconds:g} s', flush=True)
-        window = graph_window(node, model, 'lockstep', options.lockstep_seconds, options,
-                              output_dir / 'logs' / f'{model}_lockstep')
-        lockstep.append({'model': model, 'muscles': muscles, 'hops': HOPS,
-                         'ticks_per_s': window['ticks_per_s'], 'baseline_ticks_per_s': baseline['ticks_per_s'],
-                         'raw_baseline_ticks_per_s': raw_baseline['ticks_per_s']})
-        node_cost += [{'node': name.lstrip('/'), 'muscles': muscles, **cost}
-                      for name, cost in window['node_cost_ms'].items()]
-        node_cpu += cpu_rows(model, muscles, 'lockstep', window)
-        print(f'[bench] {model}: graph in real time at {options.rate:g} Hz, {options.realtime_seconds:g} s',
+        print(f'[bench] {model}: relay chains (typed, raw, composed raw), {HOPS} hops, {muscles} muscles',
               flush=True)
-        window = graph_window(node, model, 'realtime', options.realtime_seconds, options,
-                              output_dir / 'logs' / f'{model}_realtime')
-        realtime.append({'model': model, 'muscles': muscles, 'rate_hz': options.rate,
-                         'duration_s': window['elapsed_s'], 'ticks': window['ticks'],
-                         'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
-        budget += [{'model': model, 'muscles': muscles, 'rate_hz': options.rate, 'topic': topic, **stage}
-                   for topic, stage in window['latency_budget_ms'].items()]
-        node_cpu += cpu_rows(model, muscles, f'realtime {options.rate:g} Hz', window)
-        if options.search_seconds > 0:
-            start = trial_row(model, muscles, options.rate, window)
-            if start['held'] and window['elapsed_s'] < 0.98 * options.search_seconds:
-                # The window was shorter than the search's: that the rate holds needs the search's length.
-                window = graph_window(node, model, 'realtime', options.search_seconds, options,
-                                      output_dir / 'logs' / f'{model}_search_{options.rate:g}', give_up=True,
-                                      budget=False)
-                start = trial_row(model, muscles, options.rate, window)
-            trials += search_rates(node, model, muscles, start, options, output_dir / 'logs')
+        baselines = {key: measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node, raw=raw,
+                                              composed=composed)['ticks_per_s']
+                     for key, raw, composed in BASELINES}
+        for layout in options.layouts:
+            print(f'[bench] {model}, {layout}: graph in lockstep, {options.lockstep_seconds:g} s', flush=True)
+            window = graph_window(node, model, 'lockstep', options.lockstep_seconds, options,
+                                  logs / f'{model}_{layout}_lockstep', layout)
+            lockstep.append({'model': model, 'muscles': muscles, 'layout': layout, 'hops': HOPS,
+                             'ticks_per_s': window['ticks_per_s'], **baselines})
+            node_cost += [{'node': name.lstrip('/'), 'muscles': muscles, 'layout': layout, **cost}
+                          for name, cost in window['node_cost_ms'].items()]
+            node_cpu += cpu_rows(model, muscles, layout, 'lockstep', window)
+            print(f'[bench] {model}, {layout}: graph in real time at {options.rate:g} Hz, '
+                  f'{options.realtime_seconds:g} s', flush=True)
+            window = graph_window(node, model, 'realtime', options.realtime_seconds, options,
+                                  logs / f'{model}_{layout}_realtime', layout)
+            realtime.append({'model': model, 'muscles': muscles, 'layout': layout, 'rate_hz': options.rate,
+                             'duration_s': window['elapsed_s'], 'ticks': window['ticks'],
+                             'missed_ticks': window['missed_ticks'], 'latency_ms': window['latency_ms']})
+            budget += [{'model': model, 'muscles': muscles, 'layout': layout, 'rate_hz': options.rate,
+                        'topic': topic, **stage} for topic, stage in window['latency_budget_ms'].items()]
+            node_cpu += cpu_rows(model, muscles, layout, f'realtime {options.rate:g} Hz', window)
+            if options.search_seconds > 0:
+                start = trial_row(model, muscles, layout, options.rate, window)
+                if start['held'] and window['elapsed_s'] < 0.98 * options.search_seconds:
+                    # The window was shorter than the search's: that the rate holds needs the search's length.
+                    window = graph_window(node, model, 'realtime', options.search_seconds, options,
+                                          logs / f'{model}_{layout}_search_{options.rate:g}', layout,
+                                          give_up=True, budget=False)
+                    start = trial_row(model, muscles, layout, options.rate, window)
+                trials += search_rates(node, model, muscles, layout, start, options, logs)
     return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu,
                       options.viewer, options.learn)
 
@@ -491,6 +603,9 @@ def build_parser():
     parser = argparse.ArgumentParser(prog='run_bench', description=__doc__.split('\n\n')[0])
     parser.add_argument('--models', nargs='+', default=['elbow', 'arm', 'body'])
     add_graph_tool_arguments(parser, 'bench')
+    parser.add_argument('--layouts', nargs='+', choices=LAYOUTS,
+                        help='the layouts every graph measurement runs in, in this order (default: '
+                             f'{" ".join(LAYOUTS)}; --layout L is --layouts L)')
     parser.add_argument('--lockstep-seconds', type=float, default=20.0,
                         help='wall seconds measured in lockstep')
     parser.add_argument('--realtime-seconds', type=float, default=60.0,
@@ -511,8 +626,18 @@ def build_parser():
     return parser
 
 
+def parse_options(args=None):
+    """run_bench's options, ``layouts`` resolved: --layouts, else --layout alone, else every layout."""
+    parser = build_parser()
+    options = parse_graph_tool_options(parser, args)
+    if options.layouts and options.layout:
+        parser.error('give --layouts or --layout, not both')
+    options.layouts = list(dict.fromkeys(options.layouts or ([options.layout] if options.layout else LAYOUTS)))
+    return options
+
+
 def main(args=None):
-    options = parse_graph_tool_options(build_parser(), args)
+    options = parse_options(args)
     output_dir = results_dir(options, 'bench')
     result = {}
     with graph_domain() as domain_id:

@@ -1,6 +1,6 @@
 """relay_chain: the transport's baseline for the graph's lockstep ticks per second.
 
-    relay_chain [--hops 5] [--muscles 3] [--ticks 2000] [--warmup 200] [--timeout 30] [--raw]
+    relay_chain [--hops 5] [--muscles 3] [--ticks 2000] [--warmup 200] [--timeout 30] [--raw] [--composed]
 
 The graph passes each tick through 5 DDS hops (sim -> EKF -> AIC -> MSC -> current controller -> sim) before
 the sim publishes the next one. Here the same number of hops is made of bare rclpy relays (``bench_relay``,
@@ -9,7 +9,10 @@ one process each) that republish MuscleState messages unchanged: /bench/hop0 -> 
 /bench/hop0 and sends tick k+1 only once tick k has come back. What the graph loses against this is the
 nodes' own work. With ``--raw`` every hop passes the serialized bytes (``raw=True`` subscriptions, bytes
 published), as the graph's nodes pass their per-tick topics: the chain the graph's transport now pays.
-Prints the result as JSON: ticks per second and the round trip's percentiles."""
+With ``--composed`` the relays are nodes of one process instead (aic_common's ``component_container``, one
+executor, each relay its own name and topics), as launch_graph.sh's composed layout runs the controllers:
+the hops between them stay DDS hops, delivered inside the process. Prints the result as JSON: ticks per
+second and the round trip's percentiles."""
 
 import argparse
 import json
@@ -34,6 +37,9 @@ from aic_interfaces.msg import MuscleState
 
 RELAY_PACKAGE = 'aic_experiments'
 RELAY_EXECUTABLE = 'bench_relay'
+"""The relay's executable, and its component's registered name (component_container --node bench_relay)."""
+CONTAINER_PACKAGE = 'aic_common'
+CONTAINER_EXECUTABLE = 'component_container'
 TOPIC_PREFIX = '/bench/hop'
 DRIVER_NODE = 'bench_driver'
 ARRAY_FIELDS = ('length', 'velocity', 'tension', 'temperature', 'current', 'status')
@@ -52,16 +58,37 @@ def hop_topic(index: int) -> str:
     return f'{TOPIC_PREFIX}{index}'
 
 
-def relay_executable(environ=os.environ) -> Path:
-    """The installed bench_relay: under $AIC_INSTALL_DIR, else $AIC_ROOT/aic_ws/install (as launch_graph.sh)."""
+def installed_executable(package: str, executable: str, environ=os.environ) -> Path:
+    """An installed executable: under $AIC_INSTALL_DIR, else $AIC_ROOT/aic_ws/install (as launch_graph.sh)."""
     install_dir = environ.get('AIC_INSTALL_DIR') or (
         str(Path(environ['AIC_ROOT']) / 'aic_ws' / 'install') if environ.get('AIC_ROOT') else '')
     if not install_dir:
         raise RuntimeError('neither AIC_INSTALL_DIR nor AIC_ROOT is set (source scripts/env.sh)')
-    path = Path(install_dir) / RELAY_PACKAGE / 'lib' / RELAY_PACKAGE / RELAY_EXECUTABLE
+    path = Path(install_dir) / package / 'lib' / package / executable
     if not os.access(path, os.X_OK):
         raise RuntimeError(f'{path} is not built (make setup)')
     return path
+
+
+def relay_arguments(index: int, raw: bool = False) -> list:
+    """The ``--ros-args`` of relay ``index`` (1 ...): its own name, hop{index-1} -> hop{index}."""
+    return ['--ros-args', '-r', f'__node:={RELAY_EXECUTABLE}_{index}',
+            '-p', f'input_topic:={hop_topic(index - 1)}', '-p', f'output_topic:={hop_topic(index)}',
+            '-p', f'raw:={str(raw).lower()}']
+
+
+def relay_commands(hops: int, raw: bool = False, composed: bool = False, environ=os.environ) -> list:
+    """(description, command) of each process of a chain of ``hops`` hops: one per relay (``relay i
+    (/bench/hop{i-1} -> /bench/hop{i})``), or with ``composed`` one component_container holding them all."""
+    indices = range(1, hops)
+    if not composed:
+        executable = str(installed_executable(RELAY_PACKAGE, RELAY_EXECUTABLE, environ))
+        return [(f'relay {i} ({hop_topic(i - 1)} -> {hop_topic(i)})', [executable, *relay_arguments(i, raw)])
+                for i in indices]
+    command = [str(installed_executable(CONTAINER_PACKAGE, CONTAINER_EXECUTABLE, environ))]
+    for index in indices:
+        command += ['--node', RELAY_EXECUTABLE, *relay_arguments(index, raw), '--']
+    return [(f'the container of relays 1-{hops - 1} ({hop_topic(0)} -> {hop_topic(hops - 1)})', command)]
 
 
 def muscle_state(muscles: int) -> MuscleState:
@@ -117,26 +144,26 @@ class _Relays:
 
     def __init__(self):
         self.processes = []
+        self._descriptions = []
         self._logs = []
 
-    def start(self, executable: Path, hops: int, domain_id: int, raw: bool = False) -> None:
+    def start(self, commands: list, domain_id: int) -> None:
+        """Start each (description, command) of ``relay_commands``."""
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id))
-        for index in range(1, hops):
+        for description, command in commands:
             log = tempfile.TemporaryFile()
             self._logs.append(log)
-            command = [str(executable), '--ros-args', '-r', f'__node:={RELAY_EXECUTABLE}_{index}',
-                       '-p', f'input_topic:={hop_topic(index - 1)}', '-p', f'output_topic:={hop_topic(index)}',
-                       '-p', f'raw:={str(raw).lower()}']
+            self._descriptions.append(description)
             # A session of its own: a Ctrl-C on the terminal reaches only the caller, which stops each relay once.
             self.processes.append(subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log,
                                                    stderr=subprocess.STDOUT, env=env, start_new_session=True))
 
     def check(self) -> None:
-        """Raise RuntimeError if a relay has exited."""
-        for index, process in enumerate(self.processes, start=1):
+        """Raise RuntimeError if a relay process has exited."""
+        for position, process in enumerate(self.processes):
             if process.poll() is not None:
-                raise RuntimeError(f'relay {index} ({hop_topic(index - 1)} -> {hop_topic(index)}) exited with '
-                                   f'status {process.returncode}; its output:\n{self._tail(index - 1)}')
+                raise RuntimeError(f'{self._descriptions[position]} exited with status {process.returncode}; '
+                                   f'its output:\n{self._tail(position)}')
 
     def _tail(self, position: int, size: int = 2000) -> str:
         log = self._logs[position]
@@ -279,12 +306,13 @@ class _Driver:
 
 
 def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int = 200, timeout: float = 30.0,
-                        node=None, raw: bool = False) -> dict:
+                        node=None, raw: bool = False, composed: bool = False) -> dict:
     """Lockstep ticks per second through ``hops`` DDS hops of bare rclpy relays (``hops - 1`` relay processes
     and the caller), MuscleState messages of ``muscles`` modules. ``warmup`` untimed ticks first, then
     ``ticks`` timed ones. ``timeout`` (s): for the chain to come up, and for each tick to come back.
 
-    Returns {'hops', 'muscles', 'ticks', 'ticks_per_s' (1/s), 'round_trip_ms': {'p50', 'p99', 'max'} (ms)}.
+    Returns {'hops', 'muscles', 'ticks', 'ticks_per_s' (1/s), 'round_trip_ms': {'p50', 'p99', 'max'} (ms),
+    'raw', 'composed'}.
     The warm-up replies and the last timed one are checked to be the message sent (the others are not, to
     keep the check out of the timing). Raises RuntimeError on a timeout, a relay that exits or a message
     altered; the relays are stopped whatever happens.
@@ -293,11 +321,12 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
     afterwards), its context left up; it must not be spun elsewhere meanwhile. Without it the function runs
     in an rclpy context of its own, shut down at the end. The relays run on the node's domain.
 
-    ``raw``: every hop passes serialized bytes (the driver checks the bytes that come back instead)."""
+    ``raw``: every hop passes serialized bytes (the driver checks the bytes that come back instead).
+    ``composed``: the ``hops - 1`` relays are nodes of one component_container process."""
     if hops < 1 or muscles < 0 or ticks < 1 or warmup < 0 or timeout <= 0:
         raise ValueError(f'need hops >= 1, muscles >= 0, ticks >= 1, warmup >= 0, timeout > 0; got hops={hops}, '
                          f'muscles={muscles}, ticks={ticks}, warmup={warmup}, timeout={timeout}')
-    executable = relay_executable() if hops > 1 else None
+    commands = relay_commands(hops, raw, composed) if hops > 1 else []
     context = None
     if node is None:
         # A context of our own, not the default one: a caller with rclpy initialised keeps it untouched.
@@ -308,8 +337,7 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
     try:
         if context is not None:
             node = rclpy.create_node(DRIVER_NODE, context=context)
-        if executable is not None:
-            relays.start(executable, hops, node.context.get_domain_id(), raw)
+        relays.start(commands, node.context.get_domain_id())
         driver = _Driver(node, hops, muscles, relays, raw)
         driver.wait_until_up(timeout)
         for tick in range(warmup):
@@ -323,7 +351,7 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
             if tick == warmup:
                 started = sent
         driver.check_intact(reply, tick)
-        return {**summarise(hops, muscles, round_trips, received - started), 'raw': raw}
+        return {**summarise(hops, muscles, round_trips, received - started), 'raw': raw, 'composed': composed}
     finally:
         relays.stop()
         if driver is not None:
@@ -343,6 +371,8 @@ def build_parser():
     parser.add_argument('--timeout', type=float, default=30.0,
                         help='wall seconds for the chain to come up and for each tick to come back')
     parser.add_argument('--raw', action='store_true', help='relay serialized bytes instead of message objects')
+    parser.add_argument('--composed', action='store_true',
+                        help='run the relays as nodes of one component_container process, not one process each')
     return parser
 
 
@@ -352,7 +382,7 @@ def main(args=None):
         # The user's ROS_DOMAIN_ID, else a reserved one: two benchmarks on one machine must not share topics.
         with graph_domain():
             result = measure_relay_chain(options.hops, options.muscles, options.ticks, options.warmup,
-                                         options.timeout, raw=options.raw)
+                                         options.timeout, raw=options.raw, composed=options.composed)
     except (RuntimeError, ValueError) as error:
         print(f'relay_chain: {error}', file=sys.stderr)
         sys.exit(1)

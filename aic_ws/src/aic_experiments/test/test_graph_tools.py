@@ -40,6 +40,8 @@ def fake_env(tmp_path):
     env['AIC_INSTALL_DIR'] = str(make_fake_install(tmp_path / 'install'))
     env['PYTHONPATH'] = f'{SOURCE_PATH}:{env.get("PYTHONPATH", "")}'
     env['AIC_STOP_TIMEOUT'] = '10'
+    # The fake nodes are executables, not components a container could load: every one its own process.
+    env['AIC_LAYOUT'] = 'separate'
     return env
 
 

@@ -1,5 +1,6 @@
-"""The relay chain baseline: real bench_relay processes from the install tree, driven in lockstep. Only that
-every tick comes back intact and that no relay outlives the call; never how fast (that is the benchmark's)."""
+"""The relay chain baseline: real bench_relay processes from the install tree (or their nodes in one
+component_container), driven in lockstep. Only that every tick comes back intact and that no relay outlives
+the call; never how fast (that is the benchmark's)."""
 
 import os
 import sys
@@ -9,7 +10,7 @@ import pytest
 import rclpy
 
 from aic_experiments import relay_chain
-from aic_experiments.relay_chain import differences, measure_relay_chain, muscle_state, summarise
+from aic_experiments.relay_chain import differences, measure_relay_chain, muscle_state, relay_commands, summarise
 
 TICKS = 300
 WARMUP = 20
@@ -51,15 +52,17 @@ def assert_relays_gone(processes, count):
     assert relay_children() == []
 
 
-@pytest.mark.parametrize('hops, muscles, callers_node, raw', [
-    (2, 3, False, False), (2, 116, True, False), (5, 3, True, False), (5, 116, False, False),
-    (2, 3, True, True), (5, 116, False, True)])
-def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_node, raw):
+@pytest.mark.parametrize('hops, muscles, callers_node, raw, composed', [
+    (2, 3, False, False, False), (2, 116, True, False, False), (5, 3, True, False, False),
+    (5, 116, False, False, False), (2, 3, True, True, False), (5, 116, False, True, False),
+    (5, 3, True, False, True), (5, 116, False, True, True)])
+def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_node, raw, composed):
     if callers_node:
         rclpy.init()
         node = rclpy.create_node('relay_chain_test')
         try:
-            result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, node=node, raw=raw)
+            result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, node=node, raw=raw,
+                                         composed=composed)
             # The caller's context stays up, the driver's endpoints are gone from its node.
             assert rclpy.ok()
             endpoints = [e.topic_name for e in (*node.publishers, *node.subscriptions)]
@@ -68,14 +71,34 @@ def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_nod
             node.destroy_node()
             rclpy.shutdown()
     else:
-        result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, raw=raw)
+        result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, raw=raw, composed=composed)
         assert not rclpy.ok()  # no default context left behind
-    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms', 'raw'}
-    assert (result['hops'], result['muscles'], result['ticks'], result['raw']) == (hops, muscles, TICKS, raw)
+    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms', 'raw', 'composed'}
+    assert (result['hops'], result['muscles'], result['ticks'], result['raw'], result['composed']) == (
+        hops, muscles, TICKS, raw, composed)
     assert result['ticks_per_s'] > 0
     trip = result['round_trip_ms']
     assert 0 < trip['p50'] <= trip['p99'] <= trip['max']
-    assert_relays_gone(started_relays, hops - 1)
+    assert_relays_gone(started_relays, 1 if composed else hops - 1)   # composed: one process for every relay
+
+
+def test_composed_chain_is_one_container_of_relays_each_with_its_own_name_and_topics(tmp_path):
+    for package, executable in (('aic_experiments', 'bench_relay'), ('aic_common', 'component_container')):
+        path = tmp_path / package / 'lib' / package / executable
+        path.parent.mkdir(parents=True)
+        path.write_text('#!/bin/sh\n')
+        path.chmod(0o755)
+    environ = {'AIC_INSTALL_DIR': str(tmp_path)}
+    separate = relay_commands(4, raw=True, environ=environ)
+    (description, command), = relay_commands(4, raw=True, composed=True, environ=environ)
+    assert description == 'the container of relays 1-3 (/bench/hop0 -> /bench/hop3)'
+    assert command[0] == str(tmp_path / 'aic_common' / 'lib' / 'aic_common' / 'component_container')
+    # Each relay's arguments as it gets them alone, behind --node bench_relay and closed by --.
+    assert command[1:] == [word for _, alone in separate for word in ('--node', 'bench_relay', *alone[1:], '--')]
+    assert [alone[1:] for _, alone in separate][2] == [
+        '--ros-args', '-r', '__node:=bench_relay_3', '-p', 'input_topic:=/bench/hop2',
+        '-p', 'output_topic:=/bench/hop3', '-p', 'raw:=true']
+    assert [d for d, _ in separate] == [f'relay {i} (/bench/hop{i - 1} -> /bench/hop{i})' for i in (1, 2, 3)]
 
 
 def test_timeout_raises_and_stops_the_relays(started_relays):
@@ -157,10 +180,24 @@ def test_relay_that_exits_is_reported(started_relays, monkeypatch, tmp_path):
     assert_relays_gone(started_relays, 2)
 
 
+def test_container_that_exits_is_reported(started_relays, monkeypatch, tmp_path):
+    container = tmp_path / 'aic_common' / 'lib' / 'aic_common' / 'component_container'
+    container.parent.mkdir(parents=True)
+    container.write_text('#!/bin/sh\necho "no component $2"\nexit 2\n')
+    container.chmod(0o755)
+    monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
+    with pytest.raises(RuntimeError, match=r'(?s)the container of relays 1-2 \(/bench/hop0 -> /bench/hop2\) '
+                                           r'exited with status 2.*no component bench_relay'):
+        measure_relay_chain(3, 3, ticks=10, warmup=0, timeout=20.0, composed=True)
+    assert_relays_gone(started_relays, 1)
+
+
 def test_unbuilt_relay_is_reported(monkeypatch, tmp_path):
     monkeypatch.setenv('AIC_INSTALL_DIR', str(tmp_path))
     with pytest.raises(RuntimeError, match='is not built'):
         measure_relay_chain(2, 3)
+    with pytest.raises(RuntimeError, match='component_container is not built'):
+        measure_relay_chain(2, 3, composed=True)
 
 
 def test_differences_names_every_altered_field():
