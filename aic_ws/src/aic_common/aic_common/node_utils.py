@@ -94,6 +94,18 @@ def alive(pid: int) -> bool:
         return False
 
 
+def process_cpu_seconds(pid: int):
+    """CPU time (s, user + system, every thread) process ``pid`` has used so far, from /proc; None once it has
+    gone."""
+    try:
+        with open(f'/proc/{pid}/stat') as stat:
+            fields = stat.read().rsplit(')', 1)[1].split()
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return None
+    # Fields after the name: state, ppid, ..., utime and stime are the 12th and 13th.
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
 def apply_scheduling(logger, priority: int, cpus: str) -> None:
     """Give every thread of the process (the executor's, the sim's tick loop, the middleware's receive and
     event threads: a sample waits for the slowest of them) the SCHED_FIFO ``priority`` (0: leave the

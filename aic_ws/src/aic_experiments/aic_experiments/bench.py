@@ -37,7 +37,8 @@ without it show what the viewer costs the control loop; --learn does the same fo
 
     {"machine": "...", "viewer": false,
      "lockstep": [{"model", "muscles", "layout", "hops", "ticks_per_s", "baseline_ticks_per_s",
-                   "raw_baseline_ticks_per_s", "composed_raw_baseline_ticks_per_s"}],
+                   "raw_baseline_ticks_per_s", "composed_raw_baseline_ticks_per_s",
+                   "composed_raw_baseline_cpu_ms_per_tick"}],
      "realtime": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks",
                    "latency_ms": {"p50", "p99", "max"}}],
      "node_cost_ms": [{"node", "muscles", "layout", "p50", "p99"}],
@@ -45,6 +46,8 @@ without it show what the viewer costs the control loop; --learn does the same fo
      "rate_search": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
      "max_realtime_rate_hz": [{"model", "muscles", "layout", "rate_hz"}],
      "node_cpu_ms_per_tick": [{"model", "muscles", "layout", "mode", "node", "cpu_ms_per_tick"}],
+     "overhead_ms_per_tick": [{"model", "muscles", "container_cpu_ms_per_tick", "update_ms_per_tick",
+                               "beyond_update_ms_per_tick", "chain_cpu_ms_per_tick", "ratio_to_chain"}],
      "learning": false}
 
 ``layout`` is ``composed`` or ``separate``; the rows of one model are in the order of ``--layouts``.
@@ -56,7 +59,9 @@ relays in one process (the baselines are the model's, the same in the rows of bo
 by the ticks run, ``node`` the name launch_graph.sh started it under: a node's (its update step,
 ``node_cost_ms``, plus what it pays per message: the executor, taking, checking and publishing, the
 middleware's threads), or a container's (``controllers``, every node in it); their sum times the ticks per
-second is the cores the graph needs at that rate.
+second is the cores the graph needs at that rate. ``overhead_ms_per_tick`` (``overhead_rows``): per model,
+the composed controllers' CPU per lockstep tick beyond their update steps, against the composed raw chain's
+(``composed_raw_baseline_cpu_ms_per_tick``: its relays' container, every thread, per tick).
 """
 
 import argparse
@@ -79,6 +84,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
+from aic_common.node_utils import process_cpu_seconds
 from aic_common.qos import COMMAND_QOS
 from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
@@ -225,16 +231,8 @@ def launched_processes(log_text: str) -> dict:
 def node_cpu_seconds(processes: dict) -> dict:
     """CPU time (s, user + system, every thread) of each process of ``processes`` (pid -> name) still
     running, by name, from /proc."""
-    tick = os.sysconf('SC_CLK_TCK')
-    found = {}
-    for pid, name in processes.items():
-        try:
-            fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
-        except (FileNotFoundError, ProcessLookupError, IndexError):
-            continue
-        # Fields after the name: state, ppid, ..., utime and stime are the 12th and 13th.
-        found[name] = (int(fields[11]) + int(fields[12])) / tick
-    return found
+    seconds = {name: process_cpu_seconds(pid) for pid, name in processes.items()}
+    return {name: value for name, value in seconds.items() if value is not None}
 
 
 def cpu_per_tick_ms(before: dict, after: dict, ticks: float) -> dict:
@@ -343,15 +341,46 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
 BASELINES = (('baseline_ticks_per_s', False, False), ('raw_baseline_ticks_per_s', True, False),
              ('composed_raw_baseline_ticks_per_s', True, True))
 """The relay chains a lockstep row is compared with: its key, raw, composed (measure_relay_chain)."""
+COMPOSED_CHAIN_CPU = 'composed_raw_baseline_cpu_ms_per_tick'
+"""The lockstep row's key of the composed raw chain's CPU per tick (ms, its container's every thread): what
+the controllers' container costs per tick beyond their update steps is held against it."""
+CONTAINER = 'controllers'
+"""The composed layout's container of the controllers, as launch_graph.sh names it."""
+CONTROLLER_NODES = TIMED_NODES[1:]
+"""The timed nodes in that container (every one but the sim)."""
+
+
+def overhead_rows(bench: dict) -> list:
+    """Per model in the composed layout, in lockstep: the controllers' container's CPU per tick (ms), the sum
+    of their update steps (p50, ms), what is left (the nodes' cost per tick beyond their maths: decoding,
+    checks, pairing, diagnostics, publishing, the executor and the middleware) and that against the composed
+    raw relay chain's CPU per tick of the same size."""
+    rows = []
+    for lockstep in bench['lockstep']:
+        model, layout = lockstep['model'], lockstep['layout']
+        cpu = [row['cpu_ms_per_tick'] for row in bench.get('node_cpu_ms_per_tick', ())
+               if (row['model'], row['layout'], row['mode'], row['node']) == (model, layout, 'lockstep', CONTAINER)]
+        updates = [row['p50'] for row in bench['node_cost_ms'] if row['muscles'] == lockstep['muscles']
+                   and row['layout'] == layout and '/' + row['node'] in CONTROLLER_NODES]
+        chain = lockstep.get(COMPOSED_CHAIN_CPU)
+        if layout != 'composed' or not cpu or len(updates) != len(CONTROLLER_NODES) or not chain:
+            continue
+        beyond = cpu[0] - sum(updates)
+        rows.append({'model': model, 'muscles': lockstep['muscles'], 'container_cpu_ms_per_tick': cpu[0],
+                     'update_ms_per_tick': sum(updates), 'beyond_update_ms_per_tick': beyond,
+                     'chain_cpu_ms_per_tick': chain, 'ratio_to_chain': beyond / chain})
+    return rows
 
 
 def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
                rate_search: list = (), node_cpu: list = (), viewer: bool = False, learning: bool = False) -> dict:
     """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
-    return {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
-            'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
-            'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu),
-            'learning': learning}
+    bench = {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
+             'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
+             'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu),
+             'learning': learning}
+    bench['overhead_ms_per_tick'] = overhead_rows(bench)
+    return bench
 
 
 def max_realtime_rates(trials) -> list:
@@ -448,6 +477,14 @@ def summary_table(bench: dict) -> str:
                          f'{row["cpu_ms_per_tick"]:.3f} |')
         lines += [f'| {model} | {layout} | {mode} | all processes | {total:.3f} |'
                   for (model, layout, mode), total in cpu_totals(bench).items()]
+    overheads = overhead_rows(bench)
+    if overheads:
+        lines += ['', '| model | muscles | controllers CPU per lockstep tick (ms) | their update steps (ms) | '
+                  'beyond the update steps (ms) | composed raw chain CPU per tick (ms) | beyond / chain |',
+                  '|---|---|---|---|---|---|---|']
+        lines += [f'| {row["model"]} | {row["muscles"]} | {row["container_cpu_ms_per_tick"]:.3f} | '
+                  f'{row["update_ms_per_tick"]:.3f} | {row["beyond_update_ms_per_tick"]:.3f} | '
+                  f'{row["chain_cpu_ms_per_tick"]:.3f} | {row["ratio_to_chain"]:.2f} |' for row in overheads]
     if bench.get('rate_search'):
         lines += ['', '| model | muscles | layout | rate (Hz) | seconds | ticks | missed | held |',
                   '|---|---|---|---|---|---|---|---|']
@@ -564,9 +601,10 @@ def run(node, options, output_dir: Path) -> dict:
         muscles = len(load_description(model).muscle_names)
         print(f'[bench] {model}: relay chains (typed, raw, composed raw), {HOPS} hops, {muscles} muscles',
               flush=True)
-        baselines = {key: measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node, raw=raw,
-                                              composed=composed)['ticks_per_s']
-                     for key, raw, composed in BASELINES}
+        chains = {key: measure_relay_chain(HOPS, muscles, ticks=options.baseline_ticks, node=node, raw=raw,
+                                           composed=composed) for key, raw, composed in BASELINES}
+        baselines = {key: chain['ticks_per_s'] for key, chain in chains.items()}
+        baselines[COMPOSED_CHAIN_CPU] = chains['composed_raw_baseline_ticks_per_s']['relay_cpu_ms_per_tick']
         for layout in options.layouts:
             print(f'[bench] {model}, {layout}: graph in lockstep, {options.lockstep_seconds:g} s', flush=True)
             window = graph_window(node, model, 'lockstep', options.lockstep_seconds, options,

@@ -29,7 +29,7 @@ import numpy as np
 import rclpy
 
 from aic_common import cdr_codec
-from aic_common.node_utils import make_executor
+from aic_common.node_utils import make_executor, process_cpu_seconds
 from aic_common.qos import CONTROL_QOS
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp, stamp_to_ns
@@ -157,6 +157,10 @@ class _Relays:
             # A session of its own: a Ctrl-C on the terminal reaches only the caller, which stops each relay once.
             self.processes.append(subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=log,
                                                    stderr=subprocess.STDOUT, env=env, start_new_session=True))
+
+    def cpu_seconds(self) -> float:
+        """CPU time (s, every thread) the relay processes have used so far."""
+        return sum(process_cpu_seconds(process.pid) or 0.0 for process in self.processes)
 
     def check(self) -> None:
         """Raise RuntimeError if a relay process has exited."""
@@ -312,7 +316,8 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
     ``ticks`` timed ones. ``timeout`` (s): for the chain to come up, and for each tick to come back.
 
     Returns {'hops', 'muscles', 'ticks', 'ticks_per_s' (1/s), 'round_trip_ms': {'p50', 'p99', 'max'} (ms),
-    'raw', 'composed'}.
+    'raw', 'composed', 'relay_cpu_ms_per_tick' (ms of CPU of the relay processes per timed tick, every
+    thread)}.
     The warm-up replies and the last timed one are checked to be the message sent (the others are not, to
     keep the check out of the timing). Raises RuntimeError on a timeout, a relay that exits or a message
     altered; the relays are stopped whatever happens.
@@ -344,14 +349,17 @@ def measure_relay_chain(hops: int, muscles: int, ticks: int = 2000, warmup: int 
             reply, _ = driver.tick(tick, timeout)
             driver.check_intact(reply, tick)
         round_trips = []
+        cpu_before = relays.cpu_seconds()
         for tick in range(warmup, warmup + ticks):
             reply, sent = driver.tick(tick, timeout)
             received = time.perf_counter()
             round_trips.append(received - sent)
             if tick == warmup:
                 started = sent
+        relay_cpu_ms_per_tick = (relays.cpu_seconds() - cpu_before) * 1e3 / ticks
         driver.check_intact(reply, tick)
-        return {**summarise(hops, muscles, round_trips, received - started), 'raw': raw, 'composed': composed}
+        return {**summarise(hops, muscles, round_trips, received - started), 'raw': raw, 'composed': composed,
+                'relay_cpu_ms_per_tick': relay_cpu_ms_per_tick}
     finally:
         relays.stop()
         if driver is not None:

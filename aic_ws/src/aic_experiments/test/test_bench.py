@@ -13,9 +13,9 @@ from aic_experiments.bench import (bench_json, cpu_per_tick_ms, held, launched_p
                                    node_cpu_seconds, parse_options, plot, rates_to_try, summary_table)
 
 BASELINES = {'elbow': {'baseline_ticks_per_s': 800.0, 'raw_baseline_ticks_per_s': 1000.0,
-                       'composed_raw_baseline_ticks_per_s': 2000.0},
+                       'composed_raw_baseline_ticks_per_s': 2000.0, 'composed_raw_baseline_cpu_ms_per_tick': 0.25},
              'arm': {'baseline_ticks_per_s': 750.0, 'raw_baseline_ticks_per_s': 1200.0,
-                     'composed_raw_baseline_ticks_per_s': 1500.0}}
+                     'composed_raw_baseline_ticks_per_s': 1500.0, 'composed_raw_baseline_cpu_ms_per_tick': 0.3}}
 LOCKSTEP = [{'model': 'elbow', 'muscles': 3, 'layout': 'composed', 'hops': 5, 'ticks_per_s': 500.0,
              **BASELINES['elbow']},
             {'model': 'elbow', 'muscles': 3, 'layout': 'separate', 'hops': 5, 'ticks_per_s': 400.0,
@@ -54,12 +54,14 @@ CPU = [{'model': 'elbow', 'muscles': 3, 'layout': 'composed', 'mode': 'lockstep'
 def test_bench_json_has_the_layout_other_tools_read():
     bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS, rate_search=TRIALS)))
     assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms',
-                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning']
+                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning',
+                           'overhead_ms_per_tick']
     assert bench['viewer'] is False      # measured without the live viewer unless --viewer
     assert bench['learning'] is False    # and without the learner unless --learn
     assert set(bench['lockstep'][0]) == {'model', 'muscles', 'layout', 'hops', 'ticks_per_s',
                                          'baseline_ticks_per_s', 'raw_baseline_ticks_per_s',
-                                         'composed_raw_baseline_ticks_per_s'}
+                                         'composed_raw_baseline_ticks_per_s',
+                                         'composed_raw_baseline_cpu_ms_per_tick'}
     # Per model and layout, in the trials' order.
     assert bench['max_realtime_rate_hz'] == [
         {'model': 'elbow', 'muscles': 3, 'layout': 'composed', 'rate_hz': 800.0},
@@ -69,6 +71,21 @@ def test_bench_json_has_the_layout_other_tools_read():
                                          'missed_ticks', 'latency_ms'}
     assert set(bench['realtime'][0]['latency_ms']) == {'p50', 'p99', 'max'}
     assert set(bench['node_cost_ms'][0]) == {'node', 'muscles', 'layout', 'p50', 'p99'}
+
+
+def test_the_controllers_cost_beyond_their_update_steps_is_held_against_the_composed_chain():
+    # The container's 1.2 ms per tick less the four controllers' update steps (0.2 + 0.1 + 0.05 + 0.15 =
+    # 0.5 ms) leaves 0.7 ms, 2.8 times the composed chain's 0.25 ms. Only the composed layout has a container.
+    updates = [{'node': node, 'muscles': 3, 'layout': 'composed', 'p50': p50, 'p99': 2 * p50} for node, p50 in (
+        ('muscle_driver_sim', 0.4), ('joint_angle_ekf', 0.2), ('antagonist_inhibition', 0.1),
+        ('muscle_stiffness_controller', 0.05), ('motor_current_controller', 0.15))]
+    bench = bench_json('m', LOCKSTEP, REALTIME, updates, node_cpu=CPU)
+    [row] = bench['overhead_ms_per_tick']
+    assert row['model'] == 'elbow' and row['muscles'] == 3
+    assert row['update_ms_per_tick'] == pytest.approx(0.5)
+    assert row['beyond_update_ms_per_tick'] == pytest.approx(0.7)
+    assert row['ratio_to_chain'] == pytest.approx(2.8)
+    assert '| elbow | 3 | 1.200 | 0.500 | 0.700 | 0.250 | 2.80 |' in summary_table(bench)
 
 
 def test_table_shows_the_ratio_and_the_missed_share(tmp_path):

@@ -73,7 +73,10 @@ def test_every_tick_comes_back_intact(started_relays, hops, muscles, callers_nod
     else:
         result = measure_relay_chain(hops, muscles, ticks=TICKS, warmup=WARMUP, raw=raw, composed=composed)
         assert not rclpy.ok()  # no default context left behind
-    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms', 'raw', 'composed'}
+    assert set(result) == {'hops', 'muscles', 'ticks', 'ticks_per_s', 'round_trip_ms', 'raw', 'composed',
+                           'relay_cpu_ms_per_tick'}
+    # No relay, no relay CPU; /proc counts in clock ticks (10 ms), so a short chain may read 0 too.
+    assert result['relay_cpu_ms_per_tick'] == 0.0 if hops == 1 else result['relay_cpu_ms_per_tick'] >= 0.0
     assert (result['hops'], result['muscles'], result['ticks'], result['raw'], result['composed']) == (
         hops, muscles, TICKS, raw, composed)
     assert result['ticks_per_s'] > 0
