@@ -10,6 +10,11 @@ one DiagnosticStatus per node, published every ``period`` s of wall time, with
   what the node computes, publishing included, not the time it waited for a core), and
   ``compute_ms p99 last period``; further duration statistics a node registers (the sim's command latency)
   the same way;
+- ``update_cpu_s`` and ``callback_cpu_s``: CPU time (s, thread time) of every update step and of every
+  per-tick input callback (decoding, checks, pairing, the update, publishing) since start; over a window,
+  their differences divided by the ticks' give a node's cost per tick beyond its update step, the same
+  whether the node runs alone or in a component container (the executor and the middleware are its
+  process's, outside both);
 - the node's own counters (informational).
 
 Level: ERROR while the node reports a fault condition (for the sim: modules in safe hold after the command
@@ -59,6 +64,17 @@ def diagnostic_status(name: str, hardware_id: str, tick_rate_hz: float, ticks: i
     return status
 
 
+class CpuTotal:
+    """The sum (s) of the durations added to it: a DurationHistogram's ``add`` without the bins, for
+    ``timed``."""
+
+    def __init__(self):
+        self.seconds = 0.0
+
+    def add(self, seconds: float) -> None:
+        self.seconds += seconds
+
+
 class NodeDiagnostics:
     """Publishes the node's status every ``period`` s of wall time. The node wraps its update step with
     ``timed(update)`` (or calls ``tick()`` once per update when its cost is not of interest); ``events``
@@ -80,6 +96,10 @@ class NodeDiagnostics:
         self.compute = DurationHistogram()
         """CPU time (s) of every update step since start (``timed``); its count is the timed ticks."""
         self._compute_counts_at_status = self.compute.counts.copy()
+        self.update_cpu = CpuTotal()
+        """CPU time (s) of every update step since start."""
+        self.callback_cpu = CpuTotal()
+        """CPU time (s) of every per-tick input callback since start (``timed_callback``)."""
         self._durations = {}
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, DIAGNOSTICS_QOS)
         self._timer = node.create_timer(period, self.publish)
@@ -94,7 +114,11 @@ class NodeDiagnostics:
 
     def timed(self, update):
         """``update`` wrapped to time each call, a tick each (compute_ms in the status)."""
-        return timed(update, self.compute, clock=time.thread_time)
+        return timed(update, self.compute, self.update_cpu, clock=time.thread_time)
+
+    def timed_callback(self, callback):
+        """``callback`` (a per-tick input's) wrapped to add its CPU time to ``callback_cpu``."""
+        return timed(callback, self.callback_cpu, clock=time.thread_time)
 
     def durations(self, name: str) -> DurationHistogram:
         """A histogram of durations (s) the node fills itself, reported as ``<name>_ms p50|p99|max``."""
@@ -122,8 +146,12 @@ class NodeDiagnostics:
         events = self._events()
         event_total = sum(rejected.values()) + sum(events.values())
         new_events, self._last_event_total = event_total - self._last_event_total, event_total
+        counters = self._counters()
+        if self.callback_cpu.seconds or self.update_cpu.seconds:
+            counters = {**counters, 'update_cpu_s': f'{self.update_cpu.seconds:.6f}',
+                        'callback_cpu_s': f'{self.callback_cpu.seconds:.6f}'}
         return diagnostic_status(self._node.get_fully_qualified_name(), self._hardware_id, rate, ticks,
-                                 rejected, events, self._counters(), new_events, self._fault(),
+                                 rejected, events, counters, new_events, self._fault(),
                                  self._duration_summaries())
 
     def publish(self) -> None:

@@ -75,7 +75,8 @@ class RobotNode(Node):
     def raw_subscription(self, msg_type, topic: str, callback, names, qos, filled_fields=None):
         """Subscribe to the serialized bytes of ``topic`` and pass ``callback`` each message decoded for
         ``names`` (``filled_fields``: the arrays with one entry per name, the others empty; default all).
-        Bytes that are no message of the type are refused like any bad input (counted, logged)."""
+        Bytes that are no message of the type are refused like any bad input (counted, logged). The
+        callback's CPU time counts in /diagnostics (``callback_cpu_s``)."""
         decoder = CdrDecoder(MESSAGE_TYPES[ros_type_name(msg_type)], names, filled_fields)
 
         def receive(data: bytes) -> None:
@@ -85,7 +86,7 @@ class RobotNode(Node):
                 self.rejects.reject(topic, str(error))
                 return
             callback(msg)
-        return self.create_subscription(msg_type, topic, receive, qos, raw=True)
+        return self.create_subscription(msg_type, topic, self.diagnostics.timed_callback(receive), qos, raw=True)
 
     def muscle_polynomial(self):
         """Declare ``polynomial_file`` and return the muscle polynomials (lengths and Jacobian as functions

@@ -116,3 +116,40 @@ def test_the_robot_model_parameter_chooses_the_description():
         node.on_states(states(arm, 5_000_000))
         assert len(node.published[0].tension) == len(arm.muscle_names)
     assert not rclpy.ok()
+
+
+class BusyHoldBias(HoldBias):
+    """HoldBias whose update burns ``BUSY_S`` of CPU and whose input callback burns as much again before it."""
+
+    BUSY_S = 0.02
+
+    @staticmethod
+    def burn(seconds):
+        import time
+        end = time.thread_time() + seconds
+        while time.thread_time() < end:
+            pass
+
+    def on_states(self, msg):
+        self.burn(self.BUSY_S)
+        super().on_states(msg)
+
+    def update(self, stamp_ns, msg):
+        self.burn(self.BUSY_S)
+        super().update(stamp_ns, msg)
+
+
+def test_diagnostics_report_the_cpu_of_the_update_step_and_of_the_whole_input_callback():
+    # Driven through the subscription's own callback (the serialized bytes, as DDS delivers them): the
+    # callback's CPU holds the update's and the node's own work before it.
+    elbow = load_description('elbow')
+    with nodes_alone(BusyHoldBias, args=['--ros-args', '-p', 'lockstep:=true']) as (node,):
+        [subscription] = [s for s in node.subscriptions if s.topic_name == '/muscle_states']
+        for tick in range(3):
+            subscription.callback(serialize_message(states(elbow, 1_000_000_000 + tick * 2_000_000)))
+        values = {kv.key: float(kv.value) for kv in node.diagnostics.status().values
+                  if kv.key in ('update_cpu_s', 'callback_cpu_s', 'ticks')}
+    busy = 3 * BusyHoldBias.BUSY_S
+    assert values['ticks'] == 3
+    assert busy <= values['update_cpu_s'] < busy + 0.03
+    assert 2 * busy <= values['callback_cpu_s'] < 2 * busy + 0.03

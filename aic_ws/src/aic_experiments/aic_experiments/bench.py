@@ -46,6 +46,8 @@ without it show what the viewer costs the control loop; --learn does the same fo
      "rate_search": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
      "max_realtime_rate_hz": [{"model", "muscles", "layout", "rate_hz"}],
      "node_cpu_ms_per_tick": [{"model", "muscles", "layout", "mode", "node", "cpu_ms_per_tick"}],
+     "node_tick_cpu_ms": [{"model", "muscles", "layout", "mode", "node", "update_cpu_ms_per_tick",
+                           "callback_cpu_ms_per_tick", "beyond_update_ms_per_tick"}],
      "overhead_ms_per_tick": [{"model", "muscles", "container_cpu_ms_per_tick", "update_ms_per_tick",
                                "beyond_update_ms_per_tick", "chain_cpu_ms_per_tick", "ratio_to_chain"}],
      "learning": false}
@@ -59,7 +61,10 @@ relays in one process (the baselines are the model's, the same in the rows of bo
 by the ticks run, ``node`` the name launch_graph.sh started it under: a node's (its update step,
 ``node_cost_ms``, plus what it pays per message: the executor, taking, checking and publishing, the
 middleware's threads), or a container's (``controllers``, every node in it); their sum times the ticks per
-second is the cores the graph needs at that rate. ``overhead_ms_per_tick`` (``overhead_rows``): per model,
+second is the cores the graph needs at that rate. ``node_tick_cpu_ms``: per timed node in lockstep, from its
+/diagnostics over the window, its update step's and its per-tick input callbacks' CPU per tick, and the
+difference (what the node itself pays per tick beyond its maths; the executor's and the middleware's share
+is its process's, outside both). ``overhead_ms_per_tick`` (``overhead_rows``): per model,
 the composed controllers' CPU per lockstep tick beyond their update steps, against the composed raw chain's
 (``composed_raw_baseline_cpu_ms_per_tick``: its relays' container, every thread, per tick).
 """
@@ -290,6 +295,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         first = watch.latest[SIM]
         wait_for(node, lambda: watch.latest[SIM][0] > first[0], 5.0, 'a new sim status', launcher)
         first = watch.latest[SIM]
+        first_statuses = dict(watch.latest)
         # Every process is started before the nodes report: the launcher's output names them all by now.
         processes = launched_processes((log_dir / 'launch_graph.log').read_text())
         cpu_before = node_cpu_seconds(processes)
@@ -309,6 +315,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         except GaveUp:
             gave_up = True
         last = watch.latest[SIM]
+        last_statuses = dict(watch.latest)
         cpu_after = node_cpu_seconds(processes)
         if mode == 'realtime' and budget and not gave_up:
             # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz,
@@ -335,7 +342,27 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     return {'elapsed_s': elapsed, 'ticks': int(ticks), 'missed_ticks': int(missed),
             'cpu_per_tick_ms': cpu_per_tick_ms(cpu_before, cpu_after, ticks),
             'ticks_per_s': ticks / elapsed, 'latency_ms': latency, 'node_cost_ms': costs,
+            'node_tick_cpu_ms': node_tick_cpu_ms(first_statuses, last_statuses),
             'latency_budget_ms': latency_budget, 'gave_up': gave_up}
+
+
+def node_tick_cpu_ms(first: dict, last: dict) -> dict:
+    """Per timed node, between two of its statuses (node name -> (arrival, values)): its update step's and
+    its per-tick input callbacks' CPU time per tick (ms; ``update_cpu_s``, ``callback_cpu_s`` and ``ticks``
+    of its /diagnostics), and what the callbacks cost beyond the update (decoding, checks, pairing,
+    publishing)."""
+    result = {}
+    for name in TIMED_NODES:
+        if name not in first or name not in last or 'callback_cpu_s' not in last[name][1]:
+            continue
+        (_, before), (_, after) = first[name], last[name]
+        ticks = float(after['ticks']) - float(before['ticks'])
+        if ticks <= 0:
+            continue
+        update, callbacks = ((float(after[key]) - float(before[key])) * 1e3 / ticks
+                             for key in ('update_cpu_s', 'callback_cpu_s'))
+        result[name] = {'update': update, 'callbacks': callbacks, 'beyond_update': callbacks - update}
+    return result
 
 
 BASELINES = (('baseline_ticks_per_s', False, False), ('raw_baseline_ticks_per_s', True, False),
@@ -352,16 +379,21 @@ CONTROLLER_NODES = TIMED_NODES[1:]
 
 def overhead_rows(bench: dict) -> list:
     """Per model in the composed layout, in lockstep: the controllers' container's CPU per tick (ms), the sum
-    of their update steps (p50, ms), what is left (the nodes' cost per tick beyond their maths: decoding,
-    checks, pairing, diagnostics, publishing, the executor and the middleware) and that against the composed
-    raw relay chain's CPU per tick of the same size."""
+    of their update steps (ms: their mean CPU per tick, ``node_tick_cpu_ms``, else their p50), what is left
+    (the nodes' cost per tick beyond their maths: decoding, checks, pairing, diagnostics, publishing, the
+    executor and the middleware) and that against the composed raw relay chain's CPU per tick of the same
+    size."""
     rows = []
     for lockstep in bench['lockstep']:
         model, layout = lockstep['model'], lockstep['layout']
         cpu = [row['cpu_ms_per_tick'] for row in bench.get('node_cpu_ms_per_tick', ())
                if (row['model'], row['layout'], row['mode'], row['node']) == (model, layout, 'lockstep', CONTAINER)]
-        updates = [row['p50'] for row in bench['node_cost_ms'] if row['muscles'] == lockstep['muscles']
+        means = [row['update_cpu_ms_per_tick'] for row in bench.get('node_tick_cpu_ms', ())
+                 if (row['model'], row['layout'], row['mode']) == (model, layout, 'lockstep')
+                 and '/' + row['node'] in CONTROLLER_NODES]
+        medians = [row['p50'] for row in bench['node_cost_ms'] if row['muscles'] == lockstep['muscles']
                    and row['layout'] == layout and '/' + row['node'] in CONTROLLER_NODES]
+        updates = means if len(means) == len(CONTROLLER_NODES) else medians
         chain = lockstep.get(COMPOSED_CHAIN_CPU)
         if layout != 'composed' or not cpu or len(updates) != len(CONTROLLER_NODES) or not chain:
             continue
@@ -373,12 +405,13 @@ def overhead_rows(bench: dict) -> list:
 
 
 def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
-               rate_search: list = (), node_cpu: list = (), viewer: bool = False, learning: bool = False) -> dict:
+               rate_search: list = (), node_cpu: list = (), viewer: bool = False, learning: bool = False,
+               node_tick_cpu: list = ()) -> dict:
     """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
     bench = {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
              'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
              'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu),
-             'learning': learning}
+             'learning': learning, 'node_tick_cpu_ms': list(node_tick_cpu)}
     bench['overhead_ms_per_tick'] = overhead_rows(bench)
     return bench
 
@@ -477,6 +510,12 @@ def summary_table(bench: dict) -> str:
                          f'{row["cpu_ms_per_tick"]:.3f} |')
         lines += [f'| {model} | {layout} | {mode} | all processes | {total:.3f} |'
                   for (model, layout, mode), total in cpu_totals(bench).items()]
+    if bench.get('node_tick_cpu_ms'):
+        lines += ['', '| model | layout | node | update step CPU per tick (ms) | input callbacks CPU per tick (ms) | '
+                  'beyond the update (ms) |', '|---|---|---|---|---|---|']
+        lines += [f'| {row["model"]} | {row["layout"]} | {row["node"]} | {row["update_cpu_ms_per_tick"]:.3f} | '
+                  f'{row["callback_cpu_ms_per_tick"]:.3f} | {row["beyond_update_ms_per_tick"]:.3f} |'
+                  for row in bench['node_tick_cpu_ms']]
     overheads = overhead_rows(bench)
     if overheads:
         lines += ['', '| model | muscles | controllers CPU per lockstep tick (ms) | their update steps (ms) | '
@@ -583,6 +622,14 @@ def search_rates(node, model: str, muscles: int, layout: str, start: dict, optio
     return trials
 
 
+def tick_cpu_rows(model: str, muscles: int, layout: str, mode: str, window: dict) -> list:
+    """The bench.json rows of ``node_tick_cpu_ms``: one per timed node of a window."""
+    return [{'model': model, 'muscles': muscles, 'layout': layout, 'mode': mode, 'node': name.lstrip('/'),
+             'update_cpu_ms_per_tick': cost['update'], 'callback_cpu_ms_per_tick': cost['callbacks'],
+             'beyond_update_ms_per_tick': cost['beyond_update']}
+            for name, cost in window['node_tick_cpu_ms'].items()]
+
+
 def cpu_rows(model: str, muscles: int, layout: str, mode: str, window: dict) -> list:
     return [{'model': model, 'muscles': muscles, 'layout': layout, 'mode': mode, 'node': name,
              'cpu_ms_per_tick': cpu} for name, cpu in sorted(window['cpu_per_tick_ms'].items())]
@@ -595,7 +642,7 @@ def trial_row(model: str, muscles: int, layout: str, rate: float, window: dict) 
 
 
 def run(node, options, output_dir: Path) -> dict:
-    lockstep, realtime, node_cost, budget, trials, node_cpu = [], [], [], [], [], []
+    lockstep, realtime, node_cost, budget, trials, node_cpu, tick_cpu = [], [], [], [], [], [], []
     logs = output_dir / 'logs'
     for model in options.models:
         muscles = len(load_description(model).muscle_names)
@@ -614,6 +661,7 @@ def run(node, options, output_dir: Path) -> dict:
             node_cost += [{'node': name.lstrip('/'), 'muscles': muscles, 'layout': layout, **cost}
                           for name, cost in window['node_cost_ms'].items()]
             node_cpu += cpu_rows(model, muscles, layout, 'lockstep', window)
+            tick_cpu += tick_cpu_rows(model, muscles, layout, 'lockstep', window)
             print(f'[bench] {model}, {layout}: graph in real time at {options.rate:g} Hz, '
                   f'{options.realtime_seconds:g} s', flush=True)
             window = graph_window(node, model, 'realtime', options.realtime_seconds, options,
@@ -634,7 +682,7 @@ def run(node, options, output_dir: Path) -> dict:
                     start = trial_row(model, muscles, layout, options.rate, window)
                 trials += search_rates(node, model, muscles, layout, start, options, logs)
     return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu,
-                      options.viewer, options.learn)
+                      options.viewer, options.learn, tick_cpu)
 
 
 def build_parser():

@@ -55,7 +55,7 @@ def test_bench_json_has_the_layout_other_tools_read():
     bench = json.loads(json.dumps(bench_json('test machine', LOCKSTEP, REALTIME, COSTS, rate_search=TRIALS)))
     assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms',
                            'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning',
-                           'overhead_ms_per_tick']
+                           'node_tick_cpu_ms', 'overhead_ms_per_tick']
     assert bench['viewer'] is False      # measured without the live viewer unless --viewer
     assert bench['learning'] is False    # and without the learner unless --learn
     assert set(bench['lockstep'][0]) == {'model', 'muscles', 'layout', 'hops', 'ticks_per_s',
