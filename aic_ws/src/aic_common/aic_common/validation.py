@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import validation_kernel
 from .sync import stamp_to_ns
 
 _min, _max = np.minimum.reduce, np.maximum.reduce
@@ -193,6 +194,46 @@ def check_status(names, status) -> str:
     return None
 
 
+def _floats(values):
+    """``values`` as a float64 array for the compiled fast paths (no copy for one), or None when they are no
+    numbers at all (the reference check then says so)."""
+    if isinstance(values, np.ndarray) and values.dtype == np.float64:
+        return values
+    try:
+        return np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+
+
+def _flags(status):
+    """MuscleState.status as an integer array for ``validation_kernel.flags_known``, or None."""
+    if isinstance(status, (bytes, bytearray)):
+        return np.frombuffer(status, dtype=np.uint8)
+    status = np.asarray(status)
+    return status if status.dtype.kind in 'iu' and status.ndim == 1 else None
+
+
+def _all_within(msg, n, bounds) -> bool:
+    """Whether each (field, lower, upper, lower_open) of ``bounds`` holds ``n`` finite values of ``msg``
+    within its scalar bounds (validation_kernel.within): the fast pass of the checks below, which then need
+    not run."""
+    for field, lower, upper, lower_open in bounds:
+        values = _floats(getattr(msg, field))
+        if values is None or values.ndim != 1 or not validation_kernel.within(values, n, lower, upper,
+                                                                                lower_open):
+            return False
+    return True
+
+
+def _names_error(msg, names) -> str:
+    """``check_names(msg.name, names)``, taken from a message the CDR decoder read (its ``names_error``, decided
+    from the bytes for the names it expected) when those are ``names``."""
+    expected = getattr(msg, 'expected_names', None)
+    if expected is not None and (expected is names or expected == list(names)):
+        return msg.names_error
+    return check_names(msg.name, names)
+
+
 # Each message check below is check_names followed by a *_values check of everything else. The raw path
 # (aic_common.cdr_codec) decides the names from the bytes and runs the same *_values check, so both paths
 # refuse the same message with the same text.
@@ -202,11 +243,19 @@ def check_muscle_states(msg, muscle_names, limits: MuscleLimits = None) -> str:
     empty or sized with known flags, and with ``limits`` every value in its documented range: length (m) in
     (0, max_length], tension (N) in [0, load_cell_limit], temperature (degC) in temperature_range, current
     (A) in [-max_current, max_current]; velocity (m/s) finite only."""
-    return check_names(msg.name, muscle_names) or check_muscle_state_values(msg, muscle_names, limits)
+    return _names_error(msg, muscle_names) or check_muscle_state_values(msg, muscle_names, limits)
 
 
 def check_muscle_state_values(msg, muscle_names, limits: MuscleLimits = None) -> str:
     """``check_muscle_states`` but for the names."""
+    if limits is not None:
+        arrays = [_floats(getattr(msg, field)) for field in MUSCLE_STATE_FIELDS]
+        status = _flags(getattr(msg, 'status', ()))
+        if (status is not None and all(a is not None and a.ndim == 1 for a in arrays)
+                and validation_kernel.muscle_states_pass(
+                    *arrays, status, len(muscle_names), limits.max_length, limits.load_cell_limit,
+                    *limits.temperature_range, limits.max_current, KNOWN_STATUS_FLAGS)):
+            return None
     error = check_named_arrays(msg, muscle_names, MUSCLE_STATE_FIELDS) or check_status(
         muscle_names, getattr(msg, 'status', ()))
     if error or limits is None:
@@ -223,11 +272,15 @@ def check_muscle_state_values(msg, muscle_names, limits: MuscleLimits = None) ->
 def check_muscle_stiffness(msg, muscle_names, max_length: float = MAX_MUSCLE_LENGTH) -> str:
     """A /muscle_stiffness message: the description's muscles in order, every array sized and finite,
     stiffness (N/m) >= 0, target length (m) in (0, max_length]; s (m/rad or m) finite only."""
-    return check_names(msg.name, muscle_names) or check_muscle_stiffness_values(msg, muscle_names, max_length)
+    return _names_error(msg, muscle_names) or check_muscle_stiffness_values(msg, muscle_names, max_length)
 
 
 def check_muscle_stiffness_values(msg, muscle_names, max_length: float = MAX_MUSCLE_LENGTH) -> str:
     """``check_muscle_stiffness`` but for the names."""
+    n = len(muscle_names)
+    if _all_within(msg, n, (('stiffness', 0.0, math.inf, False), ('target_length', 0.0, max_length, True),
+                            ('s', -math.inf, math.inf, False))):
+        return None
     return (check_named_arrays(msg, muscle_names, MUSCLE_STIFFNESS_FIELDS)
             or check_interval(muscle_names, msg.stiffness, 0.0, math.inf, 'stiffness', 'N/m')
             or check_interval(muscle_names, msg.target_length, 0.0, max_length, 'target_length', 'm',
@@ -238,11 +291,13 @@ def check_muscle_tensions(msg, muscle_names, load_cell_limit: float = math.inf) 
     """A /muscle_tension_targets message: the description's muscles in order, tension (N) sized, finite and
     in [0, load_cell_limit]: a wire can only pull, and a target above the load cell's rated load could never
     be measured, let alone held."""
-    return check_names(msg.name, muscle_names) or check_muscle_tension_values(msg, muscle_names, load_cell_limit)
+    return _names_error(msg, muscle_names) or check_muscle_tension_values(msg, muscle_names, load_cell_limit)
 
 
 def check_muscle_tension_values(msg, muscle_names, load_cell_limit: float = math.inf) -> str:
     """``check_muscle_tensions`` but for the names."""
+    if _all_within(msg, len(muscle_names), (('tension', 0.0, load_cell_limit, False),)):
+        return None
     return (check_named_arrays(msg, muscle_names, ('tension',))
             or check_interval(muscle_names, msg.tension, 0.0, load_cell_limit, 'tension', 'N'))
 
@@ -250,11 +305,13 @@ def check_muscle_tension_values(msg, muscle_names, load_cell_limit: float = math
 def check_muscle_command(msg, muscle_names, max_current: float) -> str:
     """A /muscle_commands message: the description's muscles in order, current (A) sized, finite and in
     [-max_current, max_current] (the driver's limit)."""
-    return check_names(msg.name, muscle_names) or check_muscle_command_values(msg, muscle_names, max_current)
+    return _names_error(msg, muscle_names) or check_muscle_command_values(msg, muscle_names, max_current)
 
 
 def check_muscle_command_values(msg, muscle_names, max_current: float) -> str:
     """``check_muscle_command`` but for the names."""
+    if _all_within(msg, len(muscle_names), (('current', -max_current, max_current, False),)):
+        return None
     return (check_named_arrays(msg, muscle_names, ('current',))
             or check_interval(muscle_names, msg.current, -max_current, max_current, 'current', 'A'))
 
@@ -264,13 +321,24 @@ def check_joint_states(msg, joint_names, fields=('position',), lower=None, upper
     """A sensor_msgs/JointState naming exactly ``joint_names``, in order, with ``fields`` sized and
     finite; with ``lower`` and ``upper`` (rad, joint order) each position must also lie in
     [lower - margin, upper + margin]. Velocities (rad/s) are checked for finiteness only."""
-    return check_names(msg.name, joint_names) or check_joint_state_values(msg, joint_names, fields, lower, upper,
+    return _names_error(msg, joint_names) or check_joint_state_values(msg, joint_names, fields, lower, upper,
                                                                           margin)
 
 
 def check_joint_state_values(msg, joint_names, fields=('position',), lower=None, upper=None,
                              margin: float = JOINT_RANGE_MARGIN) -> str:
     """``check_joint_states`` but for the names."""
+    n = len(joint_names)
+    ranged = lower is not None and 'position' in fields
+    if _all_within(msg, n, [(field, -math.inf, math.inf, False) for field in fields
+                            if not (ranged and field == 'position')]):
+        if not ranged:
+            return None
+        positions = _floats(msg.position)
+        if (positions is not None and positions.ndim == 1 and positions.shape[0] == n
+                and validation_kernel.within_bounds(positions, np.asarray(lower, dtype=float) - margin,
+                                                    np.asarray(upper, dtype=float) + margin)):
+            return None
     error = check_named_arrays(msg, joint_names, fields)
     if error or lower is None or 'position' not in fields:
         return error
