@@ -6,7 +6,8 @@
 #                           [--keep-going] [--viewer] [--layout composed|separate] [--compose]
 #                           [--container NAME=NODE,NODE,...] [--own-node COMPONENT ...]
 # --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim,
-# --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc).
+# --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc);
+# a node's own (--sim-param, --controller-param, ...) wins over --param.
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record.
@@ -42,7 +43,7 @@
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,42p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,43p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 # --compose: the tick path's controllers and the geometric model server in one process.
@@ -207,14 +208,15 @@ declare -A node_of_pid=() log_of_pid=()
 stop_requested=0
 trap 'stop_requested=1' INT TERM
 
-# The arguments of a node: its params file, the robot, its own and every node's parameters.
+# The arguments of a node: its params file, the robot, every node's parameters, then its own (the last
+# value of a parameter wins: --sim-param over --param).
 node_arguments() {
     local name=$1 extra=$2
     args=(--ros-args)
     [[ -f $config_dir/$name.yaml ]] && args+=(--params-file "$config_dir/$name.yaml")
-    args+=(-p "robot_model:=$model")
+    args+=(-p "robot_model:=$model" "${node_params[@]}")
     # shellcheck disable=SC2206  # extra holds whitespace-free words by construction
-    args+=($extra "${node_params[@]}")
+    args+=($extra)
 }
 # start NAME COMMAND...: in the background, output to NAME.log (its first line the command, for a restart).
 start() {

@@ -365,9 +365,10 @@ class MuscleDriverSimNode(RobotNode):
         joints.set_stamp_ns(stamp_ns)
         joints.position[:] = sim.joint_positions
         joints.velocity[:] = sim.joint_velocities
+        # The tick path's input first: the controllers start on it while the rest is published.
+        self.state_pub.publish(state.to_bytes())
         ns_to_stamp(stamp_ns, self._clock_msg.clock)
         self.clock_pub.publish(self._clock_msg)
-        self.state_pub.publish(state.to_bytes())
         self.joint_pub.publish(joints.to_bytes())
         if self.vision is not None:
             for capture_ns, angles in self.vision.tick(stamp_ns, sim.joint_positions):
