@@ -25,8 +25,8 @@
 # --container NAME=NODE,NODE,... runs those nodes (names as for --nodes, groups included; those not in this
 # graph are left out) in one process, aic_common's component_container, on one executor; its output goes
 # to NAME.log, and a signal, a crash or a kill of the container is one for all its nodes. Repeatable; a
-# node in none runs alone. --layout composed (the default; --compose says it too) is the layout measured
-# fastest (docs/architecture.md, "Composition"): --container controllers=joint_angle_ekf,
+# node in none runs alone. --layout composed (the default; --compose says it too) is the layout chosen by
+# measurement (docs/composition.md): --container controllers=joint_angle_ekf,
 # antagonist_inhibition,joint_space_controller,muscle_stiffness_controller,motor_current_controller,
 # geometric_model_server (the sim apart, as a robot's drivers are another machine; the learner and the
 # recorder apart). --layout separate runs every node in its own process. $AIC_LAYOUT (composed or
@@ -46,7 +46,7 @@ set -uo pipefail
 usage() { sed -n '2,43p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
-# --compose: the tick path's controllers and the geometric model server in one process.
+# The container of --layout composed: the tick path's controllers and the geometric model server.
 composed_default=joint_angle_ekf,antagonist_inhibition,joint_space_controller,muscle_stiffness_controller,motor_current_controller,geometric_model_server
 model=elbow controller='' mode=realtime record='' sim_params=() recorder_params=() node_params=() nodes=''
 layout='' keep_going=0 learn='' polynomials='' learner_params=() controller_params=() containers=() own_nodes=()

@@ -65,9 +65,14 @@ def _run(command, env, output: Path, timeout: float) -> dict:
     return json.loads((output / 'summary.json').read_text())
 
 
+def suite_layout(environ=os.environ) -> str:
+    """The layout the suite's graphs run in: $AIC_LAYOUT, else launch_graph.sh's default, composed."""
+    return environ.get('AIC_LAYOUT', 'composed')
+
+
 def other_layout(environ=os.environ) -> str:
-    """The layout the suite does not run by default ($AIC_LAYOUT, else launch_graph.sh's composed)."""
-    return 'separate' if environ.get('AIC_LAYOUT', 'composed') == 'composed' else 'composed'
+    """The layout the suite does not run its graphs in."""
+    return 'separate' if suite_layout(environ) == 'composed' else 'composed'
 
 
 def assert_bags_equal_tick_by_tick(first: Path, second: Path, min_ticks: int) -> None:

@@ -25,7 +25,8 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
     assert result.returncode == 0, result.stdout[-2000:] + result.stderr[-2000:]
     bench = json.loads((tmp_path / 'bench.json').read_text())
     assert list(bench) == ['machine', 'viewer', 'lockstep', 'realtime', 'node_cost_ms', 'latency_budget_ms',
-                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning']
+                           'rate_search', 'max_realtime_rate_hz', 'node_cpu_ms_per_tick', 'learning',
+                           'node_tick_cpu_ms', 'overhead_ms_per_tick']
     assert bench['machine'] and bench['viewer'] is False and bench['learning'] is False
     assert [row['layout'] for row in bench['lockstep']] == LAYOUTS
     for lockstep in bench['lockstep']:
@@ -63,5 +64,15 @@ def test_bench_measures_every_part_on_the_elbow(tmp_path):
                    if row['mode'] == mode and row['layout'] == layout}
             assert PROCESSES[layout] <= set(cpu), (layout, mode, cpu)
             assert all(cpu[name] > 0 for name in PROCESSES[layout]), (layout, mode, cpu)
+    # Each timed node's update step and input callbacks per lockstep tick, from its /diagnostics, in both
+    # layouts: the callbacks hold the update.
+    for layout in LAYOUTS:
+        rows = {row['node']: row for row in bench['node_tick_cpu_ms'] if row['layout'] == layout}
+        assert set(rows) == TIMED, (layout, rows)
+        assert all(0 < row['update_cpu_ms_per_tick'] <= row['callback_cpu_ms_per_tick'] for row in rows.values())
+    # The composed controllers' cost beyond their update steps, against the composed chain.
+    (overhead,) = bench['overhead_ms_per_tick']
+    assert overhead['model'] == 'elbow' and overhead['chain_cpu_ms_per_tick'] >= 0
+    assert overhead['container_cpu_ms_per_tick'] > overhead['update_ms_per_tick'] > 0
     table = (tmp_path / 'bench.md').read_text()
     assert (tmp_path / 'bench.png').exists() and all(f'| elbow | 3 | {layout} | 5 |' in table for layout in LAYOUTS)

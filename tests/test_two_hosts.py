@@ -16,14 +16,17 @@ import pytest
 from mcap.reader import make_reader
 
 from aic_analysis.bag import read_bag
-from graph_runs import ROOT
+from graph_runs import ROOT, suite_layout
 
 EXPERIMENT = ROOT / 'tests/experiments/short_elbow.yaml'
 CONTROL_RATE = 500.0
 """Hz, the sim's control tick rate (config/muscle_driver_sim.yaml)."""
 ROBOT_NODES = {'muscle_driver_sim'}
-PC_NODES = {'joint_angle_ekf', 'geometric_model_server', 'antagonist_inhibition', 'muscle_stiffness_controller',
-            'motor_current_controller', 'mcap_recorder', 'run_experiment'}
+CONTROLLERS = {'joint_angle_ekf', 'geometric_model_server', 'antagonist_inhibition', 'muscle_stiffness_controller',
+               'motor_current_controller'}
+# The PC's processes by executable: the controllers each alone, or in one component_container (composed).
+PC_NODES = {'mcap_recorder', 'run_experiment'} | (
+    {'component_container'} if suite_layout() == 'composed' else CONTROLLERS)
 SIM_TOPICS = ('/muscle_states', '/ground_truth/joint_states', '/clock')
 """What the sim publishes: every sample of these the PC recorded came in through its eth0."""
 

@@ -38,6 +38,16 @@ def _integer_override_as_double(node, name: str) -> None:
         overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(override.value))
 
 
+def _number_override_as_string(node, name: str) -> None:
+    """``-p cpu_affinity:=1`` reaches rclpy as an integer (the command line's YAML reads a bare number so),
+    and rclpy refuses it for a string parameter; the text typed is meant, so the override becomes that
+    string before the declaration."""
+    overrides = getattr(node, '_parameter_overrides', {})
+    override = overrides.get(name)
+    if override is not None and override.type_ in (Parameter.Type.INTEGER, Parameter.Type.DOUBLE):
+        overrides[name] = Parameter(name, Parameter.Type.STRING, str(override.value))
+
+
 def declare(node, name: str, default, description: str, lower=None, upper=None, read_only=False,
             choices=None):
     """Declare one parameter with a descriptor (range for numbers, allowed values in the description for
@@ -54,6 +64,8 @@ def declare(node, name: str, default, description: str, lower=None, upper=None, 
                                                               step=0.0)]
     if isinstance(default, float):
         _integer_override_as_double(node, name)
+    elif isinstance(default, str):
+        _number_override_as_string(node, name)
     value = node.declare_parameter(name, default, descriptor).value
     if choices is not None and value not in choices:
         raise ValueError(f'parameter {name}={value!r} must be one of {choices}')
@@ -338,7 +350,8 @@ def spin_node(node_class, args=None, drain=False) -> None:
 
 def spin_nodes(factories, args=None, drain=False, on_error=None) -> int:
     """Build a node with each of ``factories`` (callables returning a node, in order) in one rclpy context,
-    spin them on one executor until Ctrl-C or SIGTERM, then clean up; the exit status: 0.
+    spin them on one executor until Ctrl-C or SIGTERM, then clean up; returns the exit status (0, or what
+    ``on_error`` returned).
 
     Neither signal interrupts a callback: rclpy installs no handler, StopRequest counts the signal, and the
     executor is turned with a WAKE_PERIOD timeout so that an idle node sees the request promptly (rclpy's

@@ -250,6 +250,13 @@ def test_an_integer_on_the_command_line_sets_a_double_parameter():
         declared(['-p', 'rate:=250.5'], 500)
 
 
+def test_a_number_on_the_command_line_sets_a_string_parameter_to_the_text_typed():
+    # `-p cpu_affinity:=1`: the command line reads a bare number as one, the parameter is the CPU list '1'.
+    assert declared(['-p', 'rate:=1'], '') == '1'
+    assert declared(['-p', 'rate:=0-1'], '') == '0-1'
+    assert declared([], 'any') == 'any'
+
+
 class _Info:
     def __init__(self, node_name):
         self.node_name = node_name
