@@ -22,7 +22,7 @@ from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 
 import rclpy
-from graph_runs import ROOT, wait_for
+from graph_runs import ROOT, suite_layout, wait_for
 from kengoro_description import GeometricModel
 
 TARGET = math.radians(-60.0)
@@ -149,5 +149,11 @@ def test_a_user_controller_composed_into_the_controllers_process_holds_the_elbow
         rclpy.try_shutdown()
         os.killpg(launcher.pid, signal.SIGTERM)
         output = launcher.communicate(timeout=60)[0].decode(errors='replace')
-    assert 'container of joint_angle_ekf' in output and 'own_node_1' in output, output
+    # Composed, the user's node is in the controllers' container; with every node alone (AIC_LAYOUT=separate),
+    # it runs alone in a container of its own.
+    started = [line for line in output.splitlines() if line.startswith('launch_graph: started ')]
+    if suite_layout() == 'composed':
+        assert any('container of joint_angle_ekf' in line and 'own_node_1' in line for line in started), output
+    else:
+        assert any(line.startswith('launch_graph: started own_node_1 ') for line in started), output
     assert launcher.returncode == 0, output
