@@ -93,29 +93,31 @@ def process_threads() -> list:
     return sorted(int(tid) for tid in os.listdir('/proc/self/task'))
 
 
+def _stat_fields(pid: int):
+    """The fields of /proc/``pid``/stat after the command name (state first), or None once it has gone."""
+    try:
+        with open(f'/proc/{pid}/stat') as stat:
+            return stat.read().rsplit(')', 1)[1].split()
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return None
+
+
 def alive(pid: int) -> bool:
     """Whether process ``pid`` runs (a zombie has exited; Linux /proc)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    try:
-        with open(f'/proc/{pid}/stat') as stat:
-            return stat.read().rsplit(')', 1)[1].split()[0] != 'Z'
-    except (FileNotFoundError, IndexError):
-        return False
+    fields = _stat_fields(pid)
+    return fields is not None and fields[0] != 'Z'
 
 
 def process_cpu_seconds(pid: int):
     """CPU time (s, user + system, every thread) process ``pid`` has used so far, from /proc; None once it has
     gone."""
-    try:
-        with open(f'/proc/{pid}/stat') as stat:
-            fields = stat.read().rsplit(')', 1)[1].split()
-    except (FileNotFoundError, ProcessLookupError, IndexError):
-        return None
+    fields = _stat_fields(pid)
     # Fields after the name: state, ppid, ..., utime and stime are the 12th and 13th.
-    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+    return None if fields is None else (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
 def apply_scheduling(logger, priority: int, cpus: str) -> None:

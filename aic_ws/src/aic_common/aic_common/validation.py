@@ -229,7 +229,7 @@ def _names_error(msg, names) -> str:
     """``check_names(msg.name, names)``, taken from a message the CDR decoder read (its ``names_error``, decided
     from the bytes for the names it expected) when those are ``names``."""
     expected = getattr(msg, 'expected_names', None)
-    if expected is not None and (expected is names or expected == list(names)):
+    if expected is not None and (expected is names or expected == names):
         return msg.names_error
     return check_names(msg.name, names)
 

@@ -379,21 +379,17 @@ CONTROLLER_NODES = TIMED_NODES[1:]
 
 def overhead_rows(bench: dict) -> list:
     """Per model in the composed layout, in lockstep: the controllers' container's CPU per tick (ms), the sum
-    of their update steps (ms: their mean CPU per tick, ``node_tick_cpu_ms``, else their p50), what is left
-    (the nodes' cost per tick beyond their maths: decoding, checks, pairing, diagnostics, publishing, the
-    executor and the middleware) and that against the composed raw relay chain's CPU per tick of the same
-    size."""
+    of their update steps' mean CPU per tick (ms, ``node_tick_cpu_ms``), what is left (the nodes' cost per
+    tick beyond their maths: decoding, checks, pairing, diagnostics, publishing, the executor and the
+    middleware) and that against the composed raw relay chain's CPU per tick of the same size."""
     rows = []
     for lockstep in bench['lockstep']:
         model, layout = lockstep['model'], lockstep['layout']
         cpu = [row['cpu_ms_per_tick'] for row in bench.get('node_cpu_ms_per_tick', ())
                if (row['model'], row['layout'], row['mode'], row['node']) == (model, layout, 'lockstep', CONTAINER)]
-        means = [row['update_cpu_ms_per_tick'] for row in bench.get('node_tick_cpu_ms', ())
-                 if (row['model'], row['layout'], row['mode']) == (model, layout, 'lockstep')
-                 and '/' + row['node'] in CONTROLLER_NODES]
-        medians = [row['p50'] for row in bench['node_cost_ms'] if row['muscles'] == lockstep['muscles']
-                   and row['layout'] == layout and '/' + row['node'] in CONTROLLER_NODES]
-        updates = means if len(means) == len(CONTROLLER_NODES) else medians
+        updates = [row['update_cpu_ms_per_tick'] for row in bench.get('node_tick_cpu_ms', ())
+                   if (row['model'], row['layout'], row['mode']) == (model, layout, 'lockstep')
+                   and '/' + row['node'] in CONTROLLER_NODES]
         chain = lockstep.get(COMPOSED_CHAIN_CPU)
         if layout != 'composed' or not cpu or len(updates) != len(CONTROLLER_NODES) or not chain:
             continue
@@ -474,11 +470,11 @@ def layouts_table(bench: dict) -> list:
         window = realtime.get(key)
         missed = f'{missed_percent(window):.2f} at {window["rate_hz"]:g} Hz' if window else '-'
         latency = f'{window["latency_ms"]["p50"]:.2f}' if window else '-'
-        rate = best.get(key, '-')
+        rate = '-' if key not in best else 'none' if best[key] is None else f'{best[key]:g}'
         lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["ticks_per_s"]:.0f} | '
                      f'{_ratio(row["ticks_per_s"], row.get("composed_raw_baseline_ticks_per_s"))} | '
                      f'{"-" if cpu is None else f"{cpu:.3f}"} | {missed} | {latency} | '
-                     f'{"none" if rate is None else f"{rate:g}" if rate != "-" else rate} |')
+                     f'{rate} |')
     return lines
 
 
@@ -516,7 +512,7 @@ def summary_table(bench: dict) -> str:
         lines += [f'| {row["model"]} | {row["layout"]} | {row["node"]} | {row["update_cpu_ms_per_tick"]:.3f} | '
                   f'{row["callback_cpu_ms_per_tick"]:.3f} | {row["beyond_update_ms_per_tick"]:.3f} |'
                   for row in bench['node_tick_cpu_ms']]
-    overheads = overhead_rows(bench)
+    overheads = bench.get('overhead_ms_per_tick', ())
     if overheads:
         lines += ['', '| model | muscles | controllers CPU per lockstep tick (ms) | their update steps (ms) | '
                   'beyond the update steps (ms) | composed raw chain CPU per tick (ms) | beyond / chain |',

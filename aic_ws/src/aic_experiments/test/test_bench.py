@@ -76,10 +76,12 @@ def test_bench_json_has_the_layout_other_tools_read():
 def test_the_controllers_cost_beyond_their_update_steps_is_held_against_the_composed_chain():
     # The container's 1.2 ms per tick less the four controllers' update steps (0.2 + 0.1 + 0.05 + 0.15 =
     # 0.5 ms) leaves 0.7 ms, 2.8 times the composed chain's 0.25 ms. Only the composed layout has a container.
-    updates = [{'node': node, 'muscles': 3, 'layout': 'composed', 'p50': p50, 'p99': 2 * p50} for node, p50 in (
+    updates = [{'model': 'elbow', 'muscles': 3, 'layout': 'composed', 'mode': 'lockstep', 'node': node,
+                'update_cpu_ms_per_tick': update, 'callback_cpu_ms_per_tick': 2 * update,
+                'beyond_update_ms_per_tick': update} for node, update in (
         ('muscle_driver_sim', 0.4), ('joint_angle_ekf', 0.2), ('antagonist_inhibition', 0.1),
         ('muscle_stiffness_controller', 0.05), ('motor_current_controller', 0.15))]
-    bench = bench_json('m', LOCKSTEP, REALTIME, updates, node_cpu=CPU)
+    bench = bench_json('m', LOCKSTEP, REALTIME, COSTS, node_cpu=CPU, node_tick_cpu=updates)
     [row] = bench['overhead_ms_per_tick']
     assert row['model'] == 'elbow' and row['muscles'] == 3
     assert row['update_ms_per_tick'] == pytest.approx(0.5)
