@@ -53,10 +53,19 @@ def recorder_qos(lockstep: bool) -> QoSProfile:
 
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""/target_posture as our tools publish it: latched, so targets sent before a controller starts (or
-restarts) still reach it. A tool that publishes more up front deepens its writer to their number
-(run_experiment: the learning run's 4920). Subscribers take it with ``create_command_subscription``: every
-message, however many (``command_subscription_qos``), and any client's volatile commands."""
+"""The writers of our tools on a command topic and its latched twin (``CommandPublisher``): latched, so that
+targets sent before a controller starts (or restarts) still reach it. A tool that publishes more up front
+deepens its writers to their number (run_experiment: the learning run's 4920). Subscribers take them with
+``create_command_subscription``: every message, however many (``command_subscription_qos``), and any
+client's volatile commands."""
+
+LATCHED_SUFFIX = '/latched'
+"""A command topic's latched twin is the topic's name with this appended: ``/target_posture/latched``."""
+
+
+def latched_topic(topic: str) -> str:
+    """The latched twin of a command topic: only our tools publish there, TRANSIENT_LOCAL."""
+    return topic.rstrip('/') + LATCHED_SUFFIX
 
 
 def command_qos(count: int) -> QoSProfile:
@@ -64,6 +73,38 @@ def command_qos(count: int) -> QoSProfile:
     subscriber that starts later."""
     return QoSProfile(history=COMMAND_QOS.history, depth=max(COMMAND_QOS.depth, count),
                       reliability=COMMAND_QOS.reliability, durability=COMMAND_QOS.durability)
+
+
+class CommandPublisher:
+    """Our tools' writer of a command topic: each message goes to ``topic``, where every client, viewer and
+    recorder sees it, and to its latched twin ``latched_topic(topic)``, whose history reaches a controller
+    that starts later. Both writers are COMMAND_QOS (deepened to ``count``). Why two topics: a node's
+    TRANSIENT_LOCAL reader on the command topic itself would not match a VOLATILE writer, and every such
+    writer (rclpy's default, `ros2 topic pub`, rqt) then logs "requesting incompatible QoS. No messages will
+    be sent to it", which reads as a dropped command; on the twin only TRANSIENT_LOCAL writers exist."""
+
+    def __init__(self, node, msg_type, topic: str, count: int = 0):
+        self._node = node
+        qos = command_qos(count)
+        self.topic_name = topic
+        self.publishers = [node.create_publisher(msg_type, name, qos) for name in (topic, latched_topic(topic))]
+
+    def publish(self, message) -> None:
+        for publisher in self.publishers:
+            publisher.publish(message)
+
+    def get_subscription_count(self) -> int:
+        """Subscriptions matched on the command topic itself (a controller has one there)."""
+        return self.publishers[0].get_subscription_count()
+
+    def wait_for_all_acked(self, timeout) -> bool:
+        """Every matched subscriber of both topics acknowledged every message (``timeout``: a Duration)."""
+        return all([publisher.wait_for_all_acked(timeout) for publisher in self.publishers])
+
+    def destroy(self) -> None:
+        for publisher in self.publishers:
+            self._node.destroy_publisher(publisher)
+
 
 def command_subscription_qos(durability: DurabilityPolicy) -> QoSProfile:
     """A command topic's subscription: reliable and KEEP_ALL, whatever the writer's depth. A KEEP_LAST reader
@@ -81,8 +122,8 @@ RECORDER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliabili
 
 
 class TwinFilter:
-    """Admits each message of a command topic once although a latched writer's live messages reach both of
-    its subscriptions. A message is a twin (dropped) when the same serialized bytes arrived on the *other*
+    """Admits each message of a command topic once although our tools send each on the topic and on its
+    latched twin (``CommandPublisher``), so it reaches both subscriptions. A message is a twin (dropped) when the same serialized bytes arrived on the *other*
     subscription within ``window`` s and were not yet matched; repeats on one subscription are always
     admitted (a client may send the same command twice). The MessageInfo's sequence numbers would be exact,
     but the EventsExecutor of these wheels fails on callbacks that take it ("null argument to internal
@@ -110,13 +151,13 @@ class TwinFilter:
 
 
 def create_command_subscription(node, msg_type, topic: str, callback, raw: bool = False):
-    """Subscribe ``callback(msg)`` to a command topic with both durabilities (latched history from our
-    tools, live commands from any client), each message once (``TwinFilter``). Two, because a
-    TRANSIENT_LOCAL reader does not match a VOLATILE writer (the messages are dropped), and rclpy's default
-    publisher, `ros2 topic pub`, rqt and most users' nodes publish volatile. Both subscriptions take the
-    serialized bytes, which are the twins' key (rclpy's serialize_message of a received message appends
-    stray bytes, so a typed message is no key); ``raw`` False deserializes what is admitted. Returns the two
-    subscriptions."""
+    """Subscribe ``callback(msg)`` to a command topic: VOLATILE on ``topic`` (any client's commands, whatever
+    its durability; no writer finds this reader incompatible) and TRANSIENT_LOCAL on its latched twin (the
+    history our tools' ``CommandPublisher`` latched before this node started), each message once
+    (``TwinFilter``: our tools send each on both). Both subscriptions take the serialized bytes, which are
+    the twins' key (rclpy's serialize_message of a received message appends stray bytes, so a typed message
+    is no key); ``raw`` False deserializes what is admitted. Returns the two subscriptions, the latched
+    twin's first."""
     twins = TwinFilter()
 
     def on_message(subscription):
@@ -124,6 +165,7 @@ def create_command_subscription(node, msg_type, topic: str, callback, raw: bool 
             if twins.admit(subscription, data, time.monotonic()):
                 callback(data if raw else deserialize_message(data, msg_type))
         return deliver
-    return [node.create_subscription(msg_type, topic, on_message(index), command_subscription_qos(durability),
+    return [node.create_subscription(msg_type, name, on_message(index), command_subscription_qos(durability),
                                      raw=True)
-            for index, durability in enumerate((DurabilityPolicy.TRANSIENT_LOCAL, DurabilityPolicy.VOLATILE))]
+            for index, (name, durability) in enumerate(((latched_topic(topic), DurabilityPolicy.TRANSIENT_LOCAL),
+                                                        (topic, DurabilityPolicy.VOLATILE)))]

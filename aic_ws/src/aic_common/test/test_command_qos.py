@@ -1,13 +1,19 @@
-"""Command topics take both durabilities, each message once (aic_common.qos)."""
+"""Command topics: any client's commands and our tools' latched ones, each message once, and no writer or
+reader that finds another incompatible (aic_common.qos)."""
 
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import rclpy
 from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import make_executor
-from aic_common.qos import COMMAND_QOS, TwinFilter, command_qos, create_command_subscription
+from aic_common.qos import COMMAND_QOS, CommandPublisher, TwinFilter, create_command_subscription
+
+CLIENT = Path(__file__).with_name('command_client.py')
 
 
 def test_a_message_on_both_subscriptions_is_admitted_once_and_repeats_on_one_always():
@@ -25,14 +31,14 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
     rclpy.init()
     try:
         node = rclpy.create_node('command_qos_test')
-        latched = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        latched = CommandPublisher(node, JointState, '/target_posture')
         early = JointState(name=['elbow_pitch'], position=[-0.1])
         latched.publish(early)                              # before the subscriber exists
         received = []
         subscriptions = create_command_subscription(node, JointState, '/target_posture',
                                                     lambda m: received.append(m.position[0]))
-        assert [s.qos_profile.durability for s in subscriptions] == [DurabilityPolicy.TRANSIENT_LOCAL,
-                                                                     DurabilityPolicy.VOLATILE]
+        assert [(s.topic_name, s.qos_profile.durability) for s in subscriptions] == [
+            ('/target_posture/latched', DurabilityPolicy.TRANSIENT_LOCAL), ('/target_posture', DurabilityPolicy.VOLATILE)]
         default = node.create_publisher(JointState, '/target_posture', 10)   # rclpy's default QoS
         executor = make_executor()
         executor.add_node(node)
@@ -42,7 +48,7 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
             while time.monotonic() < deadline and not condition():
                 executor.spin_once(timeout_sec=0.05)
             return condition()
-        assert spin_until(lambda: latched.get_subscription_count() == 2 and default.get_subscription_count() == 1)
+        assert spin_until(lambda: latched.get_subscription_count() == 1 and default.get_subscription_count() == 1)
         assert spin_until(lambda: received == [-0.1])       # the latched history, once
         latched.publish(JointState(name=['elbow_pitch'], position=[-0.2]))
         default.publish(JointState(name=['elbow_pitch'], position=[-0.3]))
@@ -50,7 +56,7 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
         assert spin_until(lambda: len(received) >= 4)
         time.sleep(0.2)
         spin_until(lambda: False, timeout=0.3)
-        # Each once, though the latched writer matched both subscriptions; the client's repeat is kept.
+        # Each once, though our tool sent it on both topics; the client's repeat is kept.
         assert sorted(received) == [-0.3, -0.3, -0.2, -0.1]
         executor.shutdown()
         node.destroy_node()
@@ -68,7 +74,7 @@ def test_every_latched_target_reaches_a_late_subscriber_however_many():
     rclpy.init()
     try:
         node = rclpy.create_node('command_qos_many_test')
-        latched = node.create_publisher(JointState, '/target_posture', command_qos(count))
+        latched = CommandPublisher(node, JointState, '/target_posture', count)
         for k in range(count):
             message = JointState(name=['elbow_pitch'], position=[-0.001 * k])
             message.header.stamp.sec = k
@@ -84,6 +90,74 @@ def test_every_latched_target_reaches_a_late_subscriber_however_many():
             executor.spin_once(timeout_sec=0.05)
         assert received == list(range(count))
         executor.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+def run_client(role: str, value) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(CLIENT), role, str(value)], capture_output=True, text=True,
+                          timeout=60)
+
+
+def received_positions(client: subprocess.CompletedProcess) -> list:
+    return [float(line) for line in client.stdout.split()]
+
+
+def assert_no_qos_warning(client: subprocess.CompletedProcess) -> None:
+    output = client.stdout + client.stderr
+    assert 'incompatible' not in output.lower(), output
+
+
+def test_a_default_qos_client_in_its_own_process_is_heard_once_and_warned_of_nothing():
+    """A user's node publishing with rclpy's default profile (as `ros2 topic pub` and rqt do): the controller's
+    command subscription takes its command once, and the client logs no incompatible-QoS warning (with a
+    TRANSIENT_LOCAL reader on /target_posture it logged "requesting incompatible QoS. No messages will be
+    sent to it"). A default-profile viewer (`ros2 topic echo`) sees our tools' targets, warned of nothing."""
+    rclpy.init()
+    try:
+        node = rclpy.create_node('command_qos_controller')
+        received = []
+        create_command_subscription(node, JointState, '/target_posture', lambda m: received.append(m.position[0]))
+        ours = CommandPublisher(node, JointState, '/target_posture')
+        executor = make_executor()
+        executor.add_node(node)
+        with subprocess.Popen([sys.executable, str(CLIENT), 'publish', '-0.7'], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) as publisher, \
+                subprocess.Popen([sys.executable, str(CLIENT), 'echo', '1'], stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True) as viewer:
+            deadline = time.monotonic() + 30.0
+            while time.monotonic() < deadline and ours.publishers[0].get_subscription_count() < 2:
+                executor.spin_once(timeout_sec=0.05)
+            ours.publish(JointState(name=['elbow_pitch'], position=[-0.4]))
+            while time.monotonic() < deadline and (publisher.poll() is None or viewer.poll() is None):
+                executor.spin_once(timeout_sec=0.05)
+            outputs = [subprocess.CompletedProcess(p.args, p.wait(), *p.communicate()) for p in (publisher, viewer)]
+        for _ in range(10):
+            executor.spin_once(timeout_sec=0.05)
+        for client in outputs:
+            assert client.returncode == 0, client.stderr
+            assert_no_qos_warning(client)
+        assert sorted(received) == [-0.7, -0.4]
+        assert received_positions(outputs[1]) == [-0.4]
+        executor.shutdown()
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+
+
+def test_targets_latched_by_our_tools_reach_a_controller_that_starts_later_in_its_own_process():
+    rclpy.init()
+    try:
+        node = rclpy.create_node('command_qos_tool')
+        ours = CommandPublisher(node, JointState, '/target_posture')
+        for position in (-0.1, -0.2):
+            ours.publish(JointState(name=['elbow_pitch'], position=[position]))
+        client = run_client('controller', 2)          # starts after both were sent
+        assert client.returncode == 0, client.stderr
+        assert received_positions(client) == [-0.1, -0.2]      # each once, in order
+        assert_no_qos_warning(client)
+        ours.destroy()
         node.destroy_node()
     finally:
         rclpy.try_shutdown()

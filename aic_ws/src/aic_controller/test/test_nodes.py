@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import rclpy
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import CONTROL_QOS
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
@@ -69,7 +69,7 @@ def test_aic_and_jsc_nodes():
                                  CONTROL_QOS)
         pub_est = fake.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
         pub_ms = fake.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
-        pub_target = fake.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        pub_target = fake.create_publisher(JointState, '/target_posture', 10)
         ex = SingleThreadedExecutor()
         for n in nodes:
             ex.add_node(n)
@@ -82,8 +82,8 @@ def test_aic_and_jsc_nodes():
             return condition()
 
         # JAIC (the default mode) does not take /muscle_states: only MAIC's s needs the lengths.
-        # Each node takes /target_posture twice (latched and volatile, create_command_subscription).
-        assert spin_until(lambda: pub_est.get_subscription_count() == 2 and pub_target.get_subscription_count() == 4
+        # A client's default QoS: each node's volatile subscription (the latched twin is on its own topic).
+        assert spin_until(lambda: pub_est.get_subscription_count() == 2 and pub_target.get_subscription_count() == 2
                           and fake.count_publishers('/muscle_stiffness') == 1
                           and fake.count_publishers('/muscle_tension_targets') == 1)
 

@@ -90,7 +90,7 @@ from sensor_msgs.msg import JointState
 
 from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
 from aic_common.node_utils import process_cpu_seconds
-from aic_common.qos import COMMAND_QOS
+from aic_common.qos import CommandPublisher
 from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
@@ -277,7 +277,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
     command += launcher_arguments(with_layout(options, layout))
     watch = DiagnosticsWatch(node)
     arrivals = None
-    publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+    publisher = CommandPublisher(node, JointState, '/target_posture')
     with open(log_dir / 'launch_graph.log', 'w') as log:
         launcher = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
                                     env=dict(os.environ, AIC_LOG_DIR=str(log_dir)))
@@ -328,7 +328,7 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         if arrivals is not None:
             latency_budget = arrivals.budget()
             arrivals.close()
-        node.destroy_publisher(publisher)
+        publisher.destroy()
         stop_launched([launcher], timeout=20.0)
     elapsed = last[0] - first[0]
     ticks = float(last[1]['ticks']) - float(first[1]['ticks'])

@@ -4,9 +4,9 @@
                    [--sim-param model_error_scale:=0.5 ...]
 
 Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
-own process group; publish every stamped target of the experiment up front on /target_posture (transient
-local, deep enough for all of them); wait until the controller and the recorder have subscribed and the
-recorder has matched every per-tick publisher the runner sees (its check_matched service); call the sim's
+own process group; publish every stamped target of the experiment up front on /target_posture and its latched
+twin (aic_common.qos.CommandPublisher: transient local, deep enough for all of them); wait until the
+controller and the recorder have subscribed and the recorder has matched every per-tick publisher the runner sees (its check_matched service); call the sim's
 start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
 its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
 analysis writes summary.md, summary.json and the figure, and the summary table is printed. The experiment as
@@ -35,7 +35,7 @@ from std_srvs.srv import Trigger
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC
-from aic_common.qos import command_qos, control_subscription_qos
+from aic_common.qos import CommandPublisher, control_subscription_qos
 from aic_common.ros_domain import graph_domain
 from aic_common.sync import ns_to_stamp
 from aic_interfaces.srv import CheckPublishersMatched
@@ -134,7 +134,7 @@ class ControllerRun:
 
     def run(self, node):
         targets = target_messages(self.experiment)
-        publisher = node.create_publisher(JointState, '/target_posture', command_qos(len(targets)))
+        publisher = CommandPublisher(node, JointState, '/target_posture', len(targets))
         # The clock's QoS of the mode: reliable in lockstep, as the sim's writer; best effort in real time.
         clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock,
                                                       control_subscription_qos(self.options.mode == 'lockstep'))
@@ -147,7 +147,7 @@ class ControllerRun:
             self.stop()
             if rclpy.ok():
                 node.destroy_subscription(clock_subscription)
-                node.destroy_publisher(publisher)
+                publisher.destroy()
 
     def _subscribers(self, node, topic):
         return {info.node_name for info in node.get_subscriptions_info_by_topic(topic)}

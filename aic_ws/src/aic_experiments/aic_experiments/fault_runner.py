@@ -67,7 +67,7 @@ from sensor_msgs.msg import JointState
 
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
 from aic_common.node_utils import alive, apply_scheduling
-from aic_common.qos import COMMAND_QOS, REALTIME_CONTROL_QOS
+from aic_common.qos import REALTIME_CONTROL_QOS, CommandPublisher
 from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
@@ -163,7 +163,7 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
     command += launcher_arguments(options)
     env = dict(os.environ, AIC_LOG_DIR=str(log_dir))
     target = math.radians(options.target)
-    publisher = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+    publisher = CommandPublisher(node, JointState, '/target_posture')
     observer = Observer(node, output_topic)
     restarted = None
     with open(launcher_log, 'w') as log:
@@ -237,7 +237,7 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
         restarted_alive = restarted.poll() is None
     finally:
         observer.close()
-        node.destroy_publisher(publisher)
+        publisher.destroy()
         stop_launched((restarted, launcher), timeout=15.0)
 
     width = len(observer.muscle_names or [])

@@ -20,7 +20,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from aic_common.node_utils import parse_start_wait_for, spin_node, unmatched_subscriptions
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import CONTROL_QOS, create_command_subscription
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
 MUSCLES = ['triceps_brachii', 'brachialis', 'biceps_brachii']
@@ -54,7 +54,7 @@ class FakeNode(Node):
             self.create_subscription(MuscleState, '/muscle_states', self.answer, CONTROL_QOS)
         # Last, as the real nodes do: a runner that sees this subscription has been announced the writers.
         if name in ('muscle_driver_sim', 'antagonist_inhibition', 'joint_space_controller'):
-            self.create_subscription(JointState, '/target_posture', self.targets.append, COMMAND_QOS)
+            create_command_subscription(self, JointState, '/target_posture', self.targets.append)
         exit_after = os.environ.get('FAKE_EXIT_AFTER')
         if os.environ.get('FAKE_EXIT_NODE') == name and exit_after:
             self.create_timer(float(exit_after), lambda: os._exit(3))

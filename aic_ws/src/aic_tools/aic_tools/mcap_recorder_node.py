@@ -65,7 +65,8 @@ class McapRecorder(Node):
         for topic in self.topics:
             message_type, callback = import_message_type(TOPIC_TYPES[topic]), self._callback_for(topic)
             if topic in LATCHED_TOPICS:
-                # Both durabilities: the targets published before the recorder started, and any client's.
+                # The targets latched before the recorder started (on the topic's latched twin), and any
+                # client's: recorded once each, on the topic's own channel.
                 self.bag.add_topic(topic, TOPIC_TYPES[topic],
                                    qos_metadata_yaml('reliable', 'transient_local', COMMAND_QOS.depth))
                 self._subscriptions_by_topic[topic] = create_command_subscription(

@@ -1,4 +1,4 @@
-"""send_posture: publish one target posture on /target_posture (COMMAND_QOS, latched), wait until a
+"""send_posture: publish one target posture on /target_posture and its latched twin (aic_common.qos.CommandPublisher), wait until a
 subscriber matched, linger so it is delivered, exit. ``send_posture elbow_pitch=-45 [--at 5.0]``."""
 
 import sys
@@ -9,7 +9,7 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import COMMAND_QOS
+from aic_common.qos import CommandPublisher
 from aic_common.robot_node import declare_robot_model
 from aic_common.sync import ns_to_stamp
 from kengoro_description import load_description
@@ -29,7 +29,7 @@ class PostureSender(Node):
         if unknown:
             raise ValueError(f'unknown joints {unknown}; {model} has {known}')
         self.request = request
-        self.publisher = self.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        self.publisher = CommandPublisher(self, JointState, '/target_posture')
         message = JointState()
         message.name = list(request.positions)
         message.position = [float(v) for v in request.positions.values()]

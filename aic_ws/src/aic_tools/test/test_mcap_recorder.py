@@ -14,7 +14,7 @@ import rclpy
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
-from aic_common.qos import COMMAND_QOS, CONTROL_QOS
+from aic_common.qos import CONTROL_QOS, CommandPublisher
 from aic_interfaces.msg import MuscleStiffness
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -74,7 +74,7 @@ def test_roundtrip(tmp_path, stop_signal):
     topics = ['/muscle_stiffness', '/ground_truth/joint_states', '/target_posture', '/clock']
     with _publisher_node('recorder_test_publisher') as node:
         # A latched target published before the recorder exists must still be recorded.
-        target_pub = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        target_pub = CommandPublisher(node, JointState, '/target_posture')
         target = JointState(name=['elbow_pitch'], position=[-0.5])
         target.header.stamp.sec = 7
         target_pub.publish(target)
@@ -172,7 +172,7 @@ def test_keep_every_records_every_nth_tick_by_stamp_and_every_target(tmp_path):
     answer is late), ticks 0, 3 and 6 are recorded, each once; the latched targets all."""
     output = tmp_path / 'bag.mcap'
     with _publisher_node('recorder_keep_every_publisher') as node:
-        target_pub = node.create_publisher(JointState, '/target_posture', COMMAND_QOS)
+        target_pub = CommandPublisher(node, JointState, '/target_posture')
         for k in range(2):
             target = JointState(name=['elbow_pitch'], position=[-0.1 * k])
             target.header.stamp.sec = k + 1
