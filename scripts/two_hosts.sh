@@ -13,7 +13,8 @@
 # kernel and /dev/shm, so Fast DDS takes the other host for a local one and its default shared-memory
 # transport would not carry the samples across (measured: discovery but no data).
 # On exit (the end, an error, Ctrl-C, SIGTERM) every process left in either namespace is stopped and both
-# namespaces are deleted. Needs root (ip netns).
+# namespaces are deleted. Needs network namespaces (root with CAP_SYS_ADMIN and CAP_NET_ADMIN:
+# scripts/netns_probe.sh tries to make one) and ip (iproute2).
 set -uo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -35,7 +36,7 @@ if [[ -n ${AIC_TWO_HOSTS_ROBOT_NETNS:-} ]]; then
     exit $((robot_status || pc_status))
 fi
 
-usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 experiment=$here/../tests/experiments/short_elbow.yaml controller=jaic output='' subnet=10.213.77
 while (($#)); do
     case $1 in
@@ -48,7 +49,9 @@ while (($#)); do
     esac
 done
 [[ $subnet =~ ^([0-9]{1,3}\.){2}[0-9]{1,3}$ ]] || die "--subnet must be the first three numbers of a /24, got '$subnet'"
-((EUID == 0)) || die "needs root (ip netns)"
+# Tried, not guessed from the user id: root in a default Docker container cannot make them either.
+reason=$("$here/netns_probe.sh") || die "$reason"
+command -v ip >/dev/null || die "needs ip (iproute2) for the namespaces and the veth pair"
 # shellcheck disable=SC1091
 . "$here/env.sh"
 output=${output:-$AIC_ROOT/results/two_hosts}

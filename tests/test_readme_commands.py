@@ -28,6 +28,7 @@ SCRIPTS = {
     'scripts/launch_graph.sh': 'tests/test_launch_graph.py',
     'scripts/send_posture.sh': 'tests/test_launch_graph.py',
     'scripts/two_hosts.sh': 'tests/test_two_hosts.py',
+    'scripts/netns_probe.sh': 'tests/test_netns_probe.py',
     'scripts/setup_env.sh': '.ci/run',             # every make target runs it first
     'scripts/env.sh': '.ci/run',
     'scripts/run_tests.sh': '.ci/run',

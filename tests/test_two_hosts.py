@@ -31,17 +31,24 @@ SIM_TOPICS = ('/muscle_states', '/ground_truth/joint_states', '/clock')
 """What the sim publishes: every sample of these the PC recorded came in through its eth0."""
 
 
-def missing_privileges():
-    """Why this process cannot make network namespaces (scripts/two_hosts.sh needs root), or None. A missing
-    `ip` as root is not a reason to skip: set-up installs iproute2 as root, so the test then fails on it."""
-    if os.geteuid() != 0:
-        return 'needs root for network namespaces (ip netns); run `make test` as root (CI does) to include it'
+PROBE = ROOT / 'scripts/netns_probe.sh'
+
+
+def netns_unavailable():
+    """Why network namespaces cannot be made here, or None: scripts/netns_probe.sh tries to make one, as
+    two_hosts.sh does first. Only its "cannot" (exit 1: not root, or root without the capabilities, as in a
+    default Docker container) is a reason to skip. A probe that cannot run, or a missing `ip` where
+    namespaces can be made, is not: set-up installs iproute2, so the test then fails on it."""
+    probe = subprocess.run([str(PROBE)], capture_output=True, text=True)
+    if probe.returncode == 1:
+        return probe.stdout.strip() or probe.stderr.strip() or f'{PROBE.name} exited with 1'
     return None
 
 
-# Issue 14 asks for this skip: `make test` must pass for a developer without root, and network namespaces
-# cannot be made without it. The reason is printed (run_tests.sh passes -rs); CI runs as root and runs it.
-SKIP_REASON = missing_privileges()
+# Issue 14 asks for this skip (`make test` must pass for a developer without root) and issue 28 for it to
+# follow what the OS allows, not the user id: root in a default Docker container cannot make namespaces
+# either. The reason is printed (run_tests.sh passes -rs); CI has the capabilities and runs it.
+SKIP_REASON = netns_unavailable()
 pytestmark = pytest.mark.skipif(SKIP_REASON is not None, reason=str(SKIP_REASON))
 
 
