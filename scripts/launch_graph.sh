@@ -38,12 +38,13 @@
 # Repeatable.
 # --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
 # antagonist inhibition take its models (model_update_period). With --record or --learn the sim starts once
-# the recorder or the learner is subscribed (start_wait_for); --polynomial-file FILE starts every model user
+# the recorder or the learner is subscribed (start_wait_for), and in lockstep the sim never runs more than
+# RECORDER_WINDOW_TICKS ahead of what the recorder holds (recorder_progress_topic); --polynomial-file FILE starts every model user
 # from FILE (a learned model) instead of config/muscle_polynomials/<model>.yaml; --learner-param sets one of
 # the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,43p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,44p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 # The container of --layout composed: the tick path's controllers and the geometric model server.
@@ -164,6 +165,9 @@ start_wait_for=()
 [[ -n $learn ]] && start_wait_for+=(muscle_model_learner@/muscle_states muscle_model_learner@/vision/joint_states)
 sim_start=''
 ((${#start_wait_for[@]})) && sim_start="-p start_wait_for:=$(IFS=,; echo "${start_wait_for[*]}")"
+# In lockstep the recorder is in the handshake: the sim holds its next tick while the recorder is too far
+# behind (RECORDER_WINDOW_TICKS, aic_common.qos), so the bag holds every tick however loaded the machine is.
+[[ -n $record && $lockstep == true ]] && sim_start+=" -p recorder_progress_topic:=/mcap_recorder/recorded"
 
 # name|package|executable|extra arguments (one word each)
 specs=()

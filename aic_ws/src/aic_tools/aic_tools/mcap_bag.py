@@ -70,6 +70,11 @@ class McapBagWriter:
         self._sequence[topic] += 1
         self.message_counts[topic] += 1
 
+    def add_metadata(self, name: str, record: dict) -> None:
+        """A metadata record (name, str -> str), written to the file's summary section as it is finished."""
+        if not self.closed:
+            self._writer.add_metadata(name=name, data={str(k): str(v) for k, v in record.items()})
+
     def close(self) -> None:
         if self.closed:
             return

@@ -15,6 +15,11 @@ logged (throttled) and counted in ``rejects``, and never applied.
   waits, the current tick is re-published every ``lockstep_resend_period`` s of wall time (DDS discovery at
   start-up; the other nodes answer a repeated stamp from their cache). A command with any other stamp is
   ignored.
+- ``recorder_progress_topic`` (lockstep): the recorder's progress (builtin_interfaces/Time, the newest tick
+  it holds on every per-tick topic; aic_tools mcap_recorder's ``~/recorded``). The sim holds its next tick,
+  stepped but not published, while that tick is more than ``RECORDER_WINDOW_TICKS`` ahead of the progress,
+  and publishes it when the recorder reports: so the recorder loses no tick however far behind it falls.
+  The re-send timer is off while a tick is held (``recorder_holds``, ``recorder_wait_s`` in /diagnostics).
 - ``lockstep: false`` (real time): a loop of its own (a thread beside the executor) steps with the newest
   valid command at absolute deadlines, ``1/control_rate`` apart on the monotonic clock (``DeadlineClock``:
   the wake-up's lateness and the step's time never add up into a drift). A deadline passed by a whole
@@ -46,6 +51,7 @@ import threading
 import time
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -54,7 +60,8 @@ from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
 from aic_common.model_updates import VISION_TOPIC
 from aic_common.node_utils import (declare, declare_lockstep, parse_start_wait_for, spin_node,
                                    unmatched_subscriptions)
-from aic_common.qos import control_publisher_qos, control_subscription_qos
+from aic_common.qos import (RECORDER_PROGRESS_QOS, RECORDER_WINDOW_TICKS, control_publisher_qos,
+                            control_subscription_qos)
 from aic_common.robot_node import RobotNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.timing import DeadlineClock
@@ -116,6 +123,10 @@ class MuscleDriverSimNode(RobotNode):
             self, 'start_wait_for', '', "Comma-separated subscribers that must be seen before ~/start is "
             "accepted: 'node' (a recorder) on every per-tick topic (/muscle_states, /ground_truth/joint_states, "
             "/clock), 'node@/topic' (the learner on /vision/joint_states) on that topic.", read_only=True)
+        recorder_progress_topic = declare(
+            self, 'recorder_progress_topic', '', 'Lockstep: the recorder\'s progress topic '
+            '(builtin_interfaces/Time); the next tick is held while it is more than RECORDER_WINDOW_TICKS ahead '
+            "of it. '' = no recorder in the handshake (real time ignores it).", read_only=True)
 
         self.control_period = 1.0 / self.control_rate
         substeps = self.control_period / physics_timestep
@@ -153,6 +164,21 @@ class MuscleDriverSimNode(RobotNode):
         self.start_required = parse_start_wait_for(
             self.start_wait_for, (self.state_pub.topic_name, self.joint_pub.topic_name, self.clock_pub.topic_name))
         self.create_service(Trigger, '~/start', self._on_start)
+        self._recorder_window_ns = None
+        """Lockstep with a recorder: how far (ns of sim time) a published tick may be ahead of its progress."""
+        self._recorded_ns = None
+        """The recorder's newest reported progress (ns), None before its first report."""
+        self._first_tick_ns = None
+        self._held = False
+        """A tick stepped and not yet published: the recorder is too far behind."""
+        self.recorder_holds = 0
+        self.recorder_wait = 0.0
+        """Wall time (s) ticks were held for the recorder."""
+        self._held_since = None
+        if self.lockstep and recorder_progress_topic:
+            self._recorder_window_ns = RECORDER_WINDOW_TICKS * round(self.control_period * 1e9)
+            self.create_subscription(Time, recorder_progress_topic, self._on_recorder_progress,
+                                     RECORDER_PROGRESS_QOS)
         self.command_order = StampOrder()
         """Real time: the newest stamp of an applied command; an older one is out of order."""
         self.ignored_stamps = 0
@@ -231,6 +257,7 @@ class MuscleDriverSimNode(RobotNode):
     def start(self) -> None:
         self.started = True
         if self.lockstep:
+            self._first_tick_ns = self.sim.time_ns
             self._publish_tick()
             self._timer = self.create_timer(min(self.resend_period, 0.1), self._on_resend_timer)
         else:
@@ -313,14 +340,35 @@ class MuscleDriverSimNode(RobotNode):
         self._advance(self._newest_currents)
 
     def _on_resend_timer(self) -> None:
-        if time.monotonic() - self._last_publish_wall >= self.resend_period:
+        if not self._held and time.monotonic() - self._last_publish_wall >= self.resend_period:
             self._publish_tick()
 
     def _advance(self, currents) -> None:
-        """Step one control period (``currents`` in A, or None for safe hold) and publish the new tick."""
+        """Step one control period (``currents`` in A, or None for safe hold) and publish the new tick (or
+        hold it for the recorder)."""
         self.sim.step(currents, self.control_period)
         self._report_protection()
+        if self._recorder_behind():
+            self._held, self._held_since = True, time.monotonic()
+            self.recorder_holds += 1
+            return
         self._publish_tick()
+
+    def _recorder_behind(self) -> bool:
+        if self._recorder_window_ns is None:
+            return False
+        recorded = self._recorded_ns if self._recorded_ns is not None else self._first_tick_ns
+        return self.sim.time_ns - recorded > self._recorder_window_ns
+
+    def _on_recorder_progress(self, msg: Time) -> None:
+        with self._lock:
+            progress = stamp_to_ns(msg)
+            if self._recorded_ns is None or progress > self._recorded_ns:
+                self._recorded_ns = progress
+            if self._held and not self._recorder_behind():
+                self._held = False
+                self.recorder_wait += time.monotonic() - self._held_since
+                self._publish_tick()
 
     def diagnostic_events(self) -> dict:
         return {'watchdog_trips': self.watchdog_trips, **self.safety_events}
@@ -329,6 +377,7 @@ class MuscleDriverSimNode(RobotNode):
         return {'ignored_stamps': self.ignored_stamps, 'missed_ticks': self.missed_ticks,
                 'vision_frames': self.vision.frames_captured if self.vision is not None else 0,
                 'skipped_ticks': self._deadlines.skipped if self._deadlines is not None else 0,
+                'recorder_holds': self.recorder_holds, 'recorder_wait_s': f'{self.recorder_wait:.3f}',
                 'sim_time_s': f'{self.sim.time:.3f}'}
 
     def standing_fault(self) -> str:
