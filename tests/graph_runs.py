@@ -11,6 +11,7 @@ import numpy as np
 import rclpy
 import yaml
 from aic_analysis.bag import NAMED_ARRAY_FIELDS, read_bag
+from aic_common.constants import PER_TICK_TOPICS
 from aic_common.ros_domain import isolated_ros_environment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,8 +28,10 @@ def wait_for(node, predicate, timeout: float) -> bool:
     return False
 
 
-def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300, video=False, layout=None):
-    """Run an experiment file through the real graph (lockstep) and return its summary.json. With
+def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300, video=False, layout=None,
+                   mode='lockstep'):
+    """Run an experiment file through the real graph (lockstep, or ``mode`` realtime) and return its
+    summary.json. With
     ``video`` the run renders its video and stills, as a user's does; the tests that do not look at them
     skip it (the short body run would take a minute more). ``layout``: run_experiment's --layout (composed
     or separate; None: the launcher's default, or $AIC_LAYOUT)."""
@@ -37,6 +40,8 @@ def run_experiment(experiment: Path, output: Path, controllers=None, timeout=300
         command += ['--controllers', *controllers]
     if layout:
         command += ['--layout', layout]
+    if mode != 'lockstep':
+        command += ['--mode', mode]
     if not video:
         command.append('--no-video')
     # Module-scoped fixtures call this before any test's own domain exists: the run takes a domain too.
@@ -77,24 +82,59 @@ def other_layout(environ=os.environ) -> str:
 
 def assert_bags_equal_tick_by_tick(first: Path, second: Path, min_ticks: int) -> None:
     """Every per-tick topic and /target_posture of two lockstep bags hold bitwise the same values at every
-    stamp both hold, names and every array field, and both hold at least 95 % of the other's stamps (and
-    ``min_ticks``). /diagnostics (wall-clock rates) and the camera stand-in are left out.
-
-    Compared at the stamps both bags hold: the recorder is not in the lockstep loop, and on a loaded machine
-    it lost the oldest messages of its queue once (a bag starting at 0.002 s; fresh clone of 2026-12-19)."""
+    stamp, names and every array field, and the same stamps up to the end of the shorter recording (at least
+    ``min_ticks``): the recorder is in the lockstep handshake and loses none. /diagnostics (wall-clock rates)
+    and the camera stand-in are left out."""
     a, b = read_bag(first), read_bag(second)
     for topic in NAMED_ARRAY_FIELDS:
         if not (a.has(topic) or b.has(topic)):
             continue
         x, y = a[topic], b[topic]
+        end = min(x.t.max(), y.t.max())
         common, in_x, in_y = np.intersect1d(x.t, y.t, return_indices=True)
-        assert len(common) >= 0.95 * max(len(x), len(y)) and len(common) >= min(min_ticks, len(x)), \
+        assert len(common) == np.count_nonzero(x.t <= end) == np.count_nonzero(y.t <= end), \
             (topic, len(x), len(y), len(common))
+        assert len(common) >= min(min_ticks, len(x)), (topic, len(common))
         assert x.names == y.names, topic
         for field in x.fields:
             np.testing.assert_array_equal(x.fields[field][in_x], y.fields[field][in_y], err_msg=f'{topic} {field}')
-    common_clock = np.intersect1d(a.clock, b.clock)
-    assert len(common_clock) >= 0.95 * max(len(a.clock), len(b.clock))
+    end = min(a.clock.max(), b.clock.max())
+    np.testing.assert_array_equal(np.unique(a.clock[a.clock <= end]), np.unique(b.clock[b.clock <= end]))
+
+
+def tick_stamps(bag_path: Path) -> dict:
+    """Per per-tick topic of a bag, its distinct stamps (ns), decoded with mcap_ros2 from the file's own
+    schemas: a count of what the bag holds that shares no code with the recorder or the analysis."""
+    from mcap_ros2.reader import read_ros2_messages
+
+    stamps = {}
+    for message in read_ros2_messages(str(bag_path), topics=list(PER_TICK_TOPICS)):
+        time = message.ros_msg.clock if message.channel.topic == '/clock' else message.ros_msg.header.stamp
+        stamps.setdefault(message.channel.topic, set()).add(time.sec * 1_000_000_000 + time.nanosec)
+    return stamps
+
+
+def assert_every_tick_recorded(bag_path: Path, topics=PER_TICK_TOPICS, keep_every: int = 1) -> int:
+    """In a lockstep bag, each of ``topics`` holds every tick the sim published (its /muscle_states stamps,
+    one period apart, or ``keep_every`` periods where the recorder keeps every n-th tick) but the last (its
+    answers may still have been on their way as the recording stopped), and the recorder's own accounting
+    (the bag's metadata: every tick received, none missing) agrees. Returns the bag's tick count."""
+    from mcap.reader import make_reader
+
+    stamps = tick_stamps(bag_path)
+    ticks = sorted(stamps['/muscle_states'])
+    answered = set(ticks[:-1])
+    period = min(np.diff(ticks))
+    assert np.all(np.diff(ticks) == period), f'{bag_path}: the sim\'s own stamps have gaps'
+    with open(bag_path, 'rb') as f:
+        record = {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}['aic_recorder']
+    for topic in topics:
+        lost = sorted(answered - stamps.get(topic, set()))
+        assert not lost, f'{bag_path}: {len(lost)} of {len(answered)} ticks of {topic} not recorded, first {lost[:5]}'
+        assert record[f'missing {topic}'] == '0', (topic, record)
+        # The recorder keeps a topic's 1st, (n+1)-th, ... tick of those it received.
+        assert -(-int(record[f'ticks {topic}']) // keep_every) == len(stamps[topic]), (topic, record)
+    return len(ticks)
 
 
 def node_log_tails(output: Path, lines: int = 8, pattern: str = 'logs/*/*.log') -> str:

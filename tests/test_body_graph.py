@@ -6,7 +6,7 @@ import pytest
 
 from aic_analysis.bag import read_bag
 from aic_common.constants import KGF
-from graph_runs import ROOT, run_experiment
+from graph_runs import ROOT, assert_every_tick_recorded, run_experiment
 from kengoro_description import load_description
 
 
@@ -16,6 +16,17 @@ def dangling(tmp_path_factory):
     out = tmp_path_factory.mktemp('short_dangling')
     summary = run_experiment(ROOT / 'tests/experiments/short_dangling.yaml', out, timeout=900)
     return summary['controllers']['jaic'], read_bag(out / 'jaic.mcap')
+
+
+def test_the_recorder_keeps_its_share_of_every_tick_of_every_topic(dangling):
+    """Lockstep: of the sim's 250 Hz ticks the recorder keeps every 10th on each topic it records, none
+    lost, and its own count of what it received agrees (the bag's metadata)."""
+    summary, bag = dangling
+    recorded = ['/muscle_states', '/ground_truth/joint_states', '/clock', '/estimated_joint_states',
+                '/muscle_stiffness']   # tests/experiments/short_dangling.yaml's per-tick topics
+    ticks = assert_every_tick_recorded(bag.path, recorded, keep_every=10)
+    assert ticks > 55.0 * 25                    # 55 s of sim time at 25 kept ticks a second
+    assert summary['recorder']['lockstep'] and summary['missing_ticks'] == {}
 
 
 def test_muscle_states_carry_the_116_modules_of_the_description(dangling):

@@ -9,7 +9,8 @@ import pytest
 
 from aic_analysis.bag import read_bag
 from aic_common.constants import KGF
-from graph_runs import ROOT, assert_bags_equal_tick_by_tick, other_layout, run_experiment, write_experiment
+from graph_runs import (ROOT, assert_bags_equal_tick_by_tick, assert_every_tick_recorded, other_layout,
+                        run_experiment, write_experiment)
 from kengoro_description import GeometricModel, load_description
 
 
@@ -20,6 +21,16 @@ def short_runs(tmp_path_factory):
     out = tmp_path_factory.mktemp('short_elbow')
     summary = run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', out, video=True)
     return out, summary
+
+
+def test_the_recorder_keeps_every_tick_of_every_topic(short_runs):
+    """Lockstep: every per-tick topic's bag holds every tick the sim published (3.7 s at 500 Hz), counted
+    from the bag's own messages, and the recorder's accounting agrees; the analysis finds no gap either."""
+    out, summary = short_runs
+    for controller in ('jaic', 'msc'):
+        assert assert_every_tick_recorded(out / f'{controller}.mcap') >= 1850, controller
+        assert summary['controllers'][controller]['missing_ticks'] == {}, controller
+        assert summary['controllers'][controller]['recorder']['lockstep'], controller
 
 
 def test_the_run_renders_its_video_and_a_still_per_step(short_runs):

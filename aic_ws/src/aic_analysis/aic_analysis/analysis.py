@@ -38,7 +38,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from aic_common.constants import KGF, MUSCLE_LENGTH_UNCERTAINTY
+from aic_common.constants import KGF, MUSCLE_LENGTH_UNCERTAINTY, PER_TICK_TOPICS
 from kengoro_description import GeometricModel, load_description
 
 from .bag import read_bag
@@ -356,7 +356,7 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
     result = {'controller': controller, 'bag': str(bag.path), 'end_time': float(bag.end_time),
               'duration': experiment.duration,
               'complete': bool(bag.end_time >= experiment.duration - 2 * experiment.target_period),
-              'missing_ticks': missing_ticks(bag)}
+              'missing_ticks': missing_ticks(bag), 'recorder': recorder_accounting(bag)}
     if bag.has('/muscle_states'):
         states = bag['/muscle_states']
         result.update(tension_metrics(states.t, states.names, states.fields['tension'],
@@ -384,21 +384,64 @@ def analyze_bag(bag, experiment, controller: str) -> dict:
     return result
 
 
-PER_TICK_TOPICS = ('/ground_truth/joint_states', '/estimated_joint_states', '/muscle_stiffness',
-                   '/muscle_tension_targets', '/muscle_commands')
-"""Topics with one message per /muscle_states tick (when their node runs)."""
-
-
 def missing_ticks(bag) -> dict:
-    """Per per-tick topic the recording has at all, the /muscle_states ticks it has no message of: a
-    recorder that fell behind by more than its writers' history loses messages, and every metric of that
-    topic is then computed on fewer ticks. The last tick is not counted: its answers may still have been on
-    their way when the recording stopped."""
-    if not bag.has('/muscle_states'):
+    """Per per-tick topic the recording has at all, the sim's ticks it has no message of: a recorder that
+    fell behind by more than its writers' history loses messages, and every metric of that topic is then
+    computed on fewer ticks. The ticks are one period apart (the smallest step between two states) from the
+    first state to the last, the sim's own lost states included; the last tick is not counted: its answers
+    may still have been on their way when the recording stopped."""
+    if not bag.has('/muscle_states') or len(bag['/muscle_states']) < 2:
         return {}
-    ticks = bag['/muscle_states'].t[:-1]
-    return {topic: int(np.count_nonzero(~np.isin(ticks, bag[topic].t))) for topic in PER_TICK_TOPICS
-            if bag.has(topic) and not np.isin(ticks, bag[topic].t).all()}
+    states = bag['/muscle_states'].t
+    period = float(np.min(np.diff(states)))
+    expected = np.arange(round((states[-1] - states[0]) / period))
+
+    def ticks(times):
+        return np.round((np.asarray(times) - states[0]) / period).astype(int)
+
+    recorded = {topic: bag[topic].t for topic in PER_TICK_TOPICS if bag.has(topic)}
+    if len(bag.clock):
+        recorded['/clock'] = bag.clock
+    lost = {topic: int(np.count_nonzero(~np.isin(expected, ticks(times)))) for topic, times in recorded.items()}
+    return {topic: n for topic, n in lost.items() if n}
+
+
+RECORDER_METADATA = 'aic_recorder'
+"""The metadata record of aic_tools' mcap_recorder (its name there: METADATA_NAME)."""
+
+
+def recorder_accounting(bag):
+    """What the recorder says of its own recording (None for a bag without its record): lockstep or real
+    time, its CPU share (1.0 = one core), and per per-tick topic the ticks it recorded and those it counted
+    missing. ``missing_ticks`` counts the same from the messages, independently."""
+    record = bag.metadata.get(RECORDER_METADATA)
+    if record is None:
+        return None
+    per_topic = {}
+    for key, value in record.items():
+        kind, _, topic = key.partition(' ')
+        if kind in ('ticks', 'missing') and topic:
+            per_topic.setdefault(topic, {})[kind] = int(value)
+    return {'lockstep': record.get('lockstep') == 'true', 'cpu_share': float(record.get('cpu_share', 'nan')),
+            'topics': per_topic}
+
+
+def recording_table(summary: dict) -> str:
+    """Per controller, what its bag holds: the recorder's own count of missing ticks and its CPU share."""
+    lines = ['| controller | mode | ticks recorded (/muscle_states) | ticks missing (recorder) | '
+             'ticks missing (analysis) | recorder CPU share |', '|---|---|---|---|---|---|']
+    for controller, r in summary['controllers'].items():
+        recorder = r.get('recorder')
+        if recorder is None:
+            continue
+        missing = {t: c['missing'] for t, c in recorder['topics'].items() if c.get('missing')}
+        missing_text = ', '.join(f'{t} {n}' for t, n in missing.items()) or 'none'
+        analysis_text = ', '.join(f'{t} {n}' for t, n in (r.get('missing_ticks') or {}).items()) or 'none'
+        ticks = recorder['topics'].get('/muscle_states', {}).get('ticks')
+        lines.append(f'| {controller.upper()} | {"lockstep" if recorder["lockstep"] else "real time"} | '
+                     f'{ticks if ticks is not None else "-"} | {missing_text} | {analysis_text} | '
+                     f'{recorder["cpu_share"]:.3f} |')
+    return '\n'.join(lines) if len(lines) > 2 else ''
 
 
 def step_metrics(bag, experiment, controller, tracking_error) -> list:
@@ -617,6 +660,7 @@ def summary_markdown(summary: dict) -> str:
         + (f'; sim: {parameters}' if parameters else ''), '',
         summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '',
         step_table(summary), '', joint_table(summary), '', temperature_table(summary), '',
+        recording_table(summary), '',
         'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
         f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
         'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
@@ -631,7 +675,10 @@ def summary_markdown(summary: dict) -> str:
         'largest peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Peak '
         'speed and overshoot (past the goal, in the move\'s direction) over the step, of the joint that moves '
         'most. Heating: the largest rise of a module temperature within one labelled '
-        'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags.', ''])
+        'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags. '
+        'Recording: ticks missing as the recorder counted them while recording, and as the analysis counts '
+        'them from the bag\'s stamps (the run up to its end, the last tick not counted); the recorder\'s CPU '
+        'time over its wall time (1.0 = one core).', ''])
 
 
 def plot_experiment(experiment, bags: dict, path) -> None:

@@ -4,7 +4,7 @@ mcap_ros2 from the schema stored in the file.
 Time base: the header stamp (sim time, s) of each message; messages without a header (/clock) use their
 content; a /target_posture with a zero stamp ("apply now") takes the newest sim time seen before it."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +53,12 @@ def read_messages(path, topics=None) -> dict:
     return result
 
 
+def read_metadata(path) -> dict:
+    """The file's metadata records: name -> {key: value}."""
+    with open(path, 'rb') as f:
+        return {record.name: dict(record.metadata) for record in make_reader(f).iter_metadata()}
+
+
 def named_series(messages, fields, times) -> NamedSeries:
     """Build a NamedSeries from decoded messages with ``name`` and the given array fields; ``times`` (s)
     per message. Columns follow the order in which names first appear."""
@@ -79,6 +85,8 @@ class Bag:
     """topic -> NamedSeries."""
     clock: np.ndarray
     """Sim times (s) of /clock, in order received."""
+    metadata: dict = field(default_factory=dict)
+    """The file's metadata records: name -> {key: value} (strings), e.g. the recorder's ``aic_recorder``."""
 
     def has(self, topic: str) -> bool:
         return topic in self.series and len(self.series[topic]) > 0
@@ -91,7 +99,7 @@ class Bag:
         the graph takes to stop after the experiment's end, which depends on wall time; the analysis cuts
         it at the end, so that two identical lockstep runs give identical summaries."""
         series = {topic: _select(s, s.t <= t_end) for topic, s in self.series.items()}
-        return Bag(path=self.path, series=series, clock=self.clock[self.clock <= t_end])
+        return Bag(path=self.path, series=series, clock=self.clock[self.clock <= t_end], metadata=self.metadata)
 
     @property
     def end_time(self) -> float:
@@ -124,7 +132,7 @@ def read_bag(path, topics=None) -> Bag:
         order = np.argsort(np.asarray(times), kind='stable')
         s = named_series([messages[i] for i in order], NAMED_ARRAY_FIELDS[topic], np.asarray(times)[order])
         series[topic] = _drop_repeats(s) if topic != '/target_posture' else s
-    return Bag(path=Path(path), series=series, clock=clock)
+    return Bag(path=Path(path), series=series, clock=clock, metadata=read_metadata(path))
 
 
 def _drop_repeats(s: NamedSeries) -> NamedSeries:

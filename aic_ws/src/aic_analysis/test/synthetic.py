@@ -50,9 +50,9 @@ def tensions_kgf(t):
     return [35.0 if 5.0 <= t < 5.5 - 1e-9 else 10.0, 5.0, 8.0]
 
 
-def write_synthetic_bag(path, experiment, wrong_triceps_sign_ticks=0):
+def write_synthetic_bag(path, experiment, wrong_triceps_sign_ticks=0, metadata=None):
     """Write the bag; with ``wrong_triceps_sign_ticks`` > 0, that many moving ticks of the first move give
-    triceps s < 0 (a role violation)."""
+    triceps s < 0 (a role violation); ``metadata``: name -> record, written as the recorder writes its own."""
     enc = Encoders()
     bag = McapBagWriter(path)
     for topic in ['/muscle_states', '/ground_truth/joint_states', '/muscle_stiffness', '/target_posture',
@@ -87,5 +87,7 @@ def write_synthetic_bag(path, experiment, wrong_triceps_sign_ticks=0):
             'header': {'stamp': stamp, 'frame_id': ''}, 'name': MUSCLES, 'stiffness': [1000.0] * 3,
             'target_length': [0.1] * 3, 's': s}), log_ns)
         bag.write('/clock', enc.encode(TOPIC_TYPES['/clock'], {'clock': stamp}), log_ns)
+    for name, record in (metadata or {}).items():
+        bag.add_metadata(name, record)
     bag.close()
     return wrong

@@ -121,6 +121,24 @@ def test_run_analysis_writes_summary_and_figure(tmp_path, experiment):
     assert png[:8] == b'\x89PNG\r\n\x1a\n' and len(png) > 20000
 
 
+def test_the_recorders_own_accounting_is_reported_beside_the_analysis_count(tmp_path, experiment):
+    """The recorder's metadata record (its count while recording, its CPU share) reaches the summary and its
+    recording table; a bag without one (an older recorder, another tool's) has none and no row."""
+    record = {'lockstep': 'true', 'cpu_share': '0.0512', 'ticks /muscle_states': '1751',
+              'missing /muscle_states': '0', 'ticks /muscle_stiffness': '1748', 'missing /muscle_stiffness': '3'}
+    write_synthetic_bag(tmp_path / 'jaic.mcap', experiment, metadata={'aic_recorder': record})
+    write_synthetic_bag(tmp_path / 'msc.mcap', experiment)
+    summary = run_analysis(experiment, tmp_path)
+    assert summary['controllers']['jaic']['recorder'] == {
+        'lockstep': True, 'cpu_share': pytest.approx(0.0512),
+        'topics': {'/muscle_states': {'ticks': 1751, 'missing': 0}, '/muscle_stiffness': {'ticks': 1748, 'missing': 3}}}
+    assert summary['controllers']['msc']['recorder'] is None
+    markdown = (tmp_path / 'summary.md').read_text()
+    # The synthetic bag itself holds every tick: the analysis' own count finds none missing.
+    assert '| JAIC | lockstep | 1751 | /muscle_stiffness 3 | none | 0.051 |' in markdown
+    assert '| MSC | lockstep' not in markdown and '| MSC | real time' not in markdown
+
+
 def test_time_at_the_load_cell_limit():
     # 55 kgf is where the load cell saturates: 0.5 s of triceps at the limit (two 0.25 s samples), one
     # sample of biceps just below it (not saturated).

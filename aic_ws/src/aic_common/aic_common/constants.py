@@ -19,3 +19,8 @@ MUSCLE_LENGTH_UNCERTAINTY = 1e-3
 the geometric model's error (the EKF's ``length_noise``). The same number sizes jaic_intent's band: an
 error theta_target - theta that would change no muscle length by more than this is inside the estimate's
 own uncertainty."""
+
+PER_TICK_TOPICS = ('/muscle_states', '/ground_truth/joint_states', '/clock', '/estimated_joint_states',
+                   '/muscle_stiffness', '/muscle_tension_targets', '/muscle_commands')
+"""Topics with one message per sim tick, stamped with the tick (when their node runs): the sim's, then the
+tick path's in its order. The recorder accounts for each of their ticks, the analysis checks them."""

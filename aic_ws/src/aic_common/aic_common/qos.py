@@ -124,12 +124,12 @@ RECORDER_WINDOW_TICKS = CONTROL_QOS.depth // 5
 """Lockstep with a recorder: the sim runs at most this many ticks ahead of the newest tick the recorder holds
 on every per-tick topic (it holds its next tick until the recorder reports). Below the writers' and the
 recorder's history depth (CONTROL_QOS, RECORDER_QOS: 1000), so that nothing the recorder has yet to take is
-ever overwritten. Before, the recorder trailed the graph unbounded: a reliable writer repairs a lost sample
-on its next heartbeat (Fast DDS: every 3 s, or after a send buffer's worth of data), and a writer of small
-messages (the elbow's, the arm's) published more than 1000 ticks in that time at 400-550 ticks/s: bags
-lost 43-643 ticks of one topic, 92-133 on the arm, none on the body (large messages, more heartbeats,
-250 ticks/s). A fifth of the depth leaves room for a slow recorder's queue and costs the lockstep rate
-nothing while the recorder keeps up (docs/notebook.md, "The recorder in the lockstep handshake")."""
+ever overwritten. Without it the recorder trailed the graph unbounded, and bags lost 43-643 ticks of one
+topic (elbow, arm; none on the body). That fits a reliable writer that repairs a lost sample on a later
+heartbeat (Fast DDS: every 3 s) while it publishes 400-550 small messages a second into a keep-last 1000
+history, but the loss was not reproduced on this machine to prove it. A fifth of the depth leaves room for a
+slow recorder's queue and costs the lockstep rate nothing measurable while the recorder keeps up
+(docs/notebook.md, "The recorder in the lockstep handshake")."""
 
 RECORDER_PROGRESS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                                    durability=DurabilityPolicy.VOLATILE)

@@ -32,6 +32,7 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from rclpy.qos import ReliabilityPolicy
 
+from aic_common.constants import PER_TICK_TOPICS
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
 from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_publishers
 from aic_interfaces.srv import CheckPublishersMatched
@@ -42,8 +43,7 @@ from aic_common.sync import ns_to_stamp
 
 from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .tick_ledger import REFERENCE_TOPIC, TickLedger
-from .topics import (DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, PER_TICK_TOPICS, RECORDER_PROGRESS_TOPIC,
-                     TOPIC_TYPES, import_message_type)
+from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS_TOPIC, TOPIC_TYPES, import_message_type
 
 TIME_OFFSET = 4
 """Byte offset of the first field (builtin_interfaces/Time: int32 sec, uint32 nanosec) in a serialized

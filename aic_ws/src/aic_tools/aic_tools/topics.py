@@ -19,11 +19,6 @@ TOPIC_TYPES = {
 
 DEFAULT_RECORDED_TOPICS = list(TOPIC_TYPES)
 
-PER_TICK_TOPICS = ('/muscle_states', '/ground_truth/joint_states', '/clock', '/estimated_joint_states',
-                   '/muscle_stiffness', '/muscle_tension_targets', '/muscle_commands')
-"""Topics with one message per sim tick, stamped with the tick (when their node runs): the sim's, then the
-tick path's in its order."""
-
 RECORDER_PROGRESS_TOPIC = '/mcap_recorder/recorded'
 """builtin_interfaces/Time: the newest tick the recorder holds on every per-tick topic (lockstep; the sim's
 ``recorder_progress_topic``)."""

@@ -236,3 +236,55 @@ def test_check_matched_says_when_the_first_message_of_a_named_publisher_will_be_
     assert recorder.returncode == 0, out
     stamps = [m.ros_msg.header.stamp.nanosec for m in read_ros2_messages(str(output))]
     assert stamps == [42]
+
+
+def test_lockstep_accounts_for_every_tick_and_reports_its_progress(tmp_path):
+    """Lockstep, 200 ticks 2 ms apart: states of every tick, estimates without ticks 30-39 (lost on the way,
+    as a writer whose history overflowed loses them). By hand: 10 estimates missing, none of the states; the
+    progress (the newest tick both topics reached) is reported on /mcap_recorder/recorded each time it has
+    advanced 50 ticks (a quarter of RECORDER_WINDOW_TICKS, 200): at ticks 0, 50, 100 and 150 (tick 40, the
+    first estimate after the gap, is 40 ticks past 0)."""
+    from aic_interfaces.msg import MuscleState
+    from builtin_interfaces.msg import Time
+
+    from aic_common.qos import RECORDER_PROGRESS_QOS
+
+    output = tmp_path / 'bag.mcap'
+    period_ns = 2_000_000
+    lost = set(range(30, 40))
+    topics = ['/muscle_states', '/estimated_joint_states']
+    with _publisher_node('recorder_ledger_publisher') as node, _recorder(output, topics) as recorder:
+        reports = []
+        node.create_subscription(Time, '/mcap_recorder/recorded',
+                                 lambda m: reports.append(m.sec * 1_000_000_000 + m.nanosec), RECORDER_PROGRESS_QOS)
+        state_pub = node.create_publisher(MuscleState, '/muscle_states', CONTROL_QOS)
+        estimate_pub = node.create_publisher(JointState, '/estimated_joint_states', CONTROL_QOS)
+        _wait_matched(node, [state_pub, estimate_pub], recorder)
+        while node.count_publishers('/mcap_recorder/recorded') == 0:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        time.sleep(0.5)
+        for k in range(200):
+            stamp_ns = 5_000_000_000 + k * period_ns
+            state = MuscleState(name=['a'], length=[0.1], velocity=[0.0], tension=[20.0], temperature=[25.0],
+                                current=[0.0], status=[0])
+            state.header.stamp.sec, state.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+            state_pub.publish(state)
+            if k not in lost:
+                estimate = JointState(name=['elbow_pitch'], position=[0.0])
+                estimate.header.stamp = state.header.stamp
+                estimate_pub.publish(estimate)
+            rclpy.spin_once(node, timeout_sec=0.005)
+        end = time.monotonic() + 10.0
+        while len(reports) < 4 and time.monotonic() < end:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        recorder.send_signal(signal.SIGINT)
+        out, _ = recorder.communicate(timeout=20)
+    assert recorder.returncode == 0, out
+    assert [(r - 5_000_000_000) // period_ns for r in reports] == [0, 50, 100, 150]
+    with open(output, 'rb') as f:
+        record = {m.name: dict(m.metadata) for m in make_reader(f).iter_metadata()}['aic_recorder']
+    assert record['lockstep'] == 'true'
+    assert (record['ticks /muscle_states'], record['missing /muscle_states']) == ('200', '0')
+    assert (record['ticks /estimated_joint_states'], record['missing /estimated_joint_states']) == ('190', '10')
+    assert 0.0 < float(record['cpu_share']) < 2.0
+    assert "ticks missing: {'/estimated_joint_states': 10}" in out

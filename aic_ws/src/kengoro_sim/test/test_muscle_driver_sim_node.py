@@ -252,3 +252,39 @@ def test_autostart_waits_for_the_named_subscriber_of_the_vision_frames():
             MuscleDriverSimNode()
     finally:
         rclpy.try_shutdown()
+
+
+def test_lockstep_holds_a_tick_while_the_recorder_is_a_window_behind():
+    """With ``recorder_progress_topic`` set, the sim publishes at most RECORDER_WINDOW_TICKS (200) ticks
+    past the recorder's reported progress: answered at once, ticks 0..200 go out (200 ticks past the first,
+    which stands for the progress before the first report), tick 201 is stepped and held; a report of tick
+    100 releases it, and the sim then runs up to tick 300 and holds 301."""
+    from builtin_interfaces.msg import Time
+
+    rclpy.init(args=['--ros-args', '-p', 'lockstep:=true', '-p', 'autostart:=false',
+                     '-p', 'recorder_progress_topic:=/mcap_recorder/recorded'])
+    node = MuscleDriverSimNode()
+    try:
+        published = []
+        node.state_pub.publish = lambda data: published.append(typed(data).header.stamp)
+        period_ns = round(1e9 / node.control_rate)
+
+        def answer_until_held():
+            while True:
+                newest = published[-1].sec * 10**9 + published[-1].nanosec
+                node._on_command(command(node, newest, [0.2, 0.2, 0.2]))
+                if published[-1].sec * 10**9 + published[-1].nanosec == newest:
+                    return newest // period_ns      # the answer was taken, no tick came out: held
+
+        node.start()
+        assert answer_until_held() == 200
+        assert node.sim.time_ns == 201 * period_ns and node.recorder_holds == 1
+        progress = Time()
+        ns_to_stamp(100 * period_ns, progress)
+        node._on_recorder_progress(progress)
+        assert published[-1].sec * 10**9 + published[-1].nanosec == 201 * period_ns
+        assert answer_until_held() == 300
+        assert node.recorder_holds == 2
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
