@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>aic_common</exec_depend>
+  <exec_depend>aic_estimator</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -21,5 +21,6 @@ setup(
         'analyze_experiment = aic_analysis.analysis:main',
         'compare_results = aic_analysis.compare:main',
         'results_doc = aic_analysis.results_doc:main',
+        'ekf_noise = aic_analysis.ekf_noise:main',
     ]},
 )

@@ -21,32 +21,31 @@ at a decision slot waits (held, in stamp order) until the slot's decision is in.
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from aic_common.node_utils import declare, spin_node
 from aic_common.robot_node import TickNode
 from aic_common.sync import stamp_to_ns
 from aic_common.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState
 
-from .ekf import GroupedJointAngleEKF
+from .ekf import NODE_NOISE, GroupedJointAngleEKF
 
 
 class JointAngleEkfNode(TickNode):
 
     def __init__(self, **node_options):
         super().__init__('joint_angle_ekf', 'chooses the input QoS', **node_options)
-        length_noise = declare(self, 'length_noise', MUSCLE_LENGTH_UNCERTAINTY,
+        length_noise = declare(self, 'length_noise', NODE_NOISE['length_noise'],
                                'muscle length measurement noise std (m): encoder and model error',
                                1e-7, 1.0, read_only=True)
-        velocity_noise = declare(self, 'velocity_noise', 1e-2, 'muscle velocity measurement noise std (m/s)',
-                                 1e-6, 10.0, read_only=True)
-        acceleration_noise = declare(self, 'acceleration_noise', 50.0,
+        velocity_noise = declare(self, 'velocity_noise', NODE_NOISE['velocity_noise'],
+                                 'muscle velocity measurement noise std (m/s)', 1e-6, 10.0, read_only=True)
+        acceleration_noise = declare(self, 'acceleration_noise', NODE_NOISE['acceleration_noise'],
                                      'white joint acceleration noise std of the process model (rad/s^2)',
                                      1e-3, 1e5, read_only=True)
-        initial_angle_std = declare(self, 'initial_angle_std', 0.05,
+        initial_angle_std = declare(self, 'initial_angle_std', NODE_NOISE['initial_angle_std'],
                                     'start uncertainty of the angles (rad); the robot starts at the '
                                     'calibration posture', 1e-4, 10.0, read_only=True)
-        initial_velocity_std = declare(self, 'initial_velocity_std', 0.1,
+        initial_velocity_std = declare(self, 'initial_velocity_std', NODE_NOISE['initial_velocity_std'],
                                        'start uncertainty of the velocities (rad/s)', 1e-4, 100.0, read_only=True)
         polynomial = self.muscle_polynomial()
         self.polynomial = polynomial

@@ -1,0 +1,114 @@
+"""What the joint-angle EKF sees on recorded runs, and which noise parameters the recordings support. No
+rclpy.
+
+Each bag's /muscle_states (every tick it holds) is replayed offline through the EKF
+(aic_estimator.innovation_replay), group by group as the node runs it, with the polynomial model the graph
+used; the estimate is compared with the bag's /ground_truth/joint_states at the same stamps. Per run and per
+choice of noise parameters: the RMS and largest angle error per joint, the mean NIS against its degrees of
+freedom (1 if the noise model is right), the innovations' autocorrelation at lag 1 (0 if white) and the
+log-likelihood of the recording (the maximum-likelihood identification takes the highest).
+
+usage: ekf_noise BAG [BAG ...] --robot arm [--polynomial-file F] [--acceleration-noise 10 50 ...]
+       [--length-noise ...] [--velocity-noise ...] [--json OUT]"""
+
+import argparse
+import itertools
+import json
+from pathlib import Path
+
+import numpy as np
+from aic_estimator.ekf import NODE_NOISE, JointAngleEKF
+from aic_estimator.innovation_replay import normalised_autocorrelation, replay
+from kengoro_description import load_description
+from kengoro_description.muscle_polynomial import load_or_fit
+
+from .bag import read_bag
+
+def recorded_measurements(bag, description):
+    """(stamps ns, lengths (T, m) m, velocities (T, m) m/s, true angles (T, n) rad) at the stamps both the
+    states and the ground truth hold, in the description's muscle and joint order."""
+    states, truth = bag['/muscle_states'], bag['/ground_truth/joint_states']
+    common, in_states, in_truth = np.intersect1d(np.round(states.t * 1e9).astype(np.int64),
+                                                 np.round(truth.t * 1e9).astype(np.int64), return_indices=True)
+    muscles = [states.names.index(name) for name in description.muscle_names]
+    joints = [truth.names.index(name) for name in description.joint_names]
+    return (common, states.fields['length'][in_states][:, muscles],
+            states.fields['velocity'][in_states][:, muscles], truth.fields['position'][in_truth][:, joints])
+
+
+def replay_run(description, polynomial, measurements, noise: dict) -> dict:
+    """One run through the EKF with ``noise`` (the node's parameters): per joint RMS and largest error
+    (deg), and over every group the mean NIS per degree of freedom, the lag-1 autocorrelation and the
+    log-likelihood."""
+    stamps, lengths, velocities, truth = measurements
+    parameters = {**NODE_NOISE, **noise}
+    estimate = np.zeros_like(truth)
+    nis_per_dof, whiteness, log_likelihood = [], [], 0.0
+    start = description.calibration_vector()
+    for joints, muscles in description.muscle_groups():
+        if not len(muscles):
+            estimate[:, joints] = start[joints]
+            continue
+        ekf = JointAngleEKF(polynomial.subset(joints, muscles), description.joint_lower[joints],
+                            description.joint_upper[joints], start[joints], **parameters)
+        result = replay(ekf, stamps, lengths[:, muscles], velocities[:, muscles])
+        estimate[:, joints] = result.angles
+        nis_per_dof.append(result.nis[1:].mean() / result.degrees_of_freedom)
+        whiteness.append(normalised_autocorrelation(result.innovations[1:], [1])[0])
+        log_likelihood += result.log_likelihood
+    error = np.degrees(estimate - truth)
+    return {'noise': parameters,
+            'rms_error_deg': dict(zip(description.joint_names, np.sqrt(np.mean(error ** 2, axis=0)).tolist())),
+            'max_error_deg': dict(zip(description.joint_names, np.abs(error).max(axis=0).tolist())),
+            'nis_per_dof': float(np.mean(nis_per_dof)), 'lag1_autocorrelation': float(np.mean(whiteness)),
+            'log_likelihood': float(log_likelihood), 'ticks': int(len(stamps))}
+
+
+def noise_grid(args) -> list:
+    """Every combination of the noise values the command line names (the node's value where none)."""
+    axes = {name: values for name, values in (('acceleration_noise', args.acceleration_noise),
+                                              ('length_noise', args.length_noise),
+                                              ('velocity_noise', args.velocity_noise)) if values}
+    return [dict(zip(axes, values)) for values in itertools.product(*axes.values())] or [{}]
+
+
+def table(results: list) -> str:
+    """Markdown: one row per bag and noise choice."""
+    lines = ['| bag | acceleration_noise (rad/s^2) | length_noise (m) | velocity_noise (m/s) | worst RMS error '
+             '(deg) | NIS / dof | lag-1 autocorrelation | log-likelihood |', '|---|---|---|---|---|---|---|---|']
+    for r in results:
+        worst = max(r['rms_error_deg'], key=r['rms_error_deg'].get)
+        n = r['noise']
+        lines.append(f'| {Path(r["bag"]).parent.name}/{Path(r["bag"]).name} | {n["acceleration_noise"]:g} | '
+                     f'{n["length_noise"]:g} | {n["velocity_noise"]:g} | '
+                     f'{r["rms_error_deg"][worst]:.2f} ({worst}) | {r["nis_per_dof"]:.2f} | '
+                     f'{r["lag1_autocorrelation"]:.3f} | {r["log_likelihood"]:.6g} |')
+    return '\n'.join(lines)
+
+
+def main(args=None):
+    parser = argparse.ArgumentParser(prog='ekf_noise', description=__doc__.split('\n\n')[0])
+    parser.add_argument('bags', nargs='+', type=Path)
+    parser.add_argument('--robot', required=True, help='robot model of the runs (elbow, arm, body, ...)')
+    parser.add_argument('--polynomial-file', default='', help="the graph's polynomial YAML ('' = fit)")
+    parser.add_argument('--acceleration-noise', type=float, nargs='*', default=[])
+    parser.add_argument('--length-noise', type=float, nargs='*', default=[])
+    parser.add_argument('--velocity-noise', type=float, nargs='*', default=[])
+    parser.add_argument('--json', type=Path, help='write the results here as well')
+    options = parser.parse_args(args)
+    description = load_description(options.robot)
+    polynomial = load_or_fit(description, options.polynomial_file)
+    results = []
+    for path in options.bags:
+        measurements = recorded_measurements(read_bag(path, ['/muscle_states', '/ground_truth/joint_states']),
+                                             description)
+        for noise in noise_grid(options):
+            results.append({'bag': str(path), **replay_run(description, polynomial, measurements, noise)})
+            print(table(results[-1:]).splitlines()[-1], flush=True)
+    print(table(results))
+    if options.json:
+        options.json.write_text(json.dumps(results, indent=1))
+
+
+if __name__ == '__main__':
+    main()
