@@ -39,9 +39,9 @@
 # --learn FILE also starts muscle_model_learner (writes each accepted model to FILE) and has the EKF and the
 # antagonist inhibition take its models (model_update_period). With --record or --learn the sim starts once
 # the recorder or the learner is subscribed (start_wait_for), and in lockstep the sim never runs more than
-# RECORDER_WINDOW_TICKS ahead of what the recorder holds (recorder_progress_topic); --polynomial-file FILE starts every model user
-# from FILE (a learned model) instead of config/muscle_polynomials/<model>.yaml; --learner-param sets one of
-# the learner's parameters.
+# RECORDER_WINDOW_TICKS ahead of what the recorder holds (recorder_progress_topic); --polynomial-file FILE
+# starts every model user from FILE (a learned model) instead of config/muscle_polynomials/<model>.yaml;
+# --learner-param sets one of the learner's parameters.
 set -uo pipefail
 
 usage() { sed -n '2,44p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
