@@ -201,6 +201,7 @@ muscles:
     joints: [elbow_pitch]
     route:
       - {body: humerus, pos: [-0.010, 0.0, -0.12]}     # medial head
+      - {body: humerus, pos: [-0.042, 0.0, -0.273]}    # relay: over the olecranon fossa (as models/elbow.yaml)
       - {body: forearm, pos: [-0.045, 0.0, 0.015]}     # olecranon
   - name: brachialis                  # 18
     joints: [elbow_pitch]
@@ -222,7 +223,7 @@ actual_robot:
     - {muscle: deltoid_front, segment: 0, obstacle: humeral_head_cover, side: [0.06, -0.02, 0.0]}
     - {muscle: deltoid_back, segment: 0, obstacle: humeral_head_cover, side: [-0.06, -0.02, 0.0]}
     - {muscle: supraspinatus, segment: 0, obstacle: humeral_head_cover, side: [-0.01, -0.02, 0.06]}
-    - {muscle: triceps_brachii, segment: 0, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
+    - {muscle: triceps_brachii, segment: 1, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
   # Rotator-cuff tendons that the model runs straight from the scapula to the tubercles ride, on the actual
   # robot, around the lower edge of the humeral head in its cover (the inferior capsule, 4-5 cm from the
   # head centre): the wire is held to the humerus below the head. Hanging, the guide lies next to the

@@ -31,12 +31,17 @@ bodies:
       - {type: sphere, pos: [0, 0, -0.31], radius: 0.04}
 
 # Geometric model: start point, relay points, end point of each wire, straight segments in between.
-# The elbow experiment of the paper uses start and end points only.
+# The elbow experiment of the paper uses start and end points only; the triceps has one relay (docs).
 muscles:
   - name: triceps_brachii
     joints: [elbow_pitch]
     route:
       - {body: humerus, pos: [-0.010, 0.0, -0.12]}    # medial head, back of the humerus
+      # relay: where the tendon leaves the humerus over the olecranon fossa, 50 mm from the axis (9 mm
+      # outside the cover: 3 attachment-offset SDs), 57 deg behind the vertical. Without it the line from
+      # the medial head to the olecranon crosses the axis at -112 deg and the model's triceps flexes the
+      # elbow beyond (docs/elbow_model.md: why this point).
+      - {body: humerus, pos: [-0.042, 0.0, -0.273]}
       - {body: forearm, pos: [-0.045, 0.0, 0.015]}   # olecranon, behind and above the axis
   - name: brachialis
     joints: [elbow_pitch]
@@ -59,7 +64,7 @@ actual_robot:
     # Distal humerus (trochlea, radius 0.022) inside a 0.019 m foam cover: the triceps wire rides over it.
     - {name: elbow_posterior_cover, body: humerus, pos: [0.0, 0.0, -0.30], axis: [0, 1, 0], radius: 0.041}
   wraps:
-    - {muscle: triceps_brachii, segment: 0, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
+    - {muscle: triceps_brachii, segment: 1, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
   # Attachment points of the real robot are off the drawing by a few millimetres: each route point moves by
   # a normal random offset with this standard deviation (m) per axis, drawn from attachment_seed.
   attachment_offset_std: 0.003
