@@ -193,7 +193,9 @@ def test_actual_robot_differs_from_the_model_over_the_humeral_head(arm):
     report = model_error(arm, samples=2000)
     for name in HUMERAL_HEAD_MUSCLES:
         assert report[name]['max_abs'] > 0.001, f'{name}: {report[name]}'   # measured 5.0-7.9 mm
-    assert report['triceps_brachii']['max_abs'] > 0.03                      # elbow cover, measured 51 mm
+    # The elbow cover: 24.05 mm at the flexion stop by hand (test_geometric_model's calculation of the
+    # elbow, the same triceps), measured 24.4 mm with the attachment offsets.
+    assert report['triceps_brachii']['max_abs'] > 0.02
     # The 1 mm is not the attachment offsets alone: the head wrap by itself (actual robot with and
     # without the wraps, both calibrated at the zero posture) lengthens each of these wires by more than
     # 3 mm somewhere (measured 3.5 deltoid_back .. 9.3 mm supraspinatus) and never shortens one by
@@ -214,7 +216,7 @@ def test_actual_robot_differs_from_the_model_over_the_humeral_head(arm):
 def test_model_error_grows_with_the_range_of_motion(arm):
     """The same seeded postures at 30 % of the way from the calibration posture (zero) towards them,
     i.e. sampled from the inner 30 % of each range about the calibration posture, against the full
-    ranges. Measured max over all muscles: 25.3 mm inner (infraspinatus), 53.1 mm full (triceps)."""
+    ranges. Measured max over all muscles: 25.3 mm inner (infraspinatus), 50.7 mm full (pectoralis_major)."""
     full = workspace_samples(arm, 2000)
     calibration = arm.calibration_vector()
     inner = calibration + 0.3 * (full - calibration)

@@ -75,15 +75,20 @@ def test_zero_model_error_gives_the_geometric_robot(elbow):
 
 def test_actual_robot_error_grows_with_flexion(elbow):
     """Calibrated at 0 rad, the actual triceps (wrapping over the elbow cover) is longer than the model
-    by more the further the elbow flexes: the error the paper's elbow experiment shows."""
-    postures = np.radians([[0.0], [-30.0], [-60.0], [-90.0], [-120.0]])
+    by more the further the elbow flexes: the error the paper's elbow experiment shows. By hand, in the
+    plane: from the relay P (x, z = -0.042, 0.027 m about the axis, |P| = 49.93 mm) to the olecranon I
+    (-0.045, 0.015 turned by theta, |I| = 47.43 mm) the wire wraps the 41 mm cover once the angle between
+    P and I exceeds acos(41/49.93) + acos(41/47.43) = 34.80 + 30.21 deg; its length is then
+    sqrt(|P|^2 - r^2) + sqrt(|I|^2 - r^2) + r * (wrap angle) = 28.49 + 23.85 mm + arc, against the straight
+    |I - P|: no excess down to -56 deg, 3.58 mm at -90, 12.22 mm at -120, 24.05 mm at -145 deg."""
+    postures = np.radians([[0.0], [-30.0], [-60.0], [-90.0], [-120.0], [-145.0]])
     geometric, _ = mujoco_lengths(build_mjcf(elbow, 'geometric'), postures)
     actual, _ = mujoco_lengths(build_mjcf(elbow, 'actual'), postures)
     error = (actual - actual[0]) - (geometric - geometric[0])
     triceps = error[:, elbow.muscle_index()['triceps_brachii']]
     assert np.all(np.diff(triceps[1:]) > 0)
-    assert triceps[3] > 0.004          # more than 4 mm at -90 deg
-    assert triceps[4] > 0.015          # more than 15 mm at -120 deg
+    # Within 2 mm: the attachment offsets (3 mm per axis, seeded) move both ends (measured within 1.2 mm).
+    np.testing.assert_allclose(triceps[1:], [0.0, 0.00018, 0.00358, 0.01222, 0.02405], atol=0.002)
     assert np.max(np.abs(error)) < 0.05
 
 
