@@ -61,8 +61,11 @@ def test_estimate_stays_inside_joint_range(elbow):
     description, geometric, polynomial = elbow
     ekf = make_filter(description, polynomial, length_noise=1e-4, velocity_noise=1e-3)
     lower, upper = description.joint_lower[0], description.joint_upper[0]
-    # lengths of a posture beyond the upper limit (overextension by 0.2 rad), moving further out
-    q = np.array([upper + 0.2])
+    # lengths of a posture beyond the upper limit (overextension by 0.1 rad), moving further out. Not much
+    # further: the model's triceps runs over its relay above the olecranon, which the olecranon passes at
+    # +14.3 deg (the angle between them at 0 deg, atan2 of the route points about the axis: 161.6 - 147.3
+    # deg); beyond, the triceps shortens again and its lengths no longer say "further out".
+    q = np.array([upper + 0.1])
     lengths = geometric.muscle_lengths(q)
     velocities = geometric.muscle_jacobian(q) @ np.array([1.0])
     for k in range(20):

@@ -111,8 +111,10 @@ def test_watchdog_falls_back_to_safe_hold_and_resumes(realtime_node):
     tension, status = node.published[-1]
     assert status.tolist() == [hold] * 3
     np.testing.assert_allclose(tension, 2.0 * KGF, atol=3.0)   # back at the safe tension, N
-    # On the way down from 296 N no wire went slack (a slack wire snaps taut again).
-    assert min(t.min() for t, _ in node.published[before:]) > 10.0
+    # On the way down from 296 N no wire went slack (a slack wire snaps taut again). The lowest is the
+    # biceps' swing below the 19.6 N it settles at: measured 10.2 N, 9.8 N since the triceps' relay point
+    # re-drew the attachment offsets of the muscles after it (issue 28); slack is 0 N.
+    assert min(t.min() for t, _ in node.published[before:]) > 5.0
     diagnostics = node.diagnostics.status()
     assert diagnostics.level == DiagnosticStatus.ERROR and 'safe hold' in diagnostics.message
     node._on_command(command(node, 0, [1.0, 1.0, 1.0]))
