@@ -36,18 +36,25 @@ def test_the_run_renders_its_video_and_a_still_per_step(short_runs):
     assert (out / 'stills' / 'short_elbow_1_step-1.png').is_file()
 
 
-def test_jaic_avoids_the_internal_tension_msc_builds(short_runs):
+def test_jaic_inhibits_the_triceps_msc_keeps(short_runs):
+    """MSC follows the geometric model's triceps length, which the wrapped real triceps cannot reach: both
+    sides pull (the paper's state 13); JAIC inhibits the triceps. Since the model's triceps runs over its
+    relay (issue 28) it follows the wire over the elbow cover down to -50.7 deg, and the wrap adds only
+    3.58 mm at -90 deg (by hand, test_geometric_model.py; 11.6 mm before, when MSC's triceps pulled more
+    than 8 kgf here). So MSC's triceps pulls more than JAIC's, but by at most k times that excess over
+    T_bias: 2 kgf + 10 kgf/cm x 0.358 cm = 5.6 kgf. The paper's internal tension shows further into the
+    flexion (docs/elbow_model.md, the elbow_far table)."""
     _, summary = short_runs
     jaic, msc = summary['controllers']['jaic'], summary['controllers']['msc']
     assert jaic['complete'] and msc['complete']
-    # MSC follows the geometric model's triceps length, which the wrapped real triceps cannot reach at
-    # -90 deg: both sides pull (the paper's state 13). JAIC inhibits the triceps.
-    assert msc['peak_cocontraction_kgf'] > 2.0 * jaic['peak_cocontraction_kgf']
+    jaic_triceps = jaic['peak_tension_per_muscle_kgf']['triceps_brachii']
+    msc_triceps = msc['peak_tension_per_muscle_kgf']['triceps_brachii']
+    assert jaic_triceps < msc_triceps < 2.0 + 10.0 * 0.358
+    assert jaic['peak_cocontraction_kgf'] < msc['peak_cocontraction_kgf']
     # T_bias is 2 kgf; the inhibited triceps rises above it only while the flexors accelerate the forearm
     # (the current controller's velocity damping resists the wire being pulled out).
     assert jaic['peak_cocontraction_kgf'] < 5.0
-    assert jaic['peak_tension_per_muscle_kgf']['triceps_brachii'] < 5.0
-    assert msc['peak_tension_per_muscle_kgf']['triceps_brachii'] > 8.0
+    assert jaic_triceps < 5.0
     # The flexion's roles (the paper's rule for its direction) on most ticks of the move.
     assert min(jaic['steps'][0]['role_share'].values()) > 0.8
     # JAIC reaches the target within a few degrees.
@@ -101,9 +108,14 @@ def test_jaic_load_lowers_the_forearm_on_its_flexors(tmp_path):
     the forearm follows the target instead of falling ahead of it."""
     summary = run_experiment(ROOT / 'tests/experiments/short_elbow_lower.yaml', tmp_path)
     jaic, load = (summary['controllers'][c]['steps'][1] for c in ('jaic', 'jaic_load'))
-    assert load['role_share']['triceps_brachii'] < 0.2 < jaic['role_share']['triceps_brachii']
+    # The paper's rule makes the triceps the agonist until the forearm runs ahead of the falling target and
+    # hands the flexors back: since the triceps' relay re-drew the flexors' attachment offsets (issue 28)
+    # that happens after 0.7 s, so on 10 % of the lowering's ticks (measured); jaic_load never does.
+    assert load['role_share']['triceps_brachii'] < min(0.2, jaic['role_share']['triceps_brachii'])
     assert load['peak_speed_deg_s'] < jaic['peak_speed_deg_s']
-    assert load['cocontraction_kgf'] <= jaic['cocontraction_kgf']
+    # Both keep the triceps inhibited through the lowering now, so their co-contraction is the same T_bias-level
+    # pull (2.297 kgf, equal to 1e-6 kgf: measured); jaic_load's must not be larger.
+    assert load['cocontraction_kgf'] <= jaic['cocontraction_kgf'] + 0.01
     assert abs(load['final_error_deg']) < 5.0
     stiffness = read_bag(tmp_path / 'jaic_load.mcap')['/muscle_stiffness']
     lowering = (stiffness.t > 3.0) & (stiffness.t < 5.7)

@@ -80,7 +80,7 @@ def test_actual_robot_error_grows_with_flexion(elbow):
     (-0.045, 0.015 turned by theta, |I| = 47.43 mm) the wire wraps the 41 mm cover once the angle between
     P and I exceeds acos(41/49.93) + acos(41/47.43) = 34.80 + 30.21 deg; its length is then
     sqrt(|P|^2 - r^2) + sqrt(|I|^2 - r^2) + r * (wrap angle) = 28.49 + 23.85 mm + arc, against the straight
-    |I - P|: no excess down to -56 deg, 3.58 mm at -90, 12.22 mm at -120, 24.05 mm at -145 deg."""
+    |I - P|: no excess down to -50.7 deg, 3.58 mm at -90, 12.22 mm at -120, 24.05 mm at -145 deg."""
     postures = np.radians([[0.0], [-30.0], [-60.0], [-90.0], [-120.0], [-145.0]])
     geometric, _ = mujoco_lengths(build_mjcf(elbow, 'geometric'), postures)
     actual, _ = mujoco_lengths(build_mjcf(elbow, 'actual'), postures)
