@@ -37,10 +37,11 @@ muscles:
     joints: [elbow_pitch]
     route:
       - {body: humerus, pos: [-0.010, 0.0, -0.12]}    # medial head, back of the humerus
-      # relay: where the tendon leaves the humerus over the olecranon fossa, 50 mm from the axis (9 mm
-      # outside the cover: 3 attachment-offset SDs), 57 deg behind the vertical. Without it the line from
-      # the medial head to the olecranon crosses the axis at -112 deg and the model's triceps flexes the
-      # elbow beyond (docs/elbow_model.md: why this point).
+      # relay: where the tendon leaves the humerus over the olecranon fossa: the point of the straight
+      # line at 0 deg that is 50 mm from the axis (9 mm outside the cover: 3 attachment-offset SDs), 57 deg
+      # behind the vertical. Without it the line from the medial head to the olecranon crosses the axis at
+      # -111.6 deg and the model's triceps flexes the elbow beyond (docs/elbow_model.md, "Why the triceps
+      # has a relay").
       - {body: humerus, pos: [-0.042, 0.0, -0.273]}
       - {body: forearm, pos: [-0.045, 0.0, 0.015]}   # olecranon, behind and above the axis
   - name: brachialis
