@@ -12,8 +12,12 @@ _aic_nounset=$(set +o | grep nounset); set +u
 eval "$_aic_nounset"
 export AIC_ROOT=$_aic_root
 # Fast DDS over UDP only, no shared memory: a node killed with SIGKILL leaves its shared-memory port behind
-# and the processes writing to it stall for seconds (measured: the sim stopped publishing for more than
-# 2.5 s after the current controller was killed; eProsima/Fast-DDS#5469); over loopback UDP the graph runs
-# on. It is also what two hosts use. Set FASTDDS_BUILTIN_TRANSPORTS=DEFAULT to get shared memory back.
+# and the processes writing to it stall (the sim's tick thread waited 1 s in a futex of the killed
+# controller's port; eProsima/Fast-DDS#5469); over loopback UDP the graph runs on. It is also what two hosts
+# use. Two settings, because rmw_fastrtps configures the transports itself under
+# ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (the suite's and the tools'): there it adds shared memory whatever
+# FASTDDS_BUILTIN_TRANSPORTS says, and only the profile's UDP-only user-data locators keep it unused
+# (config/fastdds_udp_only.xml; docs/notebook.md, "The stall in the suite's fault test", 2026-12-22).
 export FASTDDS_BUILTIN_TRANSPORTS=${FASTDDS_BUILTIN_TRANSPORTS:-UDPv4}
+export FASTRTPS_DEFAULT_PROFILES_FILE=${FASTRTPS_DEFAULT_PROFILES_FILE:-$_aic_root/config/fastdds_udp_only.xml}
 unset _aic_root _aic_nounset
