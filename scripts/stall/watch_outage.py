@@ -7,6 +7,8 @@ for docs/notebook.md, "The stall in the suite's fault test", 2026-12-22; not run
   argument: a futex's address; the sim's /dev/shm mappings once a second, to tell a shared-memory futex), and /proc/.../schedstat (ns on a CPU, ns
   waiting on a run queue, timeslices): a thread that waits on the run queue is starved of CPU, one that
   sleeps is waiting for something (its deadline, the GIL, a lock);
+- once a second, the shared-memory ports each marked process listens on (the ``fastrtps_port<N>_el`` lock file
+  a port's listener keeps open): whose port a futex of the sim's is in;
 - the machine: /proc/stat's CPU counters (everyone's CPU; the others' = all minus the marked processes),
   /proc/loadavg, and this watcher's own wake-up lateness (a canary of the default scheduler).
 
@@ -49,6 +51,7 @@ def main(marker: str, out_dir: str, out_path: str) -> None:
     ours = {}           # pid -> name, or None when not ours
     records = []
     shm_maps_read = {}
+    ports_read = {}
     start = expected_wake = time.monotonic()
     while time.monotonic() - start < GIVE_UP_S:
         now = time.monotonic()
@@ -78,6 +81,14 @@ def main(marker: str, out_dir: str, out_path: str) -> None:
                 sample['procs'][str(pid)] = (name, cpu_ticks(read(f'/proc/{pid}/stat')))
             except OSError:
                 continue
+            if now - ports_read.get(pid, 0.0) > 1.0:
+                ports_read[pid] = now
+                try:
+                    links = [os.readlink(f'/proc/{pid}/fd/{fd}') for fd in os.listdir(f'/proc/{pid}/fd')]
+                except OSError:
+                    links = []
+                sample.setdefault('listens', {})[str(pid)] = sorted(
+                    link.rsplit('/', 1)[1] for link in links if 'fastrtps_port' in link and link.endswith('_el'))
             if name == 'muscle_driver_sim':
                 for task in glob.glob(f'/proc/{pid}/task/*'):
                     try:
