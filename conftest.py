@@ -6,7 +6,11 @@ Every process a test starts carries the test's marker in its environment, and wh
 test ends is stopped (SIGTERM, then SIGKILL), with a warning that names it. The graph tools start their
 graphs in sessions of their own (so that Ctrl-C reaches the tool, not the nodes), so a tool killed at a
 test's timeout leaves its nodes behind; the marker finds them. A left-over graph took the CPU from every
-later test: CI stop 23 hung at test_faults for the rest of its 90 minutes."""
+later test: CI stop 23 hung at test_faults for the rest of its 90 minutes.
+
+A test that runs something once more (``record_retry``) names the reason, and the suite's summary lists every
+retry with it, and says how many there were: a retry that passes must not keep its first failure out of
+sight (issue 28: a stall the fault test's retry hid was the graph's own)."""
 
 import os
 import signal
@@ -21,9 +25,29 @@ from aic_common.node_utils import alive
 from aic_common.ros_domain import isolated_ros_environment
 
 TEST_MARKER_VARIABLE = 'AIC_TEST_MARKER'
+RETRIES = pytest.StashKey[list]()
+"""(test id, reason) of every retry of this session, in order."""
 STOP_GRACE_S = 3.0
 """How long left-over processes get to stop on SIGTERM before SIGKILL (s): a node's clean shutdown takes
 well under a second; launch_graph.sh's own stop waits longer, but it is stopped with its nodes."""
+
+
+def pytest_configure(config):
+    config.stash[RETRIES] = []
+
+
+@pytest.fixture
+def record_retry(request):
+    """``record_retry(reason)``: the test is about to run something once more because of ``reason``."""
+    return lambda reason: request.config.stash[RETRIES].append((request.node.nodeid, reason))
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    # Printed when there were none too, so that a summary without this line is not read as "no retries".
+    retries = config.stash.get(RETRIES, [])
+    terminalreporter.write_sep('=', f'{len(retries)} {"retry" if len(retries) == 1 else "retries"} in this run')
+    for test_id, reason in retries:
+        terminalreporter.write_line(f'RETRY {test_id}: {reason}')
 
 
 @pytest.fixture(autouse=True)
