@@ -104,10 +104,12 @@ def outage_window(output, killed):
 def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path, record_retry):
     # A 4 s outage. The sim's tick thread used to wait 1 s right after the SIGKILL in a futex of a
     # shared-memory port the killed node wrote to (user data is kept off shared memory since,
-    # config/fastdds_udp_only.xml): a stall of the graph's own, which fails the test. The graph and this
-    # runner took 0.24-0.94 of the 2 cores over an outage, so the suite alone does not starve them; a machine
-    # busy with other work does, at the default scheduler (the sim at 0.36 of real time with others taking
-    # 1.53 cores, 2026-12-22; docs/notebook.md, "The stall in the suite's fault test"). Only a stall with at
+    # config/fastdds_udp_only.xml): a stall of the graph's own, which fails the test. With the machine
+    # otherwise idle the graph and this runner took 0.44-1.48 of the 2 cores over an outage and the sim kept
+    # 237-250 of its 250 ticks/s; a machine busy with other work starves them, at the default scheduler (the
+    # sim at 0.36 of real time with others taking 1.53 cores, 2026-12-22; docs/notebook.md, "The stall in
+    # the suite's fault test"). /proc/stat's busy time misses part of the graph's short bursts, so the
+    # others' CPU reads low on a quiet machine: the gate errs towards failing. Only a stall with at
     # least EXTERNAL_LOAD_CORES of other work over its outage is run once more, and that retry is listed in
     # the suite's summary (record_retry). Every assertion below applies to the run kept, and a second stall
     # fails the test.
