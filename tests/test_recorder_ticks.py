@@ -1,10 +1,9 @@
 """What the recorder keeps of the ticks, and what it says it kept:
 
-- in lockstep it loses none when it stops for seconds (SIGSTOP, as a recorder starved of CPU or blocked
-  on a slow disk): the sim holds the graph a window ahead of it until it goes on;
-- in lockstep it loses none on a machine that is busy with something else: the short elbow flexion, JAIC,
-  beside a process per core that keeps it busy (a lab machine that builds or runs a second job, or this
-  suite on a loaded CI runner);
+- in lockstep it loses none on a machine busy with something else (a process per core that keeps it busy:
+  a lab machine that builds or runs a second job, or this suite on a loaded CI runner), even when it stops
+  for seconds (SIGSTOP, as a recorder starved of CPU or blocked on a slow disk): the sim holds the graph a
+  window ahead of it until it goes on; the short elbow flexion, JAIC;
 - in real time (it is not in the loop) every tick a topic lacks is counted, in the bag's metadata and in its
   /diagnostics, and agrees with a count from the bag's own messages."""
 
@@ -51,19 +50,6 @@ def busy_cores():
         burner.join(timeout=5.0)
         if burner.is_alive():
             burner.kill()
-
-
-def test_a_loaded_machine_slows_the_lockstep_run_and_loses_no_tick(busy_cores, tmp_path):
-    start_wall, start_cpu = time.monotonic(), busy_cores()
-    summary = run_experiment(ROOT / 'tests/experiments/short_elbow.yaml', tmp_path, controllers=['jaic'],
-                             timeout=600)
-    wall = time.monotonic() - start_wall
-    burned = [end - start for end, start in zip(busy_cores(), start_cpu)]
-    jaic = summary['controllers']['jaic']
-    assert jaic['complete'] and jaic['missing_ticks'] == {}
-    assert assert_every_tick_recorded(tmp_path / 'jaic.mcap') >= 1850
-    # The load was there: each busy process had at least a quarter of a core over the whole run.
-    assert min(burned) > 0.25 * wall, (burned, wall)
 
 
 def test_in_real_time_every_lost_tick_is_counted_per_topic(tmp_path):
@@ -118,14 +104,17 @@ def sim_counters(bag: Path) -> dict:
     return counters
 
 
-def test_a_recorder_stopped_for_seconds_holds_the_lockstep_graph_and_loses_no_tick(tmp_path):
-    """The recorder is stopped for 4 s of wall time once the sim is 0.2 s (100 ticks) into the run: the sim
-    runs on to 200 ticks past what the recorder holds and waits there; when the recorder goes on it takes
-    the queued ticks and the run completes with every tick of every topic."""
+def test_a_recorder_stopped_for_seconds_on_a_busy_machine_holds_the_lockstep_graph_and_loses_no_tick(
+        busy_cores, tmp_path):
+    """Both cores busy with other work, and the recorder stopped for 4 s of wall time once the sim is 0.2 s
+    (100 ticks) into the run: the sim runs on to 200 ticks past what the recorder holds and waits there;
+    when the recorder goes on it takes the queued ticks and the run completes with every tick of every
+    topic."""
     bag = tmp_path / 'jaic.mcap'
     command = [str(RUN_EXPERIMENT), '--experiment', str(ROOT / 'tests/experiments/short_elbow.yaml'),
                '--output', str(tmp_path), '--controllers', 'jaic', '--no-video']
     env = dict(os.environ, PYTHONUNBUFFERED='1')
+    start_wall, start_cpu = time.monotonic(), busy_cores()
     with isolated_ros_environment(env):
         runner = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                   text=True)
@@ -149,10 +138,14 @@ def test_a_recorder_stopped_for_seconds_holds_the_lockstep_graph_and_loses_no_ti
             if runner.poll() is None:
                 runner.send_signal(signal.SIGINT)
                 runner.wait(timeout=60)
+    wall = time.monotonic() - start_wall
+    burned = [end - start for end, start in zip(busy_cores(), start_cpu)]
     summary = json.loads((tmp_path / 'summary.json').read_text())
-    assert summary['controllers']['jaic']['complete']
+    assert summary['controllers']['jaic']['complete'] and summary['controllers']['jaic']['missing_ticks'] == {}
     assert assert_every_tick_recorded(bag) >= 1850
     counters = sim_counters(bag)
-    # The sim held its tick for most of the 4 s (less what it took to get 200 ticks ahead).
+    # The sim held its tick for the part of the 4 s left after it got 200 ticks ahead (at 100-500 ticks/s).
     assert int(counters['recorder_holds']) >= 1, counters
-    assert float(counters['recorder_wait_s']) > 2.0, counters
+    assert float(counters['recorder_wait_s']) > 1.0, counters
+    # The load was there: each busy process had at least a quarter of a core over the whole run.
+    assert min(burned) > 0.25 * wall, (burned, wall)

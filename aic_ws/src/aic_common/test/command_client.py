@@ -1,7 +1,8 @@
 """A client of /target_posture in a process of its own, for test_command_qos: what a user's node, `ros2
 topic pub` or `ros2 topic echo` is to the graph.
 
-    python command_client.py publish POSITION   # rclpy's default QoS (depth 10: reliable, volatile)
+    python command_client.py publish POSITION SUBSCRIBERS   # rclpy's default QoS (depth 10: reliable,
+                                                             # volatile), once SUBSCRIBERS have matched
     python command_client.py echo COUNT          # rclpy's default QoS; prints each position received
     python command_client.py controller COUNT    # create_command_subscription, as the controllers do
 
@@ -29,14 +30,15 @@ def spin_until(node, condition, timeout=TIMEOUT) -> bool:
     return condition()
 
 
-def main(role: str, value: str) -> int:
+def main(role: str, value: str, subscribers: str = '1') -> int:
     rclpy.init()
     node = rclpy.create_node(f'command_client_{role}')
     received = []
     try:
         if role == 'publish':
             publisher = node.create_publisher(JointState, '/target_posture', 10)
-            if not spin_until(node, lambda: publisher.get_subscription_count() > 0):
+            # Volatile: a subscriber matched after the publish would never see it, so wait for all of them.
+            if not spin_until(node, lambda: publisher.get_subscription_count() >= int(subscribers)):
                 return 1
             publisher.publish(JointState(name=['elbow_pitch'], position=[float(value)]))
             spin_until(node, lambda: False, LINGER)
@@ -56,4 +58,4 @@ def main(role: str, value: str) -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main(sys.argv[1], sys.argv[2]))
+    sys.exit(main(*sys.argv[1:]))

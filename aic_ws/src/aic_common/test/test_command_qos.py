@@ -1,6 +1,7 @@
 """Command topics: any client's commands and our tools' latched ones, each message once, and no writer or
 reader that finds another incompatible (aic_common.qos)."""
 
+import contextlib
 import subprocess
 import sys
 import time
@@ -16,6 +17,20 @@ from aic_common.qos import COMMAND_QOS, CommandPublisher, TwinFilter, create_com
 CLIENT = Path(__file__).with_name('command_client.py')
 
 
+@contextlib.contextmanager
+def ros_node(name: str):
+    """A node in a context of its own, destroyed whatever the test's outcome: one that a failed assertion
+    left alive (its traceback holds it) would go on serving its latched targets to every later test of this
+    process, which reuse the same domain id."""
+    rclpy.init()
+    node = rclpy.create_node(name)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
 def test_a_message_on_both_subscriptions_is_admitted_once_and_repeats_on_one_always():
     twins = TwinFilter(window=5.0)
     assert twins.admit(0, b'a', 0.0) and not twins.admit(1, b'a', 0.1)     # a latched writer's twin
@@ -28,9 +43,7 @@ def test_a_message_on_both_subscriptions_is_admitted_once_and_repeats_on_one_alw
 
 def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once():
     """Spun by the nodes' own executor (the EventsExecutor by default)."""
-    rclpy.init()
-    try:
-        node = rclpy.create_node('command_qos_test')
+    with ros_node('command_qos_test') as node:
         latched = CommandPublisher(node, JointState, '/target_posture')
         early = JointState(name=['elbow_pitch'], position=[-0.1])
         latched.publish(early)                              # before the subscriber exists
@@ -59,9 +72,6 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
         # Each once, though our tool sent it on both topics; the client's repeat is kept.
         assert sorted(received) == [-0.3, -0.3, -0.2, -0.1]
         executor.shutdown()
-        node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
 
 
 def test_every_latched_target_reaches_a_late_subscriber_however_many():
@@ -71,9 +81,7 @@ def test_every_latched_target_reaches_a_late_subscriber_however_many():
     once, in order. A KEEP_LAST reader of COMMAND_QOS's depth got the last 1000 (the bug this guards
     against)."""
     count = 3 * COMMAND_QOS.depth
-    rclpy.init()
-    try:
-        node = rclpy.create_node('command_qos_many_test')
+    with ros_node('command_qos_many_test') as node:
         latched = CommandPublisher(node, JointState, '/target_posture', count)
         for k in range(count):
             message = JointState(name=['elbow_pitch'], position=[-0.001 * k])
@@ -90,9 +98,6 @@ def test_every_latched_target_reaches_a_late_subscriber_however_many():
             executor.spin_once(timeout_sec=0.05)
         assert received == list(range(count))
         executor.shutdown()
-        node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
 
 
 def run_client(role: str, value) -> subprocess.CompletedProcess:
@@ -114,17 +119,17 @@ def test_a_default_qos_client_in_its_own_process_is_heard_once_and_warned_of_not
     command subscription takes its command once, and the client logs no incompatible-QoS warning (with a
     TRANSIENT_LOCAL reader on /target_posture it logged "requesting incompatible QoS. No messages will be
     sent to it"). A default-profile viewer (`ros2 topic echo`) sees our tools' targets, warned of nothing."""
-    rclpy.init()
-    try:
-        node = rclpy.create_node('command_qos_controller')
+    with ros_node('command_qos_controller') as node:
         received = []
         create_command_subscription(node, JointState, '/target_posture', lambda m: received.append(m.position[0]))
         ours = CommandPublisher(node, JointState, '/target_posture')
         executor = make_executor()
         executor.add_node(node)
-        with subprocess.Popen([sys.executable, str(CLIENT), 'publish', '-0.7'], stdout=subprocess.PIPE,
+        # The client publishes once both readers of /target_posture have matched it: the controller's and the
+        # viewer's (volatile both, as a client's: one matched later would miss it, a race of discovery).
+        with subprocess.Popen([sys.executable, str(CLIENT), 'publish', '-0.7', '2'], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, text=True) as publisher, \
-                subprocess.Popen([sys.executable, str(CLIENT), 'echo', '1'], stdout=subprocess.PIPE,
+                subprocess.Popen([sys.executable, str(CLIENT), 'echo', '2'], stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True) as viewer:
             deadline = time.monotonic() + 30.0
             while time.monotonic() < deadline and ours.publishers[0].get_subscription_count() < 2:
@@ -139,17 +144,12 @@ def test_a_default_qos_client_in_its_own_process_is_heard_once_and_warned_of_not
             assert client.returncode == 0, client.stderr
             assert_no_qos_warning(client)
         assert sorted(received) == [-0.7, -0.4]
-        assert received_positions(outputs[1]) == [-0.4]
+        assert sorted(received_positions(outputs[1])) == [-0.7, -0.4]
         executor.shutdown()
-        node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
 
 
 def test_targets_latched_by_our_tools_reach_a_controller_that_starts_later_in_its_own_process():
-    rclpy.init()
-    try:
-        node = rclpy.create_node('command_qos_tool')
+    with ros_node('command_qos_tool') as node:
         ours = CommandPublisher(node, JointState, '/target_posture')
         for position in (-0.1, -0.2):
             ours.publish(JointState(name=['elbow_pitch'], position=[position]))
@@ -158,6 +158,3 @@ def test_targets_latched_by_our_tools_reach_a_controller_that_starts_later_in_it
         assert received_positions(client) == [-0.1, -0.2]      # each once, in order
         assert_no_qos_warning(client)
         ours.destroy()
-        node.destroy_node()
-    finally:
-        rclpy.try_shutdown()
