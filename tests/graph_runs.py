@@ -114,16 +114,18 @@ def tick_stamps(bag_path: Path) -> dict:
     return stamps
 
 
-def assert_every_tick_recorded(bag_path: Path, topics=PER_TICK_TOPICS, keep_every: int = 1) -> int:
+def assert_every_tick_recorded(bag_path: Path, end_s: float, topics=PER_TICK_TOPICS,
+                               keep_every: int = 1) -> int:
     """In a lockstep bag, each of ``topics`` holds every tick the sim published (its /muscle_states stamps,
-    one period apart, or ``keep_every`` periods where the recorder keeps every n-th tick) but the last (its
-    answers may still have been on their way as the recording stopped), and the recorder's own accounting
-    (the bag's metadata: every tick received, none missing) agrees. Returns the bag's tick count."""
+    one period apart, or ``keep_every`` periods where the recorder keeps every n-th tick) up to the
+    experiment's end ``end_s`` (s; run_experiment stops the graph once the recorder holds it, the graph's
+    tail after it may be cut), and the recorder's own accounting (the bag's metadata: every tick received,
+    none missing) agrees. Returns the number of the sim's ticks up to the end."""
     from mcap.reader import make_reader
 
     stamps = tick_stamps(bag_path)
     ticks = sorted(stamps['/muscle_states'])
-    answered = set(ticks[:-1])
+    answered = {t for t in ticks if t <= round(end_s * 1e9)}
     period = min(np.diff(ticks))
     assert np.all(np.diff(ticks) == period), f'{bag_path}: the sim\'s own stamps have gaps'
     with open(bag_path, 'rb') as f:
@@ -134,7 +136,7 @@ def assert_every_tick_recorded(bag_path: Path, topics=PER_TICK_TOPICS, keep_ever
         assert record[f'missing {topic}'] == '0', (topic, record)
         # The recorder keeps a topic's 1st, (n+1)-th, ... tick of those it received.
         assert -(-int(record[f'ticks {topic}']) // keep_every) == len(stamps[topic]), (topic, record)
-    return len(ticks)
+    return len(answered)
 
 
 def node_log_tails(output: Path, lines: int = 8, pattern: str = 'logs/*/*.log') -> str:

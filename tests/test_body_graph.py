@@ -24,7 +24,7 @@ def test_the_recorder_keeps_its_share_of_every_tick_of_every_topic(dangling):
     summary, bag = dangling
     recorded = ['/muscle_states', '/ground_truth/joint_states', '/clock', '/estimated_joint_states',
                 '/muscle_stiffness']   # tests/experiments/short_dangling.yaml's per-tick topics
-    ticks = assert_every_tick_recorded(bag.path, recorded, keep_every=10)
+    ticks = assert_every_tick_recorded(bag.path, summary['duration'], recorded, keep_every=10)
     assert ticks > 55.0 * 25                    # 55 s of sim time at 25 kept ticks a second
     assert summary['recorder']['lockstep'] and summary['missing_ticks'] == {}
 

@@ -28,7 +28,7 @@ def test_the_recorder_keeps_every_tick_of_every_topic(short_runs):
     from the bag's own messages, and the recorder's accounting agrees; the analysis finds no gap either."""
     out, summary = short_runs
     for controller in ('jaic', 'msc'):
-        assert assert_every_tick_recorded(out / f'{controller}.mcap') >= 1850, controller
+        assert assert_every_tick_recorded(out / f'{controller}.mcap', summary['duration']) >= 1850, controller
         assert summary['controllers'][controller]['missing_ticks'] == {}, controller
         assert summary['controllers'][controller]['recorder']['lockstep'], controller
 

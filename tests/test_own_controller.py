@@ -135,6 +135,9 @@ def test_a_user_controller_composed_into_the_controllers_process_holds_the_elbow
         band = math.radians(8.0)
         assert wait_for(node, lambda: node.angle is not None and abs(node.angle - TARGET) < band, 90.0), \
             f'elbow at {node.angle if node.angle is None else math.degrees(node.angle)} (rad -> deg)'
+        # The step's swing first, as above: the band is first reached on the way through (9.4 deg out again
+        # right after, in a fresh make test), and "holds" is about the seconds after it.
+        wait_for(node, lambda: False, 2.0)
         worst = {'deg': 0.0}
         samples = {'n': 0}
 

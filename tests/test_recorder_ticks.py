@@ -142,7 +142,7 @@ def test_a_recorder_stopped_for_seconds_on_a_busy_machine_holds_the_lockstep_gra
     burned = [end - start for end, start in zip(busy_cores(), start_cpu)]
     summary = json.loads((tmp_path / 'summary.json').read_text())
     assert summary['controllers']['jaic']['complete'] and summary['controllers']['jaic']['missing_ticks'] == {}
-    assert assert_every_tick_recorded(bag) >= 1850
+    assert assert_every_tick_recorded(bag, summary['duration']) >= 1850
     counters = sim_counters(bag)
     # The sim held its tick for the part of the 4 s left after it got 200 ticks ahead (at 100-500 ticks/s).
     assert int(counters['recorder_holds']) >= 1, counters

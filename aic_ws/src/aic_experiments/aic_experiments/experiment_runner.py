@@ -28,6 +28,7 @@ import rclpy
 import yaml
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
+from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -35,11 +36,11 @@ from std_srvs.srv import Trigger
 from aic_analysis.analysis import printed_summary, run_analysis
 from aic_analysis.experiment import CONTROLLERS, parse_experiment
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC
-from aic_common.qos import CommandPublisher, control_subscription_qos
+from aic_common.qos import RECORDER_PROGRESS_QOS, CommandPublisher, control_subscription_qos
 from aic_common.ros_domain import graph_domain
-from aic_common.sync import ns_to_stamp
+from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_interfaces.srv import CheckPublishersMatched
-from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS
+from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS_TOPIC
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
@@ -85,6 +86,8 @@ class ControllerRun:
         self.launcher = None
         self.sim_time = None
         self.clock_count = 0
+        self.recorded_ns = None
+        """Lockstep: the newest tick (ns) the recorder reports holding on every per-tick topic."""
 
     def _launch(self):
         self.log_dir.mkdir(parents=True, exist_ok=True)
@@ -128,6 +131,9 @@ class ControllerRun:
             raise GraphError(f'{self.controller}: timed out after {timeout:.0f} s waiting for {what}. '
                              f'Node logs: {self.log_dir}')
 
+    def _on_recorded(self, message):
+        self.recorded_ns = max(stamp_to_ns(message), self.recorded_ns or 0)
+
     def _on_clock(self, message):
         self.sim_time = message.clock.sec + message.clock.nanosec * 1e-9
         self.clock_count += 1
@@ -138,6 +144,8 @@ class ControllerRun:
         # The clock's QoS of the mode: reliable in lockstep, as the sim's writer; best effort in real time.
         clock_subscription = node.create_subscription(Clock, '/clock', self._on_clock,
                                                       control_subscription_qos(self.options.mode == 'lockstep'))
+        progress_subscription = node.create_subscription(Time, RECORDER_PROGRESS_TOPIC, self._on_recorded,
+                                                         RECORDER_PROGRESS_QOS)
         try:
             for message in targets:
                 publisher.publish(message)
@@ -147,6 +155,7 @@ class ControllerRun:
             self.stop()
             if rclpy.ok():
                 node.destroy_subscription(clock_subscription)
+                node.destroy_subscription(progress_subscription)
                 publisher.destroy()
 
     def _subscribers(self, node, topic):
@@ -167,6 +176,14 @@ class ControllerRun:
         # The sim refuses until it sees the recorder and every known subscription is matched.
         self._call_until_success(node, Trigger, START_SERVICE, Trigger.Request, timeout)
         self._follow_clock(node)
+        if self.options.mode == 'lockstep' and '/muscle_states' in recorded:
+            # The recorder is in the lockstep handshake, up to RECORDER_WINDOW_TICKS behind the sim: stopped
+            # now, the writers would take the ticks it has yet to receive with them. It reports every
+            # quarter window while the graph runs on, so this waits for less than a window of ticks.
+            end_ns = round(self.experiment.duration * 1e9)
+            self._wait(node, lambda: self.recorded_ns is not None and self.recorded_ns >= end_ns,
+                       f'the recorder to hold every tick up to {self.experiment.duration:.2f} s',
+                       self.options.stall_timeout)
 
     def _matched_request(self, node, recorded):
         """The per-tick publishers the runner's graph shows on the recorded topics (every node but itself)."""
