@@ -40,3 +40,17 @@ def nodes_alone(*node_classes, args=None):
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
+
+
+@contextlib.contextmanager
+def ros_node(name: str):
+    """rclpy initialised and one plain node ``name`` that talks over DDS, destroyed with its context whatever
+    the test did: a node that a failed assertion left alive (its traceback holds it) would go on serving its
+    latched messages to every later test of the process, which reuse the same domain id."""
+    rclpy.init()
+    node = rclpy.create_node(name)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

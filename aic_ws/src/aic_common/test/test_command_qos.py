@@ -1,7 +1,6 @@
 """Command topics: any client's commands and our tools' latched ones, each message once, and no writer or
 reader that finds another incompatible (aic_common.qos)."""
 
-import contextlib
 import subprocess
 import sys
 import time
@@ -13,22 +12,9 @@ from sensor_msgs.msg import JointState
 
 from aic_common.node_utils import make_executor
 from aic_common.qos import COMMAND_QOS, CommandPublisher, TwinFilter, create_command_subscription
+from aic_common.testing import ros_node
 
 CLIENT = Path(__file__).with_name('command_client.py')
-
-
-@contextlib.contextmanager
-def ros_node(name: str):
-    """A node in a context of its own, destroyed whatever the test's outcome: one that a failed assertion
-    left alive (its traceback holds it) would go on serving its latched targets to every later test of this
-    process, which reuse the same domain id."""
-    rclpy.init()
-    node = rclpy.create_node(name)
-    try:
-        yield node
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def test_a_message_on_both_subscriptions_is_admitted_once_and_repeats_on_one_always():

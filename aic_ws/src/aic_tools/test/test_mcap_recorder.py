@@ -15,6 +15,7 @@ from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
 from aic_common.qos import CONTROL_QOS, CommandPublisher
+from aic_common.testing import ros_node
 from aic_interfaces.msg import MuscleStiffness
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -32,17 +33,6 @@ def _start_recorder(output: Path, topics, *parameters):
     for parameter in parameters:
         command += ['-p', parameter]
     return subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-
-
-@contextlib.contextmanager
-def _publisher_node(name):
-    rclpy.init()
-    node = rclpy.create_node(name)
-    try:
-        yield node
-    finally:
-        node.destroy_node()
-        rclpy.shutdown()
 
 
 @contextlib.contextmanager
@@ -72,7 +62,7 @@ def _wait_matched(node, publishers, recorder, timeout=30.0):
 def test_roundtrip(tmp_path, stop_signal):
     output = tmp_path / 'bag.mcap'
     topics = ['/muscle_stiffness', '/ground_truth/joint_states', '/target_posture', '/clock']
-    with _publisher_node('recorder_test_publisher') as node:
+    with ros_node('recorder_test_publisher') as node:
         # A latched target published before the recorder exists must still be recorded.
         target_pub = CommandPublisher(node, JointState, '/target_posture')
         target = JointState(name=['elbow_pitch'], position=[-0.5])
@@ -138,7 +128,7 @@ def test_stop_while_messages_stream_keeps_a_valid_file_with_every_message_before
     one published before the signal."""
     output = tmp_path / 'bag.mcap'
     names = [f'muscle_{i:03d}' for i in range(116)]
-    with _publisher_node('recorder_stream_publisher') as node, \
+    with ros_node('recorder_stream_publisher') as node, \
             _recorder(output, ['/ground_truth/joint_states']) as recorder:
         publisher = node.create_publisher(JointState, '/ground_truth/joint_states', CONTROL_QOS)
         _wait_matched(node, [publisher], recorder)
@@ -171,7 +161,7 @@ def test_keep_every_records_every_nth_tick_by_stamp_and_every_target(tmp_path):
     """keep_every 3: of the 7 clock ticks 0..6, with ticks 1 and 3 re-sent (as the lockstep sim does when an
     answer is late), ticks 0, 3 and 6 are recorded, each once; the latched targets all."""
     output = tmp_path / 'bag.mcap'
-    with _publisher_node('recorder_keep_every_publisher') as node:
+    with ros_node('recorder_keep_every_publisher') as node:
         target_pub = CommandPublisher(node, JointState, '/target_posture')
         for k in range(2):
             target = JointState(name=['elbow_pitch'], position=[-0.1 * k])
@@ -209,7 +199,7 @@ def _ask_matched(node, client, pairs):
 def test_check_matched_says_when_the_first_message_of_a_named_publisher_will_be_recorded(tmp_path):
     from aic_interfaces.srv import CheckPublishersMatched
     output = tmp_path / 'bag.mcap'
-    with _publisher_node('recorder_check_publisher') as node, _recorder(output, ['/muscle_stiffness']) as recorder:
+    with ros_node('recorder_check_publisher') as node, _recorder(output, ['/muscle_stiffness']) as recorder:
         client = node.create_client(CheckPublishersMatched, '/mcap_recorder/check_matched')
         assert client.wait_for_service(timeout_sec=30.0), 'recorder service never came up'
         refused = _ask_matched(node, client, [('/muscle_stiffness', 'ghost_node'), ('/clock', 'ghost_node')])
@@ -253,7 +243,7 @@ def test_lockstep_accounts_for_every_tick_and_reports_its_progress(tmp_path):
     period_ns = 2_000_000
     lost = set(range(30, 40))
     topics = ['/muscle_states', '/estimated_joint_states']
-    with _publisher_node('recorder_ledger_publisher') as node, _recorder(output, topics) as recorder:
+    with ros_node('recorder_ledger_publisher') as node, _recorder(output, topics) as recorder:
         reports = []
         node.create_subscription(Time, '/mcap_recorder/recorded',
                                  lambda m: reports.append(m.sec * 1_000_000_000 + m.nanosec), RECORDER_PROGRESS_QOS)
