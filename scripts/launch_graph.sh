@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
-#   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|maic|msc|jsc [--mode realtime|lockstep]
+#   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|jaic_predict|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
-#                           [--param name:=value ...] [--controller-param name:=value ...] [--nodes LIST]
+#                           [--param name:=value ...] [--controller-param name:=value ...]
+#                           [--controller-remap from:=to ...] [--nodes LIST]
 #                           [--keep-going] [--viewer] [--layout composed|separate] [--compose]
 #                           [--container NAME=NODE,NODE,...] [--own-node COMPONENT ...]
 # --param sets a parameter of every node (e.g. sched_priority:=80), --sim-param one of the sim,
 # --controller-param one of the controller node (antagonist_inhibition, or joint_space_controller for jsc);
-# a node's own (--sim-param, --controller-param, ...) wins over --param.
+# a node's own (--sim-param, --controller-param, ...) wins over --param. --controller-remap remaps a topic
+# of the controller node (rcl's -r): /estimated_joint_states:=/ground_truth/joint_states gives the rule the
+# sim's true joint angles, a diagnostic that separates the estimate from the decision (no robot has them).
 # Nodes: muscle_driver_sim, joint_angle_ekf, geometric_model_server, antagonist_inhibition (mode from
 # --controller) or joint_space_controller (jsc), muscle_stiffness_controller (not for jsc),
 # motor_current_controller, and mcap_recorder with --record.
@@ -44,7 +47,7 @@
 # --learner-param sets one of the learner's parameters.
 set -uo pipefail
 
-usage() { sed -n '2,44p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,47p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 die() { echo "launch_graph: $*" >&2; exit 2; }
 
 # The container of --layout composed: the tick path's controllers and the geometric model server.
@@ -66,6 +69,8 @@ while (($#)); do
                  node_params+=(-p "$2"); shift 2 ;;
         --controller-param) [[ ${2:-} == *:=* ]] || die "--controller-param needs name:=value, got '${2:-}'"
                             controller_params+=(-p "$2"); shift 2 ;;
+        --controller-remap) [[ ${2:-} == ?*:=?* ]] || die "--controller-remap needs from:=to, got '${2:-}'"
+                            controller_params+=(-r "$2"); shift 2 ;;
         --keep-going) keep_going=1; shift ;;
         --learn) learn=${2:?--learn needs a file}; shift 2 ;;
         --polynomial-file) polynomials=${2:?--polynomial-file needs a file}; shift 2 ;;
@@ -133,7 +138,7 @@ is_selected() { [[ -z $selected || $selected == *",$1,"* ]]; }
 needs_controller=0
 for name in "${controller_nodes[@]}"; do is_selected "$name" && needs_controller=1; done
 if ((needs_controller)) || [[ -n $controller ]]; then
-    case $controller in jaic|jaic_intent|jaic_load|jaic_ls|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, jaic_intent, jaic_load, jaic_ls, maic, msc or jsc" ;; esac
+    case $controller in jaic|jaic_intent|jaic_load|jaic_ls|jaic_predict|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc or jsc" ;; esac
 fi
 case $mode in realtime) lockstep=false ;; lockstep) lockstep=true ;; *) die "--mode must be realtime or lockstep" ;; esac
 

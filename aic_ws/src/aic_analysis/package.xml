@@ -9,8 +9,11 @@
 
   <exec_depend>aic_common</exec_depend>
   <exec_depend>aic_estimator</exec_depend>
+  <exec_depend>aic_msc</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
+  <exec_depend>mujoco</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-mcap</exec_depend>

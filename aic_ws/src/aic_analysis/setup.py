@@ -22,5 +22,6 @@ setup(
         'compare_results = aic_analysis.compare:main',
         'results_doc = aic_analysis.results_doc:main',
         'ekf_noise = aic_analysis.ekf_noise:main',
+        'rest_swing = aic_analysis.rest_swing:main',
     ]},
 )

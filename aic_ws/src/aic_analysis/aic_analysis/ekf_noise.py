@@ -8,8 +8,13 @@ choice of noise parameters: the RMS and largest angle error per joint, the mean 
 freedom (1 if the noise model is right), the innovations' autocorrelation at lag 1 (0 if white) and the
 log-likelihood of the recording (the maximum-likelihood identification takes the highest).
 
+The model's floor (``--floor``): at every ``--floor-stride``-th tick, the joint angles that fit that tick's
+measured lengths best with the polynomial model (least squares within the joint limits, started at the true
+angles), against the truth. No filter and no noise setting can do better on average than the posture the
+model itself reads from the lengths: the floor is the geometric model's error seen as joint angles.
+
 usage: ekf_noise BAG [BAG ...] --robot arm [--polynomial-file F] [--acceleration-noise 10 50 ...]
-       [--length-noise ...] [--velocity-noise ...] [--json OUT]"""
+       [--length-noise ...] [--velocity-noise ...] [--floor] [--floor-stride 50] [--json OUT]"""
 
 import argparse
 import itertools
@@ -17,6 +22,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import least_squares
 from aic_estimator.ekf import NODE_NOISE, JointAngleEKF
 from aic_estimator.innovation_replay import normalised_autocorrelation, replay
 from kengoro_description import load_description
@@ -64,6 +70,33 @@ def replay_run(description, polynomial, measurements, noise: dict) -> dict:
             'log_likelihood': float(log_likelihood), 'ticks': int(len(stamps))}
 
 
+def model_floor(description, polynomial, measurements, stride: int = 50) -> dict:
+    """Per joint, the RMS and largest error (deg) of the angles that fit each ``stride``-th tick's lengths
+    best (least squares, within the joint limits) against the true angles (module docstring)."""
+    stamps, lengths, _, truth = measurements
+    lower, upper = np.asarray(description.joint_lower), np.asarray(description.joint_upper)
+    errors = []
+    for i in range(0, len(stamps), max(int(stride), 1)):
+        start = np.clip(truth[i], lower + 1e-9, upper - 1e-9)
+        fit = least_squares(lambda q: polynomial.lengths(q) - lengths[i], start, jac=polynomial.jacobian,
+                            bounds=(lower, upper))
+        errors.append(np.degrees(fit.x - truth[i]))
+    errors = np.array(errors)
+    return {'rms_error_deg': dict(zip(description.joint_names, np.sqrt(np.mean(errors ** 2, axis=0)).tolist())),
+            'max_error_deg': dict(zip(description.joint_names, np.abs(errors).max(axis=0).tolist())),
+            'ticks': int(len(errors))}
+
+
+def floor_table(floors: list) -> str:
+    """Markdown: one row per bag and joint, the model's floor."""
+    lines = ['| bag | joint | floor RMS (deg) | floor largest (deg) | ticks fitted |', '|---|---|---|---|---|']
+    for f in floors:
+        for joint, rms in f['rms_error_deg'].items():
+            lines.append(f'| {Path(f["bag"]).parent.name}/{Path(f["bag"]).name} | {joint} | {rms:.2f} | '
+                         f'{f["max_error_deg"][joint]:.2f} | {f["ticks"]} |')
+    return '\n'.join(lines)
+
+
 def noise_grid(args) -> list:
     """Every combination of the noise values the command line names (the node's value where none)."""
     axes = {name: values for name, values in (('acceleration_noise', args.acceleration_noise),
@@ -94,20 +127,27 @@ def main(args=None):
     parser.add_argument('--acceleration-noise', type=float, nargs='*', default=[])
     parser.add_argument('--length-noise', type=float, nargs='*', default=[])
     parser.add_argument('--velocity-noise', type=float, nargs='*', default=[])
+    parser.add_argument('--floor', action='store_true', help="also the model's floor (module docstring)")
+    parser.add_argument('--floor-stride', type=int, default=50, help='fit every n-th tick for the floor')
     parser.add_argument('--json', type=Path, help='write the results here as well')
     options = parser.parse_args(args)
     description = load_description(options.robot)
     polynomial = load_or_fit(description, options.polynomial_file)
-    results = []
+    results, floors = [], []
     for path in options.bags:
         measurements = recorded_measurements(read_bag(path, ['/muscle_states', '/ground_truth/joint_states']),
                                              description)
+        if options.floor:
+            floors.append({'bag': str(path), **model_floor(description, polynomial, measurements,
+                                                           options.floor_stride)})
         for noise in noise_grid(options):
             results.append({'bag': str(path), **replay_run(description, polynomial, measurements, noise)})
             print(table(results[-1:]).splitlines()[-1], flush=True)
     print(table(results))
+    if floors:
+        print('\n' + floor_table(floors))
     if options.json:
-        options.json.write_text(json.dumps(results, indent=1))
+        options.json.write_text(json.dumps({'replays': results, 'floors': floors}, indent=1))
 
 
 if __name__ == '__main__':

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from aic_analysis.bag import Bag, NamedSeries
-from aic_analysis.ekf_noise import recorded_measurements, replay_run
+from aic_analysis.ekf_noise import model_floor, recorded_measurements, replay_run
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 
@@ -37,3 +37,17 @@ def test_the_replay_follows_a_run_without_model_error():
     assert result['noise']['acceleration_noise'] == 50.0                    # the node's default
     assert result['rms_error_deg']['elbow_pitch'] < 0.5
     assert result['nis_per_dof'] < 0.1
+
+
+def test_the_floor_is_the_posture_the_lengths_were_made_at():
+    """Lengths the model gives 5 deg further flexed than the truth: the floor reads them back as that
+    posture, 5.0 deg off at every fitted tick (every 10th of 500)."""
+    description = load_description('elbow')
+    polynomial = load_or_fit(description, str(ROOT / 'config/muscle_polynomials/elbow.yaml'))
+    theta = np.radians(np.linspace(-20.0, -100.0, 500))
+    lengths = np.array([polynomial.lengths(np.array([q - np.radians(5.0)])) for q in theta])
+    measurements = (np.arange(500), lengths, np.zeros_like(lengths), theta[:, None])
+    floor = model_floor(description, polynomial, measurements, stride=10)
+    assert floor['ticks'] == 50
+    assert floor['rms_error_deg']['elbow_pitch'] == pytest.approx(5.0, abs=1e-3)
+    assert floor['max_error_deg']['elbow_pitch'] == pytest.approx(5.0, abs=1e-3)

@@ -63,7 +63,8 @@ class AntagonistInhibitionNode(TickNode):
         mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
                        "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
                        "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
-                       "among the agonists (docs/load_sharing.md), maic: muscle-based AIC, "
+                       "among the agonists (docs/load_sharing.md), jaic_predict: JAIC on the error predicted t_k / 2 "
+                       "ahead (docs/jaic_decision.md), maic: muscle-based AIC, "
                        'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
         stiffness = declare(self, 'stiffness', PAPER_STIFFNESS,
                             "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
@@ -95,6 +96,8 @@ class AntagonistInhibitionNode(TickNode):
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
                                                length_uncertainty, self.description.muscle_groups())
         self.load_sharing = mode == 'jaic_ls'
+        # jaic_predict decides on the estimate's velocity too: a non-finite one is refused like a position.
+        self.estimate_fields = ('position', 'velocity') if mode == 'jaic_predict' else ('position',)
         self.stiffness = stiffness
         self.groups = self.description.muscle_groups()
         self.schedule = TargetSchedule(self.description)
@@ -190,7 +193,7 @@ class AntagonistInhibitionNode(TickNode):
         self.process_ticks()
 
     def on_estimate(self, msg: JointState) -> None:
-        error = check_joint_states(msg, self.joint_names, lower=self.description.joint_lower,
+        error = check_joint_states(msg, self.joint_names, self.estimate_fields, lower=self.description.joint_lower,
                                    upper=self.description.joint_upper)
         if not self.admit_input('/estimated_joint_states', msg, error):
             return
@@ -233,7 +236,7 @@ class AntagonistInhibitionNode(TickNode):
             lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
             jacobian = self.polynomial.jacobian(theta)
             stiffness, s = self.inhibition.update(dt, jacobian, theta, target.posture, lengths, target.data,
-                                                  self.holding_torque(theta))
+                                                  self.holding_torque(theta), estimate.velocity)
             learned = self.targets_from_model and self.polynomial.learned is not None
             target_lengths = self.learned_target(target) if learned else target.data
             if self.load_sharing:

@@ -29,6 +29,16 @@ rule. Why it exists: issue "the limb that moves with gravity".
 JAIC with load sharing (``jaic_ls``, ours, not the paper's): the paper's decision exactly; the node then
 shares each group's load among the agonists it left on (load_sharing.py, docs/load_sharing.md).
 
+JAIC on the predicted error (``jaic_predict``, ours, not the paper's): the paper's s, with the error taken
+where it will be when a role change has taken effect: e + t_p de/dt, e = theta_target - theta, de/dt = the
+target's rate minus the estimate's velocity, t_p = t_k / 2 (a linear ramp started now has brought half of its
+change after t_k / 2). A still joint at a still target gets the paper's rule. Why it exists: where gravity
+makes a joint unstable (the raised arm in shoulder flexion: gravity -8.6 N m/rad, the muscles the rule
+leaves on +7.0 N m/rad), a rule that switches on the angle alone closes a relay with an integrator (the
+ramp) around an unstable joint, which cannot rest: arm_raise's top swung 40-53 deg peak to peak, with the
+estimate or with the true angles (docs/jaic_decision.md, "The raised arm at rest"). The rate term is the
+phase lead that lets the switching stop there.
+
 Muscle-based AIC (MAIC, section 4): s = l_target - l (m).
 Decision: K_target[i] = k if s[i] < C else 0 (an inhibited muscle holds T_bias in muscle stiffness control).
 MSC mode (plain muscle stiffness control, the paper's comparison): K_target = k for every muscle; s is still
@@ -46,7 +56,7 @@ k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 import numpy as np
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
 
-MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'maic', 'msc')
+MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_predict', 'maic', 'msc')
 
 
 def joint_antagonist_value(jacobian, direction, previous_s):
@@ -85,6 +95,34 @@ def muscle_antagonist_value(target_lengths, lengths):
 def stiffness_targets(s, k, threshold):
     """K_target = k where s < C (agonist), 0 where s >= C (antagonist, inhibited). N/m."""
     return np.where(np.asarray(s, dtype=float) < threshold, float(k), 0.0)
+
+
+class TargetRate:
+    """The target posture's rate (rad/s, joint order) from the targets in force tick by tick: each change
+    divided by the time since the change before it (a stream of targets, e.g. run_experiment's 20 Hz
+    interpolation), and 0 once the target has stayed unchanged for longer than that interval (the stream
+    ended) or before any change (a single target posture: a step has no rate)."""
+
+    def __init__(self):
+        self._last = None
+        self._since = 0.0
+        self._interval = 0.0
+        self.rate = None
+
+    def update(self, theta_target, dt):
+        theta_target = np.asarray(theta_target, dtype=float)
+        if self._last is None:
+            self._last = theta_target.copy()
+            self.rate = np.zeros_like(theta_target)
+            return self.rate
+        self._since += max(float(dt), 0.0)
+        if np.any(theta_target != self._last):
+            self.rate = (theta_target - self._last) / self._since if self._since > 0.0 else self.rate * 0.0
+            self._interval, self._since = self._since, 0.0
+            self._last = theta_target.copy()
+        elif self._since > self._interval:
+            self.rate = np.zeros_like(theta_target)
+        return self.rate
 
 
 class StiffnessRamp:
@@ -129,6 +167,9 @@ class AntagonistInhibition:
         self._blocks = None  # built at the first update, when the number of joints is known
         self._last_target = None
         self._target_change = None
+        self.prediction_time = 0.5 * float(ramp_time)
+        """s: jaic_predict's t_p (module docstring)."""
+        self._target_rate = TargetRate()
 
     def _group_blocks(self, n_joints):
         groups = self._groups or [(range(n_joints), range(len(self.s)))]
@@ -152,9 +193,10 @@ class AntagonistInhibition:
                     self._target_change[joints] = change[joints]
         self._last_target = theta_target.copy()
 
-    def joint_s(self, jacobian, theta, theta_target, holding_torque=None):
+    def joint_s(self, jacobian, theta, theta_target, holding_torque=None, velocity=None, dt=0.0):
         """s (m/rad) of the joint modes, per group; updates the remembered target change. ``holding_torque``
-        (N m at theta, joint order) is needed by jaic_load only."""
+        (N m at theta, joint order) is needed by jaic_load only, ``velocity`` (rad/s, the estimate's) and
+        ``dt`` (s since the previous tick, for the target's rate) by jaic_predict only."""
         theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
         jacobian = np.asarray(jacobian, dtype=float)
         if self._blocks is None:
@@ -168,6 +210,11 @@ class AntagonistInhibition:
         if intent:
             self._track_target(theta_target)
         error = theta_target - theta
+        if self.mode == 'jaic_predict':
+            if velocity is None:
+                raise ValueError('jaic_predict needs the joint velocities')
+            target_rate = self._target_rate.update(theta_target, dt)
+            error = error + self.prediction_time * (target_rate - np.asarray(velocity, dtype=float))
         s = self._joint_s.copy()
         for joints, muscles, block in self._blocks:
             group_jacobian = jacobian[block]
@@ -181,11 +228,13 @@ class AntagonistInhibition:
         self._joint_s = s
         return s
 
-    def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths, holding_torque=None):
+    def update(self, dt, jacobian, theta, theta_target, lengths, target_lengths, holding_torque=None,
+               velocity=None):
         """One tick: dt (s) since the previous tick, G (m/rad) at theta (rad), the target posture (rad),
         measured (MAIC only; None in the other modes will do) and target muscle lengths (m), the holding
-        torque at theta (N m; jaic_load only). Returns (K N/m, s)."""
-        joint_s = self.joint_s(jacobian, theta, theta_target, holding_torque)
+        torque at theta (N m; jaic_load only), the joint velocities (rad/s; jaic_predict only). Returns
+        (K N/m, s)."""
+        joint_s = self.joint_s(jacobian, theta, theta_target, holding_torque, velocity, dt)
         self.s = muscle_antagonist_value(target_lengths, lengths) if self.mode == 'maic' else joint_s
         if self.mode == 'msc':
             target = np.full(len(self.s), self.k)

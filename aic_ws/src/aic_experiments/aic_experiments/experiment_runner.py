@@ -111,6 +111,8 @@ class ControllerRun:
             # A list goes as one word (the launcher passes each parameter as one argument).
             text = '[' + ','.join(str(v) for v in value) + ']' if isinstance(value, (list, tuple)) else value
             command += ['--recorder-param', f'{name}:={text}']
+        if getattr(self.options, 'ground_truth_estimate', False):
+            command += ['--controller-remap', '/estimated_joint_states:=/ground_truth/joint_states']
         command += launcher_arguments(self.options)
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
         with open(self.launcher_log, 'w') as log:
@@ -332,6 +334,11 @@ def build_parser():
                         help='wall seconds without sim-clock progress before giving up')
     parser.add_argument('--stop-timeout', type=float, default=30.0,
                         help='wall seconds to wait for the launcher to stop the graph')
+    parser.add_argument('--ground-truth-estimate', action='store_true',
+                        help='a diagnostic, never a controller (no robot has its true joint angles): the '
+                             'controller node reads /ground_truth/joint_states in place of '
+                             '/estimated_joint_states, which separates what the estimate does from what the '
+                             'decision does; the EKF runs and is recorded as ever')
     parser.add_argument('--no-video', action='store_true',
                         help='no video and stills of the run (they are rendered from the bags after the analysis)')
     return parser
