@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Run the graph on two hosts, as between the robot and its PC: two network namespaces of this machine
 # joined by a veth pair, so that every message between the sim and the controllers crosses a network link:
-#   scripts/two_hosts.sh [--experiment FILE] [--controller jaic|jaic_intent|jaic_load|maic|msc|jsc] [--output DIR] [--subnet A.B.C]
+#   scripts/two_hosts.sh [--experiment FILE] [--controller jaic|jaic_intent|jaic_load|jaic_ls|jaic_predict|maic|msc|jsc] [--output DIR] [--subnet A.B.C]
 # Robot: namespace aic_robot_<pid>, eth0 at A.B.C.1, runs muscle_driver_sim.
 # PC: namespace aic_pc_<pid>, eth0 at A.B.C.2, runs every controller node, the MCAP recorder and
 #   run_experiment, which sends the experiment's target postures, starts the sim and stops the graph.

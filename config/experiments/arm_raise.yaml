@@ -4,7 +4,7 @@
 # saturates, in AIC subscapularis and infraspinatus are inhibited.
 name: arm_raise
 robot_model: arm
-controllers: [jaic, jaic_intent, jaic_load, jaic_ls, maic, msc, jsc]
+controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc, jsc]
 settle_time: 1.5
 target_period: 0.05
 motion:

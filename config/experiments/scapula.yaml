@@ -3,7 +3,7 @@
 # AIC; latissimus dorsi inhibited by AIC.
 name: scapula
 robot_model: arm
-controllers: [jaic, jaic_intent, jaic_load, jaic_ls, maic, msc, jsc]
+controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc, jsc]
 settle_time: 1.5
 target_period: 0.05
 motion:

@@ -3,7 +3,7 @@
 # 28 kgf with AIC; subscapularis and deltoid (front) high in MSC and silent in AIC.
 name: shoulder
 robot_model: arm
-controllers: [jaic, jaic_intent, jaic_load, jaic_ls, maic, msc, jsc]
+controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc, jsc]
 settle_time: 1.5
 target_period: 0.05
 motion:
