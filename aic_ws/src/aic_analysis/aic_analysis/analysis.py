@@ -514,6 +514,7 @@ def analyze_experiment(experiment, bags: dict) -> dict:
     summary = {'experiment': experiment.name, 'robot_model': experiment.robot_model,
                'duration': experiment.duration, 'sim_parameters': dict(experiment.sim_parameters),
                'controller_parameters': dict(experiment.controller_parameters),
+               'ground_truth_estimate': experiment.ground_truth_estimate,
                'antagonist_pair': experiment.analysis.get('antagonist_pair'),
                'controllers': {c: analyze_bag(b, experiment, c) for c, b in bags.items()}}
     if experiment.analysis.get('paper_peak_kgf'):
@@ -651,6 +652,11 @@ def printed_summary(summary: dict) -> str:
     return '\n'.join(filter(None, [summary_table(summary), common_range_text(summary), paper_text(summary)]))
 
 
+DIAGNOSTIC_NOTE = ('**Diagnostic run, not a controller**: the controllers decided on the sim\'s true joint '
+                   'angles (/ground_truth/joint_states) in place of the EKF\'s estimate '
+                   '(run_experiment --ground-truth-estimate). No robot has them.')
+
+
 def summary_markdown(summary: dict) -> str:
     pair = summary.get('antagonist_pair') or {}
     definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
@@ -658,6 +664,7 @@ def summary_markdown(summary: dict) -> str:
     return '\n'.join([
         f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
         + (f'; sim: {parameters}' if parameters else ''), '',
+        *([DIAGNOSTIC_NOTE, ''] if summary.get('ground_truth_estimate') else []),
         summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '',
         step_table(summary), '', joint_table(summary), '', temperature_table(summary), '',
         recording_table(summary), '',

@@ -63,6 +63,10 @@ class Experiment:
     experiment, e.g. ``{threshold: 0.002}``; empty: the nodes' defaults."""
     step_times: tuple = ()
     """(move_time s, rest_time s, label) per waypoint; empty: the motion's move and rest times, no labels."""
+    ground_truth_estimate: bool = False
+    """A diagnostic, never a controller (``diagnostic: {ground_truth_estimate: true}`` in the file,
+    run_experiment --ground-truth-estimate): the controller node decides on the sim's true joint angles
+    (/ground_truth/joint_states) instead of the EKF's estimate."""
     learning: dict = field(default_factory=dict)
     """The muscle-model learner (issue 17; docs/learning.md): ``learn`` (bool: run the learner, which writes
     <controller>_learned_model.yaml beside the bags), ``start_model`` (a polynomial file every model user starts
@@ -190,7 +194,17 @@ def parse_experiment(data: dict) -> Experiment:
                       analysis=analysis,
                       recorder_parameters=dict(data.get('recorder_parameters') or {}),
                       controller_parameters=dict(data.get('controller_parameters') or {}), step_times=tuple(step_times),
+                      ground_truth_estimate=_diagnostic(data.get('diagnostic')),
                       learning=_learning(data.get('learning')))
+
+
+def _diagnostic(section) -> bool:
+    """``diagnostic: {ground_truth_estimate: bool}`` (or nothing) -> that bool."""
+    section = section or {}
+    if not isinstance(section, dict) or set(section) - {'ground_truth_estimate'} \
+            or not isinstance(section.get('ground_truth_estimate', False), bool):
+        raise ValueError(f'diagnostic must be {{ground_truth_estimate: true|false}}; got {section!r}')
+    return section.get('ground_truth_estimate', False)
 
 
 def _learning(section) -> dict:

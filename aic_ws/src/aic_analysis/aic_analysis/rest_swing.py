@@ -206,8 +206,8 @@ def joint_table(window: RestWindow, description) -> str:
     joints = description.joint_names
     swings = np.ptp(window.truth, axis=0)
     leader = int(np.argmax(swings))
-    lines = ['| joint | swing (deg p-p) | centre (deg) | target (deg) | estimate error: mean, RMS (deg) | lag (s) behind '
-             f'{joints[leader]} |', '|---|---|---|---|---|---|']
+    lines = ['| joint | swing (deg p-p) | centre (deg) | target (deg) | estimate error: mean, RMS (deg) | '
+             f'lag (s) behind {joints[leader]} |', '|---|---|---|---|---|---|']
     for j, name in enumerate(joints):
         error = np.degrees(window.estimate[:, j] - window.truth[:, j])
         lag = lag_behind(window.t, window.truth[:, leader], window.truth[:, j])

@@ -58,6 +58,8 @@ def test_period_not_dividing_move_time_ends_on_goal():
     ({'target_period': -1.0}, 'target_period'),
     ({'analysis': {'paper_peak_kgf': {'msc': 55}}}, 'paper_peak_kgf'),
     ({'analysis': {'paper_peak_kgf': {'msc': 55, 'aic': -1}}}, 'paper_peak_kgf'),
+    ({'diagnostic': {'ground_truth_estimate': 'yes'}}, 'diagnostic'),
+    ({'diagnostic': {'true_lengths': True}}, 'diagnostic'),
 ])
 def test_invalid_files_are_refused(change, message):
     data = {'name': 'x', 'robot_model': 'elbow', 'controllers': ['jaic'], 'settle_time': 1.0,

@@ -111,7 +111,7 @@ class ControllerRun:
             # A list goes as one word (the launcher passes each parameter as one argument).
             text = '[' + ','.join(str(v) for v in value) + ']' if isinstance(value, (list, tuple)) else value
             command += ['--recorder-param', f'{name}:={text}']
-        if getattr(self.options, 'ground_truth_estimate', False):
+        if self.experiment.ground_truth_estimate:
             command += ['--controller-remap', '/estimated_joint_states:=/ground_truth/joint_states']
         command += launcher_arguments(self.options)
         env = dict(os.environ, AIC_LOG_DIR=str(self.log_dir))
@@ -338,7 +338,8 @@ def build_parser():
                         help='a diagnostic, never a controller (no robot has its true joint angles): the '
                              'controller node reads /ground_truth/joint_states in place of '
                              '/estimated_joint_states, which separates what the estimate does from what the '
-                             'decision does; the EKF runs and is recorded as ever')
+                             'decision does; the EKF runs and is recorded as ever (the file\'s '
+                             '"diagnostic: {ground_truth_estimate: true}", kept in experiment.yaml and the summary)')
     parser.add_argument('--no-video', action='store_true',
                         help='no video and stills of the run (they are rendered from the bags after the analysis)')
     return parser
@@ -426,6 +427,8 @@ def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
 def main(args=None):
     options = parse_graph_tool_options(build_parser(), args)
     data = experiment_as_run(options.experiment, options.sim_param)
+    if options.ground_truth_estimate:
+        data['diagnostic'] = {'ground_truth_estimate': True}
     experiment = parse_experiment(data)
     controllers = options.controllers or list(experiment.controllers)
     output_dir = results_dir(options, experiment.name)

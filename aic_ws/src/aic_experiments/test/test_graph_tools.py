@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from fake_install import PACKAGE_DIR, SOURCE_PATH, make_fake_install
 
@@ -188,3 +189,20 @@ def _alive(pid):
             return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
     except FileNotFoundError:
         return False
+
+
+def test_the_ground_truth_estimate_diagnostic_reaches_the_controller_node_and_the_record(tmp_path, fake_env):
+    """--ground-truth-estimate remaps the controller node's estimate to the sim's true angles (rcl's -r, on
+    that node alone) and says so in experiment.yaml and in the summary, so a diagnostic run cannot pass for
+    a controller's."""
+    result = _run_experiment(tmp_path, fake_env, '--controllers', 'jaic', '--ground-truth-estimate')
+    assert result.returncode == 0, result.stdout + result.stderr
+    logs = tmp_path / 'results' / 'logs' / 'jaic'
+    remap = '-r /estimated_joint_states:=/ground_truth/joint_states'
+    assert remap in (logs / 'antagonist_inhibition.log').read_text().splitlines()[0]
+    for other in ('muscle_driver_sim', 'joint_angle_ekf', 'muscle_stiffness_controller'):
+        assert remap not in (logs / f'{other}.log').read_text().splitlines()[0]
+    as_run = yaml.safe_load((tmp_path / 'results' / 'experiment.yaml').read_text())
+    assert as_run['diagnostic'] == {'ground_truth_estimate': True}
+    assert json.loads((tmp_path / 'results' / 'summary.json').read_text())['ground_truth_estimate'] is True
+    assert 'Diagnostic run, not a controller' in (tmp_path / 'results' / 'summary.md').read_text()
