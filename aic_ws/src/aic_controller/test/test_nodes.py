@@ -277,3 +277,18 @@ def test_target_lengths_from_the_learned_or_the_geometric_model(source):
         assert flexors.any() and not flexors.all()
         assert np.array(aic.published[-1].stiffness)[flexors] == pytest.approx(K)
         assert not aic.rejects.counts
+
+
+def test_jaic_predict_refuses_an_estimate_whose_velocity_is_not_finite():
+    """jaic_predict decides on the estimate's velocity as well: a non-finite one is refused like a bad
+    position, and the tick goes out once a finite estimate of it comes (the other modes ignore the velocity:
+    test_controllers_drop_bad_estimates_states_and_targets)."""
+    with nodes_alone(AntagonistInhibitionNode, args=['--ros-args', '-p', 'mode:=jaic_predict',
+                                                     '-p', 'lockstep:=true']) as (predict,):
+        fast = estimate(1_000_000_000, -0.5)
+        fast.velocity = [math.nan]
+        predict.on_estimate(fast)
+        assert predict.rejects.last_reason['/estimated_joint_states'] == 'velocity has non-finite values'
+        assert predict.rejects.counts['/estimated_joint_states'] == 1 and not predict.published
+        predict.on_estimate(estimate(1_000_000_000, -0.5))
+        assert len(predict.published) == 1
