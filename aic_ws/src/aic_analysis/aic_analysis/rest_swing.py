@@ -112,7 +112,9 @@ def lag_behind(t, leader, follower) -> float:
 
 @dataclass
 class JointLoop:
-    """One joint's loop at a rest (SI units: kg m^2, N m/rad, N m s/rad, m/rad, m, N/m, s, N)."""
+    """One joint's loop at a rest (SI units: kg m^2, N m/rad, N m s/rad, m/rad, m, N/m, s, N). ``stiffness``
+    and ``ramp_time`` are the paper's k and t_k, which the runs analysed here use (the antagonist
+    inhibition's defaults); a run with others needs them set here too."""
     joint: str
     centre: float
     target: float
