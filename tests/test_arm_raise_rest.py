@@ -3,7 +3,7 @@ short_arm_raise.yaml) and held there for 3 s, JAIC and jaic_predict, lockstep.
 
 Up there gravity topples the arm in shoulder flexion, and the muscles the paper's rule leaves on cannot hold
 it alone (docs/jaic_decision.md, "The raised arm at rest"): the paper's rule swings the arm through the
-joints the raise holds at 0, and jaic_predict, which decides on the posture t_k / 2 ahead, rests it. The
+joints the raise holds at 0, and jaic_predict, which decides on the error t_k / 2 ahead, rests it. The
 swing is measured here from the bag's ground truth, not from the analysis' summary."""
 
 import numpy as np
@@ -55,7 +55,7 @@ def test_the_paper_rule_swings_there_in_the_joints_held_at_zero(raise_run):
 def test_the_one_joint_loop_predicts_the_swing_and_its_end(raise_run, capsys):
     """rest_swing on the paper's rule's bag: the loop of shoulder flexion alone (the actual robot's
     inertia, gravity and moment arms from MuJoCo; the flips, stretches and estimate offset from the bag)
-    swings by tens of degrees with the paper's rule, as the bag does, and rests with the posture predicted
+    swings by tens of degrees with the paper's rule, as the bag does, and rests with the error predicted
     t_k / 2 ahead."""
     out, _ = raise_run
     main([str(out / 'jaic.mcap'), '--experiment', str(ROOT / 'tests/experiments/short_arm_raise.yaml'),

@@ -15,7 +15,7 @@ the bag: which muscles stay agonists all along (K = k), which flip, each muscle'
 centre, and the estimate's mean offset. The loop then runs the stiffness law with its damping term
 (aic_msc.stiffness_law), the ramp of K at k / t_k, and the decision on the sign of the joint's error (the
 paper's rule for one joint: a muscle is an agonist when it shortens towards the target), optionally on the
-posture predicted ``prediction_time`` ahead (jaic_predict). It leaves out the other joints, the current loop's
+error predicted ``prediction_time`` ahead (jaic_predict). It leaves out the other joints, the current loop's
 lag and the EKF's dynamics.
 """
 
@@ -185,7 +185,7 @@ def simulate_loop(loop: JointLoop, prediction_time: float = 0.0, duration: float
                   start_offset: float = 0.01):
     """(t s, angle rad) of the loop from ``start_offset`` rad off its centre, at rest, with the flipping
     muscles' K half way: semi-implicit Euler at ``dt``. The estimate is the angle plus the recorded offset;
-    the decision is the paper's on the error, or on the error of the posture ``prediction_time`` s ahead."""
+    the decision is the paper's on the error, or on the error ``prediction_time`` s ahead."""
     steps = int(round(duration / dt))
     angle, velocity = loop.centre + start_offset, 0.0
     fraction = np.where(loop.always_on, 1.0, np.where(loop.flipping, 0.5, 0.0))   # K / k

@@ -63,7 +63,7 @@ class AntagonistInhibitionNode(TickNode):
         mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
                        "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
                        "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
-                       "among the agonists (docs/load_sharing.md), jaic_predict: JAIC on the posture predicted t_k / 2 "
+                       "among the agonists (docs/load_sharing.md), jaic_predict: JAIC on the error predicted t_k / 2 "
                        "ahead (docs/jaic_decision.md), maic: muscle-based AIC, "
                        'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
         stiffness = declare(self, 'stiffness', PAPER_STIFFNESS,
