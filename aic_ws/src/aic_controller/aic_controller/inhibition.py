@@ -29,17 +29,15 @@ rule. Why it exists: issue "the limb that moves with gravity".
 JAIC with load sharing (``jaic_ls``, ours, not the paper's): the paper's decision exactly; the node then
 shares each group's load among the agonists it left on (load_sharing.py, docs/load_sharing.md).
 
-JAIC on the predicted posture (``jaic_predict``, ours, not the paper's): the paper's s, with the error taken
-from where the joint will be when a role change has taken effect: theta_target - (theta + t_p dtheta/dt),
-dtheta/dt the estimate's velocity, t_p = t_k / 2 (a linear ramp started now has brought half of its change
-after t_k / 2). A still joint gets the paper's rule. Why it exists: where gravity makes a joint unstable (the
-raised arm in shoulder flexion: gravity -8.6 N m/rad, the muscles the rule leaves on +7.0 N m/rad), a rule
-that switches on the angle alone closes a relay with an integrator (the ramp) around an unstable joint,
-which cannot rest: arm_raise's top swung 40-53 deg peak to peak, with the estimate or with the true angles
-(docs/jaic_decision.md, "The raised arm at rest"). The velocity term is the phase lead that lets the
-switching stop there. The target's own rate is left out on purpose: predicting the target too switched the
-load-holding muscles off before a gravity-aided move began, and the raised arm fell 67 deg below its
-lowering target (without it 42 deg; the paper's rule 44).
+JAIC on the predicted error (``jaic_predict``, ours, not the paper's): the paper's s, with the error taken
+where it will be when a role change has taken effect: e + t_p de/dt, e = theta_target - theta, de/dt = the
+target's rate minus the estimate's velocity, t_p = t_k / 2 (a linear ramp started now has brought half of its
+change after t_k / 2). A still joint at a still target gets the paper's rule. Why it exists: where gravity
+makes a joint unstable (the raised arm in shoulder flexion: gravity -8.6 N m/rad, the muscles the rule
+leaves on +7.0 N m/rad), a rule that switches on the angle alone closes a relay with an integrator (the
+ramp) around an unstable joint, which cannot rest: arm_raise's top swung 40-53 deg peak to peak, with the
+estimate or with the true angles (docs/jaic_decision.md, "The raised arm at rest"). The rate term is the
+phase lead that lets the switching stop there.
 
 Muscle-based AIC (MAIC, section 4): s = l_target - l (m).
 Decision: K_target[i] = k if s[i] < C else 0 (an inhibited muscle holds T_bias in muscle stiffness control).
@@ -99,6 +97,34 @@ def stiffness_targets(s, k, threshold):
     return np.where(np.asarray(s, dtype=float) < threshold, float(k), 0.0)
 
 
+class TargetRate:
+    """The target posture's rate (rad/s, joint order) from the targets in force tick by tick: each change
+    divided by the time since the change before it (a stream of targets, e.g. run_experiment's 20 Hz
+    interpolation), and 0 once the target has stayed unchanged for longer than that interval (the stream
+    ended) or before any change (a single target posture: a step has no rate)."""
+
+    def __init__(self):
+        self._last = None
+        self._since = 0.0
+        self._interval = 0.0
+        self.rate = None
+
+    def update(self, theta_target, dt):
+        theta_target = np.asarray(theta_target, dtype=float)
+        if self._last is None:
+            self._last = theta_target.copy()
+            self.rate = np.zeros_like(theta_target)
+            return self.rate
+        self._since += max(float(dt), 0.0)
+        if np.any(theta_target != self._last):
+            self.rate = (theta_target - self._last) / self._since if self._since > 0.0 else self.rate * 0.0
+            self._interval, self._since = self._since, 0.0
+            self._last = theta_target.copy()
+        elif self._since > self._interval:
+            self.rate = np.zeros_like(theta_target)
+        return self.rate
+
+
 class StiffnessRamp:
     """Per-muscle linear ramp of K (N/m) towards a target at rate k / t_k; ``ramp_time`` 0 jumps."""
 
@@ -143,6 +169,7 @@ class AntagonistInhibition:
         self._target_change = None
         self.prediction_time = 0.5 * float(ramp_time)
         """s: jaic_predict's t_p (module docstring)."""
+        self._target_rate = TargetRate()
 
     def _group_blocks(self, n_joints):
         groups = self._groups or [(range(n_joints), range(len(self.s)))]
@@ -166,10 +193,10 @@ class AntagonistInhibition:
                     self._target_change[joints] = change[joints]
         self._last_target = theta_target.copy()
 
-    def joint_s(self, jacobian, theta, theta_target, holding_torque=None, velocity=None):
+    def joint_s(self, jacobian, theta, theta_target, holding_torque=None, velocity=None, dt=0.0):
         """s (m/rad) of the joint modes, per group; updates the remembered target change. ``holding_torque``
-        (N m at theta, joint order) is needed by jaic_load only, ``velocity`` (rad/s, the estimate's) by
-        jaic_predict only."""
+        (N m at theta, joint order) is needed by jaic_load only, ``velocity`` (rad/s, the estimate's) and
+        ``dt`` (s since the previous tick, for the target's rate) by jaic_predict only."""
         theta, theta_target = np.asarray(theta, dtype=float), np.asarray(theta_target, dtype=float)
         jacobian = np.asarray(jacobian, dtype=float)
         if self._blocks is None:
@@ -182,11 +209,12 @@ class AntagonistInhibition:
             holding_torque = np.asarray(holding_torque, dtype=float)
         if intent:
             self._track_target(theta_target)
+        error = theta_target - theta
         if self.mode == 'jaic_predict':
             if velocity is None:
                 raise ValueError('jaic_predict needs the joint velocities')
-            theta = theta + self.prediction_time * np.asarray(velocity, dtype=float)
-        error = theta_target - theta
+            target_rate = self._target_rate.update(theta_target, dt)
+            error = error + self.prediction_time * (target_rate - np.asarray(velocity, dtype=float))
         s = self._joint_s.copy()
         for joints, muscles, block in self._blocks:
             group_jacobian = jacobian[block]
@@ -206,7 +234,7 @@ class AntagonistInhibition:
         measured (MAIC only; None in the other modes will do) and target muscle lengths (m), the holding
         torque at theta (N m; jaic_load only), the joint velocities (rad/s; jaic_predict only). Returns
         (K N/m, s)."""
-        joint_s = self.joint_s(jacobian, theta, theta_target, holding_torque, velocity)
+        joint_s = self.joint_s(jacobian, theta, theta_target, holding_torque, velocity, dt)
         self.s = muscle_antagonist_value(target_lengths, lengths) if self.mode == 'maic' else joint_s
         if self.mode == 'msc':
             target = np.full(len(self.s), self.k)

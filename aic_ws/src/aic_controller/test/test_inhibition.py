@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aic_controller.inhibition import (AntagonistInhibition, StiffnessRamp, intended_direction,
+from aic_controller.inhibition import (AntagonistInhibition, StiffnessRamp, TargetRate, intended_direction,
                                        joint_antagonist_value, muscle_antagonist_value, stiffness_targets)
 from kengoro_description import GeometricModel, MusclePolynomialModel, load_description
 
@@ -247,11 +247,29 @@ def test_a_slow_extension_with_gravity_keeps_the_flexors_as_agonists(elbow):
                 np.testing.assert_array_equal(load, paper)
 
 
-def test_jaic_predict_decides_on_the_posture_t_k_over_2_ahead():
+def test_target_rate_of_a_stream_a_step_and_a_stream_that_ended():
+    """20 Hz targets 0.01 rad apart at 2 ms ticks: 0.2 rad/s from the second change on (the first change is
+    divided by the time since the start); 0 once a target has stood longer than the stream's interval; a
+    single step after a long stand is divided by that stand."""
+    rate = TargetRate()
+    ticks = [np.array([0.01 * (i // 25)]) for i in range(100)]   # a change every 25 ticks = 0.05 s
+    rates = [rate.update(target, 0.002)[0] for target in ticks]
+    assert rates[0] == 0.0 and rates[24] == 0.0
+    assert rates[25] == pytest.approx(0.01 / 0.05)               # 25 ticks since the start
+    assert rates[50] == pytest.approx(0.2) and rates[99] == pytest.approx(0.2)
+    # The last change was at tick 75: ticks 76-99 and one more make 0.05 s, the stream's own interval.
+    assert rate.update(ticks[-1], 0.002)[0] == pytest.approx(0.2)
+    assert rate.update(ticks[-1], 0.002)[0] == 0.0               # 0.052 s > the 0.05 s interval
+    for _ in range(499):                                         # a stand of 1 s in all, then a step
+        rate.update(ticks[-1], 0.002)
+    assert rate.update(np.array([0.5]), 0.002)[0] == pytest.approx((0.5 - 0.03) / (0.052 + 0.998 + 0.002))
+
+
+def test_jaic_predict_decides_on_the_error_t_k_over_2_ahead():
     """One joint, a flexor (G = -0.02 m/rad: shortens as theta grows) and an extensor (+0.02), target 0,
-    t_k = 1 s so t_p = 0.5 s. At theta = -0.1 rad moving at +0.3 rad/s the joint will be at
-    -0.1 + 0.5 * 0.3 = +0.05: past the target, so the extensor brakes (s = +0.02 * -1 < 0) where the
-    paper's rule still drives the flexor. At 0.1 rad/s (predicted -0.05) both drive the flexor."""
+    t_k = 1 s so t_p = 0.5 s. At theta = -0.1 rad moving at +0.3 rad/s the error +0.1 rad predicts
+    0.1 - 0.5 * 0.3 = -0.05: already past the target, so the extensor brakes (s = +0.02 * -1 < 0) where the
+    paper's rule still drives the flexor. Still, the two rules agree."""
     jacobian = np.array([[-0.02], [0.02]])
     theta, target = np.array([-0.1]), np.array([0.0])
     predict = AntagonistInhibition(2, 'jaic_predict', K, 0.0, 1.0)
@@ -267,13 +285,13 @@ def test_jaic_predict_decides_on_the_posture_t_k_over_2_ahead():
         predict.update(0.002, jacobian, theta, target, None, None)
 
 
-def test_jaic_predict_lags_a_moving_target_by_t_p_times_its_speed():
-    """The switching point of a joint that moves with its target is t_p * speed behind it: at 0.2 rad/s,
-    0.1 rad. A joint 0.12 rad behind is driven on, one 0.08 rad behind brakes."""
+def test_jaic_predict_follows_a_moving_target_without_braking():
+    """Tracking a target that moves at 0.2 rad/s with the estimate 0.02 rad behind it and the same speed:
+    the predicted error is the error itself (the rates cancel), so the flexor keeps driving; the velocity
+    alone, without the target's rate, would predict 0.02 - 0.5 * 0.2 < 0 and brake."""
     jacobian = np.array([[-0.02], [0.02]])
     predict = AntagonistInhibition(2, 'jaic_predict', K, 0.0, 1.0)
-    target = np.array([1.0])
-    _, s = predict.update(0.002, jacobian, target - 0.12, target, None, None, velocity=np.array([0.2]))
+    for i in range(200):
+        target = np.array([0.01 * (i // 25)])
+        _, s = predict.update(0.002, jacobian, target - 0.02, target, None, None, velocity=np.array([0.2]))
     np.testing.assert_allclose(s, [-0.02, 0.02])
-    _, s = predict.update(0.002, jacobian, target - 0.08, target, None, None, velocity=np.array([0.2]))
-    np.testing.assert_allclose(s, [0.02, -0.02])
