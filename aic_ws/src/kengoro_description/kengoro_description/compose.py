@@ -16,6 +16,10 @@ A description may contain:
   Without a ``module`` of its own the whole takes the first part's muscle module.
 - ``symmetric_muscles``: muscles of the midline joints (trunk, neck) written once for the right side;
   each becomes ``right_<name>`` and ``left_<name>``, the left one with every route point mirrored.
+- ``borrow``: a list of ``{model, muscles}``: those muscles of ``model`` as they are there, with their wraps
+  and guides and the obstacles the wraps go over, added after the description's own (same names and
+  bodies: the description must have bodies of those names in the same frames). The arm takes the elbow's
+  one-joint muscles and their cover from models/elbow.yaml, so that their routes live in one place.
 """
 
 import copy
@@ -110,11 +114,38 @@ def _symmetric(muscles: list) -> list:
     return out
 
 
+def _borrowed(data: dict, load_raw) -> dict:
+    """``data`` with its ``borrow`` expanded (module docstring)."""
+    if 'borrow' not in data:
+        return data
+    out = copy.deepcopy({k: v for k, v in data.items() if k != 'borrow'})
+    actual = out.setdefault('actual_robot', {})
+    for spec in data['borrow']:
+        lender = load_raw(spec['model'])
+        names = list(spec['muscles'])
+        found = {m['name']: m for m in lender.get('muscles', []) if m['name'] in names}
+        missing = [n for n in names if n not in found]
+        if missing:
+            raise ValueError(f'borrow: {spec["model"]} has no muscle {missing}')
+        out.setdefault('muscles', []).extend(copy.deepcopy(found[n]) for n in names)
+        lent = lender.get('actual_robot', {})
+        wraps = [w for w in lent.get('wraps', []) if w['muscle'] in names]
+        used = {w['obstacle'] for w in wraps}
+        actual.setdefault('obstacles', []).extend(copy.deepcopy(o) for o in lent.get('obstacles', [])
+                                                  if o['name'] in used)
+        actual.setdefault('wraps', []).extend(copy.deepcopy(wraps))
+        guides = [g for g in lent.get('guides', []) if g['muscle'] in names]
+        if guides:
+            actual.setdefault('guides', []).extend(copy.deepcopy(guides))
+    return out
+
+
 def expand(data: dict, load_raw) -> dict:
     """``data`` with its ``parts`` and ``symmetric_muscles`` expanded into plain bodies and muscles.
     ``load_raw(model)`` returns a shipped model's raw YAML data. The whole's own entries come first, then
     each part's in order. The whole's ``attachment_offset_std`` and seed draw the offset of every route point
     (a part's own are not used: two arms of one robot are not built with the same errors)."""
+    data = _borrowed(data, load_raw)
     if 'parts' not in data and 'symmetric_muscles' not in data:
         return data
     whole = copy.deepcopy({k: v for k, v in data.items() if k not in ('parts', 'symmetric_muscles')})
@@ -125,7 +156,7 @@ def expand(data: dict, load_raw) -> dict:
         actual.setdefault(key, [])
     calibration = whole.setdefault('calibration_posture', {})
     for spec in data.get('parts', []):
-        raw = load_raw(spec['model'])
+        raw = _borrowed(load_raw(spec['model']), load_raw)
         whole.setdefault('module', raw.get('module'))
         part = _part(raw, spec.get('prefix', ''), bool(spec.get('mirror', False)), spec.get('shared_bodies', {}))
         whole['bodies'] = whole['bodies'] + part['bodies']

@@ -197,17 +197,10 @@ muscles:
       - {body: scapula, pos: [0.1, -0.08, 0.058]}    # supraglenoid tubercle (long head)
       - {body: humerus, pos: [0.026, 0.0, -0.03]}      # relay: intertubercular groove
       - {body: forearm, pos: [0.018, 0.0, -0.045]}     # radial tuberosity
-  - name: triceps_brachii             # 17
-    joints: [elbow_pitch]
-    route:
-      - {body: humerus, pos: [-0.010, 0.0, -0.12]}     # medial head
-      - {body: humerus, pos: [-0.042, 0.0, -0.273]}    # relay: over the olecranon fossa (as models/elbow.yaml)
-      - {body: forearm, pos: [-0.045, 0.0, 0.015]}     # olecranon
-  - name: brachialis                  # 18
-    joints: [elbow_pitch]
-    route:
-      - {body: humerus, pos: [0.022, 0.0, -0.17]}
-      - {body: forearm, pos: [0.014, 0.0, -0.035]}
+# Muscles 17 and 18, triceps_brachii and brachialis, and the triceps' cover over the distal humerus are
+# the elbow model's (models/elbow.yaml, docs/elbow_model.md): the humerus and forearm frames are the same.
+borrow:
+  - {model: elbow, muscles: [triceps_brachii, brachialis]}
 
 # How the actual robot differs from the geometric model (scaled by model_error_scale; 0 = identical).
 actual_robot:
@@ -216,14 +209,11 @@ actual_robot:
     # while the model fixes their relay points to the humerus. Every route point next to it lies at least
     # 6 mm outside (3 standard deviations of the attachment offset).
     - {name: humeral_head_cover, type: sphere, body: humerus, pos: [0.0, 0.0, 0.0], radius: 0.028}
-    # Distal humerus in its cover (as models/elbow.yaml).
-    - {name: elbow_posterior_cover, body: humerus, pos: [0.0, 0.0, -0.30], axis: [0, 1, 0], radius: 0.041}
   wraps:
     - {muscle: deltoid_middle, segment: 0, obstacle: humeral_head_cover, side: [0.0, -0.06, 0.02]}
     - {muscle: deltoid_front, segment: 0, obstacle: humeral_head_cover, side: [0.06, -0.02, 0.0]}
     - {muscle: deltoid_back, segment: 0, obstacle: humeral_head_cover, side: [-0.06, -0.02, 0.0]}
     - {muscle: supraspinatus, segment: 0, obstacle: humeral_head_cover, side: [-0.01, -0.02, 0.06]}
-    - {muscle: triceps_brachii, segment: 1, obstacle: elbow_posterior_cover, side: [-0.06, 0.0, -0.30]}
   # Rotator-cuff tendons that the model runs straight from the scapula to the tubercles ride, on the actual
   # robot, around the lower edge of the humeral head in its cover (the inferior capsule, 4-5 cm from the
   # head centre): the wire is held to the humerus below the head. Hanging, the guide lies next to the
