@@ -39,6 +39,21 @@ class NamedSeries:
         return len(self.t)
 
 
+def common_ticks(series: list, start: float = -np.inf, end: float = np.inf) -> tuple:
+    """(stamps ns, per series the row of each stamp): the stamps within [start, end] s that every one of
+    ``series`` (NamedSeries) holds, in order."""
+    stamps = [np.round(s.t * 1e9).astype(np.int64) for s in series]
+    common = stamps[0][(stamps[0] >= start * 1e9 - 0.5) & (stamps[0] <= end * 1e9 + 0.5)]
+    for t in stamps[1:]:
+        common = np.intersect1d(common, t)
+    return common, [np.searchsorted(t, common) for t in stamps]
+
+
+def columns(series: NamedSeries, field: str, names) -> np.ndarray:
+    """``field`` of ``series`` with its columns in the order of ``names``."""
+    return series.fields[field][:, [series.names.index(n) for n in names]]
+
+
 def _stamp_seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 

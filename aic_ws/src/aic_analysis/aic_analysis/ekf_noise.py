@@ -28,18 +28,16 @@ from aic_estimator.innovation_replay import normalised_autocorrelation, replay
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 
-from .bag import read_bag
+from .bag import columns, common_ticks, read_bag
 
 def recorded_measurements(bag, description):
     """(stamps ns, lengths (T, m) m, velocities (T, m) m/s, true angles (T, n) rad) at the stamps both the
     states and the ground truth hold, in the description's muscle and joint order."""
     states, truth = bag['/muscle_states'], bag['/ground_truth/joint_states']
-    common, in_states, in_truth = np.intersect1d(np.round(states.t * 1e9).astype(np.int64),
-                                                 np.round(truth.t * 1e9).astype(np.int64), return_indices=True)
-    muscles = [states.names.index(name) for name in description.muscle_names]
-    joints = [truth.names.index(name) for name in description.joint_names]
-    return (common, states.fields['length'][in_states][:, muscles],
-            states.fields['velocity'][in_states][:, muscles], truth.fields['position'][in_truth][:, joints])
+    common, (in_states, in_truth) = common_ticks([states, truth])
+    muscles = description.muscle_names
+    return (common, columns(states, 'length', muscles)[in_states], columns(states, 'velocity', muscles)[in_states],
+            columns(truth, 'position', description.joint_names)[in_truth])
 
 
 def replay_run(description, polynomial, measurements, noise: dict) -> dict:

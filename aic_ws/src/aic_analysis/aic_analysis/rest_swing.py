@@ -30,7 +30,7 @@ from aic_common.constants import KGF, PAPER_STIFFNESS
 from aic_msc.stiffness_law import DEFAULT_DAMPING_TIME
 from kengoro_description import build_mjcf, load_description
 
-from .bag import read_bag
+from .bag import columns, common_ticks, read_bag
 from .experiment import load_experiment
 
 
@@ -52,35 +52,20 @@ class RestWindow:
     target: np.ndarray
 
 
-def _columns(series, names, field):
-    return series.fields[field][:, [series.names.index(n) for n in names]]
-
-
 def rest_window(bag, experiment, description, step: int, window: float) -> RestWindow:
     """The last ``window`` s of rest ``step`` (1-based) at the ticks every topic holds."""
     phase = experiment.phases()[step - 1]
     start, end = max(phase.move_end, phase.rest_end - window), phase.rest_end
-    topics = {'truth': '/ground_truth/joint_states', 'estimate': '/estimated_joint_states',
-              'decision': '/muscle_stiffness', 'states': '/muscle_states'}
-    stamps = None
-    for topic in topics.values():
-        t = np.round(bag[topic].t * 1e9).astype(np.int64)
-        t = t[(t >= round(start * 1e9)) & (t <= round(end * 1e9))]
-        stamps = t if stamps is None else np.intersect1d(stamps, t)
-
-    def at(topic):
-        series = bag[topic]
-        return series, np.searchsorted(np.round(series.t * 1e9).astype(np.int64), stamps)
-
-    (truth, ti), (estimate, ei) = at(topics['truth']), at(topics['estimate'])
-    (decision, di), (states, si) = at(topics['decision']), at(topics['states'])
+    truth, estimate = bag['/ground_truth/joint_states'], bag['/estimated_joint_states']
+    decision, states = bag['/muscle_stiffness'], bag['/muscle_states']
+    stamps, (ti, ei, di, si) = common_ticks([truth, estimate, decision, states], start, end)
     joints, muscles = description.joint_names, description.muscle_names
     target = experiment.target_at(end)
-    return RestWindow(t=stamps * 1e-9, truth=_columns(truth, joints, 'position')[ti],
-                      estimate=_columns(estimate, joints, 'position')[ei],
-                      s=_columns(decision, muscles, 's')[di], stiffness=_columns(decision, muscles, 'stiffness')[di],
-                      target_length=_columns(decision, muscles, 'target_length')[di],
-                      length=_columns(states, muscles, 'length')[si], tension=_columns(states, muscles, 'tension')[si],
+    return RestWindow(t=stamps * 1e-9, truth=columns(truth, 'position', joints)[ti],
+                      estimate=columns(estimate, 'position', joints)[ei],
+                      s=columns(decision, 's', muscles)[di], stiffness=columns(decision, 'stiffness', muscles)[di],
+                      target_length=columns(decision, 'target_length', muscles)[di],
+                      length=columns(states, 'length', muscles)[si], tension=columns(states, 'tension', muscles)[si],
                       target=np.array([float(target[j]) for j in joints]))
 
 

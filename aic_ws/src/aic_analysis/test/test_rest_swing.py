@@ -4,6 +4,7 @@ spring and damper) and on the unstable joint it was made for."""
 import numpy as np
 import pytest
 
+from aic_analysis.bag import NamedSeries, columns, common_ticks
 from aic_analysis.rest_swing import JointLoop, lag_behind, peak_to_peak_and_period, simulate_loop
 
 K = 9806.65
@@ -57,3 +58,17 @@ def test_the_paper_rule_swings_an_unstable_joint_and_the_predicted_error_rests_i
     assert np.degrees(swing) > 10.0 and 0.3 < period < 3.0
     t, angle = simulate_loop(loop, prediction_time=0.5 * loop.ramp_time, duration=12.0)
     assert np.degrees(np.ptp(angle[t > 8.0])) < 0.1
+
+
+def test_common_ticks_and_columns_align_topics_by_stamp_and_name():
+    """Two topics with different ticks and column orders: the stamps both hold within [0.004, 0.010] s
+    (ends included), each topic's row for them, and columns in the order asked for."""
+    a = NamedSeries(t=np.array([0.002, 0.004, 0.006, 0.008, 0.010]), names=['x', 'y'],
+                    fields={'v': np.arange(10.0).reshape(5, 2)})
+    b = NamedSeries(t=np.array([0.004, 0.008, 0.010, 0.012]), names=['y', 'x'],
+                    fields={'v': np.arange(8.0).reshape(4, 2)})
+    stamps, (rows_a, rows_b) = common_ticks([a, b], 0.004, 0.010)
+    np.testing.assert_array_equal(stamps, [4_000_000, 8_000_000, 10_000_000])
+    np.testing.assert_array_equal(rows_a, [1, 3, 4])
+    np.testing.assert_array_equal(rows_b, [0, 1, 2])
+    np.testing.assert_array_equal(columns(b, 'v', ['x', 'y'])[rows_b], [[1.0, 0.0], [3.0, 2.0], [5.0, 4.0]])

@@ -117,7 +117,9 @@ class TargetRate:
             return self.rate
         self._since += max(float(dt), 0.0)
         if np.any(theta_target != self._last):
-            self.rate = (theta_target - self._last) / self._since if self._since > 0.0 else self.rate * 0.0
+            # A change within the same stamp (dt 0) has no rate to give.
+            self.rate = ((theta_target - self._last) / self._since if self._since > 0.0
+                         else np.zeros_like(theta_target))
             self._interval, self._since = self._since, 0.0
             self._last = theta_target.copy()
         elif self._since > self._interval:
