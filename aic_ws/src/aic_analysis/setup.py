@@ -23,5 +23,7 @@ setup(
         'results_doc = aic_analysis.results_doc:main',
         'ekf_noise = aic_analysis.ekf_noise:main',
         'rest_swing = aic_analysis.rest_swing:main',
+        'pullup_bound = aic_analysis.pullup_bound:main',
+        'model_error_doc = aic_analysis.model_error_doc:main',
     ]},
 )

@@ -15,6 +15,10 @@
   <exec_depend>aic_interfaces</exec_depend>
   <exec_depend>aic_common</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
+  <exec_depend>kengoro_sim</exec_depend>
+  <exec_depend>aic_estimator</exec_depend>
+  <exec_depend>aic_controller</exec_depend>
+  <exec_depend>aic_msc</exec_depend>
   <exec_depend>aic_tools</exec_depend>
   <exec_depend>aic_analysis</exec_depend>
   <exec_depend>aic_render</exec_depend>

@@ -24,6 +24,8 @@ setup(
             'run_bench = aic_experiments.bench:main',
             'bench_relay = aic_experiments.relay_chain_node:main',
             'relay_chain = aic_experiments.relay_chain:main',
+            'profile_steps = aic_experiments.profile_steps:main',
+            'cdr_bench = aic_experiments.cdr_bench:main',
         ],
         # Composable nodes (aic_common.composition): one per node executable, under its name.
         'aic_common.components': [

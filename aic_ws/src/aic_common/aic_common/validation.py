@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from aic_interfaces.msg import MuscleState
 
 from . import validation_kernel
 from .sync import stamp_to_ns
@@ -51,9 +52,9 @@ STALE_AFTER = 1.0
 stale (a replay or a restarted publisher) rather than out of order (a late delivery). Both are rejected; in
 lockstep nothing arrives late at all, and in real time a sample is at most a few ticks (ms) late."""
 
-KNOWN_STATUS_FLAGS = 0b111
-"""Every flag of aic_interfaces/MuscleState.status: STATUS_SAFE_HOLD | STATUS_TENSION_LIMITED |
-STATUS_DERATED (1 | 2 | 4). A bit beyond them is a driver of another protocol version or a corrupt message."""
+KNOWN_STATUS_FLAGS = MuscleState.STATUS_SAFE_HOLD | MuscleState.STATUS_TENSION_LIMITED | MuscleState.STATUS_DERATED
+"""Every flag of aic_interfaces/MuscleState.status. A bit beyond them is a driver of another protocol version or a
+corrupt message."""
 
 MUSCLE_STATE_FIELDS = ('length', 'velocity', 'tension', 'temperature', 'current')
 """The arrays of aic_interfaces/MuscleState that run parallel to ``name``."""

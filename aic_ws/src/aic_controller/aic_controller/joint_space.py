@@ -25,13 +25,13 @@ def joint_torque_from_tensions(jacobian, tensions):
     return -np.asarray(jacobian, dtype=float).T @ np.asarray(tensions, dtype=float)
 
 
-def tensions_for_torque(jacobian, torque, tension_bias, max_tension, regularization=1e-8):
+def tensions_for_torque(jacobian, torque, bias_tension, max_tension, regularization=1e-8):
     """Muscle tensions (N) >= T_bias whose torque -G^T T is the least-squares closest to ``torque``.
 
     ``regularization`` lambda (m^2, same unit as G^T G) weighs |x|^2 against the torque residual."""
     jacobian = np.asarray(jacobian, dtype=float)
     n_muscles = jacobian.shape[0]
-    bias = np.broadcast_to(np.asarray(tension_bias, dtype=float), (n_muscles,))
+    bias = np.broadcast_to(np.asarray(bias_tension, dtype=float), (n_muscles,))
     a = -jacobian.T
     b = np.asarray(torque, dtype=float) - a @ bias
     a_reg = np.vstack([a, np.sqrt(regularization) * np.eye(n_muscles)])
@@ -43,19 +43,19 @@ def tensions_for_torque(jacobian, torque, tension_bias, max_tension, regularizat
 class JointSpaceController:
     """JSC with fixed gains and tension bounds (N)."""
 
-    def __init__(self, kp, kd, tension_bias, max_tension, regularization=1e-8):
-        if max_tension < tension_bias:
-            raise ValueError('max_tension must be >= tension_bias')
+    def __init__(self, kp, kd, bias_tension, max_tension, regularization=1e-8):
+        if max_tension < bias_tension:
+            raise ValueError('max_tension must be >= bias_tension')
         self.kp, self.kd = float(kp), float(kd)
-        self.tension_bias = float(tension_bias)
+        self.bias_tension = float(bias_tension)
         self.max_tension = float(max_tension)
         self.regularization = float(regularization)
 
     def tensions(self, jacobian, theta_target, theta, theta_dot):
         """Muscle tension targets (N, muscle order) for the estimated state (rad, rad/s)."""
         torque = pd_torque(theta_target, theta, theta_dot, self.kp, self.kd)
-        return tensions_for_torque(jacobian, torque, self.tension_bias, self.max_tension, self.regularization)
+        return tensions_for_torque(jacobian, torque, self.bias_tension, self.max_tension, self.regularization)
 
     def idle(self, n_muscles):
         """Tensions before any target: T_bias everywhere."""
-        return np.full(n_muscles, self.tension_bias)
+        return np.full(n_muscles, self.bias_tension)

@@ -69,13 +69,13 @@ def share(moment_arms, load, weights, tolerance=1e-6) -> np.ndarray:
     return np.clip(x, 0.0, w) if feasible else x0.copy()
 
 
-def shared_target_lengths(jacobian, stiffness, lengths, target_lengths, capacity, tension_bias, k,
+def shared_target_lengths(jacobian, stiffness, lengths, target_lengths, capacity, bias_tension, k,
                           groups=None) -> np.ndarray:
     """Target lengths (m, every muscle) with the load shared among each group's agonists.
 
     jacobian: G (muscles x joints, m/rad) at the estimated posture; stiffness: K (N/m) of this tick, the
     AIC's; lengths, target_lengths: measured and geometric-model target lengths (m); capacity: what each
-    module can give (N, ``module_capacity``); tension_bias: T_bias (N); k: the agonists' stiffness (N/m).
+    module can give (N, ``module_capacity``); bias_tension: T_bias (N); k: the agonists' stiffness (N/m).
     groups: (joint indices, muscle indices) per group, None for one group. Muscles with K = 0, groups with
     fewer than two agonists and groups whose load is zero keep their target lengths."""
     jacobian = np.asarray(jacobian, dtype=float)
@@ -83,7 +83,7 @@ def shared_target_lengths(jacobian, stiffness, lengths, target_lengths, capacity
     lengths = np.asarray(lengths, dtype=float)
     result = np.asarray(target_lengths, dtype=float).copy()
     groups = groups or [(range(jacobian.shape[1]), range(len(stiffness)))]
-    weights = (np.asarray(capacity, dtype=float) - tension_bias) * stiffness / float(k)
+    weights = (np.asarray(capacity, dtype=float) - bias_tension) * stiffness / float(k)
     for joints, muscles in groups:
         muscles = np.asarray(muscles, dtype=int)
         agonists = muscles[(stiffness[muscles] > 0.0) & (weights[muscles] > 0.0)]

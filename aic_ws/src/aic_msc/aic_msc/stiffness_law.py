@@ -32,12 +32,12 @@ import numpy as np
 DEFAULT_DAMPING_TIME = 0.05
 """s: the time constant of the velocity term, K damping_time (N s/m) of damping per muscle (module docstring)."""
 
-def target_tensions(length, target_length, stiffness, tension_bias, max_tension, velocity=None,
+def target_tensions(length, target_length, stiffness, bias_tension, max_tension, velocity=None,
                     damping_time=DEFAULT_DAMPING_TIME) -> np.ndarray:
     """Target tension (N) of every muscle.
 
     length, target_length: muscle lengths (m), one entry per muscle. stiffness: K (N/m) per muscle, >= 0.
-    tension_bias: T_bias (N), scalar or per muscle. max_tension: upper limit (N), scalar or per muscle.
+    bias_tension: T_bias (N), scalar or per muscle. max_tension: upper limit (N), scalar or per muscle.
     velocity: dl/dt (m/s, positive lengthening) per muscle, or None for no velocity term; damping_time (s):
     with 0 or no velocity it is the paper's law. Returns T_bias + max(0, K (l - l_target + damping_time dl/dt)),
     limited to [0, max_tension].
@@ -49,9 +49,9 @@ def target_tensions(length, target_length, stiffness, tension_bias, max_tension,
     if damping_time and velocity is not None:
         stretch = stretch + damping_time * np.asarray(velocity, dtype=float)
     stretch_tension = np.maximum(0.0, stiffness * stretch)
-    return np.clip(tension_bias + stretch_tension, 0.0, max_tension)
+    return np.clip(bias_tension + stretch_tension, 0.0, max_tension)
 
 
-def bias_tensions(n: int, tension_bias, max_tension) -> np.ndarray:
+def bias_tensions(n: int, bias_tension, max_tension) -> np.ndarray:
     """The safe fallback: every muscle at T_bias (N), as if all were inhibited (K = 0)."""
-    return np.clip(np.broadcast_to(np.asarray(tension_bias, dtype=float), (n,)).copy(), 0.0, max_tension)
+    return np.clip(np.broadcast_to(np.asarray(bias_tension, dtype=float), (n,)).copy(), 0.0, max_tension)

@@ -7,24 +7,24 @@ from kengoro_description import available_models, load_description
 
 def test_shorter_than_target_keeps_exactly_bias():
     t = target_tensions(length=[0.10, 0.20], target_length=[0.12, 0.25], stiffness=[1000.0, 5000.0],
-                        tension_bias=19.6133, max_tension=490.3)
+                        bias_tension=19.6133, max_tension=490.3)
     np.testing.assert_array_equal(t, [19.6133, 19.6133])
 
 
 def test_longer_than_target_adds_stiffness_times_stretch():
     t = target_tensions(length=[0.13, 0.20], target_length=[0.12, 0.19], stiffness=[1000.0, 2500.0],
-                        tension_bias=20.0, max_tension=490.3)
+                        bias_tension=20.0, max_tension=490.3)
     np.testing.assert_allclose(t, [20.0 + 1000.0 * 0.01, 20.0 + 2500.0 * 0.01])
 
 
 def test_inhibited_muscle_keeps_bias_whatever_its_length():
-    t = target_tensions(length=[0.30], target_length=[0.10], stiffness=[0.0], tension_bias=20.0, max_tension=490.3)
+    t = target_tensions(length=[0.30], target_length=[0.10], stiffness=[0.0], bias_tension=20.0, max_tension=490.3)
     np.testing.assert_array_equal(t, [20.0])
 
 
 def test_limit_applies():
     t = target_tensions(length=[0.20, 0.20], target_length=[0.10, 0.1999], stiffness=[1e4, 1e4],
-                        tension_bias=20.0, max_tension=490.3)
+                        bias_tension=20.0, max_tension=490.3)
     np.testing.assert_allclose(t, [490.3, 21.0])
 
 

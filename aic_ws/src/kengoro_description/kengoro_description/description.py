@@ -180,9 +180,9 @@ class ModuleSpec:
     bias_tension: float = 19.6133
     """T_bias (N): the tension every wire keeps so that it never goes slack. 2 kgf, the paper's value in all
     of its AIC and MSC experiments (section 5: "T_bias is 2 [kgf]"); a robot file sets ``bias_tension`` in
-    its ``module`` only if it differs. The one value of it: the stiffness and joint-space controllers'
-    tension_bias, the current controller's fallback, the driver's pre-tension at calibration and its safe
-    hold all read it."""
+    its ``module`` only if it differs. The one value of it, which no parameter overrides: the stiffness and
+    joint-space controllers' T_bias, the current controller's fallback, the driver's pre-tension at
+    calibration and its safe hold all read it."""
     route_friction: float = 0.0
     """Coulomb friction (N) of the wire sliding over its route (relay points, guides, covers) on the actual
     robot: MuJoCo tendon frictionloss, scaled by model_error_scale; the geometric model has none."""

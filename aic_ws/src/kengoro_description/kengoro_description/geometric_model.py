@@ -5,9 +5,7 @@ This is what the controllers believe; the actual robot (see mjcf.py) differs fro
 import numpy as np
 
 from .description import RobotDescription
-
-GRAVITY = np.array([0.0, 0.0, -9.81])
-"""m/s^2, world frame: MuJoCo's default, which the sim's MJCF (mjcf.py) keeps."""
+from .physics import GRAVITY
 
 
 def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:

@@ -48,6 +48,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .physics import GRAVITY
+
 DISPLAY_RADIUS = 0.008
 """m: radius of the capsule drawn for a bone that has no primitive shape (display only)."""
 
@@ -92,8 +94,6 @@ def _quat_matrix(quat) -> np.ndarray:
 
 def _refusals(model, collisions=None) -> list:
     """Every element of ``model`` the description cannot represent, as 'kind name: reason'."""
-    from .geometric_model import GRAVITY   # not at the top: geometric_model imports the description
-
     out = []
     if not np.allclose(model.opt.gravity, GRAVITY):
         out.append(f'option gravity {model.opt.gravity.tolist()}: the geometric model holds against {GRAVITY.tolist()}')

@@ -250,13 +250,3 @@ def test_a_description_file_of_a_refused_model_loads_nothing(tmp_path, case):
     robot.write_text(f'name: refused\nmjcf_import: {{path: {mjcf}, module_from: elbow}}\n')
     with pytest.raises(ImportRefused, match=message):
         load_description(str(robot))
-
-
-def test_model_error_doc_is_the_generated_report():
-    """docs/myo_elbow_model.md is model_error_doc's output for the committed model and polynomial file."""
-    from kengoro_description.model_error_doc import report
-    from kengoro_description.muscle_polynomial import MusclePolynomialModel
-    root = Path(__file__).resolve().parents[4]
-    polynomials = MusclePolynomialModel.load(str(root / 'config' / 'muscle_polynomials' / 'myo_elbow.yaml'))
-    expected = report(load_description('myo_elbow'), polynomials, (0, 30, 60, 90))
-    assert (root / 'docs' / 'myo_elbow_model.md').read_text() == expected

@@ -68,7 +68,6 @@ from aic_common.timing import DeadlineClock
 from aic_common.validation import StampOrder, check_muscle_command, check_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
-from .muscle_module import STATUS_DERATED, STATUS_TENSION_LIMITED
 from . import vision
 from .simulation import MuscleRobotSim
 
@@ -392,7 +391,8 @@ class MuscleDriverSimNode(RobotNode):
         self._previous_status[:] = status
         if not entered.any():
             return
-        for key, flag in (('tension_limited', STATUS_TENSION_LIMITED), ('derated', STATUS_DERATED)):
+        for key, flag in (('tension_limited', MuscleState.STATUS_TENSION_LIMITED),
+                          ('derated', MuscleState.STATUS_DERATED)):
             muscles = [name for name, bits in zip(self.muscle_names, entered) if bits & flag]
             if muscles:
                 self.safety_events[key] += len(muscles)

@@ -15,12 +15,16 @@ wire_damping.
 
 import numba
 import numpy as np
+from aic_interfaces.msg import MuscleState
 
 (PAID_OUT, PAID_OUT_RATE, TEMPERATURE, APPLIED_CURRENT, COMMANDED_CURRENT, HOLD_TENSION, HOLD_REFERENCE,
  HOLD_INTEGRAL, TENSION, SAFE_CURRENT, WIRE_STIFFNESS, WIRE_DAMPING) = range(12)
 ROWS = 12
 
-STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED, STATUS_DERATED = 1, 2, 4
+# The driver's status flags, as the message defines them (numba takes them as compile-time constants).
+STATUS_SAFE_HOLD = int(MuscleState.STATUS_SAFE_HOLD)
+STATUS_TENSION_LIMITED = int(MuscleState.STATUS_TENSION_LIMITED)
+STATUS_DERATED = int(MuscleState.STATUS_DERATED)
 
 
 @numba.njit(cache=True)

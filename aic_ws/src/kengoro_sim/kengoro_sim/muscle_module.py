@@ -79,15 +79,7 @@ import math
 import numpy as np
 
 from . import muscle_kernel
-
-STATUS_SAFE_HOLD = 1
-"""The firmware holds the safe tension (no command yet, or the driver's command watchdog fired)."""
-STATUS_TENSION_LIMITED = 2
-"""Tension limiting cut the motor current."""
-STATUS_DERATED = 4
-"""Over-temperature derating lowered the current limit."""
-assert (STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED, STATUS_DERATED) == (
-    muscle_kernel.STATUS_SAFE_HOLD, muscle_kernel.STATUS_TENSION_LIMITED, muscle_kernel.STATUS_DERATED)
+from .muscle_kernel import STATUS_DERATED, STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED
 _NO_CTRL = np.zeros(0)
 
 

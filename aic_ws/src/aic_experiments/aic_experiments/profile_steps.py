@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """Cost of the five update steps of a tick, and a record of their outputs to compare two versions of the code.
 
 The maths of the graph's tick path in one process, without ROS, built as the nodes build it (read the *_node.py
@@ -8,9 +7,9 @@ JAIC mode), the MSC (stiffness_law.target_tensions) and the current controller (
 loop is closed as in the graph (sim -> EKF -> AIC -> MSC -> current -> sim); the inputs the nodes take from
 messages (float64[] fields, array.array) are given as array.array.
 
-    python profile_steps.py --models elbow body --ticks 3000            # p50 thread time per step (ms)
-    python profile_steps.py --models elbow --ticks 3000 --record a.npz  # every step's outputs, every tick
-    python profile_steps.py --compare a.npz b.npz                       # max abs / rel difference per output
+    profile_steps --models elbow body --ticks 3000            # p50 thread time per step (ms)
+    profile_steps --models elbow --ticks 3000 --record a.npz  # every step's outputs, every tick
+    profile_steps --compare a.npz b.npz                       # max abs / rel difference per output
 
 Run it with the workspace's environment (scripts/env.sh). Thread CPU time (time.thread_time) per call; the first
 ``--warmup`` ticks are left out of the statistics.

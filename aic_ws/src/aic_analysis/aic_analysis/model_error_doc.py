@@ -2,7 +2,7 @@
 per muscle, the geometric model's length and moment arm against the actual robot's wire path over the joint
 range, and at the postures of an experiment. A test keeps the committed document equal to this output.
 
-    python -m kengoro_description.model_error_doc --model myo_elbow \\
+    model_error_doc --model myo_elbow \\
         --polynomials config/muscle_polynomials/myo_elbow.yaml --path-deg 0 30 60 90 > docs/myo_elbow_model.md
 """
 
@@ -10,10 +10,10 @@ import argparse
 
 import numpy as np
 
-from .description import RobotDescription, load_raw, load_description
-from .geometric_model import GeometricModel
-from .model_error import actual_paths, workspace_samples
-from .muscle_polynomial import MusclePolynomialModel
+from kengoro_description.description import RobotDescription, load_raw, load_description
+from kengoro_description.geometric_model import GeometricModel
+from kengoro_description.model_error import actual_paths, workspace_samples
+from kengoro_description.muscle_polynomial import MusclePolynomialModel
 
 def _mm(value: float, digits: int = 2, sign: str = '') -> str:
     """Millimetres of a value in m, without a minus sign on a value that rounds to zero."""
@@ -56,7 +56,7 @@ def report(description: RobotDescription, polynomials: MusclePolynomialModel = N
     over = error_over_range(description, postures)
     mid = over['geometric_moment'][len(postures) // 2]
     lines = [f'# The {description.name} model and its model error', '',
-             f'Generated from `models/{description.name}.yaml` by `python -m kengoro_description.model_error_doc '
+             f'Generated from `models/{description.name}.yaml` by `model_error_doc '
              f'--model {description.name}` (do not edit; `test_model_error_doc` keeps it equal to the output).']
     if source:
         lines += [f'The description is imported from `{source.get("package", "")}{":" if source.get("package") else ""}'

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kengoro_description import GeometricModel, load_description
-from kengoro_sim.pullup_bound import (HangingBody, elbow_flexor_torque, flexion_bound, pullup_postures,
+from aic_analysis.pullup_bound import (HangingBody, elbow_flexor_torque, flexion_bound, pullup_postures,
                                      stiffness_law_torque)
 
 

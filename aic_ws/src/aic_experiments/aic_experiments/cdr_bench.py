@@ -1,10 +1,9 @@
-#!/usr/bin/env python3
 """Micro-benchmark of one tick's message handling for 116 muscles, typed against raw (aic_common.cdr_codec).
 
 Typed: deserialize_message of a MuscleState, check_muscle_states, fill a MuscleCommand, serialize_message.
 Raw: CdrDecoder.decode of the same bytes, cdr_codec.check_muscle_states, fill the CdrEncoder's view,
 to_bytes. Prints the median time per message (us) of a few short repeats. Run with the project's
-environment sourced:  python scripts/cdr_bench.py [--muscles 116] [--repeats 5] [--number 2000]
+environment sourced:  cdr_bench [--muscles 116] [--repeats 5] [--number 2000]
 """
 
 import argparse

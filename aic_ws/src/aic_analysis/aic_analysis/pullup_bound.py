@@ -28,8 +28,8 @@ flexors can give at the 50 kgf limit, at the pull-up's postures. No rclpy.
 The pull-up's postures: from the hanging posture to the pulled one, every joint linearly in the elbow's
 fraction, as config/experiments/dangling.yaml's targets move (``pullup_postures``).
 
-    python -m kengoro_sim.pullup_bound     # the tables of docs/load_sharing.md
-    python -m kengoro_sim.pullup_bound --hold shoulder_abduction=120.5 ...   # other arm joints held
+    pullup_bound     # the tables of docs/load_sharing.md
+    pullup_bound --hold shoulder_abduction=120.5 ...   # other arm joints held
 """
 
 import argparse
@@ -119,12 +119,12 @@ def pullup_postures(description, fractions):
     return [hanging + f * (pulled - hanging) for f in fractions]
 
 
-def elbow_flexor_torque(description, geometric_model, q, joint, tension_bias=None):
+def elbow_flexor_torque(description, geometric_model, q, joint, bias_tension=None):
     """(available, net) flexion torque (N m, magnitude) at ``joint`` from its flexors at the module's
-    tension_limit; net with its extensors at T_bias (``tension_bias`` N, the module's by default)."""
+    tension_limit; net with its extensors at T_bias (``bias_tension`` N, the module's by default)."""
     column = geometric_model.muscle_jacobian(q)[:, description.joint_index()[joint]]
     module = description.module
-    bias = module.bias_tension if tension_bias is None else tension_bias
+    bias = module.bias_tension if bias_tension is None else bias_tension
     available = float(np.sum(column[column > 0.0]) * module.tension_limit)
     return available, available + float(np.sum(column[column < 0.0]) * bias)
 
