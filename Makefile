@@ -8,7 +8,7 @@ OUT ?= results/$(EXP)
 RESULTS ?= results/elbow results/elbow_flex_extend results/shoulder results/scapula results/arm_raise
 RUN = source scripts/env.sh &&
 
-.PHONY: setup test demo experiment video faults bench results-doc clean
+.PHONY: setup test demo experiment video faults bench results-doc parameters-doc clean
 
 setup:
 	@scripts/setup_env.sh
@@ -39,6 +39,10 @@ bench: setup
 
 results-doc: setup
 	@$(RUN) aic_ws/install/aic_analysis/lib/aic_analysis/results_doc $(RESULTS) --output docs/results.md
+
+# docs/parameters.md from the nodes' parameter tables (tests/test_parameter_reference.py keeps it current).
+parameters-doc: setup
+	@$(RUN) aic_ws/install/aic_experiments/lib/aic_experiments/parameter_reference --output docs/parameters.md
 
 clean:
 	rm -rf aic_ws/build aic_ws/install aic_ws/log

@@ -8,7 +8,7 @@
      port behind, and another process writing to the same reader waits in publish: the sim's tick thread sat
      1.000 s in a futex of a shared-memory port right after the current controller was killed, and a probe
      writer 0.33-1.0 s in 3 of 24 kills of another writer, 0 of 24 with this profile (docs/notebook.md,
-     "The stall in the suite's fault test", 2026-12-22; eProsima/Fast-DDS#5469).
+     "The stall in the suite's fault test"; eProsima/Fast-DDS#5469).
 
      How: a participant announces its default unicast locators for user data; listing a UDPv4 one (no
      address: every interface, as Fast DDS's own default) leaves it no shared-memory locator, so no writer

@@ -17,7 +17,7 @@ export AIC_ROOT=$_aic_root
 # use. Two settings, because rmw_fastrtps configures the transports itself under
 # ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (the suite's and the tools'): there it adds shared memory whatever
 # FASTDDS_BUILTIN_TRANSPORTS says, and only the profile's UDP-only user-data locators keep it unused
-# (config/fastdds_udp_only.xml; docs/notebook.md, "The stall in the suite's fault test", 2026-12-22).
+# (config/fastdds_udp_only.xml; docs/notebook.md, "The stall in the suite's fault test").
 export FASTDDS_BUILTIN_TRANSPORTS=${FASTDDS_BUILTIN_TRANSPORTS:-UDPv4}
 export FASTRTPS_DEFAULT_PROFILES_FILE=${FASTRTPS_DEFAULT_PROFILES_FILE:-$_aic_root/config/fastdds_udp_only.xml}
 unset _aic_root _aic_nounset

@@ -1,6 +1,6 @@
 """Compile the numba kernels of the built workspace into their on-disk cache (numba's __pycache__ beside
 each installed module), so that the first node started after a build does not spend its first ticks
-compiling (measured 2026-12-17: up to 80 s for the EKF's kernels on a loaded 2-core machine, about 1 s to
+compiling (measured: up to 80 s for the EKF's kernels on a loaded 2-core machine, about 1 s to
 load them from the cache). Run by scripts/setup_env.sh after each colcon build. The EKF's kernel is typed
 by the number of muscle groups (a tuple of one entry per group), so each model with its own count is
 warmed; the other kernels' types do not depend on the model, and every update-step kernel sees writable

@@ -9,8 +9,8 @@ swing is measured here from the bag's ground truth, not from the analysis' summa
 import numpy as np
 import pytest
 
-from aic_analysis.bag import read_bag
 from aic_analysis.rest_swing import main
+from aic_bags.reader import read_bag
 from graph_runs import ROOT, run_experiment
 
 REST_END = 8.0        # s: settle 1 s, the raise 4 s, the rest 3 s (the experiment file)

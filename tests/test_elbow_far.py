@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from aic_analysis.bag import read_bag
+from aic_bags.reader import read_bag
 from graph_runs import ROOT, run_experiment
 from kengoro_description import GeometricModel, build_mjcf, load_description
 

@@ -82,7 +82,7 @@ class OtherLoad:
 
 def run_scenarios(output):
     # The default scheduler, not run_faults --sched-priority: at SCHED_FIFO this graph and its runner took
-    # 150-200 % of this 2-core machine's CPU (ps, 2026-12-19), so on a slower machine, or where a graph
+    # 150-200 % of a 2-core machine's CPU (ps), so on a slower machine, or where a graph
     # outlives its run, every other test would get the 5 % that real-time throttling leaves; CI stop 23
     # hung at this test. FIFO fault runs are `make faults`'s to do (docs/notebook.md, "The stall after a
     # SIGKILL", with the 20 runs at priority 50).
@@ -107,7 +107,7 @@ def test_killed_nodes_fall_back_to_t_bias_and_recover(tmp_path, record_retry):
     # config/fastdds_udp_only.xml): a stall of the graph's own, which fails the test. With the machine
     # otherwise idle the graph and this runner took 0.44-1.48 of the 2 cores over an outage and the sim kept
     # 237-250 of its 250 ticks/s; a machine busy with other work starves them, at the default scheduler (the
-    # sim at 0.36 of real time with others taking 1.53 cores, 2026-12-22; docs/notebook.md, "The stall in
+    # sim at 0.36 of real time with others taking 1.53 cores; docs/notebook.md, "The stall in
     # the suite's fault test"). /proc/stat's busy time misses part of the graph's short bursts, so the
     # others' CPU reads low on a quiet machine: the gate errs towards failing. Only a stall with at
     # least EXTERNAL_LOAD_CORES of other work over its outage is run once more, and that retry is listed in

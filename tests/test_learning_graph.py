@@ -4,7 +4,7 @@ run, and two runs with hot swaps are bit-identical."""
 import numpy as np
 import pytest
 
-from aic_analysis.bag import read_bag, read_messages
+from aic_bags.reader import read_bag, read_messages
 from aic_estimator.model_learning import stretch_compliance
 from graph_runs import ROOT, run_experiment
 from kengoro_description import MusclePolynomialModel, load_description

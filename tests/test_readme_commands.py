@@ -20,6 +20,7 @@ MAKE_TARGETS = {
     'faults': 'tests/test_faults.py',
     'bench': 'tests/test_bench_run.py',
     'results-doc': 'aic_ws/src/aic_analysis/test/test_results_doc.py',
+    'parameters-doc': 'tests/test_parameter_reference.py',
     'video': 'aic_ws/src/aic_render/test/test_render_video.py',
 }
 """Each `make` target of the README, and the test that runs its executable in full."""

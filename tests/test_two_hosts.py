@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from aic_analysis.bag import read_bag
+from aic_bags.reader import read_bag
 from graph_runs import ROOT, suite_layout
 
 EXPERIMENT = ROOT / 'tests/experiments/short_elbow.yaml'

@@ -44,7 +44,7 @@ def test_the_viewer_opens_on_the_running_graph_and_closes_with_it(tmp_path):
         env = dict(os.environ, DISPLAY=f':{number}', AIC_LOG_DIR=str(tmp_path / 'logs'))
         # 125 Hz, not the default 500: at 500 Hz the graph takes both cores of a 2-core machine (it misses a
         # third of its ticks), the niced viewer drew 2 frames per run, and once in three fresh-clone suites
-        # (2026-12-20) it did not close within the 5 s the sim gives it. What the viewer costs the loop at
+        # it did not close within the 5 s the sim gives it. What the viewer costs the loop at
         # 500 Hz is the bench's to measure (run_bench --viewer, docs/notebook.md).
         launcher = subprocess.Popen([str(ROOT / 'scripts/launch_graph.sh'), '--model', 'elbow', '--controller',
                                      'jaic', '--viewer', '--sim-param', 'control_rate:=125'], cwd=ROOT, env=env,

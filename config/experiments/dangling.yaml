@@ -4,8 +4,8 @@
 # except during the pull-ups; the elbow could not bend fully in the pull-ups because the brachialis reached
 # its maximum tension. The run starts hanging (the grasp holds from the first tick; the paper's lifting of
 # the bar while raising the arms is not simulated). JAIC and MSC, lockstep: each 14-minute run takes about
-# 35 min on two cores; CONTROLLERS="jaic jaic_ls msc" adds the load sharing (docs/load_sharing.md: it
-# held the same poses, and drove the vasti to the 50 kgf limiter and 48.8 degC).
+# 35 min on two cores; CONTROLLERS="jaic jaic_ls msc" adds the load sharing (docs/load_sharing.md;
+# its last figures: docs/notebook.md, "From docs/load_sharing.md").
 name: dangling
 robot_model: body
 controllers: [jaic, msc]

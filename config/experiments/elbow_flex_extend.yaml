@@ -1,5 +1,5 @@
 # The elbow flexed and extended back, at two speeds: JAIC's roles must follow the direction of each move,
-# not only the first one, and hold at rest (results: docs/jaic_decision.md). The postures are those the
+# not only the first one, and hold at rest (results: docs/results.md; the modes: docs/jaic_decision.md). The postures are those the
 # issue reported the old behaviour at (-110 -> -35 deg extension, rests at -80 and -110 deg). Slow moves:
 # 45-50 deg in 3 s (15-17 deg/s; the paper's elbow moves 10 deg/s); fast moves: 75 deg in 1 s. The flexed
 # rests hold the forearm against gravity; the extensions (to -35 deg) go the way gravity pulls.

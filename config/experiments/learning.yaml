@@ -6,13 +6,13 @@
 # written out here, so the file is the experiment: numpy default_rng(17); per waypoint, rng.uniform over the
 # seven joints' ranges below in joint order, rounded to 0.1 deg, then scapula_upward_rotation replaced by
 # shoulder_abduction / 2 + rng.uniform(-20, 20), clipped to 0..60 and rounded (the girdle rotates upwards
-# with the raised arm). The first 60 are the 2.5-minute run's of 2026-12-17 and 2026-12-19.
+# with the raised arm). The first 60 are those of the first, 2.5-minute learning runs (docs/notebook.md).
 #   scapula_elevation 0..25, scapula_abduction -15..15, scapula_upward_rotation 0..60, shoulder_abduction
 #   0..120, shoulder_flexion -30..60, shoulder_rotation -40..40, elbow_pitch -100..0 deg.
 # Why these ranges: upward rotation and abduction span what the follow-ups move through (arm_raise's 0..60 and
 # 0..120; the shoulder's 0..90 lies inside); every other joint gets a band of its description range kept
 # clear of its stops (elevation -10..40, scapula abduction -25..25, flexion -57..80, rotation -70..70, elbow
-# -145..5). Set with the first 60 waypoints on 2026-12-17, before any learning run, and not changed since.
+# -145..5). Set with the first 60 waypoints, before any learning run, and not changed since.
 name: learning
 robot_model: arm
 controllers: [jaic]
@@ -149,8 +149,8 @@ sim_parameters:
 # Exploration: the targets' muscle lengths from the geometric model, the EKF's and the Jacobian's from the model
 # the learner puts in force. With the learned model's target lengths the girdle stayed where the data already
 # were (scapula upward rotation never above 30 deg in 5 minutes; the learned trapezius upper 22 mm too long at
-# the waypoints above 40 deg, where it had no data), and length_error_ratio came out 0.325 against 0.190:
-# docs/learning.md, "The learning run's targets".
+# the waypoints above 40 deg, where it had no data), and length_error_ratio came out worse: docs/learning.md,
+# "The learning run's targets", and the trial in docs/notebook.md.
 controller_parameters:
   target_lengths: geometric_model
 learning:

@@ -14,11 +14,11 @@ setup(
     zip_safe=True,
     maintainer='AIC developers',
     maintainer_email='aic-dev@example.com',
-    description='Experiment files, bag reading, analysis, summaries and figures (no rclpy).',
+    description='Experiment files, metrics, summaries and figures from the bags (no rclpy).',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={'console_scripts': [
-        'analyze_experiment = aic_analysis.analysis:main',
+        'analyze_experiment = aic_analysis.cli:main',
         'compare_results = aic_analysis.compare:main',
         'results_doc = aic_analysis.results_doc:main',
         'ekf_noise = aic_analysis.ekf_noise:main',

@@ -25,6 +25,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <test_depend>aic_bags</test_depend>
   <test_depend>python3-mcap</test_depend>
   <test_depend>python3-pytest</test_depend>
 

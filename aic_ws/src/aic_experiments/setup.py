@@ -19,13 +19,14 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'run_experiment = aic_experiments.experiment_runner:main',
-            'run_faults = aic_experiments.fault_runner:main',
-            'run_bench = aic_experiments.bench:main',
+            'run_experiment = aic_experiments.experiment_cli:main',
+            'run_faults = aic_experiments.fault_cli:main',
+            'run_bench = aic_experiments.bench_cli:main',
             'bench_relay = aic_experiments.relay_chain_node:main',
             'relay_chain = aic_experiments.relay_chain:main',
             'profile_steps = aic_experiments.profile_steps:main',
             'cdr_bench = aic_experiments.cdr_bench:main',
+            'parameter_reference = aic_experiments.parameter_reference:main',
         ],
         # Composable nodes (aic_common.composition): one per node executable, under its name.
         'aic_common.components': [

@@ -8,6 +8,8 @@
   <license>Apache-2.0</license>
 
   <exec_depend>aic_analysis</exec_depend>
+  <exec_depend>aic_bags</exec_depend>
+  <exec_depend>aic_common</exec_depend>
   <exec_depend>kengoro_description</exec_depend>
   <exec_depend>mujoco</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

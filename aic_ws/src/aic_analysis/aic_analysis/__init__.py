@@ -1,3 +1,4 @@
-"""Analysis of the graph's recordings: ``experiment`` (experiment files), ``bag`` (reading MCAP bags),
-``analysis``, ``compare``, ``results_doc`` and ``fault_metrics``. No module imports rclpy: bags are decoded
-with mcap_ros2 from the schemas stored in them."""
+"""Analysis of the graph's recordings (the bags read with aic_bags): ``experiment`` (experiment files), one
+module per job of analyze_experiment: ``metrics`` (numbers from the bags), ``reports`` (the summary's
+Markdown tables and text), ``figures`` (matplotlib) and ``cli`` (the command, ``run_analysis``); and
+``compare``, ``results_doc``, ``fault_metrics`` and the offline studies. No module imports rclpy."""

@@ -13,7 +13,7 @@ import json
 import sys
 from pathlib import Path
 
-from .analysis import _fmt, sim_parameters_text
+from .reports import _fmt, sim_parameters_text
 
 
 def load_summaries(directories) -> list:

@@ -23,12 +23,11 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import least_squares
+from aic_bags.reader import columns, common_ticks, read_bag
 from aic_estimator.ekf import NODE_NOISE, JointAngleEKF
 from aic_estimator.innovation_replay import normalised_autocorrelation, replay
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
-
-from .bag import columns, common_ticks, read_bag
 
 def recorded_measurements(bag, description):
     """(stamps ns, lengths (T, m) m, velocities (T, m) m/s, true angles (T, n) rad) at the stamps both the

@@ -10,11 +10,10 @@ against learning time, version by version.
 
 import numpy as np
 
+from aic_bags.reader import read_messages
 from aic_common.model_updates import model_from_message
 from kengoro_description import GeometricModel
 from kengoro_description.model_error import actual_lengths
-
-from .bag import read_messages
 
 HELD_OUT_RANDOM = 500
 """Seeded random postures inside the learning motion's box (the box of its waypoints)."""
@@ -92,7 +91,7 @@ REACHED_DEG = 5.0
 def top_swing_deg(bag_path, experiment, joint: str = 'shoulder_flexion', window: float = 1.0) -> float:
     """Peak-to-peak (deg) of ``joint``'s ground truth over the last ``window`` s of the first rest (the top
     of arm_raise, the end of the shoulder's abduction)."""
-    from .bag import read_bag
+    from aic_bags.reader import read_bag
     truth = read_bag(bag_path, ['/ground_truth/joint_states'])['/ground_truth/joint_states']
     phase = experiment.phases()[0]
     inside = (truth.t >= max(phase.move_end, phase.rest_end - window)) & (truth.t <= phase.rest_end)
@@ -137,7 +136,7 @@ def summarise_learning(experiment, output_dir, controller: str, runs: dict) -> d
     # geometric runs: the learned runs' postures depend on the model under test).
     random_postures = box_postures(description, experiment.waypoints)
     visited = []
-    from .bag import read_bag
+    from aic_bags.reader import read_bag
     for (name, variant), (follow, directory, summary) in runs.items():
         if variant != 'geometric':
             continue

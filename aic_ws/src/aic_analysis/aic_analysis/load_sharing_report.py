@@ -5,7 +5,7 @@
 
 - Spread (arm_raise): over the raise (its move and rest), at each recorded tick, the tension of the most
   loaded agonist over the mean tension of the agonists, the agonists being the muscles the paper's rule
-  makes agonists of the raise (``analysis.paper_roles``: the geometric model along the move's direction,
+  makes agonists of the raise (``metrics.paper_roles``: the geometric model along the move's direction,
   the same muscles for every controller). Reported at the tick where the most loaded agonist peaks, and
   averaged over the ticks on which it is above the heating threshold (30 kgf).
 - Pull-ups (dangling): per pull-up step (its move and rest), the largest elbow flexion of each arm (ground
@@ -17,11 +17,11 @@ import json
 from pathlib import Path
 
 import numpy as np
+from aic_bags.reader import read_bag
 from aic_common.constants import KGF
 
-from .analysis import _role_model, paper_roles
-from .bag import read_bag
 from .experiment import load_experiment
+from .metrics import _role_model, paper_roles
 
 ELBOW_FLEXORS = ('biceps_brachii', 'brachialis')
 

@@ -4,29 +4,16 @@ with known tensions, angles and s, so the analysis can be checked with numbers."
 import math
 
 import numpy as np
-from mcap_ros2._dynamic import serialize_dynamic
 
-from aic_tools.mcap_bag import McapBagWriter
-from aic_tools.msg_definition import full_definition
-from aic_tools.topics import TOPIC_TYPES, split_type_name
-
+from aic_bags.writer import McapBagWriter
 from aic_common.constants import KGF
+from aic_tools.topics import TOPIC_TYPES
+from cdr_encoders import Encoders
+
 MUSCLES = ['triceps_brachii', 'brachialis', 'biceps_brachii']
 TICK = 0.02
 REST_OFFSET_DEG = [0.5, -1.0, 1.5]
 """Ground truth minus target during the rest of each step (deg)."""
-
-
-class Encoders:
-    def __init__(self):
-        self._encoders = {}
-
-    def encode(self, type_name, message: dict) -> bytes:
-        package, name = split_type_name(type_name)
-        ros_name = f'{package}/msg/{name}'
-        if ros_name not in self._encoders:
-            self._encoders[ros_name] = serialize_dynamic(ros_name, full_definition(package, name))[ros_name]
-        return self._encoders[ros_name](message)
 
 
 def _stamp(t):

@@ -8,10 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aic_analysis.analysis import (analyze_bag, pose_holding, run_analysis, summary_table, temperature_metrics,
-                                 tension_metrics)
-from aic_analysis.bag import read_bag
+from aic_analysis.cli import run_analysis
 from aic_analysis.experiment import load_experiment
+from aic_analysis.metrics import analyze_bag, pose_holding, temperature_metrics, tension_metrics
+from aic_analysis.reports import summary_table
+from aic_bags.reader import read_bag
 
 from synthetic import REST_OFFSET_DEG, TICK, write_synthetic_bag
 
@@ -152,7 +153,7 @@ def test_time_at_the_load_cell_limit():
 
 
 def test_estimation_error_against_ground_truth_at_the_estimate_stamp():
-    from aic_analysis.analysis import estimation_errors
+    from aic_analysis.metrics import estimation_errors
     truth_t = np.arange(0.0, 2.0, 0.002)
     truth = np.stack([np.sin(truth_t), np.zeros_like(truth_t)], axis=1)
     estimate_t = truth_t[::5]                       # the EKF skipped ticks: compare at its own stamps
@@ -171,7 +172,7 @@ def test_estimation_error_against_ground_truth_at_the_estimate_stamp():
 def test_all_muscle_figure_and_joint_table(tmp_path, experiment):
     from dataclasses import replace
 
-    from aic_analysis.analysis import joint_table
+    from aic_analysis.reports import joint_table
     write_synthetic_bag(tmp_path / 'jaic.mcap', experiment)
     write_synthetic_bag(tmp_path / 'msc.mcap', experiment)
     paper_layout = replace(experiment, analysis={**experiment.analysis, 'figure': 'all_muscles'})
@@ -239,7 +240,8 @@ def test_pose_held_judges_the_joints_the_waypoint_commands():
 def test_common_range_compares_the_peaks_over_the_range_every_controller_reached():
     """One controller raises the joint to 120 deg and meets 49 kgf at the top, 25 kgf below 52 deg; the
     other stalls at 52 deg with 43 kgf: over 0 .. 52 deg the first peaks at 25, the second at 43."""
-    from aic_analysis.analysis import common_range_peaks, common_range_text
+    from aic_analysis.metrics import common_range_peaks
+    from aic_analysis.reports import common_range_text
     t = np.linspace(0.0, 10.0, 1001)
     full = np.radians(120.0) * np.sin(np.pi * t / 10.0)
     stalled = np.radians(52.0) * np.sin(np.pi * t / 10.0)
@@ -262,7 +264,7 @@ def test_common_range_compares_the_peaks_over_the_range_every_controller_reached
 
 
 def test_paper_line_says_whether_jaic_came_out_below_msc():
-    from aic_analysis.analysis import paper_text
+    from aic_analysis.reports import paper_text
     summary = {'paper_peak_kgf': {'msc': 55, 'aic': 45},
                'controllers': {'jaic': {'peak_tension_kgf': 40.1}, 'msc': {'peak_tension_kgf': 37.9}}}
     assert paper_text(summary) == ('Paper (Kengoro): peak tension MSC 55 kgf, AIC 45 kgf. Here: MSC 37.9 kgf, '

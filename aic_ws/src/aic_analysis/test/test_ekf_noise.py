@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aic_analysis.bag import Bag, NamedSeries
 from aic_analysis.ekf_noise import model_floor, recorded_measurements, replay_run
+from aic_bags.reader import Bag, NamedSeries
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 

@@ -4,8 +4,8 @@ spring and damper) and on the unstable joint it was made for."""
 import numpy as np
 import pytest
 
-from aic_analysis.bag import NamedSeries, columns, common_ticks
 from aic_analysis.rest_swing import JointLoop, lag_behind, peak_to_peak_and_period, simulate_loop
+from aic_bags.reader import NamedSeries, columns, common_ticks
 
 K = 9806.65
 

@@ -1,1 +1,1 @@
-"""Shared pieces of the AIC nodes. ``sync``, ``validation`` and ``ros_domain`` import no rclpy."""
+"""Shared pieces of the AIC nodes. ``sync``, ``validation``, ``ros_domain`` and ``parameters`` import no rclpy."""

@@ -8,7 +8,7 @@ Each node keeps what it has when it runs alone: its name, parameters, topics, Qo
 ``--params-file`` applies by node name. The nodes share one rclpy context, and so one DDS participant (Fast
 DDS then delivers between them inside the process), and one executor (AIC_EXECUTOR, the EventsExecutor by
 default): a tick passed from node to node costs no process switch and no wake-up per process
-(docs/architecture.md, "Composition", for what was measured).
+(docs/composition.md for what was measured).
 
 What is the process's and not a node's:
 - ``sched_priority`` and ``cpu_affinity`` (Linux schedules threads): every node of a container must ask for

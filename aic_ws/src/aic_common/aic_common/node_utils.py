@@ -1,6 +1,7 @@
 """Thin rclpy helpers shared by the nodes: parameter declaration with descriptors and ranges, throttled
 rejection logging, and the Jazzy spin/shutdown idiom."""
 
+import dataclasses
 import os
 import signal
 import time
@@ -13,6 +14,7 @@ from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from .constants import LOCKSTEP_DEFAULT
+from .parameters import ParameterSpec, declare_parameters
 
 EXECUTOR_VARIABLE = 'AIC_EXECUTOR'
 """Environment variable choosing every node's executor: ``events`` (rclpy.experimental.EventsExecutor, in
@@ -72,11 +74,21 @@ def declare(node, name: str, default, description: str, lower=None, upper=None, 
     return value
 
 
+LOCKSTEP = ParameterSpec('lockstep', LOCKSTEP_DEFAULT, 'true: lockstep run ({effect}); false: real time.',
+                         read_only=True)
+"""The ``lockstep`` parameter every node has, with the one default (aic_common.constants.LOCKSTEP_DEFAULT),
+read-only. ``{effect}`` in its description is what it changes in the node (``lockstep_parameter``)."""
+
+
+def lockstep_parameter(effect: str) -> ParameterSpec:
+    """``LOCKSTEP`` for a node in which lockstep does ``effect``."""
+    return dataclasses.replace(LOCKSTEP, description=LOCKSTEP.description.format(effect=effect))
+
+
 def declare_lockstep(node, what: str) -> bool:
-    """Declare the ``lockstep`` parameter every node has, with the one default
-    (aic_common.constants.LOCKSTEP_DEFAULT), read-only; ``what`` says what it changes in this node."""
-    return declare(node, 'lockstep', LOCKSTEP_DEFAULT, f'true: lockstep run ({what}); false: real time.',
-                   read_only=True)
+    """Declare the ``lockstep`` parameter every node has (``LOCKSTEP``); ``what`` says what it changes in
+    this node."""
+    return declare_parameters(node, (lockstep_parameter(what),)).lockstep
 
 
 def parse_cpu_list(text: str) -> set:

@@ -109,7 +109,7 @@ class CommandPublisher:
 def command_subscription_qos(durability: DurabilityPolicy) -> QoSProfile:
     """A command topic's subscription: reliable and KEEP_ALL, whatever the writer's depth. A KEEP_LAST reader
     keeps at most its depth of what it has not yet taken: a 1000-deep reader of 5000 targets latched before
-    it spun got the last 1000 (measured 2026-12-20), and which ones a reader that spins while they arrive
+    it spun got the last 1000 (measured: docs/notebook.md), and which ones a reader that spins while they arrive
     loses depends on its speed, so a lockstep run with more targets than the depth (the learning run's
     4920) lost about half of them, differently in each run. A reliable KEEP_ALL reader acknowledges only
     what it has stored; the writer keeps and resends the rest (history is no part of QoS matching)."""

@@ -11,6 +11,10 @@ controllers: a subclass is its own parameters, maths and I/O, and nothing else.
   log), one per-tick output behind the once-per-tick gate (``tick_output``, ``admit_tick``, ``publish_tick``)
   and the subclass's ``update`` step timed in /diagnostics (compute_ms).
 
+The parameters the base classes and their helpers declare are tables (``ROBOT_NODE_PARAMETERS``,
+``POLYNOMIAL_FILE``, ``MODEL_UPDATE_PERIOD``, ``COMMON_PARAMETERS``; aic_common.parameters), as a subclass's
+own are (its module's ``PARAMETERS``); docs/parameters.md is written from them.
+
 Per-tick messages travel as serialized bytes (rclpy's ``raw=True`` subscriptions, ``publish(bytes)``): the
 wire format is the same CDR, so every other ROS 2 node, the recorder and Foxglove see the same typed
 messages, but the node never converts 116-long arrays into Python objects and back. An input is decoded by
@@ -20,13 +24,16 @@ one. The output is written into the views of one ``CdrEncoder`` (``self.output``
 The callbacks also take typed messages (tests drive them directly).
 """
 
+import dataclasses
+
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 from rclpy.node import Node
 
 from .cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
 from .diagnostics import NodeDiagnostics
-from .node_utils import RejectCounter, apply_node_scheduling, declare, declare_lockstep
+from .node_utils import LOCKSTEP, RejectCounter, apply_node_scheduling, declare_lockstep, lockstep_parameter
+from .parameters import ParameterSpec, declare_parameters
 from .qos import control_publisher_qos, control_subscription_qos
 from .sync import TickGate
 from .validation import MuscleLimits, StampOrder
@@ -35,15 +42,49 @@ ROBOT_MODEL_DEFAULT = 'elbow'
 """The description a node loads when ``robot_model`` is not set: the paper's first experiment, the
 smallest model (3 muscles)."""
 
+ROBOT_MODEL = ParameterSpec('robot_model', ROBOT_MODEL_DEFAULT, 'Robot description name (kengoro_description).',
+                            read_only=True)
+"""Every node's ``robot_model`` (a RobotNode declares it, ``declare_robot_model`` the other nodes)."""
+SCHEDULING_PARAMETERS = (
+    ParameterSpec('sched_priority', 0, "SCHED_FIFO priority (1-99) of every thread of the node's process (the "
+                  "executor, the sim's tick loop, the middleware's threads); 0 = the default scheduler. Where the "
+                  'process may not set it, a warning says so and the node runs on. Every node of a component '
+                  'container must have the same (it is the process\'s).', lower=0, upper=99, read_only=True),
+    ParameterSpec('cpu_affinity', '', "CPUs every thread of the node's process runs on, e.g. '1' or "
+                  "'0-1'; '' = any. Every node of a component container must have the same.", read_only=True),
+)
+"""A RobotNode's real-time scheduling (``apply_node_scheduling``), declared after ``robot_model``."""
+ROBOT_NODE_PARAMETERS = (ROBOT_MODEL,) + SCHEDULING_PARAMETERS
+"""What every RobotNode declares, in this order."""
+POLYNOMIAL_FILE = ParameterSpec('polynomial_file', '', "muscle polynomial YAML; '' = fit from the geometric model "
+                                'at start-up', read_only=True)
+"""Declared by ``RobotNode.muscle_polynomial``."""
+MODEL_UPDATE_PERIOD = ParameterSpec(
+    'model_update_period', 0.0, "s of sim time between the muscle-model learner's decisions on /muscle_model; "
+    '0 = no learner. In lockstep a tick at or after a decision slot waits for the slot\'s decision (every node '
+    'swaps at the same tick).', unit='s', lower=0.0, upper=60.0, read_only=True)
+"""Declared by ``RobotNode.model_updates``."""
+COMMON_PARAMETERS = ROBOT_NODE_PARAMETERS + (LOCKSTEP, POLYNOMIAL_FILE, MODEL_UPDATE_PERIOD)
+"""The parameters the base classes and their helpers declare for a node; a node module's
+``SHARED_PARAMETERS`` are those of them its node has (``LOCKSTEP`` with the node's effect in its
+description, ``aic_common.node_utils.lockstep_parameter``)."""
+
+
+def tick_node_parameters(lockstep_effect: str) -> tuple:
+    """What a TickNode's base classes declare, in this order, for a node in which lockstep does
+    ``lockstep_effect``."""
+    return ROBOT_NODE_PARAMETERS + (lockstep_parameter(lockstep_effect),)
+
 
 def ros_type_name(msg_class) -> str:
     """``pkg/msg/Name`` of a generated message class."""
     return f'{msg_class.__module__.split(".")[0]}/msg/{msg_class.__name__}'
 
 
-def declare_robot_model(node, description: str = 'Robot description name (kengoro_description).') -> str:
-    """Declare the read-only ``robot_model`` parameter with its one default and return its value."""
-    return declare(node, 'robot_model', ROBOT_MODEL_DEFAULT, description, read_only=True)
+def declare_robot_model(node, description: str = ROBOT_MODEL.description) -> str:
+    """Declare the read-only ``robot_model`` parameter (``ROBOT_MODEL``, its description ``description``)
+    and return its value."""
+    return declare_parameters(node, (dataclasses.replace(ROBOT_MODEL, description=description),)).robot_model
 
 
 class RobotNode(Node):
@@ -60,14 +101,8 @@ class RobotNode(Node):
         self.joint_names = self.description.joint_names
         self.limits = MuscleLimits.from_module(self.description.module)
         self.rejects = RejectCounter(self)
-        apply_node_scheduling(node_name, self.get_logger(), declare(
-            self, 'sched_priority', 0, "SCHED_FIFO priority (1-99) of every thread of the node's process (the "
-            "executor, the sim's tick loop, the middleware's threads); 0 = the default scheduler. Where the "
-            'process may not set it, a warning says so and the node runs on. Every node of a component '
-            'container must have the same (it is the process\'s).', 0, 99, read_only=True),
-            declare(self, 'cpu_affinity', '', "CPUs every thread of the node's process runs on, e.g. '1' or "
-                    "'0-1'; '' = any. Every node of a component container must have the same.",
-                    read_only=True))
+        scheduling = declare_parameters(self, SCHEDULING_PARAMETERS)
+        apply_node_scheduling(node_name, self.get_logger(), scheduling.sched_priority, scheduling.cpu_affinity)
         self.diagnostics = NodeDiagnostics(self, self.rejects, hardware_id=self.robot_model,
                                            events=self.diagnostic_events, counters=self.diagnostic_counters,
                                            fault=self.standing_fault)
@@ -91,8 +126,7 @@ class RobotNode(Node):
     def muscle_polynomial(self):
         """Declare ``polynomial_file`` and return the muscle polynomials (lengths and Jacobian as functions
         of the joint angles) it names, or, with '', those fitted to the geometric model at start-up."""
-        self.polynomial_file = declare(self, 'polynomial_file', '', "muscle polynomial YAML; '' = fit from the "
-                                       'geometric model at start-up', read_only=True)
+        self.polynomial_file = declare_parameters(self, (POLYNOMIAL_FILE,)).polynomial_file
         return load_or_fit(self.description, self.polynomial_file)
 
     def model_updates(self, polynomial, on_decision=None):
@@ -106,10 +140,7 @@ class RobotNode(Node):
         from .qos import COMMAND_QOS
         from .sync import stamp_to_ns
         from .validation import MAX_MUSCLE_LENGTH, check_stamp
-        period = declare(self, 'model_update_period', 0.0, "s of sim time between the muscle-model learner's "
-                         'decisions on /muscle_model; 0 = no learner. In lockstep a tick at or after a decision '
-                         "slot waits for the slot's decision (every node swaps at the same tick).", 0.0, 60.0,
-                         read_only=True)
+        period = declare_parameters(self, (MODEL_UPDATE_PERIOD,)).model_update_period
         schedule = ModelSchedule(polynomial, period, getattr(self, 'lockstep', False), self.description.joint_lower,
                                  self.description.joint_upper, MAX_MUSCLE_LENGTH)
 

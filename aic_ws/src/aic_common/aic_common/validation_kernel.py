@@ -3,7 +3,7 @@ call and one pass over its arrays. A message that passes here passes the referen
 validation.py, which stays the one that says why a message is refused); anything else is handed to it.
 test_validation_kernel.py holds the two to the same verdict on generated messages.
 
-Measured on this 2-core machine (a 116-muscle /muscle_states, 2026-12-22): the reference's twenty numpy
+Measured on a 2-core machine (a 116-muscle /muscle_states; `cdr_bench`): the reference's twenty numpy
 reductions take 48 us a message, which the graph pays three times a tick (EKF, MSC, current controller);
 one call here takes about 3 us.
 

@@ -34,9 +34,10 @@ import numpy as np
 from sensor_msgs.msg import JointState
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
-from aic_common.node_utils import declare, spin_node
+from aic_common.node_utils import spin_node
+from aic_common.parameters import ParameterSpec, declare_parameters
 from aic_common.qos import create_command_subscription
-from aic_common.robot_node import TickNode
+from aic_common.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
 from aic_common.sync import StampPairing, stamp_to_ns
 from aic_common.validation import (check_interval, check_joint_states, check_muscle_states,
                                    check_muscle_targets_answer, check_stamp)
@@ -55,36 +56,46 @@ REQUEST_RETRY = 1.0
 TARGET_LENGTH_SOURCES = ('model_in_force', 'geometric_model')
 """Values of the ``target_lengths`` parameter."""
 
+LOCKSTEP_EFFECT = 'pair /muscle_states by equal stamp instead of the newest'
+"""What ``lockstep`` changes in this node (its description)."""
+PARAMETERS = (
+    ParameterSpec('mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
+                  "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
+                  "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
+                  "among the agonists (docs/load_sharing.md), jaic_predict: JAIC on the error predicted t_k / 2 "
+                  "ahead (docs/jaic_decision.md), maic: muscle-based AIC, "
+                  'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES),
+    ParameterSpec('stiffness', PAPER_STIFFNESS,
+                  "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
+                  "paper's k = 10", unit='N/m', lower=0.0, upper=1e7, read_only=True),
+    ParameterSpec('threshold', 0.0, 'antagonist threshold C: K = k if s < C (unit of s: m/rad '
+                  'for jaic/msc, m for maic)', unit='m/rad (m for maic)', lower=-1.0, upper=1.0, read_only=True),
+    ParameterSpec('ramp_time', 1.0, 'time t_k (s) of the linear K ramp 0 -> k and k -> 0', unit='s',
+                  lower=0.0, upper=60.0, read_only=True),
+    ParameterSpec('length_uncertainty', MUSCLE_LENGTH_UNCERTAINTY,
+                  'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
+                  "inside the estimate's uncertainty, and the target's last change gives the direction",
+                  unit='m', lower=0.0, upper=0.1, read_only=True),
+    ParameterSpec('target_lengths', 'model_in_force',
+                  "where the target muscle lengths come from: model_in_force (the learned model once one is in force, "
+                  "else the geometric model service), geometric_model (the service's answer always; the Jacobian still "
+                  "comes from the model in force). A learning run takes geometric_model: its targets lie where the "
+                  'learned model has no data yet, and there its extrapolation held the girdle back (docs/learning.md, '
+                  '"The learning run\'s targets")', read_only=True, choices=TARGET_LENGTH_SOURCES),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters)."""
+SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT) + (POLYNOMIAL_FILE, MODEL_UPDATE_PERIOD)
+"""Those its base classes and their helpers declare for it."""
+
 
 class AntagonistInhibitionNode(TickNode):
 
     def __init__(self, **node_options):
-        super().__init__('antagonist_inhibition', 'pair /muscle_states by equal stamp instead of the newest', **node_options)
-        mode = declare(self, 'mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
-                       "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
-                       "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
-                       "among the agonists (docs/load_sharing.md), jaic_predict: JAIC on the error predicted t_k / 2 "
-                       "ahead (docs/jaic_decision.md), maic: muscle-based AIC, "
-                       'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES)
-        stiffness = declare(self, 'stiffness', PAPER_STIFFNESS,
-                            "agonist muscle stiffness k (N/m); 9806.65 N/m = 10 kgf/cm, our unit for the "
-                            "paper's k = 10", 0.0, 1e7, read_only=True)
-        threshold = declare(self, 'threshold', 0.0, 'antagonist threshold C: K = k if s < C (unit of s: m/rad '
-                            'for jaic/msc, m for maic)', -1.0, 1.0, read_only=True)
-        ramp_time = declare(self, 'ramp_time', 1.0, 'time t_k (s) of the linear K ramp 0 -> k and k -> 0',
-                            0.0, 60.0, read_only=True)
-        length_uncertainty = declare(
-            self, 'length_uncertainty', MUSCLE_LENGTH_UNCERTAINTY,
-            'jaic_intent: an error theta_target - theta that changes no muscle length by more than this (m) is '
-            "inside the estimate's uncertainty, and the target's last change gives the direction",
-            0.0, 0.1, read_only=True)
-        target_lengths = declare(
-            self, 'target_lengths', 'model_in_force',
-            "where the target muscle lengths come from: model_in_force (the learned model once one is in force, "
-            "else the geometric model service), geometric_model (the service's answer always; the Jacobian still "
-            "comes from the model in force). A learning run takes geometric_model: its targets lie where the "
-            'learned model has no data yet, and there its extrapolation held the girdle back (docs/learning.md, '
-            '"The learning run\'s targets")', read_only=True, choices=TARGET_LENGTH_SOURCES)
+        super().__init__('antagonist_inhibition', LOCKSTEP_EFFECT, **node_options)
+        parameters = declare_parameters(self, PARAMETERS)
+        mode, stiffness, threshold = parameters.mode, parameters.stiffness, parameters.threshold
+        ramp_time, length_uncertainty = parameters.ramp_time, parameters.length_uncertainty
+        target_lengths = parameters.target_lengths
         self.targets_from_model = target_lengths == 'model_in_force'
         self.polynomial = self.muscle_polynomial()
         self.models = self.model_updates(self.polynomial, self.process_ticks)

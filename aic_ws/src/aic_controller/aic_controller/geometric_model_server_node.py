@@ -16,13 +16,17 @@ model's moment arms at a posture without loading the description.
 import numpy as np
 
 from aic_common.node_utils import spin_node
-from aic_common.robot_node import RobotNode
+from aic_common.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel
 
 from .targets import merge_posture
 
 SERVICE = '/geometric_model/get_muscle_targets'
+PARAMETERS = ()
+"""The parameters this node declares itself (aic_common.parameters): none."""
+SHARED_PARAMETERS = ROBOT_NODE_PARAMETERS
+"""Those its base class declares for it."""
 
 
 def answer_request(description, geometric, joint_names, joint_positions, response):

@@ -2,8 +2,8 @@
 
 /estimated_joint_states (primary) and /target_posture (latched commands; same validation and stamp rule as
 antagonist_inhibition, no service needed) -> /muscle_tension_targets with the stamp of the tick. Before the
-first target every muscle gets T_bias. JSC uses only the estimate, so ``lockstep`` has no input to pair;
-it only chooses the subscription's QoS (aic_common.qos).
+first target every muscle gets T_bias (the description's ``module.bias_tension``). JSC uses only the
+estimate, so ``lockstep`` has no input to pair; it only chooses the subscription's QoS (aic_common.qos).
 
 Bad input (docs/architecture.md, "Bad input"): estimates must name the description's joints in order with
 finite angles inside the joint range widened by ``JOINT_RANGE_MARGIN`` and finite velocities, and a stamp not
@@ -14,9 +14,10 @@ older than the newest accepted (the same stamp again is a lockstep re-send); tar
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.node_utils import declare, spin_node
+from aic_common.node_utils import spin_node
+from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters
 from aic_common.qos import create_command_subscription
-from aic_common.robot_node import TickNode
+from aic_common.robot_node import POLYNOMIAL_FILE, TickNode, tick_node_parameters
 from aic_common.sync import stamp_to_ns
 from aic_common.validation import check_joint_states, check_stamp
 from aic_interfaces.msg import MuscleTension
@@ -24,24 +25,35 @@ from aic_interfaces.msg import MuscleTension
 from .joint_space import JointSpaceController
 from .targets import TargetSchedule
 
+LOCKSTEP_EFFECT = 'chooses the input QoS'
+"""What ``lockstep`` changes in this node (its description)."""
+PARAMETERS = (
+    ParameterSpec('kp', 20.0, 'joint stiffness gain Kp (N m/rad)', unit='N m/rad', lower=0.0, upper=1e4,
+                  read_only=True),
+    ParameterSpec('kd', 1.0, 'joint damping gain Kd (N m s/rad)', unit='N m s/rad', lower=0.0, upper=1e3,
+                  read_only=True),
+    # At most the load cell's rated load: the current controller refuses target tensions above it (a target
+    # the cell could never report), so a larger limit fails here, at start-up.
+    ParameterSpec('max_target_tension', FromDescription('module.tension_limit'), "maximum target tension "
+                  "(N); the description's module.tension_limit (the driver's limiter) by "
+                  "default", unit='N', lower=0.0, upper=FromDescription('module.load_cell_limit'), read_only=True),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters). T_bias is none of them: the
+node reads the description's ``module.bias_tension``."""
+SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT) + (POLYNOMIAL_FILE,)
+"""Those its base classes and their helpers declare for it."""
+
 
 class JointSpaceControllerNode(TickNode):
 
     def __init__(self, **node_options):
-        super().__init__('joint_space_controller', 'chooses the input QoS', **node_options)
-        module = self.description.module
-        kp = declare(self, 'kp', 20.0, 'joint stiffness gain Kp (N m/rad)', 0.0, 1e4, read_only=True)
-        kd = declare(self, 'kd', 1.0, 'joint damping gain Kd (N m s/rad)', 0.0, 1e3, read_only=True)
-        # Both tensions at most the load cell's rated load: the current controller refuses target tensions
-        # above it (a target the cell could never report), so a larger limit fails here, at start-up.
-        tension_bias = declare(self, 'tension_bias', module.bias_tension, "minimum wire tension T_bias (N); the "
-                               "description's module.bias_tension by default", 0.0, module.load_cell_limit,
-                               read_only=True)
-        max_target_tension = declare(self, 'max_target_tension', module.tension_limit, "maximum target tension "
-                                     "(N); the description's module.tension_limit (the driver's limiter) by "
-                                     "default", 0.0, module.load_cell_limit, read_only=True)
+        super().__init__('joint_space_controller', LOCKSTEP_EFFECT, **node_options)
+        parameters = declare_parameters(self, PARAMETERS)
+        kp, kd = parameters.kp, parameters.kd
+        self.bias_tension = self.description.module.bias_tension
+        """T_bias (N), the minimum wire tension: the description's ``module.bias_tension``."""
         self.polynomial = self.muscle_polynomial()
-        self.controller = JointSpaceController(kp, kd, tension_bias, max_target_tension)
+        self.controller = JointSpaceController(kp, kd, self.bias_tension, parameters.max_target_tension)
         self.schedule = TargetSchedule(self.description)
         self.tick_output(MuscleTension, '/muscle_tension_targets')
         create_command_subscription(self, JointState, '/target_posture', self.on_target)

@@ -36,7 +36,7 @@ NODE_NOISE = {'length_noise': MUSCLE_LENGTH_UNCERTAINTY, 'velocity_noise': 1e-2,
               'initial_angle_std': 0.05, 'initial_velocity_std': 0.1}
 """The joint_angle_ekf node's noise parameters unless told otherwise (m, m/s, rad/s^2, rad, rad/s; their
 meaning in JointAngleEKF): the defaults of its declare calls, and of an offline replay of a run
-(aic_analysis ekf_noise). How they were chosen: docs/architecture.md, "Parameters"."""
+(aic_analysis ekf_noise). How they were chosen: docs/architecture.md, "Defaults, and where each lives"."""
 
 
 def check_measurement(m: int, last_time_ns, time_ns: int, lengths, velocities):

@@ -21,32 +21,46 @@ at a decision slot waits (held, in stamp order) until the slot's decision is in.
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.node_utils import declare, spin_node
-from aic_common.robot_node import TickNode
+from aic_common.node_utils import spin_node
+from aic_common.parameters import ParameterSpec, declare_parameters
+from aic_common.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
 from aic_common.sync import stamp_to_ns
 from aic_common.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState
 
 from .ekf import NODE_NOISE, GroupedJointAngleEKF
 
+LOCKSTEP_EFFECT = 'chooses the input QoS'
+"""What ``lockstep`` changes in this node (its description)."""
+PARAMETERS = (
+    ParameterSpec('length_noise', NODE_NOISE['length_noise'],
+                  'muscle length measurement noise std (m): encoder and model error', unit='m',
+                  lower=1e-7, upper=1.0, read_only=True),
+    ParameterSpec('velocity_noise', NODE_NOISE['velocity_noise'],
+                  'muscle velocity measurement noise std (m/s)', unit='m/s', lower=1e-6, upper=10.0, read_only=True),
+    ParameterSpec('acceleration_noise', NODE_NOISE['acceleration_noise'],
+                  'white joint acceleration noise std of the process model (rad/s^2)', unit='rad/s^2',
+                  lower=1e-3, upper=1e5, read_only=True),
+    ParameterSpec('initial_angle_std', NODE_NOISE['initial_angle_std'],
+                  'start uncertainty of the angles (rad); the robot starts at the '
+                  'calibration posture', unit='rad', lower=1e-4, upper=10.0, read_only=True),
+    ParameterSpec('initial_velocity_std', NODE_NOISE['initial_velocity_std'],
+                  'start uncertainty of the velocities (rad/s)', unit='rad/s', lower=1e-4, upper=100.0,
+                  read_only=True),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters)."""
+SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT) + (POLYNOMIAL_FILE, MODEL_UPDATE_PERIOD)
+"""Those its base classes and their helpers declare for it."""
+
 
 class JointAngleEkfNode(TickNode):
 
     def __init__(self, **node_options):
-        super().__init__('joint_angle_ekf', 'chooses the input QoS', **node_options)
-        length_noise = declare(self, 'length_noise', NODE_NOISE['length_noise'],
-                               'muscle length measurement noise std (m): encoder and model error',
-                               1e-7, 1.0, read_only=True)
-        velocity_noise = declare(self, 'velocity_noise', NODE_NOISE['velocity_noise'],
-                                 'muscle velocity measurement noise std (m/s)', 1e-6, 10.0, read_only=True)
-        acceleration_noise = declare(self, 'acceleration_noise', NODE_NOISE['acceleration_noise'],
-                                     'white joint acceleration noise std of the process model (rad/s^2)',
-                                     1e-3, 1e5, read_only=True)
-        initial_angle_std = declare(self, 'initial_angle_std', NODE_NOISE['initial_angle_std'],
-                                    'start uncertainty of the angles (rad); the robot starts at the '
-                                    'calibration posture', 1e-4, 10.0, read_only=True)
-        initial_velocity_std = declare(self, 'initial_velocity_std', NODE_NOISE['initial_velocity_std'],
-                                       'start uncertainty of the velocities (rad/s)', 1e-4, 100.0, read_only=True)
+        super().__init__('joint_angle_ekf', LOCKSTEP_EFFECT, **node_options)
+        parameters = declare_parameters(self, PARAMETERS)
+        length_noise, velocity_noise = parameters.length_noise, parameters.velocity_noise
+        acceleration_noise = parameters.acceleration_noise
+        initial_angle_std, initial_velocity_std = parameters.initial_angle_std, parameters.initial_velocity_std
         polynomial = self.muscle_polynomial()
         self.polynomial = polynomial
         self.bias_tension = self.description.module.bias_tension

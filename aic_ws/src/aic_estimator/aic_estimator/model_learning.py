@@ -49,8 +49,8 @@ CORRECTION_DEGREE = 2
 """Total degree of the learned correction. Fitted over the arm's whole workspace a cubic would leave 5 % of the
 RMS model error (degree 2: 11 %, 4: 3 %), but a robot's own motion covers only part of it (the arm's girdle
 joints move together), and off the data a cubic's extra terms are poorly determined. Measured on two recorded
-5-minute learning runs of different trajectories, replayed through this learner (docs/learning.md,
-2026-12-20): length_error_ratio 0.454 / 0.283 / 0.404 for degree 1 / 2 / 3 on the first, 0.338 (2) against
+5-minute learning runs of different trajectories, replayed through this learner (docs/notebook.md, "From
+docs/learning.md"): length_error_ratio 0.454 / 0.283 / 0.404 for degree 1 / 2 / 3 on the first, 0.338 (2) against
 0.625 (3) on the second. A muscle that crosses one joint takes the start polynomial's degree instead
 (``MuscleMapLearner.degrees``): there the data cover the whole domain, and the quadratic left the triceps at
 1.8 mm RMS against the cubic's 0.2 (0.279 and 0.336 on the two runs with it)."""
@@ -79,8 +79,8 @@ def correction_prior_precision(exponents) -> np.ndarray:
     girdle's three joints moved together, correlation 0.74-0.84), and the correction is determined there only.
     Elsewhere the posterior is what the prior says. A prior per coefficient (a ridge) left the girdle muscles'
     cubic corrections large off the visited postures, since the monomials are far from orthogonal on the box;
-    this one keeps a correction the data do not ask for small everywhere in the ranges (docs/learning.md,
-    measured on a recorded learning run: 1.17 -> 0.61 of the geometric model's RMS error in the box of the
+    this one keeps a correction the data do not ask for small everywhere in the ranges (docs/notebook.md,
+    "From docs/learning.md"; measured on a recorded learning run: 1.17 -> 0.61 of the geometric model's RMS error in the box of the
     learning postures)."""
     exponents = np.asarray(exponents, dtype=int)
     total = exponents[:, None, :] + exponents[None, :, :]

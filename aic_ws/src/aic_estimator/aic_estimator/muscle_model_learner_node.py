@@ -35,9 +35,10 @@ import yaml
 from sensor_msgs.msg import JointState
 
 from aic_common.model_updates import MODEL_TOPIC, VISION_TOPIC, fill_model_message
-from aic_common.node_utils import declare, declare_lockstep, leave_realtime_scheduling, spin_node
+from aic_common.node_utils import leave_realtime_scheduling, lockstep_parameter, spin_node
+from aic_common.parameters import ParameterSpec, declare_parameters
 from aic_common.qos import COMMAND_QOS, control_subscription_qos
-from aic_common.robot_node import RobotNode
+from aic_common.robot_node import POLYNOMIAL_FILE, ROBOT_NODE_PARAMETERS, RobotNode
 from aic_common.sync import stamp_to_ns
 from aic_common.validation import MAX_MUSCLE_LENGTH, StampOrder, check_muscle_states, check_stamp
 from aic_interfaces.msg import MuscleModel, MuscleState
@@ -56,20 +57,32 @@ ticks at 125 Hz 0.01 % without the learner, 1.04 % with it at niceness 10, 0.60 
 (the loop saturates both cores) 41.8 %, 67.1 %, 51.2 %."""
 STATES_KEPT_S = 2.0
 """s of sim time of /muscle_states kept for pairing (a frame is at most its latency older than the newest)."""
+PARAMETERS = (
+    lockstep_parameter('chooses the input QoS (queued and reliable in lockstep)'),
+    ParameterSpec('model_update_period', 0.1, "s of sim time between decisions (the paper's "
+                  'learning layer: 10 Hz); must exceed the camera period plus its latency', unit='s',
+                  lower=0.01, upper=60.0, read_only=True),
+    ParameterSpec('learned_model_file', '', "where each accepted model is written ('' = "
+                  'nowhere)', read_only=True),
+    ParameterSpec('held_out_frames', HELD_OUT_SAMPLES, 'newest vision frames kept out of the fit to '
+                  'judge each candidate (5 s of a 30 Hz camera)', unit='frames', lower=10, upper=100000,
+                  read_only=True),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters); its ``model_update_period``
+is its own (the decisions' period), not the followers' (aic_common.robot_node.MODEL_UPDATE_PERIOD)."""
+SHARED_PARAMETERS = ROBOT_NODE_PARAMETERS + (POLYNOMIAL_FILE,)
+"""Those its base class and its helper declare for it."""
 
 
 class MuscleModelLearnerNode(RobotNode):
 
     def __init__(self, **node_options):
         super().__init__('muscle_model_learner', **node_options)
-        self.lockstep = declare_lockstep(self, 'chooses the input QoS (queued and reliable in lockstep)')
-        period = declare(self, 'model_update_period', 0.1, "s of sim time between decisions (the paper's "
-                         'learning layer: 10 Hz); must exceed the camera period plus its latency', 0.01, 60.0,
-                         read_only=True)
-        self.output_file = declare(self, 'learned_model_file', '', "where each accepted model is written ('' = "
-                                   'nowhere)', read_only=True)
-        held_out = declare(self, 'held_out_frames', HELD_OUT_SAMPLES, 'newest vision frames kept out of the fit to '
-                           'judge each candidate (5 s of a 30 Hz camera)', 10, 100000, read_only=True)
+        parameters = declare_parameters(self, PARAMETERS)
+        self.lockstep = parameters.lockstep
+        period = parameters.model_update_period
+        self.output_file = parameters.learned_model_file
+        held_out = parameters.held_out_frames
         self.period_ns = int(round(period * 1e9))
         start = self.muscle_polynomial()
         rng = np.random.default_rng(0)

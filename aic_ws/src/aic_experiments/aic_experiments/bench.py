@@ -1,4 +1,5 @@
-"""``make bench``: the graph's speed measured side by side with what the ROS 2 transport itself allows.
+"""The bench's measurement (run_bench; its command line is ``bench_cli``): the graph's speed measured side
+by side with what the ROS 2 transport itself allows.
 
 Every graph measurement runs in each layout of ``--layouts`` (launch_graph.sh's --layout; default both):
 ``composed`` (the controllers in one process, ``controllers``), ``separate`` (every node its own), so that
@@ -32,52 +33,13 @@ The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read
 bench adds no per-tick subscriber to the graph but in the latency-budget window. With --viewer every graph
 runs with the sim's live viewer open (launch_graph.sh --viewer; needs a display): the same tables with and
 without it show what the viewer costs the control loop; --learn does the same for the muscle-model learner
-(launch_graph.sh --learn). Writes ``bench.json`` (layout below, read by other tools), ``bench.png`` and
-``bench.md``, and prints the tables. A benchmark, not a test: nothing here asserts a speed.
-
-    {"machine": "...", "viewer": false,
-     "lockstep": [{"model", "muscles", "layout", "hops", "ticks_per_s", "baseline_ticks_per_s",
-                   "raw_baseline_ticks_per_s", "composed_raw_baseline_ticks_per_s",
-                   "composed_raw_baseline_cpu_ms_per_tick"}],
-     "realtime": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks",
-                   "latency_ms": {"p50", "p99", "max"}}],
-     "node_cost_ms": [{"node", "muscles", "layout", "p50", "p99"}],
-     "latency_budget_ms": [{"model", "muscles", "layout", "rate_hz", "topic", "ticks", "p50", "p99"}],
-     "rate_search": [{"model", "muscles", "layout", "rate_hz", "duration_s", "ticks", "missed_ticks", "held"}],
-     "max_realtime_rate_hz": [{"model", "muscles", "layout", "rate_hz"}],
-     "node_cpu_ms_per_tick": [{"model", "muscles", "layout", "mode", "node", "cpu_ms_per_tick"}],
-     "node_tick_cpu_ms": [{"model", "muscles", "layout", "mode", "node", "update_cpu_ms_per_tick",
-                           "callback_cpu_ms_per_tick", "beyond_update_ms_per_tick"}],
-     "overhead_ms_per_tick": [{"model", "muscles", "container_cpu_ms_per_tick", "update_ms_per_tick",
-                               "beyond_update_ms_per_tick", "chain_cpu_ms_per_tick", "ratio_to_chain"}],
-     "learning": false}
-
-``layout`` is ``composed`` or ``separate``; the rows of one model are in the order of ``--layouts``.
-``baseline_ticks_per_s`` is the typed relay chain (message objects), ``raw_baseline_ticks_per_s`` the chain
-passing serialized bytes as the graph's nodes do, ``composed_raw_baseline_ticks_per_s`` that chain with its
-relays in one process (the baselines are the model's, the same in the rows of both layouts).
-``max_realtime_rate_hz`` is per model and layout, null for one that held none of the ladder's rates.
-``node_cpu_ms_per_tick`` is each process's whole CPU time (every thread, from /proc) over a window divided
-by the ticks run, ``node`` the name launch_graph.sh started it under: a node's (its update step,
-``node_cost_ms``, plus what it pays per message: the executor, taking, checking and publishing, the
-middleware's threads), or a container's (``controllers``, every node in it); their sum times the ticks per
-second is the cores the graph needs at that rate. ``node_tick_cpu_ms``: per timed node in lockstep, from its
-/diagnostics over the window, its update step's and its per-tick input callbacks' CPU per tick, and the
-difference (what the node itself pays per tick beyond its maths; the executor's and the middleware's share
-is its process's, outside both). ``overhead_ms_per_tick`` (``overhead_rows``): per model,
-the composed controllers' CPU per lockstep tick beyond their update steps, against the composed raw chain's
-(``composed_raw_baseline_cpu_ms_per_tick``: its relays' container, every thread, per tick).
-"""
+(launch_graph.sh --learn). The rows it measures are bench.json's (``bench_results``)."""
 
 import argparse
-import json
 import math
 import os
-import platform
-import re
 import struct
 import subprocess
-import sys
 import time
 from functools import partial
 from pathlib import Path
@@ -89,22 +51,19 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
-from aic_common.node_utils import process_cpu_seconds
 from aic_common.qos import CommandPublisher
-from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .experiment_runner import (LAYOUTS, add_graph_tool_arguments, launcher_arguments, parse_graph_tool_options,
-                                results_dir, run_with_node, spin_for, spin_until, stop_launched)
+from .bench_results import (BASELINES, COMPOSED_CHAIN_CPU, HELD_MISSED_FRACTION, HOPS, TIMED_NODES, bench_json,
+                            held)
+from .graph_tools import launcher_arguments, spin_for, spin_until
+from .processes import cpu_per_tick_ms, launched_processes, machine_description, node_cpu_seconds, stop_launched
 from .relay_chain import measure_relay_chain
 
-HOPS = 5
-"""DDS hops of one tick of the graph: sim -> EKF -> AIC -> MSC -> current controller -> sim."""
+
 SIM = '/muscle_driver_sim'
-TIMED_NODES = ('/muscle_driver_sim', '/joint_angle_ekf', '/antagonist_inhibition',
-               '/muscle_stiffness_controller', '/motor_current_controller')
-"""The nodes on the tick's path, whose update step is timed (compute_ms in their /diagnostics)."""
+
 HOLD_POSTURES = {'elbow': {'elbow_pitch': -45.0},
                  'arm': {'shoulder_abduction': 30.0, 'elbow_pitch': -30.0},
                  'body': {'right_elbow_pitch': -20.0, 'left_elbow_pitch': -20.0, 'right_hip_flexion': 30.0,
@@ -119,10 +78,6 @@ TICK_PATH = ('/muscle_states', '/estimated_joint_states', '/muscle_stiffness', '
 
 BUDGET_SECONDS = 10.0
 """Wall seconds of the latency-budget window, after the real-time window."""
-
-HELD_MISSED_FRACTION = 0.001
-"""A real-time rate holds when fewer than this share (0.1 %) of its due ticks are missed: the issue's target,
-about one late command every 2 s at 500 Hz."""
 
 SEARCH_RATES = (1000.0, 500.0, 400.0, 250.0, 200.0, 125.0, 100.0, 50.0)
 """Hz: the rates the search tries, the ones a user picks for a muscle-module bus (Kengoro's runs at 1 kHz
@@ -175,20 +130,6 @@ class BenchError(RuntimeError):
     """The graph did not come up or stopped during a measurement."""
 
 
-def machine_description() -> str:
-    """CPU model, cores and OS, e.g. 'Intel(R) Xeon(R) ... x 2 cores, Linux 6.1 x86_64, Python 3.11'."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path('/proc/cpuinfo').read_text().splitlines():
-            if line.startswith('model name'):
-                cpu = line.split(':', 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (f'{cpu} x {os.cpu_count()} cores, {platform.system()} {platform.release()} {platform.machine()}, '
-            f'Python {platform.python_version()}')
-
-
 class DiagnosticsWatch:
     """The newest /diagnostics status of every node, with the bench's wall time (s) of its arrival."""
 
@@ -222,27 +163,6 @@ def graph_running(launcher):
 def wait_for(node, condition, timeout: float, what: str, launcher) -> None:
     if not spin_until(node, condition, timeout, graph_running(launcher)):
         raise BenchError(f'no {what} within {timeout:.0f} s')
-
-
-STARTED = re.compile(r'^launch_graph: started (\S+) \(pid (\d+)\)', re.MULTILINE)
-"""launch_graph.sh's line for each process it starts: a node's name, or a container's (``controllers``)."""
-
-
-def launched_processes(log_text: str) -> dict:
-    """pid -> name of every process launch_graph.sh reports started in its output ``log_text``."""
-    return {int(pid): name for name, pid in STARTED.findall(log_text)}
-
-
-def node_cpu_seconds(processes: dict) -> dict:
-    """CPU time (s, user + system, every thread) of each process of ``processes`` (pid -> name) still
-    running, by name, from /proc."""
-    seconds = {name: process_cpu_seconds(pid) for pid, name in processes.items()}
-    return {name: value for name, value in seconds.items() if value is not None}
-
-
-def cpu_per_tick_ms(before: dict, after: dict, ticks: float) -> dict:
-    """ms of CPU per tick of each node between two ``node_cpu_seconds`` readings."""
-    return {name: (after[name] - before[name]) * 1e3 / ticks for name in after if name in before and ticks > 0}
 
 
 def missed_between(first: dict, last: dict, rate: float, elapsed: float) -> float:
@@ -365,241 +285,12 @@ def node_tick_cpu_ms(first: dict, last: dict) -> dict:
     return result
 
 
-BASELINES = (('baseline_ticks_per_s', False, False), ('raw_baseline_ticks_per_s', True, False),
-             ('composed_raw_baseline_ticks_per_s', True, True))
-"""The relay chains a lockstep row is compared with: its key, raw, composed (measure_relay_chain)."""
-COMPOSED_CHAIN_CPU = 'composed_raw_baseline_cpu_ms_per_tick'
-"""The lockstep row's key of the composed raw chain's CPU per tick (ms, its container's every thread): what
-the controllers' container costs per tick beyond their update steps is held against it."""
-CONTAINER = 'controllers'
-"""The composed layout's container of the controllers, as launch_graph.sh names it."""
-CONTROLLER_NODES = TIMED_NODES[1:]
-"""The timed nodes in that container (every one but the sim)."""
-
-
-def overhead_rows(bench: dict) -> list:
-    """Per model in the composed layout, in lockstep: the controllers' container's CPU per tick (ms), the sum
-    of their update steps' mean CPU per tick (ms, ``node_tick_cpu_ms``), what is left (the nodes' cost per
-    tick beyond their maths: decoding, checks, pairing, diagnostics, publishing, the executor and the
-    middleware) and that against the composed raw relay chain's CPU per tick of the same size."""
-    rows = []
-    for lockstep in bench['lockstep']:
-        model, layout = lockstep['model'], lockstep['layout']
-        cpu = [row['cpu_ms_per_tick'] for row in bench.get('node_cpu_ms_per_tick', ())
-               if (row['model'], row['layout'], row['mode'], row['node']) == (model, layout, 'lockstep', CONTAINER)]
-        updates = [row['update_cpu_ms_per_tick'] for row in bench.get('node_tick_cpu_ms', ())
-                   if (row['model'], row['layout'], row['mode']) == (model, layout, 'lockstep')
-                   and '/' + row['node'] in CONTROLLER_NODES]
-        chain = lockstep.get(COMPOSED_CHAIN_CPU)
-        if layout != 'composed' or not cpu or len(updates) != len(CONTROLLER_NODES) or not chain:
-            continue
-        beyond = cpu[0] - sum(updates)
-        rows.append({'model': model, 'muscles': lockstep['muscles'], 'container_cpu_ms_per_tick': cpu[0],
-                     'update_ms_per_tick': sum(updates), 'beyond_update_ms_per_tick': beyond,
-                     'chain_cpu_ms_per_tick': chain, 'ratio_to_chain': beyond / chain})
-    return rows
-
-
-def bench_json(machine: str, lockstep: list, realtime: list, node_cost: list, latency_budget: list = (),
-               rate_search: list = (), node_cpu: list = (), viewer: bool = False, learning: bool = False,
-               node_tick_cpu: list = ()) -> dict:
-    """The bench.json layout (see the module docstring); ``max_realtime_rate_hz`` from ``rate_search``."""
-    bench = {'machine': machine, 'viewer': viewer, 'lockstep': lockstep, 'realtime': realtime,
-             'node_cost_ms': node_cost, 'latency_budget_ms': list(latency_budget), 'rate_search': list(rate_search),
-             'max_realtime_rate_hz': max_realtime_rates(rate_search), 'node_cpu_ms_per_tick': list(node_cpu),
-             'learning': learning, 'node_tick_cpu_ms': list(node_tick_cpu)}
-    bench['overhead_ms_per_tick'] = overhead_rows(bench)
-    return bench
-
-
-def max_realtime_rates(trials) -> list:
-    """Per model and layout (in the order of ``trials``), the highest rate of its trials that held; None if
-    none held."""
-    best = {}
-    for trial in trials:
-        entry = best.setdefault((trial['model'], trial['layout']), {
-            'model': trial['model'], 'muscles': trial['muscles'], 'layout': trial['layout'], 'rate_hz': None})
-        if trial['held'] and (entry['rate_hz'] is None or trial['rate_hz'] > entry['rate_hz']):
-            entry['rate_hz'] = trial['rate_hz']
-    return list(best.values())
-
-
 def rates_to_try(ladder, start: float, held: bool) -> list:
     """The ladder's rates (Hz) the search tries after ``start``: above it, lowest first, when ``start``
     held (it goes up until one fails); below it, highest first, when it did not (down until one holds)."""
     if held:
         return sorted(rate for rate in ladder if rate > start)
     return sorted((rate for rate in ladder if rate < start), reverse=True)
-
-
-def held(window: dict, rate: float) -> bool:
-    due = rate * window['elapsed_s']
-    return not window['gave_up'] and window['missed_ticks'] < HELD_MISSED_FRACTION * due
-
-
-def missed_percent(row: dict) -> float:
-    """A real-time row's missed ticks in percent of its due ticks."""
-    return 100.0 * row['missed_ticks'] / max(row['rate_hz'] * row['duration_s'], 1.0)
-
-
-def cpu_totals(bench: dict) -> dict:
-    """(model, layout, mode) -> ms of CPU per tick of all the graph's processes, in the rows' order."""
-    totals = {}
-    for row in bench.get('node_cpu_ms_per_tick', ()):
-        key = (row['model'], row['layout'], row['mode'])
-        totals[key] = totals.get(key, 0.0) + row['cpu_ms_per_tick']
-    return totals
-
-
-def _ratio(value: float, baseline) -> str:
-    return f'{value / baseline:.2f}' if baseline else '-'
-
-
-def layouts_table(bench: dict) -> list:
-    """The layouts side by side: per model and layout, the lockstep rate against the composed raw chain, the
-    CPU per lockstep tick, the real-time window's missed ticks and latency, the highest rate held."""
-    realtime = {(row['model'], row['layout']): row for row in bench['realtime']}
-    best = {(row['model'], row['layout']): row['rate_hz'] for row in bench['max_realtime_rate_hz']}
-    totals = cpu_totals(bench)
-    lines = ['| model | muscles | layout | lockstep ticks/s | graph / composed raw chain | CPU per lockstep tick (ms) '
-             '| real-time missed (%) | latency p50 (ms) | highest rate held (Hz) |',
-             '|---|---|---|---|---|---|---|---|---|']
-    for row in bench['lockstep']:
-        key = (row['model'], row['layout'])
-        cpu = totals.get((*key, 'lockstep'))
-        window = realtime.get(key)
-        missed = f'{missed_percent(window):.2f} at {window["rate_hz"]:g} Hz' if window else '-'
-        latency = f'{window["latency_ms"]["p50"]:.2f}' if window else '-'
-        rate = '-' if key not in best else 'none' if best[key] is None else f'{best[key]:g}'
-        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["ticks_per_s"]:.0f} | '
-                     f'{_ratio(row["ticks_per_s"], row.get("composed_raw_baseline_ticks_per_s"))} | '
-                     f'{"-" if cpu is None else f"{cpu:.3f}"} | {missed} | {latency} | '
-                     f'{rate} |')
-    return lines
-
-
-def summary_table(bench: dict) -> str:
-    lines = layouts_table(bench)
-    lines += ['', '| model | muscles | layout | hops | lockstep ticks/s | typed chain ticks/s | raw chain ticks/s | '
-              'composed raw chain ticks/s | graph / typed chain | graph / raw chain | graph / composed raw chain |',
-              '|---|---|---|---|---|---|---|---|---|---|---|']
-    for row in bench['lockstep']:
-        chains = [row.get(key) for key, _, _ in BASELINES]
-        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["hops"]} | '
-                     f'{row["ticks_per_s"]:.0f} | '
-                     + ' | '.join('-' if chain is None else f'{chain:.0f}' for chain in chains) + ' | '
-                     + ' | '.join(_ratio(row['ticks_per_s'], chain) for chain in chains) + ' |')
-    lines += ['', '| model | muscles | layout | rate (Hz) | duration (s) | ticks | missed | missed (%) | '
-              'latency p50 / p99 / max (ms) |', '|---|---|---|---|---|---|---|---|---|']
-    for row in bench['realtime']:
-        latency = row['latency_ms']
-        lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["rate_hz"]:g} | '
-                     f'{row["duration_s"]:.0f} | {row["ticks"]} | {row["missed_ticks"]} | {missed_percent(row):.2f} | '
-                     f'{latency["p50"]:.2f} / {latency["p99"]:.2f} / {latency["max"]:.1f} |')
-    lines += ['', '| node | muscles | layout | compute p50 (ms) | compute p99 (ms) |', '|---|---|---|---|---|']
-    for row in bench['node_cost_ms']:
-        lines.append(f'| {row["node"]} | {row["muscles"]} | {row["layout"]} | {row["p50"]:.3f} | {row["p99"]:.3f} |')
-    if bench.get('node_cpu_ms_per_tick'):
-        lines += ['', '| model | layout | mode | process | CPU per tick (ms) |', '|---|---|---|---|---|']
-        for row in bench['node_cpu_ms_per_tick']:
-            lines.append(f'| {row["model"]} | {row["layout"]} | {row["mode"]} | {row["node"]} | '
-                         f'{row["cpu_ms_per_tick"]:.3f} |')
-        lines += [f'| {model} | {layout} | {mode} | all processes | {total:.3f} |'
-                  for (model, layout, mode), total in cpu_totals(bench).items()]
-    if bench.get('node_tick_cpu_ms'):
-        lines += ['', '| model | layout | node | update step CPU per tick (ms) | input callbacks CPU per tick (ms) | '
-                  'beyond the update (ms) |', '|---|---|---|---|---|---|']
-        lines += [f'| {row["model"]} | {row["layout"]} | {row["node"]} | {row["update_cpu_ms_per_tick"]:.3f} | '
-                  f'{row["callback_cpu_ms_per_tick"]:.3f} | {row["beyond_update_ms_per_tick"]:.3f} |'
-                  for row in bench['node_tick_cpu_ms']]
-    overheads = bench.get('overhead_ms_per_tick', ())
-    if overheads:
-        lines += ['', '| model | muscles | controllers CPU per lockstep tick (ms) | their update steps (ms) | '
-                  'beyond the update steps (ms) | composed raw chain CPU per tick (ms) | beyond / chain |',
-                  '|---|---|---|---|---|---|---|']
-        lines += [f'| {row["model"]} | {row["muscles"]} | {row["container_cpu_ms_per_tick"]:.3f} | '
-                  f'{row["update_ms_per_tick"]:.3f} | {row["beyond_update_ms_per_tick"]:.3f} | '
-                  f'{row["chain_cpu_ms_per_tick"]:.3f} | {row["ratio_to_chain"]:.2f} |' for row in overheads]
-    if bench.get('rate_search'):
-        lines += ['', '| model | muscles | layout | rate (Hz) | seconds | ticks | missed | held |',
-                  '|---|---|---|---|---|---|---|---|']
-        for row in bench['rate_search']:
-            lines.append(f'| {row["model"]} | {row["muscles"]} | {row["layout"]} | {row["rate_hz"]:g} | '
-                         f'{row["duration_s"]:.0f} | {row["ticks"]} | {row["missed_ticks"]} | '
-                         f'{"yes" if row["held"] else "no"} |')
-        best = ', '.join(f'{row["model"]} {row["layout"]} ' + (f'{row["rate_hz"]:g} Hz' if row['rate_hz'] else 'none')
-                         for row in bench['max_realtime_rate_hz'])
-        lines += ['', f'Highest rate held (under {100 * HELD_MISSED_FRACTION:g} % missed): {best}']
-    if bench.get('latency_budget_ms'):
-        lines += ['', '| model | layout | rate (Hz) | after /muscle_states: topic | ticks | p50 (ms) | p99 (ms) |',
-                  '|---|---|---|---|---|---|---|']
-        for row in bench['latency_budget_ms']:
-            lines.append(f'| {row["model"]} | {row["layout"]} | {row["rate_hz"]:g} | {row["topic"]} | {row["ticks"]} | '
-                         f'{row["p50"]:.2f} | {row["p99"]:.2f} |')
-    return '\n'.join(lines)
-
-
-LAYOUT_STYLES = {'composed': ('-', 'o'), 'separate': ('--', 'x')}
-"""The plot's line style and marker of each layout."""
-
-
-def plot(bench: dict, path: Path) -> None:
-    """Three panels, the layouts side by side: lockstep ticks/s of the relay chains and of the graph in each
-    layout; each process's CPU per lockstep tick, stacked, per model and layout; each node's update step."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    fig, (rate_ax, cpu_ax, cost_ax) = plt.subplots(1, 3, figsize=(17, 5))
-    rows = bench['lockstep']
-    models = list(dict.fromkeys(row['model'] for row in rows))
-    first = {row['model']: row for row in reversed(rows)}
-    graph = {(row['model'], row['layout']): row['ticks_per_s'] for row in rows}
-    series = [(label, [first[model].get(key) or 0.0 for model in models])
-              for (key, _, _), label in zip(BASELINES, ('typed relay chain', 'raw relay chain',
-                                                        'composed raw relay chain'))]
-    series += [(f'AIC graph (JAIC), {layout}', [graph.get((model, layout), 0.0) for model in models])
-               for layout in dict.fromkeys(row['layout'] for row in rows)]
-    width = 0.8 / len(series)
-    for k, (label, values) in enumerate(series):
-        rate_ax.bar([i + (k - (len(series) - 1) / 2) * width for i in range(len(models))], values, width,
-                    label=label)
-    rate_ax.set_xticks(range(len(models)), [f'{model}\n{first[model]["muscles"]} muscles' for model in models])
-    rate_ax.set_ylabel('lockstep ticks/s')
-    rate_ax.set_title(f'lockstep, {HOPS} hops')
-    rate_ax.legend(fontsize=7)
-    cpu = [row for row in bench.get('node_cpu_ms_per_tick', ()) if row['mode'] == 'lockstep']
-    bars = list(dict.fromkeys((row['model'], row['layout']) for row in cpu))
-    bottom = [0.0] * len(bars)
-    for name in dict.fromkeys(row['node'] for row in cpu):
-        heights = [sum(row['cpu_ms_per_tick'] for row in cpu if (row['model'], row['layout']) == bar
-                       and row['node'] == name) for bar in bars]
-        cpu_ax.bar(range(len(bars)), heights, 0.6, bottom=bottom, label=name)
-        bottom = [b + h for b, h in zip(bottom, heights)]
-    cpu_ax.set_xticks(range(len(bars)), [f'{model}\n{layout}' for model, layout in bars])
-    cpu_ax.set_ylabel('CPU per lockstep tick (ms, every thread)')
-    cpu_ax.set_title('CPU per tick by process')
-    if bars:
-        cpu_ax.legend(fontsize=7)
-    costs = bench['node_cost_ms']
-    for name in sorted({row['node'] for row in costs}):
-        color = None
-        for layout in dict.fromkeys(row['layout'] for row in costs):
-            points = sorted((row['muscles'], row['p50']) for row in costs
-                            if row['node'] == name and row['layout'] == layout)
-            if points:
-                style, marker = LAYOUT_STYLES.get(layout, (':', '.'))
-                line, = cost_ax.plot([p[0] for p in points], [p[1] for p in points], style, marker=marker,
-                                     color=color, label=f'{name}, {layout}')
-                color = line.get_color()
-    cost_ax.set_xlabel('muscles')
-    cost_ax.set_ylabel('update step per tick, p50 (ms)')
-    cost_ax.set_yscale('log')
-    cost_ax.set_title('update step per tick (o composed, x separate)')
-    cost_ax.legend(fontsize=6)
-    fig.suptitle(bench['machine'], fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def search_rates(node, model: str, muscles: int, layout: str, start: dict, options, log_dir: Path) -> list:
@@ -679,64 +370,3 @@ def run(node, options, output_dir: Path) -> dict:
                 trials += search_rates(node, model, muscles, layout, start, options, logs)
     return bench_json(machine_description(), lockstep, realtime, node_cost, budget, trials, node_cpu,
                       options.viewer, options.learn, tick_cpu)
-
-
-def build_parser():
-    parser = argparse.ArgumentParser(prog='run_bench', description=__doc__.split('\n\n')[0])
-    parser.add_argument('--models', nargs='+', default=['elbow', 'arm', 'body'])
-    add_graph_tool_arguments(parser, 'bench')
-    parser.add_argument('--layouts', nargs='+', choices=LAYOUTS,
-                        help='the layouts every graph measurement runs in, in this order (default: '
-                             f'{" ".join(LAYOUTS)}; --layout L is --layouts L)')
-    parser.add_argument('--lockstep-seconds', type=float, default=20.0,
-                        help='wall seconds measured in lockstep')
-    parser.add_argument('--realtime-seconds', type=float, default=60.0,
-                        help='wall seconds measured in real time (the issue\'s target is stated for 600)')
-    parser.add_argument('--rate', type=float, default=500.0, help='real-time control rate (Hz)')
-    parser.add_argument('--warmup', type=float, default=3.0,
-                        help='wall seconds after the target before measuring')
-    parser.add_argument('--baseline-ticks', type=int, default=3000, help='relay-chain ticks timed per model')
-    parser.add_argument('--search-seconds', type=float, default=60.0,
-                        help='wall seconds a rate must hold in the rate search (0: no search)')
-    parser.add_argument('--search-rates', type=float, nargs='+', default=list(SEARCH_RATES),
-                        help='the rates (Hz) the search may try')
-    parser.add_argument('--viewer', action='store_true',
-                        help='run every graph with the sim\'s live viewer open (needs a display)')
-    parser.add_argument('--learn', action='store_true',
-                        help='run every graph with the muscle-model learner on (launch_graph.sh --learn): what '
-                             'online learning costs the control loop')
-    return parser
-
-
-def parse_options(args=None):
-    """run_bench's options, ``layouts`` resolved: --layouts, else --layout alone, else every layout."""
-    parser = build_parser()
-    options = parse_graph_tool_options(parser, args)
-    if options.layouts and options.layout:
-        parser.error('give --layouts or --layout, not both')
-    options.layouts = list(dict.fromkeys(options.layouts or ([options.layout] if options.layout else LAYOUTS)))
-    return options
-
-
-def main(args=None):
-    options = parse_options(args)
-    output_dir = results_dir(options, 'bench')
-    result = {}
-    with graph_domain() as domain_id:
-        print(f'[bench] ROS_DOMAIN_ID={domain_id}, results in {output_dir}', flush=True)
-        status = run_with_node('run_bench', lambda node: result.update(run(node, options, output_dir)),
-                               (RuntimeError,), args)
-    if status:
-        sys.exit(status)
-    (output_dir / 'bench.json').write_text(json.dumps(result, indent=2))
-    plot(result, output_dir / 'bench.png')
-    table = summary_table(result)
-    extras = ''.join(text for key, text in (('viewer', ', the live viewer open'), ('learning', ', the learner on'))
-                     if result[key])
-    (output_dir / 'bench.md').write_text(f'# Bench ({result["machine"]}{extras})\n\n{table}\n')
-    print(table)
-    print(f'\n{output_dir / "bench.json"}, {output_dir / "bench.png"}, {output_dir / "bench.md"}')
-
-
-if __name__ == '__main__':
-    main()

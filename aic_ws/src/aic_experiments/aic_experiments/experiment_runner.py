@@ -1,7 +1,5 @@
-"""run_experiment: run an experiment with each controller, record it, analyse it.
-
-    run_experiment --experiment config/experiments/elbow.yaml [--controllers jaic msc] [--output results/elbow]
-                   [--sim-param model_error_scale:=0.5 ...]
+"""An experiment run with each controller, recorded and analysed: run_experiment's work (its command line
+is ``experiment_cli``).
 
 Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
 own process group; publish every stamped target of the experiment up front on /target_posture and its latched
@@ -16,9 +14,7 @@ run (the file with any --sim-param applied) is kept as experiment.yaml beside th
 of its own: after the run, so it never touches the run's timing); where rendering cannot start the
 experiment still succeeds, and one line says why no video was written."""
 
-import argparse
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -27,14 +23,13 @@ from pathlib import Path
 import rclpy
 import yaml
 from rclpy.duration import Duration
-from rclpy.executors import ExternalShutdownException
 from builtin_interfaces.msg import Time
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_analysis.analysis import printed_summary, run_analysis
-from aic_analysis.experiment import CONTROLLERS, parse_experiment
+from aic_analysis.cli import run_analysis
+from aic_analysis.experiment import parse_experiment
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC
 from aic_common.qos import RECORDER_PROGRESS_QOS, CommandPublisher, control_subscription_qos
 from aic_common.ros_domain import graph_domain
@@ -42,13 +37,16 @@ from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_interfaces.srv import CheckPublishersMatched
 from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS_TOPIC
 
+from .graph_tools import POLL_PERIOD, aic_root, launcher_arguments, run_with_node, spin_until
+from .processes import stop_launched
+
+
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
+
 RECORDER_NODE = 'mcap_recorder'
 START_SERVICE = '/muscle_driver_sim/start'
 CHECK_MATCHED_SERVICE = f'/{RECORDER_NODE}/check_matched'
-POLL_PERIOD = 0.05
-"""Wall time (s) between checks while waiting."""
 
 
 class GraphError(RuntimeError):
@@ -261,198 +259,11 @@ class ControllerRun:
                   f'{self.launcher_log}', file=sys.stderr)
 
 
-def kill_session(session_id: int) -> list:
-    """SIGKILL every process of the session ``session_id`` (Linux /proc); returns their command lines."""
-    killed = []
-    for entry in Path('/proc').iterdir():
-        if not entry.name.isdigit():
-            continue
-        pid = int(entry.name)
-        try:
-            if os.getsid(pid) != session_id:
-                continue
-            if (entry / 'stat').read_text().rsplit(')', 1)[1].split()[0] == 'Z':
-                continue  # exited, waiting to be reaped
-            command = (entry / 'cmdline').read_bytes().replace(b'\0', b' ').decode(errors='replace').strip()
-            os.kill(pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError, FileNotFoundError):
-            continue
-        killed.append(f'{pid} {command[:80]}')
-    return killed
-
-
-def stop_launched(processes, timeout: float) -> tuple:
-    """Stop processes started in sessions of their own (a launcher and its nodes, a restarted node): SIGINT to
-    each still running (a launcher stops its nodes, the recorder finishes its bag), then, once it has exited
-    or after ``timeout`` s, SIGKILL to everything left in its session (the nodes run in process groups of
-    their own, so killing a group would orphan them), and reap it. Returns (the processes that did not stop
-    within the timeout, the command lines of the processes killed)."""
-    processes = [process for process in processes if process is not None]
-    for process in processes:
-        if process.poll() is None:
-            process.send_signal(signal.SIGINT)
-    late, killed = [], []
-    for process in processes:
-        try:
-            process.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            late.append(process)
-        killed += kill_session(process.pid)
-        process.wait()
-    return late, killed
-
-
-def spin_until(node, condition, timeout: float, check=None, period: float = POLL_PERIOD) -> bool:
-    """Spin ``node`` until ``condition()`` holds (True) or ``timeout`` s of wall time pass (False); ``check()``
-    runs before every turn and raises to abort (the graph stopped)."""
-    deadline = time.monotonic() + timeout
-    while not condition():
-        if check is not None:
-            check()
-        if time.monotonic() > deadline:
-            return False
-        rclpy.spin_once(node, timeout_sec=period)
-    return True
-
-
-def spin_for(node, seconds: float, check=None, period: float = POLL_PERIOD) -> None:
-    """Spin ``node`` for ``seconds`` of wall time, ``check()`` before every turn (see ``spin_until``)."""
-    spin_until(node, lambda: False, seconds, check, period)
-
-
-def build_parser():
-    parser = argparse.ArgumentParser(prog='run_experiment', description=__doc__.split('\n\n')[0])
-    parser.add_argument('--experiment', required=True, help='experiment YAML (config/experiments/...)')
-    parser.add_argument('--controllers', nargs='+', choices=CONTROLLERS,
-                        help='subset of the experiment\'s controllers (default: all of them)')
-    parser.add_argument('--sim-param', action='append', default=[], type=sim_parameter, metavar='NAME:=VALUE',
-                        help='set a sim parameter over the experiment\'s sim_parameters (repeatable), e.g. '
-                             'model_error_scale:=0.5 to run the same experiment on a robot nearer its model')
-    add_graph_tool_arguments(parser, '<experiment name>')
-    parser.add_argument('--mode', default='lockstep', choices=['lockstep', 'realtime'])
-    parser.add_argument('--stall-timeout', type=float, default=30.0,
-                        help='wall seconds without sim-clock progress before giving up')
-    parser.add_argument('--stop-timeout', type=float, default=30.0,
-                        help='wall seconds to wait for the launcher to stop the graph')
-    parser.add_argument('--ground-truth-estimate', action='store_true',
-                        help='a diagnostic, never a controller (no robot has its true joint angles): the '
-                             'controller node reads /ground_truth/joint_states in place of '
-                             '/estimated_joint_states, which separates what the estimate does from what the '
-                             'decision does; the EKF runs and is recorded as ever (the file\'s '
-                             '"diagnostic: {ground_truth_estimate: true}", kept in experiment.yaml and the summary)')
-    parser.add_argument('--no-video', action='store_true',
-                        help='no video and stills of the run (they are rendered from the bags after the analysis)')
-    return parser
-
-
-def sim_parameter(text: str) -> tuple:
-    """'name:=value' -> (name, value), the value read as YAML (0.5 -> float, true -> bool)."""
-    name, separator, value = text.partition(':=')
-    if not separator or not name:
-        raise argparse.ArgumentTypeError(f'expected name:=value, got {text!r}')
-    return name, yaml.safe_load(value)
-
-
 def experiment_as_run(path, sim_parameters) -> dict:
     """The experiment file's contents with ``sim_parameters`` ((name, value) pairs) set over its own."""
     data = yaml.safe_load(Path(path).read_text())
     data['sim_parameters'] = {**(data.get('sim_parameters') or {}), **dict(sim_parameters)}
     return data
-
-
-LAYOUTS = ('composed', 'separate')
-"""launch_graph.sh's --layout: which nodes share a process."""
-
-
-def add_graph_tool_arguments(parser, results: str, layout: bool = True) -> None:
-    """The options every tool that starts its own graph has: --output (default results/``results``),
-    --launcher, --startup-timeout, --param and, with ``layout``, --layout (``launcher_arguments`` passes
-    them on; a tool whose graphs each choose their layout has none)."""
-    parser.add_argument('--output', help=f'results directory (default results/{results})')
-    parser.add_argument('--launcher', help='graph launcher (default $AIC_ROOT/scripts/launch_graph.sh)')
-    parser.add_argument('--startup-timeout', type=float, default=60.0,
-                        help='wall seconds to wait for the graph to come up')
-    parser.add_argument('--param', dest='node_param', action='append', default=[], metavar='NAME:=VALUE',
-                        help='a parameter for every node of the graph (repeatable), e.g. sched_priority:=50')
-    if layout:
-        parser.add_argument('--layout', choices=LAYOUTS,
-                            help="composed: the controllers in one process; separate: every node its own; "
-                                 "default: the launcher's (composed, or $AIC_LAYOUT)")
-
-
-def launcher_arguments(options) -> list:
-    """The launcher's arguments for ``--param`` (each one to every node) and ``--layout``."""
-    words = [word for parameter in options.node_param for word in ('--param', parameter)]
-    return words + (['--layout', options.layout] if getattr(options, 'layout', None) else [])
-
-
-def parse_graph_tool_options(parser, args):
-    """A graph tool's options (ROS arguments removed) with ``launcher`` resolved."""
-    options = parser.parse_args(rclpy.utilities.remove_ros_args(sys.argv if args is None else args)[1:])
-    options.launcher = options.launcher or str(aic_root() / 'scripts' / 'launch_graph.sh')
-    return options
-
-
-def results_dir(options, name: str) -> Path:
-    """``--output``, else $AIC_ROOT/results/``name``; made if missing."""
-    path = Path(options.output or aic_root() / 'results' / name).resolve()
-    path.mkdir(parents=True, exist_ok=True)
-    return path
-
-
-def aic_root() -> Path:
-    return Path(os.environ.get('AIC_ROOT', '.'))
-
-
-def run_with_node(node_name: str, work, errors: tuple, args=None) -> int:
-    """Run ``work(node)`` with an rclpy node of its own; the exit status: 0, 1 when it raised one of
-    ``errors`` (printed), 130 when interrupted."""
-    rclpy.init(args=args)
-    node = rclpy.create_node(node_name)
-    try:
-        work(node)
-    except errors as error:
-        print(f'{node_name}: {error}', file=sys.stderr)
-        return 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        print(f'{node_name}: interrupted', file=sys.stderr)
-        return 130
-    finally:
-        if rclpy.ok():
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
-
-
-def main(args=None):
-    options = parse_graph_tool_options(build_parser(), args)
-    data = experiment_as_run(options.experiment, options.sim_param)
-    if options.ground_truth_estimate:
-        data['diagnostic'] = {'ground_truth_estimate': True}
-    experiment = parse_experiment(data)
-    controllers = options.controllers or list(experiment.controllers)
-    output_dir = results_dir(options, experiment.name)
-    (output_dir / 'experiment.yaml').write_text(
-        f'# {experiment.name} as run_experiment ran it (from {options.experiment})\n'
-        + yaml.safe_dump(data, sort_keys=False))
-    with graph_domain() as domain_id:
-        print(f'{experiment.name}: {len(experiment.targets())} targets, {experiment.duration:.2f} s sim time, '
-              f'controllers {", ".join(controllers)}, ROS_DOMAIN_ID={domain_id}, results in {output_dir}',
-              flush=True)
-        status = run_with_node('run_experiment', lambda node: [
-            ControllerRun(experiment, controller, output_dir, options).run(node) for controller in controllers],
-            (GraphError,), args)
-    if status:
-        sys.exit(status)
-    summary = run_analysis(experiment, output_dir, controllers)
-    print()
-    print(printed_summary(summary))
-    print(f'\nsummary: {output_dir / "summary.md"}, {output_dir / "summary.json"}; '
-          f'figure: {output_dir / (experiment.name + ".png")}')
-    if experiment.learning.get('then'):
-        run_follow_ups(experiment, output_dir, controllers[0], options, args)
-    if not options.no_video:
-        write_video(output_dir, controllers)
 
 
 def run_follow_ups(experiment, output_dir: Path, controller: str, options, args) -> None:
@@ -501,7 +312,3 @@ def write_video(output_dir: Path, controllers) -> int:
     if status < 0:
         print(f'no video: the renderer was killed by signal {-status}', file=sys.stderr)
     return status
-
-
-if __name__ == '__main__':
-    main()

@@ -1,8 +1,6 @@
-"""run_faults: crash each controller process in the middle of a real-time run, restart it, and measure what
-the muscle modules did and how long the graph took to recover. `make faults` runs every scenario.
-
-    run_faults [--scenarios motor_current_controller controllers ...] [--sched-priority 50]
-               [--output results/faults]
+"""The fault scenarios (run_faults; its command line is ``fault_cli``): crash each controller process in the
+middle of a real-time run, restart it, and measure what the muscle modules did and how long the graph took to
+recover.
 
 Scenarios (SCENARIOS), one per process that can crash:
 
@@ -34,7 +32,8 @@ container, /muscle_commands of its last node on the tick path; the ground-truth 
 other process still runs (for the container: the sim), the sim's tick rate during the outage, when every
 module settled at T_bias (and whether the driver reported its own safe hold), the peak tension during the
 outage, and after the restart when the process's output came back and when the elbow was back within
-``--tolerance`` deg of the target. Writes ``faults.json`` and ``faults.md`` and prints the table.
+``--tolerance`` deg of the target: the result of each scenario, a row of faults.json and of the table of
+``fault_tables``.
 
 Expected behaviour (docs/architecture.md): a dead EKF or AIC leaves the MSC without fresh stiffness, so after
 its ``stiffness_timeout`` it commands T_bias to every muscle; a dead MSC or JSC leaves the current controller
@@ -51,13 +50,10 @@ scheduler go without CPU for up to a second at a time, and the sim and this runn
 docs/notebook.md "The stall after a SIGKILL").
 """
 
-import argparse
-import json
 import math
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -68,12 +64,11 @@ from sensor_msgs.msg import JointState
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
 from aic_common.node_utils import alive, apply_scheduling
 from aic_common.qos import REALTIME_CONTROL_QOS, CommandPublisher
-from aic_common.ros_domain import graph_domain
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .experiment_runner import (add_graph_tool_arguments, launcher_arguments, parse_graph_tool_options,
-                                results_dir, run_with_node, spin_for, stop_launched)
+from .graph_tools import launcher_arguments, spin_for
+from .processes import stop_launched
 
 SCENARIOS = {
     # killed process (launch_graph's name for it): (controller of the graph, its output topic, the layout)
@@ -266,79 +261,10 @@ def run_scenario(node, killed: str, options, output_dir: Path) -> dict:
     return result
 
 
-def _fmt(value, digits=2, unit=''):
-    if value is None:
-        return 'never'
-    if isinstance(value, bool):
-        return 'yes' if value else 'NO'
-    return f'{value:.{digits}f}{unit}'
-
-
-def fault_table(results) -> str:
-    lines = ['| killed process | graph | others alive | sim during outage (ticks/s) '
-             '| every module at T_bias after (s) | driver safe hold | tensions at end of outage (kgf) '
-             '| peak tension in outage (kgf) | elbow at end of outage (deg) | output back after restart (s) '
-             '| elbow near target after restart (s) | elbow at the end (deg) |',
-             '|---|---|---|---|---|---|---|---|---|---|---|---|']
-    for r in results:
-        others = 'yes' if r['others_alive'] else 'NO: ' + ', '.join(r['dead_others'])
-        lines.append(f"| {r['killed']} | {r['controller']} | {others} | {r['sim_rate_hz']:.0f} "
-                     f"| {_fmt(r['safe_tension_after_s'])} | {_fmt(r['driver_safe_hold'])} "
-                     f"| {' / '.join(f'{v:.1f}' for v in r['tension_end_of_outage_kgf'] or [])} "
-                     f"| {_fmt(r['peak_tension_kgf'], 1)} | {_fmt(r['angle_end_of_outage_deg'], 1)} "
-                     f"| {_fmt(r['output_back_s'])} | {_fmt(r['posture_back_s'])} "
-                     f"| {_fmt(None if r['final_angle'] is None else math.degrees(r['final_angle']), 1)} |")
-    return '\n'.join(lines)
-
-
-def build_parser():
-    parser = argparse.ArgumentParser(prog='run_faults', description=__doc__.split('\n\n')[0])
-    parser.add_argument('--scenarios', nargs='+', choices=list(SCENARIOS), default=list(SCENARIOS),
-                        help='processes to kill, one scenario each (default: all); controllers is the '
-                             "composed layout's container of every controller")
-    add_graph_tool_arguments(parser, 'faults', layout=False)
-    parser.add_argument('--control-rate', type=float, default=500.0, help='control rate of the sim (Hz)')
-    parser.add_argument('--target', type=float, default=-45.0, help='elbow target (deg)')
-    parser.add_argument('--tolerance', type=float, default=10.0,
-                        help='elbow within this of the target (deg) counts as recovered')
-    parser.add_argument('--settle', type=float, default=4.0, help='s before the kill')
-    parser.add_argument('--outage', type=float, default=3.0, help='s between the kill and the restart')
-    parser.add_argument('--recover', type=float, default=6.0, help='s after the restarted node\'s first output')
-    parser.add_argument('--sched-priority', type=int, default=0, choices=range(0, 100), metavar='0-99',
-                        help='SCHED_FIFO priority of this runner and every node (0: the default scheduler)')
-    parser.add_argument('--restart-retry', type=float, default=20.0,
-                        help='s without output after which the restarted node is restarted again')
-    return parser
-
-
-def _run_scenarios(node, options, output_dir, results: list) -> None:
+def run_scenarios(node, options, output_dir, results: list) -> None:
     """Run the scenarios in turn, appending each result to ``results``."""
     apply_scheduling(node.get_logger(), options.sched_priority, '')
     for killed in options.scenarios:
         print(f'[faults] {killed}: settle {options.settle:g} s, kill, {options.outage:g} s outage, restart, '
               f'{options.recover:g} s', flush=True)
         results.append(run_scenario(node, killed, options, output_dir))
-
-
-def main(args=None):
-    parser = build_parser()
-    options = parse_graph_tool_options(parser, args)
-    output_dir = results_dir(options, 'faults')
-    results = []
-    with graph_domain() as domain_id:
-        print(f'[faults] ROS_DOMAIN_ID={domain_id}', flush=True)
-        status = run_with_node('run_faults', lambda node: _run_scenarios(node, options, output_dir, results),
-                               (ScenarioError,), args)
-    (output_dir / 'faults.json').write_text(json.dumps({'model': MODEL, 'target_deg': options.target,
-                                                        'control_rate_hz': options.control_rate,
-                                                        'scenarios': results}, indent=2))
-    table = fault_table(results)
-    (output_dir / 'faults.md').write_text(f'# Faults ({MODEL}, real time at {options.control_rate:g} Hz, '
-                                          f'elbow held at {options.target:g} deg)\n\n{table}\n')
-    print(table)
-    print(f'\n{output_dir / "faults.md"}, {output_dir / "faults.json"}')
-    sys.exit(status)
-
-
-if __name__ == '__main__':
-    main()

@@ -6,20 +6,26 @@ publishes the serialized bytes (no message object), as the graph's nodes do with
 
 from rclpy.node import Node
 
-from aic_common.node_utils import declare, spin_node
+from aic_common.node_utils import spin_node
+from aic_common.parameters import ParameterSpec, declare_parameters
 from aic_common.qos import CONTROL_QOS
 from aic_interfaces.msg import MuscleState
+
+PARAMETERS = (
+    ParameterSpec('input_topic', '/bench/hop0', 'Topic the MuscleState messages come in on.', read_only=True),
+    ParameterSpec('output_topic', '/bench/hop1', 'Topic they are republished on.', read_only=True),
+    ParameterSpec('raw', False, 'Relay the serialized bytes instead of message objects.', read_only=True),
+)
+"""The parameters this node declares, in order (aic_common.parameters)."""
+SHARED_PARAMETERS = ()
+"""None declared by a base class (a plain rclpy node)."""
 
 
 class BenchRelay(Node):
     def __init__(self, **node_options):
         super().__init__('bench_relay', **node_options)
-        input_topic = declare(self, 'input_topic', '/bench/hop0', 'Topic the MuscleState messages come in on.',
-                              read_only=True)
-        output_topic = declare(self, 'output_topic', '/bench/hop1', 'Topic they are republished on.',
-                               read_only=True)
-        raw = declare(self, 'raw', False, 'Relay the serialized bytes instead of message objects.',
-                      read_only=True)
+        parameters = declare_parameters(self, PARAMETERS)
+        input_topic, output_topic, raw = parameters.input_topic, parameters.output_topic, parameters.raw
         if input_topic == output_topic:
             raise ValueError(f'input_topic and output_topic are both {input_topic}: the relay would feed itself')
         self.publisher = self.create_publisher(MuscleState, output_topic, CONTROL_QOS)

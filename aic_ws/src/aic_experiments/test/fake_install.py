@@ -9,8 +9,10 @@ from pathlib import Path
 TEST_DIR = Path(__file__).resolve().parent
 PACKAGE_DIR = TEST_DIR.parent
 TOOLS_DIR = PACKAGE_DIR.parent / 'aic_tools'
-SOURCE_PATH = f'{PACKAGE_DIR}:{PACKAGE_DIR.parent / "aic_analysis"}:{TOOLS_DIR}'
-"""The source trees run_experiment imports from (aic_experiments, aic_analysis, aic_tools), for PYTHONPATH."""
+BAGS_DIR = PACKAGE_DIR.parent / 'aic_bags'
+SOURCE_PATH = f'{PACKAGE_DIR}:{PACKAGE_DIR.parent / "aic_analysis"}:{TOOLS_DIR}:{BAGS_DIR}'
+"""The source trees run_experiment imports from (aic_experiments, aic_analysis, aic_tools, aic_bags), for
+PYTHONPATH."""
 
 EXECUTABLES = {
     'kengoro_sim': ['muscle_driver_sim'],
@@ -34,7 +36,7 @@ def make_fake_install(root) -> Path:
             _write(root / pkg / 'lib' / pkg / exe,
                    f'#!/bin/sh\nexec "{python}" "{TEST_DIR / "fake_graph.py"}" {exe} "$@"\n')
     _write(root / 'aic_tools' / 'lib' / 'aic_tools' / 'mcap_recorder',
-           f'#!/bin/sh\nPYTHONPATH="{TOOLS_DIR}:$PYTHONPATH" exec "{python}" -m aic_tools.mcap_recorder_node "$@"\n')
+           f'#!/bin/sh\nPYTHONPATH="{TOOLS_DIR}:{BAGS_DIR}:$PYTHONPATH" exec "{python}" -m aic_tools.mcap_recorder_node "$@"\n')
     return root
 
 

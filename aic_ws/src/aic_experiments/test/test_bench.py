@@ -9,8 +9,12 @@ import time
 
 import pytest
 
-from aic_experiments.bench import (bench_json, cpu_per_tick_ms, held, launched_processes, missed_between,
-                                   node_cpu_seconds, parse_options, plot, rates_to_try, summary_table)
+from aic_experiments.bench import missed_between, rates_to_try
+from aic_experiments.bench_cli import parse_options
+from aic_experiments.bench_figure import plot
+from aic_experiments.bench_results import bench_json, held
+from aic_experiments.bench_tables import summary_table
+from aic_experiments.processes import cpu_per_tick_ms, launched_processes, node_cpu_seconds
 
 BASELINES = {'elbow': {'baseline_ticks_per_s': 800.0, 'raw_baseline_ticks_per_s': 1000.0,
                        'composed_raw_baseline_ticks_per_s': 2000.0, 'composed_raw_baseline_cpu_ms_per_tick': 0.25},

@@ -49,7 +49,7 @@ def fake_env(tmp_path):
 def _run_experiment(tmp_path, env, *extra):
     experiment = tmp_path / 'short.yaml'
     experiment.write_text(SHORT_EXPERIMENT)
-    return subprocess.run([sys.executable, '-m', 'aic_experiments.experiment_runner', '--experiment', str(experiment),
+    return subprocess.run([sys.executable, '-m', 'aic_experiments.experiment_cli', '--experiment', str(experiment),
                            '--output', str(tmp_path / 'results'), '--startup-timeout', '30', *extra],
                           env=env, capture_output=True, text=True, timeout=180)
 
@@ -71,7 +71,7 @@ def test_run_experiment_records_and_analyses(tmp_path, fake_env):
     assert '| JAIC | 10.0 | triceps_brachii |' in result.stdout
     assert (tmp_path / 'results' / 'short.png').is_file()
     # The recorder caught every latched target before the start.
-    from aic_analysis.bag import read_bag
+    from aic_bags.reader import read_bag
     bag = read_bag(tmp_path / 'results' / 'jaic.mcap')
     assert len(bag['/target_posture']) == 2 * 11
     assert 'launch_graph: stopped' in (tmp_path / 'results' / 'logs' / 'jaic' / 'launch_graph.log').read_text()
@@ -99,7 +99,7 @@ def test_an_experiment_file_sets_parameters_of_the_controller_node(tmp_path, fak
     joint-space controller for jsc) and no other, and the summary keeps them."""
     experiment = tmp_path / 'short.yaml'
     experiment.write_text(SHORT_EXPERIMENT + 'controller_parameters: {threshold: 0.002}\n')
-    result = subprocess.run([sys.executable, '-m', 'aic_experiments.experiment_runner', '--experiment', str(experiment),
+    result = subprocess.run([sys.executable, '-m', 'aic_experiments.experiment_cli', '--experiment', str(experiment),
                              '--output', str(tmp_path / 'results'), '--startup-timeout', '30', '--controllers',
                              'jaic'], env=fake_env, capture_output=True, text=True, timeout=180)
     assert result.returncode == 0, result.stdout + result.stderr
@@ -151,7 +151,7 @@ def test_stop_kills_nodes_that_outlive_the_launcher():
     control) and dies without stopping them: everything left in its session is killed, nothing else."""
     import signal
     import time
-    from aic_experiments.experiment_runner import kill_session
+    from aic_experiments.processes import kill_session
     launcher = subprocess.Popen(['bash', '-c', 'set -m; sleep 120 & sleep 120 & echo started; wait'],
                                 stdout=subprocess.PIPE, text=True, start_new_session=True)
     bystander = subprocess.Popen(['sleep', '120'])

@@ -10,17 +10,18 @@ counted in ``rejects``.
 
 Staleness (real time only): no target tensions yet, or a newest target older than ``target_timeout`` (s of
 sim time) relative to the /muscle_states tick, means the tension source (MSC or JSC) has stopped answering.
-The node then keeps the tension loop closed on ``tension_bias`` (T_bias) for every muscle, so the wires
-stay taut and the arm goes limp, and warns (throttled). The fallback runs without the proportional term
-(current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets resume normal
-control. Before the first target nothing is commanded at all, so the driver's firmware keeps its safe hold.
+The node then keeps the tension loop closed on T_bias (the description's ``module.bias_tension``) for every
+muscle, so the wires stay taut and the arm goes limp, and warns (throttled). The fallback runs without the
+proportional term (current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets
+resume normal control. Before the first target nothing is commanded at all, so the driver's firmware keeps its safe hold.
 If this node itself dies, the driver's command watchdog puts every module in safe hold
 (docs/architecture.md)."""
 
 import numpy as np
 
-from aic_common.node_utils import declare, spin_node
-from aic_common.robot_node import TickNode
+from aic_common.node_utils import spin_node
+from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.robot_node import TickNode, tick_node_parameters
 from aic_common.sync import StampPairing, stamp_to_ns
 from aic_common.validation import check_muscle_states, check_muscle_tensions
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
@@ -35,37 +36,52 @@ def validate_targets(msg, muscle_names, load_cell_limit) -> str:
     return check_muscle_tensions(msg, muscle_names, load_cell_limit)
 
 
+LOCKSTEP_EFFECT = ('pair /muscle_tension_targets with /muscle_states of the same stamp; real time also holds '
+                   'T_bias on stale targets')
+"""What ``lockstep`` changes in this node (its description)."""
+PARAMETERS = (
+    ParameterSpec('kp', DEFAULT_KP, 'Proportional gain on the tension error (A/N).', unit='A/N',
+                  lower=0.0, upper=1.0, read_only=True),
+    ParameterSpec('ki', DEFAULT_KI, 'Integral gain on the tension error (A/(N s)).', unit='A/(N s)',
+                  lower=0.0, upper=10.0, read_only=True),
+    ParameterSpec('kv', DEFAULT_KV,
+                  'Damping gain on the muscle velocity (A/(m/s)); positive velocity = wire paid out.',
+                  unit='A/(m/s)', lower=0.0, upper=100.0, read_only=True),
+    ParameterSpec('kw', DEFAULT_KW, 'Braking gain (A/(m/s)) on winding in faster than '
+                  'max_winding_speed.', unit='A/(m/s)', lower=0.0, upper=100.0, read_only=True),
+    ParameterSpec('max_winding_speed', DEFAULT_MAX_WINDING_SPEED,
+                  'Winding-in speed (m/s) above which kw brakes (slack take-up).', unit='m/s',
+                  lower=0.001, upper=10.0, read_only=True),
+    ParameterSpec('target_time_constant', DEFAULT_TARGET_TIME_CONSTANT,
+                  'Time constant (s) of the low-pass shaping of the target tension; 0 disables it.', unit='s',
+                  lower=0.0, upper=1.0, read_only=True),
+    ParameterSpec('current_limit', FromDescription('module.max_current'),
+                  'Current command limit (A), at most the driver limit.', unit='A',
+                  lower=0.0, upper=FromDescription('module.max_current'), read_only=True),
+    ParameterSpec('target_timeout', 0.1, 'Age (s, sim time) of the newest /muscle_tension_targets relative to '
+                  '/muscle_states beyond which every muscle is regulated to T_bias (real time only).', unit='s',
+                  lower=0.0, upper=10.0, read_only=True),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters). T_bias is none of them: the
+node reads the description's ``module.bias_tension``."""
+SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT)
+"""Those its base classes declare for it."""
+
+
 class MotorCurrentController(TickNode):
 
     def __init__(self, **node_options):
-        super().__init__('motor_current_controller', 'pair /muscle_tension_targets with /muscle_states of the '
-                         'same stamp; real time also holds T_bias on stale targets', **node_options)
+        super().__init__('motor_current_controller', LOCKSTEP_EFFECT, **node_options)
         spec = self.description.module
-        kp = declare(self, 'kp', DEFAULT_KP, 'Proportional gain on the tension error (A/N).', 0.0, 1.0,
-                     read_only=True)
-        ki = declare(self, 'ki', DEFAULT_KI, 'Integral gain on the tension error (A/(N s)).', 0.0, 10.0,
-                     read_only=True)
-        kv = declare(self, 'kv', DEFAULT_KV,
-                     'Damping gain on the muscle velocity (A/(m/s)); positive velocity = wire paid out.',
-                     0.0, 100.0, read_only=True)
-        kw = declare(self, 'kw', DEFAULT_KW, 'Braking gain (A/(m/s)) on winding in faster than '
-                     'max_winding_speed.', 0.0, 100.0, read_only=True)
-        max_winding_speed = declare(self, 'max_winding_speed', DEFAULT_MAX_WINDING_SPEED,
-                                    'Winding-in speed (m/s) above which kw brakes (slack take-up).', 0.001, 10.0,
-                                    read_only=True)
-        tau = declare(self, 'target_time_constant', DEFAULT_TARGET_TIME_CONSTANT,
-                      'Time constant (s) of the low-pass shaping of the target tension; 0 disables it.',
-                      0.0, 1.0, read_only=True)
-        current_limit = declare(self, 'current_limit', spec.max_current,
-                                'Current command limit (A), at most the driver limit.', 0.0, spec.max_current,
-                                read_only=True)
-        self.target_timeout = declare(
-            self, 'target_timeout', 0.1, 'Age (s, sim time) of the newest /muscle_tension_targets relative to '
-            '/muscle_states beyond which every muscle is regulated to tension_bias (real time only).',
-            0.0, 10.0, read_only=True)
-        self.tension_bias = declare(
-            self, 'tension_bias', spec.bias_tension, "T_bias (N), held by every muscle while the targets are "
-            "stale; the description's module.bias_tension by default.", 0.0, spec.tension_limit, read_only=True)
+        parameters = declare_parameters(self, PARAMETERS)
+        kp, ki, kv, kw = parameters.kp, parameters.ki, parameters.kv, parameters.kw
+        max_winding_speed = parameters.max_winding_speed
+        tau = parameters.target_time_constant
+        current_limit = parameters.current_limit
+        self.target_timeout = parameters.target_timeout
+        self.bias_tension = spec.bias_tension
+        """T_bias (N), held by every muscle while the targets are stale: the description's
+        ``module.bias_tension``."""
         self.stale_ticks = 0
         self.controller = CurrentController(len(self.muscle_names), CurrentGains(
             tension_per_current=spec.tension_per_current(), current_limit=current_limit,
@@ -111,9 +127,9 @@ class MotorCurrentController(TickNode):
         if self.is_stale(targets_msg, states_msg):
             self.stale_ticks += 1
             self.get_logger().warning(
-                f'/muscle_tension_targets older than {self.target_timeout} s: holding {self.tension_bias:.4g} N '
+                f'/muscle_tension_targets older than {self.target_timeout} s: holding {self.bias_tension:.4g} N '
                 f'on every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
-            targets = np.full(len(self.muscle_names), self.tension_bias)
+            targets = np.full(len(self.muscle_names), self.bias_tension)
             kp = FALLBACK_KP
         else:
             targets = targets_msg.tension

@@ -24,14 +24,39 @@ accepted is refused (the same stamp again is a lockstep re-send). A refused mess
 pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 """
 
-from aic_common.node_utils import declare, spin_node
-from aic_common.robot_node import TickNode
+from aic_common.node_utils import spin_node
+from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.robot_node import TickNode, tick_node_parameters
 from aic_common.sync import StampPairing, stamp_to_ns
 from aic_common.validation import check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
 from .stiffness_law import (DEFAULT_DAMPING_TIME, bias_tensions,
                             target_tensions)
+
+LOCKSTEP_EFFECT = 'pair /muscle_stiffness with /muscle_states by stamp, see pipelined'
+"""What ``lockstep`` changes in this node (its description)."""
+PARAMETERS = (
+    ParameterSpec('max_target_tension', FromDescription('module.tension_limit'),
+                  'Upper limit of the target tension (N); the '
+                  "description's module.tension_limit (the driver's limiter) by default.", unit='N',
+                  lower=0.0, upper=FromDescription('module.load_cell_limit'), read_only=True),
+    ParameterSpec('stiffness_timeout', 0.1,
+                  'Age (s, sim time) of the newest /muscle_stiffness relative to /muscle_states beyond which every '
+                  'muscle gets T_bias (real time only).', unit='s', lower=0.0, upper=10.0, read_only=True),
+    ParameterSpec('damping_time', DEFAULT_DAMPING_TIME,
+                  'Time constant (s) of the velocity term K damping_time dl/dt of the stiffness law; 0 = the '
+                  "paper's law without it (stiffness_law docstring).", unit='s', lower=0.0, upper=1.0,
+                  read_only=True),
+    ParameterSpec('pipelined', True,
+                  'Lockstep: answer the state of tick k with the stiffness of tick k-1, so the EKF and the '
+                  'antagonist inhibition of a tick run while the rest of the loop does (false: of tick k).',
+                  read_only=True),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters). T_bias is none of them: the
+node reads the description's ``module.bias_tension``."""
+SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT)
+"""Those its base classes declare for it."""
 
 
 def validate_stiffness(msg, muscle_names) -> str:
@@ -42,37 +67,25 @@ def validate_stiffness(msg, muscle_names) -> str:
 class MuscleStiffnessController(TickNode):
 
     def __init__(self, **node_options):
-        super().__init__('muscle_stiffness_controller', 'pair /muscle_stiffness with /muscle_states by stamp, '
-                         'see pipelined', **node_options)
-        module = self.description.module
-        self.max_target_tension = declare(
-            self, 'max_target_tension', module.tension_limit, 'Upper limit of the target tension (N); the '
-            "description's module.tension_limit (the driver's limiter) by default.", 0.0, module.load_cell_limit,
-            read_only=True)
-        self.tension_bias = declare(self, 'tension_bias', module.bias_tension,
-                                    "T_bias (N): tension every muscle keeps so its wire never goes slack; the "
-                                    "description's module.bias_tension by default.", 0.0, self.max_target_tension,
-                                    read_only=True)
-        self.stiffness_timeout = declare(
-            self, 'stiffness_timeout', 0.1,
-            'Age (s, sim time) of the newest /muscle_stiffness relative to /muscle_states beyond which every '
-            'muscle gets T_bias (real time only).', 0.0, 10.0, read_only=True)
-        self.damping_time = declare(
-            self, 'damping_time', DEFAULT_DAMPING_TIME,
-            'Time constant (s) of the velocity term K damping_time dl/dt of the stiffness law; 0 = the '
-            "paper's law without it (stiffness_law docstring).", 0.0, 1.0, read_only=True)
-        self.pipelined = declare(
-            self, 'pipelined', True,
-            'Lockstep: answer the state of tick k with the stiffness of tick k-1, so the EKF and the '
-            'antagonist inhibition of a tick run while the rest of the loop does (false: of tick k).',
-            read_only=True)
+        super().__init__('muscle_stiffness_controller', LOCKSTEP_EFFECT, **node_options)
+        parameters = declare_parameters(self, PARAMETERS)
+        self.max_target_tension = parameters.max_target_tension
+        self.bias_tension = self.description.module.bias_tension
+        """T_bias (N): tension every muscle keeps so its wire never goes slack; the description's
+        ``module.bias_tension``."""
+        if self.bias_tension > self.max_target_tension:
+            raise ValueError(f'max_target_tension {self.max_target_tension} N is below T_bias {self.bias_tension} N '
+                             "(the description's module.bias_tension): every muscle must be able to keep T_bias")
+        self.stiffness_timeout = parameters.stiffness_timeout
+        self.damping_time = parameters.damping_time
+        self.pipelined = parameters.pipelined
         self.pairing = StampPairing(exact=self.lockstep, previous_tick=self.lockstep and self.pipelined)
         self.stale_ticks = 0
         self.tick_output(MuscleTension, '/muscle_tension_targets')
         self.tick_input(MuscleStiffness, '/muscle_stiffness', self.on_stiffness)
         self.tick_input(MuscleState, '/muscle_states', self.on_states)
         self.get_logger().info(f'MSC for {len(self.muscle_names)} muscles of {self.robot_model!r}, '
-                               f'T_bias {self.tension_bias:.4g} N, limit {self.max_target_tension:.4g} N')
+                               f'T_bias {self.bias_tension:.4g} N, limit {self.max_target_tension:.4g} N')
 
     def diagnostic_events(self) -> dict:
         return {'stale_stiffness_ticks': self.stale_ticks}
@@ -115,10 +128,10 @@ class MuscleStiffnessController(TickNode):
             self.get_logger().warn(
                 f'/muscle_stiffness missing or older than {self.stiffness_timeout} s: commanding T_bias '
                 f'to every muscle ({self.stale_ticks} ticks so far)', throttle_duration_sec=2.0)
-            tensions = bias_tensions(len(self.muscle_names), self.tension_bias, self.max_target_tension)
+            tensions = bias_tensions(len(self.muscle_names), self.bias_tension, self.max_target_tension)
         else:
             tensions = target_tensions(states_msg.length, stiffness_msg.target_length, stiffness_msg.stiffness,
-                                       self.tension_bias, self.max_target_tension, states_msg.velocity,
+                                       self.bias_tension, self.max_target_tension, states_msg.velocity,
                                        self.damping_time)
         self.output.tension[:] = tensions
         self.publish_tick(stamp_ns)

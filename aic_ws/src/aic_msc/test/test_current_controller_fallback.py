@@ -53,8 +53,8 @@ def test_stale_targets_fall_back_to_t_bias_and_fresh_ones_resume(controller):
     """The modules are modelled as tracking the controller's shaped reference one tick late (an ideal
     tension loop), so the command is the feed-forward of the tension the node regulates to."""
     node = controller
-    fallback = node.tension_bias
-    assert fallback == pytest.approx(2 * 9.80665)
+    fallback = node.bias_tension                    # T_bias: the description's module.bias_tension
+    assert fallback == DESCRIPTION.module.bias_tension == pytest.approx(2 * 9.80665)
 
     def run(first_tick, last_tick):
         for k in range(first_tick, last_tick):

@@ -32,7 +32,8 @@ def build_parser():
 def main(argv=None) -> int:
     options = build_parser().parse_args(argv)
     from aic_analysis.experiment import load_experiment
-    from .video import NoVideo, render_experiment, report_line
+    from .video import render_experiment, report_line
+    from .video_settings import NoVideo
     experiment_file = options.experiment or os.path.join(options.results, 'experiment.yaml')
     try:
         experiment = load_experiment(experiment_file)

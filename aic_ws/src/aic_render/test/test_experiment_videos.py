@@ -6,7 +6,8 @@ from pathlib import Path
 import pytest
 
 from aic_analysis.experiment import load_experiment
-from aic_render.video import DEFAULT_FPS, DEFAULT_SPEED, NoVideo, still_moments, video_settings
+from aic_render.video import still_moments
+from aic_render.video_settings import DEFAULT_FPS, DEFAULT_SPEED, NoVideo, video_settings
 
 ROOT = Path(__file__).resolve().parents[4]
 FILES = sorted((ROOT / 'config' / 'experiments').glob('*.yaml')) + sorted((ROOT / 'tests' / 'experiments').glob('*.yaml'))

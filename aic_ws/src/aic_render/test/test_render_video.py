@@ -19,15 +19,15 @@ import pytest
 import yaml
 from PIL import Image
 
-from aic_analysis.bag import read_bag
 from aic_analysis.experiment import load_experiment
+from aic_bags.reader import read_bag
+from aic_bags.writer import McapBagWriter
+from aic_render.frames import CAPTION_HEIGHT, LEGEND_HEIGHT
 from aic_render.scene import DisplayModel
-from aic_render.video import CAPTION_HEIGHT, LEGEND_HEIGHT
-from aic_tools.mcap_bag import McapBagWriter
 from aic_tools.topics import TOPIC_TYPES
+from cdr_encoders import Encoders
 from kengoro_description import load_description
 from render_projection import camera_from_report, project, visible
-from synthetic import Encoders
 
 EXPERIMENT = {
     'name': 'render_test', 'robot_model': 'elbow', 'controllers': ['jaic', 'msc'], 'settle_time': 0.2,

@@ -25,6 +25,7 @@ ticks, and the sim (``recorder_progress_topic``) holds its next tick while it is
 ticks than the recorder has yet to take, however slow the recorder is (a loaded machine) or however long a
 lost sample takes to be repaired (a reliable writer resends on its next heartbeat)."""
 
+import dataclasses
 import struct
 import time
 
@@ -34,14 +35,15 @@ from rclpy.qos import ReliabilityPolicy
 
 from aic_common.constants import PER_TICK_TOPICS
 from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
-from aic_common.node_utils import declare, declare_lockstep, spin_node, unmatched_publishers
+from aic_common.node_utils import lockstep_parameter, spin_node, unmatched_publishers
+from aic_common.parameters import ParameterSpec, declare_parameters
 from aic_interfaces.srv import CheckPublishersMatched
 from aic_common.qos import (COMMAND_QOS, RECORDER_PROGRESS_QOS, RECORDER_QOS, RECORDER_WINDOW_TICKS,
                             create_command_subscription, recorder_qos)
-from aic_common.robot_node import declare_robot_model
+from aic_common.robot_node import ROBOT_MODEL
 from aic_common.sync import ns_to_stamp
+from aic_bags.writer import McapBagWriter, qos_metadata_yaml
 
-from .mcap_bag import McapBagWriter, qos_metadata_yaml
 from .tick_ledger import REFERENCE_TOPIC, TickLedger
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS_TOPIC, TOPIC_TYPES, import_message_type
 
@@ -59,27 +61,34 @@ PROGRESS_REPORT_TICKS = RECORDER_WINDOW_TICKS // 4
 released well before it reaches the window's end, at one small message per this many ticks."""
 METADATA_NAME = 'aic_recorder'
 """The MCAP metadata record with the recorder's accounting (aic_analysis reads it)."""
+PARAMETERS = (
+    ParameterSpec('output', 'recording.mcap', 'Path of the MCAP file to write (overwritten).', read_only=True),
+    ParameterSpec('topics', list(DEFAULT_RECORDED_TOPICS),
+                  'Topics to record; each must be in the recorder\'s type table.', read_only=True),
+    ParameterSpec('compression', 'zstd', 'Chunk compression.', read_only=True, choices=['zstd', 'lz4', 'none']),
+    dataclasses.replace(ROBOT_MODEL, description='Robot description name (unused; every node takes it).'),
+    lockstep_parameter('the per-tick topics are taken reliably, every tick recorded; in real '
+                       'time best effort, as their writers send them, and a tick the recorder '
+                       'falls behind on is lost'),
+    ParameterSpec('keep_every', 1, 'Record every N-th tick (by stamp; re-sends are not '
+                  'ticks) of the per-tick topics (not of the latched targets and /diagnostics); 1 '
+                  'records every message.', unit='ticks', lower=1, upper=100000, read_only=True),
+)
+"""The parameters this node declares, in order (aic_common.parameters)."""
+SHARED_PARAMETERS = ()
+"""None declared by a base class (the recorder is a plain rclpy node)."""
 
 
 class McapRecorder(Node):
     def __init__(self, **node_options):
         super().__init__('mcap_recorder', **node_options)
-        self.output = declare(self, 'output', 'recording.mcap', 'Path of the MCAP file to write (overwritten).',
-                              read_only=True)
-        self.topics = list(declare(self, 'topics', list(DEFAULT_RECORDED_TOPICS),
-                                   'Topics to record; each must be in the recorder\'s type table.',
-                                   read_only=True))
-        compression = declare(self, 'compression', 'zstd', 'Chunk compression.', read_only=True,
-                              choices=['zstd', 'lz4', 'none'])
-        declare_robot_model(self, 'Robot description name (unused; every node takes it).')
-        lockstep = declare_lockstep(self, 'the per-tick topics are taken reliably, every tick recorded; in real '
-                                    'time best effort, as their writers send them, and a tick the recorder '
-                                    'falls behind on is lost')
+        parameters = declare_parameters(self, PARAMETERS)
+        self.output = parameters.output
+        self.topics = list(parameters.topics)
+        compression = parameters.compression
+        lockstep = parameters.lockstep
         tick_qos = recorder_qos(lockstep)
-        self.keep_every = declare(self, 'keep_every', 1, 'Record every N-th tick (by stamp; re-sends are not '
-                                  'ticks) of the per-tick topics (not of the latched targets and /diagnostics); 1 '
-                                  'records every message.', 1, 100000,
-                                  read_only=True)
+        self.keep_every = parameters.keep_every
         unknown = [t for t in self.topics if t not in TOPIC_TYPES]
         if unknown:
             raise ValueError(f'unknown topics {unknown}; known: {sorted(TOPIC_TYPES)}')

@@ -10,7 +10,7 @@ from rclpy.utilities import remove_ros_args
 from sensor_msgs.msg import JointState
 
 from aic_common.qos import CommandPublisher
-from aic_common.robot_node import declare_robot_model
+from aic_common.robot_node import ROBOT_MODEL, declare_robot_model
 from aic_common.sync import ns_to_stamp
 from kengoro_description import load_description
 
@@ -18,6 +18,10 @@ from .posture import parse_posture_args
 
 POLL_PERIOD = 0.05
 """Wall time (s) between checks for a matched subscriber."""
+PARAMETERS = ()
+"""The parameters this node declares itself (aic_common.parameters): none; the posture is its command line."""
+SHARED_PARAMETERS = (ROBOT_MODEL,)
+"""``robot_model`` (``declare_robot_model``), the one parameter it has."""
 
 
 class PostureSender(Node):

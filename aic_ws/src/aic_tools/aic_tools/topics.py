@@ -2,6 +2,8 @@
 
 import importlib
 
+from aic_bags.msg_definition import split_type_name
+
 TOPIC_TYPES = {
     '/muscle_states': 'aic_interfaces/msg/MuscleState',
     '/ground_truth/joint_states': 'sensor_msgs/msg/JointState',
@@ -25,16 +27,6 @@ RECORDER_PROGRESS_TOPIC = '/mcap_recorder/recorded'
 
 LATCHED_TOPICS = {'/target_posture', '/muscle_model'}
 """Topics published transient local: the recorder subscribes transient local to catch latched messages."""
-
-
-def split_type_name(type_name: str) -> tuple:
-    """'pkg/msg/Name' or 'pkg/Name' -> ('pkg', 'Name')."""
-    parts = type_name.split('/')
-    if len(parts) == 3 and parts[1] == 'msg':
-        return parts[0], parts[2]
-    if len(parts) == 2:
-        return parts[0], parts[1]
-    raise ValueError(f'not a message type name: {type_name!r}')
 
 
 def import_message_type(type_name: str):

@@ -231,7 +231,7 @@ class MusclePolynomialModel:
         """This model with other ``coefficients`` (one array per muscle, shapes checked by the caller) and
         ``learned``: the muscles' tables, the grouping, the packing layout and the subsets' templates are
         this model's (a swap of a learned arm model cost 4 ms of the tick thread in each of the EKF and the
-        AIC when they were rebuilt, docs/learning.md)."""
+        AIC when they were rebuilt, docs/notebook.md, "From docs/learning.md")."""
         other = object.__new__(MusclePolynomialModel)
         other.__dict__.update({key: value for key, value in self.__dict__.items()
                                if key not in ('_muscles', 'learned', '_groups', '_packed')})

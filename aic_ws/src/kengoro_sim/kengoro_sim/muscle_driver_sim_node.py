@@ -58,11 +58,12 @@ from std_srvs.srv import Trigger
 
 from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
 from aic_common.model_updates import VISION_TOPIC
-from aic_common.node_utils import (declare, declare_lockstep, parse_start_wait_for, spin_node,
+from aic_common.node_utils import (lockstep_parameter, parse_start_wait_for, spin_node,
                                    unmatched_subscriptions)
+from aic_common.parameters import ParameterSpec, declare_parameters
 from aic_common.qos import (RECORDER_PROGRESS_QOS, RECORDER_WINDOW_TICKS, control_publisher_qos,
                             control_subscription_qos)
-from aic_common.robot_node import RobotNode
+from aic_common.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
 from aic_common.sync import ns_to_stamp, stamp_to_ns
 from aic_common.timing import DeadlineClock
 from aic_common.validation import StampOrder, check_muscle_command, check_stamp
@@ -74,6 +75,48 @@ from .simulation import MuscleRobotSim
 COMMAND_TOPIC = '/muscle_commands'
 _PUBLISH_TIMES_KEPT = 64
 """Ticks whose publication time is kept for the command latency (128 ms at 500 Hz)."""
+PARAMETERS = (
+    lockstep_parameter('advance one tick per answered command; real time steps on the '
+                       'wall clock with the newest command'),
+    ParameterSpec('control_rate', 500.0, 'Control tick rate (Hz).', unit='Hz', lower=1.0, upper=10000.0,
+                  read_only=True),
+    ParameterSpec('physics_timestep', 0.0005, 'Physics substep (s).', unit='s', lower=1e-5, upper=0.01,
+                  read_only=True),
+    ParameterSpec('model_error_scale', 1.0, 'Scale of the actual robot\'s deviation '
+                  'from the geometric model (0 = identical).', lower=0.0, upper=10.0, read_only=True),
+    ParameterSpec('sensor_seed', 0, 'Seed of the load-cell noise.', lower=0, upper=2**31 - 1, read_only=True),
+    ParameterSpec('lockstep_resend_period', 0.5, 'Wall time (s) after which '
+                  'lockstep re-publishes the tick it waits on.', unit='s', lower=0.01, upper=60.0, read_only=True),
+    ParameterSpec('autostart', True, 'Start at once (once every start_wait_for subscriber is '
+                  'seen and matched); otherwise wait for ~/start.', read_only=True),
+    ParameterSpec('command_timeout', 0.5, 'Real time: wall time (s) without a '
+                  'valid command after which every module falls back to safe hold.', unit='s',
+                  lower=0.01, upper=10.0, read_only=True),
+    ParameterSpec('viewer', False, 'Open MuJoCo\'s passive viewer on the sim, the wires coloured '
+                  'by tension (needs a display); drawn off the tick path.', read_only=True),
+    ParameterSpec('vision_rate', vision.RATE, 'Frames per second of the vision stand-in '
+                  '(/vision/joint_states); 0 = no camera.', unit='Hz', lower=0.0, upper=1000.0, read_only=True),
+    ParameterSpec('vision_latency', vision.LATENCY, 'Vision: capture to release (s of sim '
+                  'time).', unit='s', lower=0.0, upper=10.0, read_only=True),
+    ParameterSpec('vision_noise', vision.NOISE_STD, 'Vision: angle noise std (rad) per joint '
+                  'and frame.', unit='rad', lower=0.0, upper=1.0, read_only=True),
+    ParameterSpec('vision_dropout', vision.DROPOUT, 'Vision: probability that a frame sees '
+                  'no marker.', lower=0.0, upper=1.0, read_only=True),
+    ParameterSpec('vision_seed', 0, 'Seed of the vision noise and drop-outs.', lower=0, upper=2**31 - 1,
+                  read_only=True),
+    ParameterSpec('vision_joints', '', "Comma-separated joints the camera's marker chain observes; '' = every "
+                  'joint of the description (the arm: plates on the scapula, humerus and forearm).',
+                  read_only=True),
+    ParameterSpec('start_wait_for', '', "Comma-separated subscribers that must be seen before ~/start is "
+                  "accepted: 'node' (a recorder) on every per-tick topic (/muscle_states, /ground_truth/joint_states, "
+                  "/clock), 'node@/topic' (the learner on /vision/joint_states) on that topic.", read_only=True),
+    ParameterSpec('recorder_progress_topic', '', 'Lockstep: the recorder\'s progress topic '
+                  '(builtin_interfaces/Time); the next tick is held while it is more than RECORDER_WINDOW_TICKS ahead '
+                  "of it. '' = no recorder in the handshake (real time ignores it).", read_only=True),
+)
+"""The parameters this node declares itself, in order (aic_common.parameters)."""
+SHARED_PARAMETERS = ROBOT_NODE_PARAMETERS
+"""Those its base class declares for it."""
 
 
 class MuscleDriverSimNode(RobotNode):
@@ -85,47 +128,22 @@ class MuscleDriverSimNode(RobotNode):
 
     def __init__(self, **node_options):
         super().__init__('muscle_driver_sim', **node_options)
-        self.lockstep = declare_lockstep(self, 'advance one tick per answered command; real time steps on the '
-                                         'wall clock with the newest command')
-        self.control_rate = declare(self, 'control_rate', 500.0, 'Control tick rate (Hz).', 1.0, 10000.0,
-                                    read_only=True)
-        physics_timestep = declare(self, 'physics_timestep', 0.0005, 'Physics substep (s).', 1e-5, 0.01,
-                                   read_only=True)
-        model_error_scale = declare(self, 'model_error_scale', 1.0, 'Scale of the actual robot\'s deviation '
-                                    'from the geometric model (0 = identical).', 0.0, 10.0, read_only=True)
-        sensor_seed = declare(self, 'sensor_seed', 0, 'Seed of the load-cell noise.', 0, 2**31 - 1,
-                              read_only=True)
-        self.resend_period = declare(self, 'lockstep_resend_period', 0.5, 'Wall time (s) after which '
-                                     'lockstep re-publishes the tick it waits on.', 0.01, 60.0, read_only=True)
-        autostart = declare(self, 'autostart', True, 'Start at once (once every start_wait_for subscriber is '
-                            'seen and matched); otherwise wait for ~/start.', read_only=True)
-        self.command_timeout = declare(self, 'command_timeout', 0.5, 'Real time: wall time (s) without a '
-                                       'valid command after which every module falls back to safe hold.',
-                                       0.01, 10.0, read_only=True)
-        viewer = declare(self, 'viewer', False, 'Open MuJoCo\'s passive viewer on the sim, the wires coloured '
-                         'by tension (needs a display); drawn off the tick path.', read_only=True)
-        vision_rate = declare(self, 'vision_rate', vision.RATE, 'Frames per second of the vision stand-in '
-                              '(/vision/joint_states); 0 = no camera.', 0.0, 1000.0, read_only=True)
-        vision_latency = declare(self, 'vision_latency', vision.LATENCY, 'Vision: capture to release (s of sim '
-                                 'time).', 0.0, 10.0, read_only=True)
-        vision_noise = declare(self, 'vision_noise', vision.NOISE_STD, 'Vision: angle noise std (rad) per joint '
-                               'and frame.', 0.0, 1.0, read_only=True)
-        vision_dropout = declare(self, 'vision_dropout', vision.DROPOUT, 'Vision: probability that a frame sees '
-                                 'no marker.', 0.0, 1.0, read_only=True)
-        vision_seed = declare(self, 'vision_seed', 0, 'Seed of the vision noise and drop-outs.', 0, 2**31 - 1,
-                              read_only=True)
-        vision_joints = [name for name in declare(
-            self, 'vision_joints', '', "Comma-separated joints the camera's marker chain observes; '' = every "
-            'joint of the description (the arm: plates on the scapula, humerus and forearm).',
-            read_only=True).split(',') if name]
-        self.start_wait_for = declare(
-            self, 'start_wait_for', '', "Comma-separated subscribers that must be seen before ~/start is "
-            "accepted: 'node' (a recorder) on every per-tick topic (/muscle_states, /ground_truth/joint_states, "
-            "/clock), 'node@/topic' (the learner on /vision/joint_states) on that topic.", read_only=True)
-        recorder_progress_topic = declare(
-            self, 'recorder_progress_topic', '', 'Lockstep: the recorder\'s progress topic '
-            '(builtin_interfaces/Time); the next tick is held while it is more than RECORDER_WINDOW_TICKS ahead '
-            "of it. '' = no recorder in the handshake (real time ignores it).", read_only=True)
+        parameters = declare_parameters(self, PARAMETERS)
+        self.lockstep = parameters.lockstep
+        self.control_rate = parameters.control_rate
+        physics_timestep = parameters.physics_timestep
+        model_error_scale = parameters.model_error_scale
+        sensor_seed = parameters.sensor_seed
+        self.resend_period = parameters.lockstep_resend_period
+        autostart = parameters.autostart
+        self.command_timeout = parameters.command_timeout
+        viewer = parameters.viewer
+        vision_rate, vision_latency = parameters.vision_rate, parameters.vision_latency
+        vision_noise, vision_dropout = parameters.vision_noise, parameters.vision_dropout
+        vision_seed = parameters.vision_seed
+        vision_joints = [name for name in parameters.vision_joints.split(',') if name]
+        self.start_wait_for = parameters.start_wait_for
+        recorder_progress_topic = parameters.recorder_progress_topic
 
         self.control_period = 1.0 / self.control_rate
         substeps = self.control_period / physics_timestep

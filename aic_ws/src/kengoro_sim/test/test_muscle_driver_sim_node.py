@@ -225,7 +225,7 @@ def test_realtime_ticks_run_on_their_own_loop_and_stop_with_the_node():
 def test_autostart_waits_for_the_named_subscriber_of_the_vision_frames():
     """With ``start_wait_for`` naming the learner on /vision/joint_states, the lockstep sim publishes
     nothing until that node is seen subscribed and matched (a frame lost before then left the learner's
-    first slot undecided and the whole lockstep graph waiting, CI 2026-12-20); then it starts at tick 0 on
+    first slot undecided and the whole lockstep graph waiting, in CI); then it starts at tick 0 on
     its own. An entry that is neither 'node' nor 'node@/topic' is refused at start-up."""
     from sensor_msgs.msg import JointState
     rclpy.init(args=['--ros-args', '-p', 'lockstep:=true',

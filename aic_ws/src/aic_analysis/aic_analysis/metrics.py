@@ -1,5 +1,6 @@
-"""Analysis of an experiment's recordings: metrics per controller, summary (Markdown + JSON) and the
-figure laid out like the paper's "Basic experiment of elbow joint". No rclpy.
+"""Metrics of an experiment's recordings, per controller, from its bags: plain numpy on the series of
+``aic_bags.reader``. No rclpy. The summary's tables are ``reports``', the figures ``figures``', the command
+(analyze_experiment) ``cli``'s.
 
 Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kgf = 9.80665 N):
 - peak tension: the largest tension of any muscle over the run, and which muscle;
@@ -21,8 +22,9 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
 - temperature: the peak module temperature and which muscle; the heating within the exertion phases
   (waypoints whose label starts with one of ``exertion_labels``, the dangling experiment's pull-ups) and
   within the other labelled phases: the largest rise of any muscle's temperature from the start of such a
-  phase to any time in it (K); the muscles whose driver derated (STATUS_DERATED) or limited the tension
-  (STATUS_TENSION_LIMITED) on a recorded tick (a recorder keeping every N-th tick sees those ticks only);
+  phase to any time in it (K); the muscles whose driver derated (MuscleState.STATUS_DERATED) or limited
+  the tension (MuscleState.STATUS_TENSION_LIMITED) on a recorded tick (a recorder keeping every N-th tick
+  sees those ticks only);
 - poses: per labelled waypoint, whether it was held: every commanded joint within ``pose_tolerance_deg`` of
   its target at the end of the rest;
 - common range (``common_range_joint``, two or more controllers): the peak tension of each controller while
@@ -31,18 +33,14 @@ Metrics (muscle tension is the load-cell tension of /muscle_states, in kgf; 1 kg
 Muscle and joint names come from the bag; only the antagonist pair comes from the experiment file.
 """
 
-import argparse
 import functools
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 from aic_common.constants import KGF, MUSCLE_LENGTH_UNCERTAINTY, PER_TICK_TOPICS
+from aic_interfaces.msg import MuscleState
 from kengoro_description import GeometricModel, load_description
 
-from .bag import read_bag
-from .experiment import CONTROLLERS, load_experiment
 
 DEFAULT_HEAT_THRESHOLD_KGF = 30.0
 
@@ -258,45 +256,6 @@ def move_cocontraction(t, tension_n, names, pair, experiment) -> list:
     return result
 
 
-def lowest_role_share(step: dict):
-    """(share, muscle) of the muscle that had the paper's role least often in a step; (None, None)."""
-    share = step.get('role_share') or {}
-    if not share:
-        return None, None
-    muscle = min(share, key=share.get)
-    return share[muscle], muscle
-
-
-def step_table(summary: dict) -> str:
-    """Per step and controller (Markdown): the paper's role (the lowest share of any muscle), the pair's
-    co-contraction, the final error and the oscillation over the rest's last second; '' with no steps."""
-    runs = summary['controllers']
-    count = max((len(r.get('steps') or []) for r in runs.values()), default=0)
-    if not count:
-        return ''
-    lines = ["| step | controller | paper's role: lowest share (muscle) | co-contraction (kgf) | "
-             'final error (deg) | rest oscillation, last 1 s (deg p-p) | peak speed (deg/s) | overshoot (deg) |',
-             '|---|---|---|---|---|---|---|---|']
-    for k in range(count):
-        for controller, r in runs.items():
-            steps = r.get('steps') or []
-            if k >= len(steps):
-                continue
-            step = steps[k]
-            share, muscle = lowest_role_share(step)
-            role = '-' if share is None else f'{100 * share:.0f} % ({muscle})'
-            lines.append(f'| {step["label"]} | {controller.upper()} | {role} '
-                         f'| {_fmt(step.get("cocontraction_kgf"))} | {_fmt(step.get("final_error_deg"), 2)} '
-                         f'| {_fmt(step.get("rest_peak_to_peak_deg"), 2)} '
-                         f'| {_fmt(step.get("peak_speed_deg_s"), 0)} | {_fmt(step.get("overshoot_deg"), 1)} |')
-    return '\n'.join(lines)
-
-
-STATUS_TENSION_LIMITED = 2
-STATUS_DERATED = 4
-"""Flags of /muscle_states.status (aic_interfaces/MuscleState)."""
-
-
 def _is_exertion(label: str, exertion_labels) -> bool:
     return any(label.startswith(prefix) for prefix in exertion_labels)
 
@@ -327,11 +286,12 @@ def temperature_metrics(t, names, temperature, status, experiment, exertion_labe
     result['heating_in_exertion_k'], result['heating_in_exertion_where'] = heating['exertion']
     result['heating_outside_exertion_k'], result['heating_outside_exertion_where'] = heating['other']
     if status is not None and np.asarray(status).size:
-        # A muscle a message did not carry reads NaN (bag.named_series fills with it): no flag reported there.
+        # A muscle a message did not carry reads NaN (reader.named_series fills with it): no flag reported there.
         status = np.nan_to_num(np.asarray(status, dtype=float), nan=0.0).astype(np.int64)
-        result['derated_muscles'] = [n for i, n in enumerate(names) if np.any(status[:, i] & STATUS_DERATED)]
+        result['derated_muscles'] = [n for i, n in enumerate(names)
+                                     if np.any(status[:, i] & MuscleState.STATUS_DERATED)]
         result['tension_limited_muscles'] = [n for i, n in enumerate(names)
-                                             if np.any(status[:, i] & STATUS_TENSION_LIMITED)]
+                                             if np.any(status[:, i] & MuscleState.STATUS_TENSION_LIMITED)]
     return result
 
 
@@ -426,24 +386,6 @@ def recorder_accounting(bag):
             'topics': per_topic}
 
 
-def recording_table(summary: dict) -> str:
-    """Per controller, what its bag holds: the recorder's own count of missing ticks and its CPU share."""
-    lines = ['| controller | mode | ticks recorded (/muscle_states) | ticks missing (recorder) | '
-             'ticks missing (analysis) | recorder CPU share |', '|---|---|---|---|---|---|']
-    for controller, r in summary['controllers'].items():
-        recorder = r.get('recorder')
-        if recorder is None:
-            continue
-        missing = {t: c['missing'] for t, c in recorder['topics'].items() if c.get('missing')}
-        missing_text = ', '.join(f'{t} {n}' for t, n in missing.items()) or 'none'
-        analysis_text = ', '.join(f'{t} {n}' for t, n in (r.get('missing_ticks') or {}).items()) or 'none'
-        ticks = recorder['topics'].get('/muscle_states', {}).get('ticks')
-        lines.append(f'| {controller.upper()} | {"lockstep" if recorder["lockstep"] else "real time"} | '
-                     f'{ticks if ticks is not None else "-"} | {missing_text} | {analysis_text} | '
-                     f'{recorder["cpu_share"]:.3f} |')
-    return '\n'.join(lines) if len(lines) > 2 else ''
-
-
 def step_metrics(bag, experiment, controller, tracking_error) -> list:
     """Per step (a move and its rest): label, final error (the largest |error| of its joints in
     ``tracking_error``, deg), the rest's oscillation, peak speed and overshoot, the pair's co-contraction
@@ -528,383 +470,3 @@ def analyze_experiment(experiment, bags: dict) -> dict:
     if len(runs) >= 2:
         summary['common_range'] = common_range_peaks(runs, joint)
     return summary
-
-
-def common_range_text(summary: dict) -> str:
-    """One Markdown line on the peaks over the common range, '' without one."""
-    common = summary.get('common_range')
-    if not common:
-        return ''
-    low, high = common['range_deg']
-    peaks = ', '.join(f'{c.upper()} ' + (f'{p["kgf"]:.1f} kgf ({p["muscle"]})' if p else '-')
-                      for c, p in common['peaks'].items())
-    return (f'Within {common["joint"]} {low:.0f} .. {high:.0f} deg, the range every controller reached: '
-            f'peak tension {peaks}.')
-
-
-def sim_parameters_text(summary: dict) -> str:
-    """The sim parameters a run had, 'name value, ...' ('' for none)."""
-    return ', '.join(f'{k} {v}' for k, v in (summary.get('sim_parameters') or {}).items())
-
-
-def paper_text(summary: dict) -> str:
-    """One Markdown line setting the peaks against the paper's (``analysis.paper_peak_kgf``), '' without
-    them or without a JAIC and an MSC run: whether JAIC (the paper's AIC in its section 5) came out below
-    MSC, as on Kengoro."""
-    paper, runs = summary.get('paper_peak_kgf'), summary['controllers']
-    if not paper or 'msc' not in runs or 'jaic' not in runs:
-        return ''
-    msc, jaic = runs['msc']['peak_tension_kgf'], runs['jaic']['peak_tension_kgf']
-    return (f'Paper (Kengoro): peak tension MSC {paper["msc"]:g} kgf, AIC {paper["aic"]:g} kgf. Here: MSC '
-            f'{msc:.1f} kgf, JAIC {jaic:.1f} kgf: ' + ('lower, as in the paper.' if jaic < msc else
-                                                     'not lower, unlike the paper.'))
-
-
-def _fmt(value, digits=1):
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return '-'
-    return f'{value:.{digits}f}'
-
-
-MAX_JOINTS_LISTED = 4
-"""Above this many joints per step the summary table gives each step's worst |error| only."""
-
-
-def summary_table(summary: dict) -> str:
-    """The per-controller table (Markdown)."""
-    thresholds = {r.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF)
-                  for r in summary['controllers'].values()}
-    threshold = thresholds.pop() if len(thresholds) == 1 else DEFAULT_HEAT_THRESHOLD_KGF
-    lines = ['| controller | peak tension (kgf) | muscle | peak co-contraction (kgf) | time > '
-             f'{threshold:g} kgf (s) | time at load-cell limit (s) | final error per step (deg) | '
-             "paper's roles: lowest share |",
-             '|---|---|---|---|---|---|---|---|']
-    for controller, r in summary['controllers'].items():
-        steps = r.get('tracking_error', [])
-        if any(len(e['error_deg']) > MAX_JOINTS_LISTED for e in steps):
-            # Many joints (the body): the worst joint of each step; all of them are in the joint table.
-            errors = ' / '.join(_fmt(max((abs(v) for v in e['error_deg'].values() if v is not None), default=None), 1)
-                                for e in steps)
-        else:
-            errors = ' / '.join(_fmt(v, 2) for e in steps for v in e['error_deg'].values())
-        lowest = [(share, muscle, step['label']) for step in r.get('steps') or []
-                  for share, muscle in [lowest_role_share(step)] if share is not None]
-        worst = min(lowest, default=None)
-        roles_text = '-' if worst is None else f'{100 * worst[0]:.0f} % ({worst[1]}, {worst[2]})'
-        note = '' if r['complete'] else f' (incomplete: ends at {r["end_time"]:.2f} s)'
-        if r.get('missing_ticks'):
-            note += ' (not recorded: ' + ', '.join(f'{n} ticks of {topic}' for topic, n in
-                                                   r['missing_ticks'].items()) + ')'
-        lines.append(f'| {controller.upper()}{note} | {_fmt(r.get("peak_tension_kgf"))} | '
-                     f'{r.get("peak_tension_muscle", "-")} | {_fmt(r.get("peak_cocontraction_kgf"))} | '
-                     f'{_fmt(r.get("time_above_threshold_s"), 2)} | {_fmt(r.get("time_at_limit_s"), 2)} | '
-                     f'{errors or "-"} | {roles_text} |')
-    return '\n'.join(lines)
-
-
-def joint_table(summary: dict) -> str:
-    """Per controller and joint: the largest final tracking error over the rests, and the EKF error
-    (Markdown)."""
-    lines = ['| controller | joint | max final tracking error (deg) | EKF RMS error (deg) | EKF max error (deg) |',
-             '|---|---|---|---|---|']
-    for controller, r in summary['controllers'].items():
-        joints = []
-        for entry in r.get('tracking_error', []):
-            joints += [j for j in entry['error_deg'] if j not in joints]
-        estimation = r.get('estimation_error', {})
-        for joint in joints:
-            finals = [abs(e['error_deg'][joint]) for e in r['tracking_error']
-                      if e['error_deg'].get(joint) is not None]
-            ekf = estimation.get(joint, {})
-            lines.append(f'| {controller.upper()} | {joint} | {_fmt(max(finals) if finals else None, 2)} | '
-                         f'{_fmt(ekf.get("rms_deg"), 2)} | {_fmt(ekf.get("max_deg"), 2)} |')
-    return '\n'.join(lines)
-
-
-def temperature_table(summary: dict) -> str:
-    """Per controller: peak temperature, heating in and outside the exertion phases, derated and
-    tension-limited muscles, poses held (Markdown); '' when no bag had temperatures."""
-    rows = [(c, r) for c, r in summary['controllers'].items() if 'peak_temperature_c' in r]
-    if not rows:
-        return ''
-    lines = ['| controller | peak temperature (degC) | muscle | heating in exertion (K) | heating outside (K) | '
-             'derated muscles | tension-limited muscles | poses held |',
-             '|---|---|---|---|---|---|---|---|']
-    for controller, r in rows:
-        poses = r.get('poses')
-        held = '-' if not poses else f'{sum(p["held"] for p in poses)} of {len(poses)}' + ''.join(
-            f'; not {p["label"]} ({p["worst_joint"]} {_fmt(p["worst_error_deg"])} deg)'
-            for p in poses if not p['held'])
-        where_in = r.get('heating_in_exertion_where')
-        where_out = r.get('heating_outside_exertion_where')
-        lines.append(
-            f'| {controller.upper()} | {_fmt(r["peak_temperature_c"])} | {r["peak_temperature_muscle"]} | '
-            f'{_fmt(r.get("heating_in_exertion_k"))}{f" ({where_in})" if where_in else ""} | '
-            f'{_fmt(r.get("heating_outside_exertion_k"))}{f" ({where_out})" if where_out else ""} | '
-            f'{", ".join(r.get("derated_muscles", [])) or "none"} | '
-            f'{", ".join(r.get("tension_limited_muscles", [])) or "none"} | {held} |')
-    return '\n'.join(lines)
-
-
-def printed_summary(summary: dict) -> str:
-    """What the tools print at the end of a run: the table, then the common-range peaks and the paper's
-    peaks if the experiment has them."""
-    return '\n'.join(filter(None, [summary_table(summary), common_range_text(summary), paper_text(summary)]))
-
-
-DIAGNOSTIC_NOTE = ('**Diagnostic run, not a controller**: the controllers decided on the sim\'s true joint '
-                   'angles (/ground_truth/joint_states) in place of the EKF\'s estimate '
-                   '(run_experiment --ground-truth-estimate). No robot has them.')
-
-
-def summary_markdown(summary: dict) -> str:
-    pair = summary.get('antagonist_pair') or {}
-    definition = (f'min({" + ".join(pair["side_a"])}, {" + ".join(pair["side_b"])})' if pair else 'n/a')
-    parameters = sim_parameters_text(summary)
-    return '\n'.join([
-        f'# {summary["experiment"]} ({summary["robot_model"]}), {summary["duration"]:.1f} s sim time'
-        + (f'; sim: {parameters}' if parameters else ''), '',
-        *([DIAGNOSTIC_NOTE, ''] if summary.get('ground_truth_estimate') else []),
-        summary_table(summary), '', common_range_text(summary), '', paper_text(summary), '',
-        step_table(summary), '', joint_table(summary), '', temperature_table(summary), '',
-        recording_table(summary), '',
-        'Definitions: tensions are the load-cell tensions of /muscle_states (1 kgf = 9.80665 N). '
-        f'Co-contraction = {definition}: the tension both sides of the antagonist pair pull against each '
-        'other. Time above the threshold counts sim time with at least one muscle above it; time at the '
-        'load-cell limit, with at least one muscle reading the saturation. Final error = '
-        'ground truth minus target at the end of each rest (with more than '
-        f'{MAX_JOINTS_LISTED} joints, the largest |error| of each rest). EKF error: estimate minus ground truth after the '
-        'settle time. Paper\'s roles (the modes whose s decides: '
-        f'{", ".join(m.upper() for m in ROLE_MODES)}): per move, the '
-        'share of its ticks (after role_check_margin s) on which a muscle had the role the paper\'s rule gives '
-        'it for the move\'s direction (agonist s < 0 if the geometric model shortens it along goal - start, '
-        'antagonist s >= 0 otherwise); the table gives the lowest share of any muscle. Rest oscillation: the '
-        'largest peak-to-peak swing of a commanded joint (ground truth) over the last second of the rest. Peak '
-        'speed and overshoot (past the goal, in the move\'s direction) over the step, of the joint that moves '
-        'most. Heating: the largest rise of a module temperature within one labelled '
-        'phase, in the exertion phases and in the others; derated / tension-limited: the driver\'s flags. '
-        'Recording: ticks missing as the recorder counted them while recording, and as the analysis counts '
-        'them from the bag\'s stamps (the run up to its end, the last tick not counted); the recorder\'s CPU '
-        'time over its wall time (1.0 = one core).', ''])
-
-
-def plot_experiment(experiment, bags: dict, path) -> None:
-    """Upper row: tensions (kgf) of the plotted muscles per controller; lower left: joint angle (deg,
-    ground truth) of every controller against the target; lower right: s of JAIC for every muscle."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    settings = experiment.analysis
-    pair = settings.get('antagonist_pair') or {}
-    joint = pair.get('joint') or experiment.joint_names[0]
-    figure = plt.figure(figsize=(16, 8), constrained_layout=True)
-    grid = figure.add_gridspec(2, len(CONTROLLERS))
-    top = None
-    for i, controller in enumerate(CONTROLLERS):
-        ax = figure.add_subplot(grid[0, i], sharey=top)
-        top = top or ax
-        ax.set_title(controller.upper())
-        ax.set_xlim(0.0, experiment.duration)
-        ax.set_xlabel('time (s)')
-        if i == 0:
-            ax.set_ylabel('muscle tension (kgf)')
-        bag = bags.get(controller)
-        if bag is None or not bag.has('/muscle_states'):
-            ax.text(0.5, 0.5, 'not run', ha='center', va='center', transform=ax.transAxes)
-            continue
-        states = bag['/muscle_states']
-        for muscle in settings.get('plot_muscles') or states.names:
-            ax.plot(states.t, states.column('tension', muscle) / KGF, label=muscle)
-        ax.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8,
-                   ls=':')
-        ax.legend(fontsize='small')
-        ax.grid(alpha=0.3)
-
-    half = len(CONTROLLERS) // 2
-    ax = figure.add_subplot(grid[1, :half])
-    t_end = experiment.duration
-    times = np.linspace(0.0, t_end, 2000)
-    ax.plot(times, np.degrees(experiment.target_at(times)[joint]), 'k--', label='target')
-    for controller in CONTROLLERS:
-        bag = bags.get(controller)
-        if bag is not None and bag.has('/ground_truth/joint_states'):
-            truth = bag['/ground_truth/joint_states']
-            if joint in truth.names:
-                ax.plot(truth.t, np.degrees(truth.column('position', joint)), label=controller.upper())
-    ax.set_xlim(0.0, experiment.duration)
-    ax.set_xlabel('time (s)')
-    ax.set_ylabel(f'{joint} (deg, ground truth)')
-    ax.legend(fontsize='small')
-    ax.grid(alpha=0.3)
-
-    ax = figure.add_subplot(grid[1, half:])
-    bag = bags.get('jaic')
-    if bag is not None and bag.has('/muscle_stiffness'):
-        stiffness = bag['/muscle_stiffness']
-        for muscle in stiffness.names:
-            ax.plot(stiffness.t, stiffness.column('s', muscle), label=muscle)
-        ax.axhline(0.0, color='grey', lw=0.8)
-        ax.legend(fontsize='small')
-    else:
-        ax.text(0.5, 0.5, 'JAIC not run', ha='center', va='center', transform=ax.transAxes)
-    ax.set_xlim(0.0, experiment.duration)
-    ax.set_xlabel('time (s)')
-    ax.set_ylabel('s of JAIC (m/rad)')
-    ax.grid(alpha=0.3)
-    figure.suptitle(f'{experiment.name}: basic experiment ({experiment.robot_model})')
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-
-
-PAPER_ROW_ORDER = ('msc', 'jaic', 'jaic_ls', 'maic', 'jsc')
-LEGEND_MUSCLES = 20
-"""Muscles named in a tension plot's legend at most (the highest peaks)."""
-"""Rows of the all-muscle figure: the paper puts MSC above AIC; JAIC with load sharing below JAIC."""
-
-
-def plot_all_muscles(experiment, bags: dict, path) -> None:
-    """The paper's layout for the upper-limb experiments: one row per controller (MSC first, then JAIC,
-    MAIC, JSC as run) with the tension (kgf) of every muscle against time, the heat threshold and the
-    load-cell limit dotted; a last row with the moved joints (ground truth, deg) against their targets."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    settings = experiment.analysis
-    rows = [c for c in PAPER_ROW_ORDER if c in bags and bags[c].has('/muscle_states')]
-    times = np.linspace(0.0, experiment.duration, 2000)
-    targets = experiment.target_at(times)
-    moved = [j for j in experiment.joint_names
-             if np.nanmax(targets[j]) - np.nanmin(targets[j]) > 1e-6] or experiment.joint_names[:1]
-    figure, axes = plt.subplots(len(rows) + 1, 1, figsize=(14, 3.2 * (len(rows) + 1)), sharex=True,
-                                constrained_layout=True, squeeze=False)
-    axes = axes[:, 0]
-    limit = _load_cell_limit_kgf(experiment.robot_model)
-    colours = plt.get_cmap('tab20')
-    for ax, controller in zip(axes, rows):
-        states = bags[controller]['/muscle_states']
-        # With many muscles (the body's 116) only the ones that pull hardest get a legend entry.
-        peaks = np.max(states.fields['tension'], axis=0)
-        labelled = set(np.argsort(peaks)[-LEGEND_MUSCLES:]) if len(states.names) > LEGEND_MUSCLES else None
-        for i, muscle in enumerate(states.names):
-            label = muscle if labelled is None or i in labelled else None
-            if labelled is not None and label:
-                label = f'{muscle} {peaks[i] / KGF:.0f} kgf'
-            ax.plot(states.t, states.column('tension', muscle) / KGF, lw=0.9, color=colours(i % 20),
-                    label=label)
-        ax.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8, ls=':')
-        if limit is not None:
-            ax.axhline(limit, color='red', lw=0.8, ls=':')
-        ax.set_ylabel(f'{controller.upper()}\ntension (kgf)')
-        ax.grid(alpha=0.3)
-    for ax in axes[:len(rows)]:
-        ax.legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
-    ax = axes[-1]
-    styles = ['-', '--', '-.', ':']
-    for j, joint in enumerate(moved):
-        ax.plot(times, np.degrees(targets[joint]), color='k', lw=1.2, ls=styles[j % 4], label=f'{joint} target')
-        for c, controller in enumerate(rows):
-            bag = bags[controller]
-            if bag.has('/ground_truth/joint_states') and joint in bag['/ground_truth/joint_states'].names:
-                truth = bag['/ground_truth/joint_states']
-                ax.plot(truth.t, np.degrees(truth.column('position', joint)), ls=styles[j % 4], lw=0.9,
-                        color=f'C{c}', label=f'{joint} {controller.upper()}')
-    ax.set_ylabel('joint angle (deg,\nground truth)')
-    ax.set_xlabel('time (s)')
-    ax.set_xlim(0.0, experiment.duration)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize='x-small', ncol=2, loc='upper left', bbox_to_anchor=(1.0, 1.0))
-    figure.suptitle(f'{experiment.name} ({experiment.robot_model}): muscle tensions per controller')
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=100)
-    plt.close(figure)
-
-
-def plot_dangling(experiment, bags: dict, path) -> None:
-    """The paper's dangling figure, one column per controller (MSC first): above, the temperature (degC) of
-    every muscle over the whole run, the exertion phases shaded; below, the tension (kgf) of every muscle
-    during the first exertion phase (a pull-up)."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    settings = experiment.analysis
-    columns = [c for c in PAPER_ROW_ORDER if c in bags and bags[c].has('/muscle_states')]
-    exertions = [p for p in experiment.phases() if p.label and _is_exertion(p.label, settings.get('exertion_labels', []))]
-    pull = (exertions[0].move_start, exertions[0].rest_end) if exertions else (0.0, experiment.duration)
-    figure, axes = plt.subplots(2, max(1, len(columns)), figsize=(8 * max(1, len(columns)), 9),
-                                constrained_layout=True, squeeze=False)
-    colours = plt.get_cmap('tab20')
-    limit = _load_cell_limit_kgf(experiment.robot_model)
-    for k, controller in enumerate(columns):
-        states = bags[controller]['/muscle_states']
-        top, bottom = axes[0, k], axes[1, k]
-        window = (states.t >= pull[0] - 1.0) & (states.t <= pull[1] + 1.0)
-        for i, muscle in enumerate(states.names):
-            top.plot(states.t, states.column('temperature', muscle), lw=0.7, color=colours(i % 20))
-            bottom.plot(states.t[window], states.column('tension', muscle)[window] / KGF, lw=0.7,
-                        color=colours(i % 20))
-        for phase in exertions:
-            top.axvspan(phase.move_start, phase.rest_end, color='orange', alpha=0.15, lw=0)
-        top.set_title(f'{controller.upper()}: muscle temperature (all {len(states.names)} muscles)')
-        top.set_xlabel('time (s)')
-        top.set_ylabel('temperature (degC)')
-        top.set_xlim(0.0, experiment.duration)
-        top.grid(alpha=0.3)
-        bottom.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8, ls=':')
-        if limit is not None:
-            bottom.axhline(limit, color='red', lw=0.8, ls=':')
-        bottom.set_title(f'{controller.upper()}: muscle tension during {exertions[0].label if exertions else "the run"}')
-        bottom.set_xlabel('time (s)')
-        bottom.set_ylabel('tension (kgf)')
-        bottom.grid(alpha=0.3)
-        peak = np.max(states.fields['tension'][window], axis=0)
-        for i in np.argsort(peak)[-6:]:   # the paper labels the few high muscles, not all of them
-            bottom.plot([], [], color=colours(i % 20), label=f'{states.names[i]} {peak[i] / KGF:.0f} kgf')
-        bottom.legend(fontsize='x-small', loc='upper right')
-    figure.suptitle(f'{experiment.name} ({experiment.robot_model}): temperature over the run, tension in a pull-up')
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=100)
-    plt.close(figure)
-
-
-def run_analysis(experiment, results_dir, controllers=None) -> dict:
-    """Read results_dir/<controller>.mcap for each controller that has one, write summary.md,
-    summary.json and <name>.png into results_dir; return the summary."""
-    results_dir = Path(results_dir)
-    bags = {}
-    for controller in controllers or experiment.controllers:
-        path = results_dir / f'{controller}.mcap'
-        if path.is_file():
-            bags[controller] = read_bag(path)
-    if not bags:
-        raise FileNotFoundError(f'no bags (<controller>.mcap) in {results_dir}')
-    summary = analyze_experiment(experiment, bags)
-    (results_dir / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
-    (results_dir / 'summary.md').write_text(summary_markdown(summary))
-    if experiment.analysis.get('figure') == 'all_muscles':
-        plot_all_muscles(experiment, bags, results_dir / f'{experiment.name}.png')
-    elif experiment.analysis.get('figure') == 'dangling':
-        plot_all_muscles(experiment, bags, results_dir / f'{experiment.name}.png')
-        plot_dangling(experiment, bags, results_dir / f'{experiment.name}_temperature.png')
-    else:
-        plot_experiment(experiment, bags, results_dir / f'{experiment.name}.png')
-    return summary
-
-
-def main(args=None):
-    parser = argparse.ArgumentParser(prog='analyze_experiment',
-                                     description='Summary and figure of an experiment from its bags.')
-    parser.add_argument('--experiment', required=True, help='experiment YAML file')
-    parser.add_argument('--results', help='directory of the bags (default results/<name>)')
-    parser.add_argument('--controllers', nargs='+', choices=CONTROLLERS)
-    options = parser.parse_args(args)
-    experiment = load_experiment(options.experiment)
-    summary = run_analysis(experiment, options.results or f'results/{experiment.name}', options.controllers)
-    print(printed_summary(summary))
-
-
-if __name__ == '__main__':
-    main()

@@ -6,8 +6,7 @@ from pathlib import Path
 
 from mcap.writer import CompressionType, Writer
 
-from .msg_definition import full_definition
-from .topics import split_type_name
+from .msg_definition import full_definition, split_type_name
 
 COMPRESSION = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4, 'none': CompressionType.NONE}
 

@@ -1,7 +1,7 @@
 """Full message definition text the way rosbag2 stores it in MCAP schemas (encoding 'ros2msg'): the
 type's .msg text, then for every type it depends on (recursively, each once) a separator line of 80 '='
-characters, a line 'MSG: pkg/Name' and that type's .msg text. No rclpy; the .msg files come from the
-ament index."""
+characters, a line 'MSG: pkg/Name' and that type's .msg text; and the type names they are found by
+(``split_type_name``). No rclpy; the .msg files come from the ament index."""
 
 import re
 from pathlib import Path
@@ -15,6 +15,16 @@ PRIMITIVE_TYPES = {
 
 _ARRAY_SUFFIX = re.compile(r'\[[^\]]*\]$')
 _BOUND_SUFFIX = re.compile(r'<=\d+$')
+
+
+def split_type_name(type_name: str) -> tuple:
+    """'pkg/msg/Name' or 'pkg/Name' -> ('pkg', 'Name')."""
+    parts = type_name.split('/')
+    if len(parts) == 3 and parts[1] == 'msg':
+        return parts[0], parts[2]
+    if len(parts) == 2:
+        return parts[0], parts[1]
+    raise ValueError(f'not a message type name: {type_name!r}')
 
 
 def msg_file(package: str, name: str) -> Path:
