@@ -171,7 +171,7 @@ start_wait_for=()
 sim_start=''
 ((${#start_wait_for[@]})) && sim_start="-p start_wait_for:=$(IFS=,; echo "${start_wait_for[*]}")"
 # In lockstep the recorder is in the handshake: the sim holds its next tick while the recorder is too far
-# behind (RECORDER_WINDOW_TICKS, aic_common.qos), so the bag holds every tick however loaded the machine is.
+# behind (RECORDER_WINDOW_TICKS, aic_common.node.qos), so the bag holds every tick however loaded the machine is.
 [[ -n $record && $lockstep == true ]] && sim_start+=" -p recorder_progress_topic:=/mcap_recorder/recorded"
 
 # name|package|executable|extra arguments (one word each)

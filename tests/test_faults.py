@@ -17,7 +17,7 @@ import threading
 import time
 
 import numpy as np
-from aic_common.node_utils import process_cpu_seconds
+from aic_common.timing.scheduling import process_cpu_seconds
 from graph_runs import ROOT
 
 from conftest import TEST_MARKER_VARIABLE, processes_marked

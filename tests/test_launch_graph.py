@@ -11,7 +11,7 @@ import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import OBSERVER_QOS
+from aic_common.node.qos import OBSERVER_QOS
 from aic_interfaces.msg import MuscleState
 from aic_common.constants import KGF
 from graph_runs import ROOT, wait_for

@@ -13,9 +13,9 @@ import subprocess
 import time
 from pathlib import Path
 
-from aic_common.robot_node import TickNode
-from aic_common.sync import stamp_to_ns
-from aic_common.validation import check_joint_states
+from aic_common.node.robot_node import TickNode
+from aic_common.stamps import stamp_to_ns
+from aic_common.checks.validation import check_joint_states
 from aic_interfaces.msg import MuscleStiffness
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data

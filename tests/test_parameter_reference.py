@@ -1,4 +1,4 @@
-"""Parameters as data (aic_common.parameters): docs/parameters.md is parameter_reference's output for the
+"""Parameters as data (aic_common.node.parameters): docs/parameters.md is parameter_reference's output for the
 nodes' tables, and each node's tables are what it declares. Every node is started in the test's process
 (elbow, no overrides) and must declare exactly its module's SHARED_PARAMETERS and PARAMETERS (besides rclpy's
 own), its own in the table's order, each with the table's default, range, choices, read-only flag and
@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 import rclpy
 
-from aic_common.composition import ENTRY_POINT_GROUP
-from aic_common.parameters import names
+from aic_common.node.composition import ENTRY_POINT_GROUP
+from aic_common.node.parameters import names
 from aic_experiments.parameter_reference import NODES, REGENERATE, reference
 
 ROOT = Path(__file__).resolve().parents[1]

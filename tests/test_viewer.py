@@ -12,7 +12,7 @@ import rclpy
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from aic_common.qos import OBSERVER_QOS
+from aic_common.node.qos import OBSERVER_QOS
 from graph_runs import ROOT, wait_for
 
 

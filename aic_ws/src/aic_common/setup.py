@@ -18,6 +18,6 @@ setup(
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={'console_scripts': [
-        'component_container = aic_common.component_container:main',
+        'component_container = aic_common.node.component_container:main',
     ]},
 )

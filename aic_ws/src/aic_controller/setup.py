@@ -24,7 +24,7 @@ setup(
             'antagonist_inhibition = aic_controller.antagonist_inhibition_node:main',
             'joint_space_controller = aic_controller.joint_space_controller_node:main',
         ],
-        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        # Composable nodes (aic_common.node.composition): one per node executable, under its name.
         'aic_common.components': [
             'geometric_model_server = aic_controller.geometric_model_server_node:GeometricModelServer',
             'antagonist_inhibition = aic_controller.antagonist_inhibition_node:AntagonistInhibitionNode',

@@ -22,7 +22,7 @@ setup(
             'joint_angle_ekf = aic_estimator.joint_angle_ekf_node:main',
             'muscle_model_learner = aic_estimator.muscle_model_learner_node:main',
         ],
-        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        # Composable nodes (aic_common.node.composition): one per node executable, under its name.
         'aic_common.components': [
             'joint_angle_ekf = aic_estimator.joint_angle_ekf_node:JointAngleEkfNode',
             'muscle_model_learner = aic_estimator.muscle_model_learner_node:MuscleModelLearnerNode',

@@ -28,7 +28,7 @@ setup(
             'cdr_bench = aic_experiments.cdr_bench:main',
             'parameter_reference = aic_experiments.parameter_reference:main',
         ],
-        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        # Composable nodes (aic_common.node.composition): one per node executable, under its name.
         'aic_common.components': [
             'bench_relay = aic_experiments.relay_chain_node:BenchRelay',
         ],

@@ -22,7 +22,7 @@ setup(
             'muscle_stiffness_controller = aic_msc.muscle_stiffness_controller:main',
             'motor_current_controller = aic_msc.motor_current_controller:main',
         ],
-        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        # Composable nodes (aic_common.node.composition): one per node executable, under its name.
         'aic_common.components': [
             'muscle_stiffness_controller = aic_msc.muscle_stiffness_controller:MuscleStiffnessController',
             'motor_current_controller = aic_msc.motor_current_controller:MotorCurrentController',

@@ -22,7 +22,7 @@ setup(
             'mcap_recorder = aic_tools.mcap_recorder_node:main',
             'send_posture = aic_tools.send_posture_node:main',
         ],
-        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        # Composable nodes (aic_common.node.composition): one per node executable, under its name.
         'aic_common.components': [
             'mcap_recorder = aic_tools.mcap_recorder_node:McapRecorder',
         ],

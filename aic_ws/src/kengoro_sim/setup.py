@@ -21,7 +21,7 @@ setup(
         'console_scripts': [
             'muscle_driver_sim = kengoro_sim.muscle_driver_sim_node:main',
         ],
-        # Composable nodes (aic_common.composition): one per node executable, under its name.
+        # Composable nodes (aic_common.node.composition): one per node executable, under its name.
         'aic_common.components': [
             'muscle_driver_sim = kengoro_sim.muscle_driver_sim_node:MuscleDriverSimNode',
         ],

@@ -11,7 +11,7 @@ against learning time, version by version.
 import numpy as np
 
 from aic_bags.reader import read_messages
-from aic_common.model_updates import model_from_message
+from aic_common.node.model_updates import model_from_message
 from kengoro_description import GeometricModel
 from kengoro_description.model_error import actual_lengths
 
@@ -24,8 +24,8 @@ FOLLOW_UP_STEP = 0.05
 def model_decisions(bag_path, start) -> list:
     """(effective sim time s, version, model) of every version the learner put out, in order, from the bag's
     /muscle_model; version 0 is ``start``. In stamp order: the recorder takes the latched topic with two
-    readers (aic_common.qos.create_command_subscription), and one matched after the learner's first decision
-    receives it from the history after the live second (seen in a test run, 2026-12-20)."""
+    readers (aic_common.node.qos.create_command_subscription), and one matched after the learner's first decision
+    receives it from the history after the live second (seen in a test run)."""
     out = [(0.0, 0, start)]
     messages = [msg for _, msg in read_messages(bag_path, ['/muscle_model']).get('/muscle_model', [])]
     for msg in sorted(messages, key=lambda m: (m.header.stamp.sec, m.header.stamp.nanosec)):

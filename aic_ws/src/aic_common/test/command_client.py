@@ -15,7 +15,7 @@ import time
 import rclpy
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import create_command_subscription
+from aic_common.node.qos import create_command_subscription
 
 TIMEOUT = 20.0
 """s; discovery on loopback takes well under a second."""

@@ -1,4 +1,4 @@
-"""aic_common.cdr_codec against rclpy's own serializer, the independent source of every expected byte.
+"""aic_common.wire.cdr_codec against rclpy's own serializer, the independent source of every expected byte.
 
 ``serialize_message`` leaves the padding bytes of its buffer uninitialised (garbage from the heap) and
 returns up to 4 unused bytes per float64 array at the end (its size estimate). For a byte-for-byte
@@ -23,10 +23,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
 
-from aic_common import cdr_codec, validation
-from aic_common.cdr_codec import (JOINT_STATE, MUSCLE_COMMAND, MUSCLE_STATE, MUSCLE_STIFFNESS, MUSCLE_TENSION,
+from aic_common.checks import validation
+from aic_common.wire import cdr_codec
+from aic_common.wire.cdr_codec import (JOINT_STATE, MUSCLE_COMMAND, MUSCLE_STATE, MUSCLE_STIFFNESS, MUSCLE_TENSION,
                                   CdrDecoder, CdrEncoder, CdrError)
-from aic_common.validation import MuscleLimits, StampOrder
+from aic_common.checks.validation import MuscleLimits, StampOrder
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
 from sensor_msgs.msg import JointState
 

@@ -1,5 +1,5 @@
 """Command topics: any client's commands and our tools' latched ones, each message once, and no writer or
-reader that finds another incompatible (aic_common.qos)."""
+reader that finds another incompatible (aic_common.node.qos)."""
 
 import subprocess
 import sys
@@ -10,8 +10,8 @@ import rclpy
 from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import JointState
 
-from aic_common.node_utils import make_executor
-from aic_common.qos import COMMAND_QOS, CommandPublisher, TwinFilter, create_command_subscription
+from aic_common.node.spin import make_executor
+from aic_common.node.qos import COMMAND_QOS, CommandPublisher, TwinFilter, create_command_subscription
 from aic_common.testing import ros_node
 
 CLIENT = Path(__file__).with_name('command_client.py')

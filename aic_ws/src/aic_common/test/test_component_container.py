@@ -1,4 +1,4 @@
-"""The component container as a process (aic_common.component_container): its nodes keep their own names
+"""The component container as a process (aic_common.node.component_container): its nodes keep their own names
 and parameters, a callback that raises stops it whole, and nodes that ask for different scheduling are
 refused."""
 

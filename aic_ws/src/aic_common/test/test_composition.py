@@ -1,9 +1,9 @@
-"""A component container's command line and where its nodes' classes come from (aic_common.composition),
+"""A component container's command line and where its nodes' classes come from (aic_common.node.composition),
 without rclpy."""
 
 import pytest
 
-from aic_common.composition import (ComponentSpec, CompositionError, parse_container_arguments,
+from aic_common.node.composition import (ComponentSpec, CompositionError, parse_container_arguments,
                                     registered_components, resolve_component)
 
 

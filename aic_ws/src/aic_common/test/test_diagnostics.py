@@ -2,7 +2,7 @@
 
 from diagnostic_msgs.msg import DiagnosticStatus
 
-from aic_common.diagnostics import diagnostic_status
+from aic_common.node.diagnostics import diagnostic_status
 
 
 def values(status):

@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from aic_common.model_updates import ModelSchedule, fill_model_message
+from aic_common.node.model_updates import ModelSchedule, fill_model_message
 from kengoro_description import MusclePolynomialModel, load_description
 
 PERIOD = 0.1

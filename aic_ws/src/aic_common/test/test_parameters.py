@@ -1,4 +1,4 @@
-"""aic_common.parameters: a table declared with ``declare_parameters`` gives the node what ``declare`` gives it
+"""aic_common.node.parameters: a table declared with ``declare_parameters`` gives the node what ``declare`` gives it
 parameter by parameter (values, overrides, descriptors, ranges, choices), defaults and bounds from the
 robot description included; the tables themselves need no rclpy."""
 
@@ -10,8 +10,8 @@ import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterValueException
 
-from aic_common.node_utils import LOCKSTEP, declare, lockstep_parameter
-from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters, names
+from aic_common.node.declaration import LOCKSTEP, declare, lockstep_parameter
+from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters, names
 
 TABLE = (
     ParameterSpec('rate', 500.0, 'a rate (Hz)', unit='Hz', lower=1.0, upper=1000.0, read_only=True),
@@ -92,5 +92,5 @@ def test_types_and_the_lockstep_parameter():
 
 
 def test_the_table_type_needs_no_rclpy():
-    code = 'import sys, aic_common.parameters; assert "rclpy" not in sys.modules'
+    code = 'import sys, aic_common.node.parameters; assert "rclpy" not in sys.modules'
     subprocess.run([sys.executable, '-c', code], check=True)

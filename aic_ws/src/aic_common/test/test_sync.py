@@ -1,5 +1,6 @@
-from aic_common.sync import StampPairing, TickGate, ns_to_stamp, stamp_to_ns
-from aic_common.validation import check_arrays, check_names, check_range
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
+from aic_common.wire.sync import StampPairing, TickGate
+from aic_common.checks.validation import check_arrays, check_names, check_range
 
 
 class Stamp:
@@ -96,7 +97,7 @@ class FakeStates:
 
 
 def test_muscle_state_check_covers_every_array():
-    from aic_common.validation import check_joint_states, check_muscle_states
+    from aic_common.checks.validation import check_joint_states, check_muscle_states
     assert check_muscle_states(FakeStates(), ['a', 'b']) is None
     bad = FakeStates()
     bad.temperature = [25.0, float('inf')]
@@ -112,7 +113,7 @@ def test_muscle_state_check_covers_every_array():
 
 
 def test_named_message_check_refuses_negative_values_where_asked():
-    from aic_common.validation import check_named_message
+    from aic_common.checks.validation import check_named_message
 
     class Tensions:
         name = ['a', 'b']

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from aic_common.timing import DeadlineClock, DurationHistogram, timed
+from aic_common.timing.durations import DeadlineClock, DurationHistogram, timed
 
 
 def test_percentiles_match_the_samples_within_a_bin():

@@ -1,4 +1,4 @@
-"""The compiled fast paths of the per-tick checks (aic_common.validation_kernel) give the reference's verdict:
+"""The compiled fast paths of the per-tick checks (aic_common.checks.validation_kernel) give the reference's verdict:
 on generated messages, values on and around every bound, NaN, infinities, arrays one entry short or long
 and unknown status flags, a check passes with the fast paths exactly when it passes with them switched off
 (the numpy reference alone). The fast paths only ever say "passes"; a refusal's text is the reference's."""
@@ -11,8 +11,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from aic_common import validation, validation_kernel
-from aic_common.validation import (KNOWN_STATUS_FLAGS, MAX_MUSCLE_LENGTH, MuscleLimits, check_joint_states,
+from aic_common.checks import validation, validation_kernel
+from aic_common.checks.validation import (KNOWN_STATUS_FLAGS, MAX_MUSCLE_LENGTH, MuscleLimits, check_joint_states,
                                    check_muscle_command, check_muscle_states, check_muscle_stiffness,
                                    check_muscle_tensions)
 

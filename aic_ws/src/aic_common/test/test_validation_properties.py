@@ -1,4 +1,4 @@
-"""Property-based tests of aic_common.validation: generated valid messages pass, and every kind of corruption
+"""Property-based tests of aic_common.checks.validation: generated valid messages pass, and every kind of corruption
 (NaN/inf at any index, mismatched lengths, unknown, duplicate, permuted or missing names, values outside the
 documented ranges, bad status, malformed, out-of-order or stale stamps) is refused with an error that names
 the problem. Messages are plain stand-ins (types.SimpleNamespace), no ROS needed."""
@@ -11,8 +11,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from aic_common.sync import ns_to_stamp
-from aic_common.validation import (JOINT_RANGE_MARGIN, KNOWN_STATUS_FLAGS, MAX_MUSCLE_LENGTH, STALE_AFTER,
+from aic_common.stamps import ns_to_stamp
+from aic_common.checks.validation import (JOINT_RANGE_MARGIN, KNOWN_STATUS_FLAGS, MAX_MUSCLE_LENGTH, STALE_AFTER,
                                    TEMPERATURE_RANGE, MuscleLimits, StampOrder, check_joint_states,
                                    check_muscle_command, check_muscle_states, check_muscle_stiffness,
                                    check_muscle_targets_answer, check_muscle_tensions, check_posture,

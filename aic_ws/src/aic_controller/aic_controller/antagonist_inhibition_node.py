@@ -20,7 +20,7 @@ answers by ``check_muscle_targets_answer``. A refused input is dropped before it
 logged (throttled) and counted in ``rejects``.
 
 The muscle model: ``polynomial_file`` at start, then the learner's decisions on /muscle_model
-(aic_common.model_updates; ``model_update_period``), swapped between two ticks (in lockstep a tick at a
+(aic_common.node.model_updates; ``model_update_period``), swapped between two ticks (in lockstep a tick at a
 decision slot waits for the slot's decision, as for a target's answer). The Jacobian at the estimate comes
 from the model in force; so do the target lengths once that model is a learned one (the service answers the
 geometric model): the MSC gets them in /muscle_stiffness, so the swap reaches it with this node's output of
@@ -34,12 +34,13 @@ import numpy as np
 from sensor_msgs.msg import JointState
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
-from aic_common.node_utils import spin_node
-from aic_common.parameters import ParameterSpec, declare_parameters
-from aic_common.qos import create_command_subscription
-from aic_common.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
-from aic_common.sync import StampPairing, stamp_to_ns
-from aic_common.validation import (check_interval, check_joint_states, check_muscle_states,
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.qos import create_command_subscription
+from aic_common.node.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
+from aic_common.stamps import stamp_to_ns
+from aic_common.wire.sync import StampPairing
+from aic_common.checks.validation import (check_interval, check_joint_states, check_muscle_states,
                                    check_muscle_targets_answer, check_stamp)
 from aic_interfaces.msg import MuscleState, MuscleStiffness
 from aic_interfaces.srv import GetMuscleTargets
@@ -83,7 +84,7 @@ PARAMETERS = (
                   'learned model has no data yet, and there its extrapolation held the girdle back (docs/learning.md, '
                   '"The learning run\'s targets")', read_only=True, choices=TARGET_LENGTH_SOURCES),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters)."""
+"""The parameters this node declares itself, in order (aic_common.node.parameters)."""
 SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT) + (POLYNOMIAL_FILE, MODEL_UPDATE_PERIOD)
 """Those its base classes and their helpers declare for it."""
 
@@ -140,8 +141,8 @@ class AntagonistInhibitionNode(TickNode):
         """The target's muscle lengths (m) by the learned model in force, evaluated once per model and target.
         A muscle whose length the MSC would refuse, outside (0, max_length] (a learned polynomial far from its
         data), gets the geometric model's length there instead (the service's answer), and the refusal is
-        counted: a message the MSC refuses would leave its tick unanswered (seen on 2026-12-20 in a trial that
-        shifted the targets, docs/learning.md: the lockstep graph stopped)."""
+        counted: a message the MSC refuses would leave its tick unanswered (seen in a trial that shifted the
+        targets, docs/notebook.md, "From docs/learning.md": the lockstep graph stopped)."""
         model, known, lengths = self._learned_targets
         if model is not self.polynomial or known is not target:
             lengths = self.polynomial.lengths(target.posture)

@@ -3,7 +3,7 @@
 Answers the exact geometric model (straight segments, kengoro_description.GeometricModel, not the
 polynomial): muscle lengths (m) and the muscle Jacobian dl/dtheta (m/rad) at the requested posture.
 Joints not named take the calibration posture. A bad request (unknown or duplicate names, mismatched
-lengths, NaN/inf, outside the joint range: ``aic_common.validation.check_posture``) is answered
+lengths, NaN/inf, outside the joint range: ``aic_common.checks.validation.check_posture``) is answered
 success=false with the reason, logged (throttled) and counted in ``rejects``; the model is not evaluated.
 
 Who reads what: the antagonist inhibition node takes the target lengths (one request per target; the
@@ -15,8 +15,8 @@ model's moment arms at a posture without loading the description.
 
 import numpy as np
 
-from aic_common.node_utils import spin_node
-from aic_common.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
+from aic_common.node.spin import spin_node
+from aic_common.node.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel
 
@@ -24,7 +24,7 @@ from .targets import merge_posture
 
 SERVICE = '/geometric_model/get_muscle_targets'
 PARAMETERS = ()
-"""The parameters this node declares itself (aic_common.parameters): none."""
+"""The parameters this node declares itself (aic_common.node.parameters): none."""
 SHARED_PARAMETERS = ROBOT_NODE_PARAMETERS
 """Those its base class declares for it."""
 

@@ -3,7 +3,7 @@
 /estimated_joint_states (primary) and /target_posture (latched commands; same validation and stamp rule as
 antagonist_inhibition, no service needed) -> /muscle_tension_targets with the stamp of the tick. Before the
 first target every muscle gets T_bias (the description's ``module.bias_tension``). JSC uses only the
-estimate, so ``lockstep`` has no input to pair; it only chooses the subscription's QoS (aic_common.qos).
+estimate, so ``lockstep`` has no input to pair; it only chooses the subscription's QoS (aic_common.node.qos).
 
 Bad input (docs/architecture.md, "Bad input"): estimates must name the description's joints in order with
 finite angles inside the joint range widened by ``JOINT_RANGE_MARGIN`` and finite velocities, and a stamp not
@@ -14,12 +14,12 @@ older than the newest accepted (the same stamp again is a lockstep re-send); tar
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.node_utils import spin_node
-from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters
-from aic_common.qos import create_command_subscription
-from aic_common.robot_node import POLYNOMIAL_FILE, TickNode, tick_node_parameters
-from aic_common.sync import stamp_to_ns
-from aic_common.validation import check_joint_states, check_stamp
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.node.qos import create_command_subscription
+from aic_common.node.robot_node import POLYNOMIAL_FILE, TickNode, tick_node_parameters
+from aic_common.stamps import stamp_to_ns
+from aic_common.checks.validation import check_joint_states, check_stamp
 from aic_interfaces.msg import MuscleTension
 
 from .joint_space import JointSpaceController
@@ -38,7 +38,7 @@ PARAMETERS = (
                   "(N); the description's module.tension_limit (the driver's limiter) by "
                   "default", unit='N', lower=0.0, upper=FromDescription('module.load_cell_limit'), read_only=True),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters). T_bias is none of them: the
+"""The parameters this node declares itself, in order (aic_common.node.parameters). T_bias is none of them: the
 node reads the description's ``module.bias_tension``."""
 SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT) + (POLYNOMIAL_FILE,)
 """Those its base classes and their helpers declare for it."""

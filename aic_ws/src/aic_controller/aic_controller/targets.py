@@ -16,7 +16,7 @@ send their targets in time order, and a non-zero stamp before the newest non-zer
 
 import numpy as np
 
-from aic_common.validation import check_posture, check_stamp_order
+from aic_common.checks.validation import check_posture, check_stamp_order
 
 APPLY_NOW = -1
 """``apply_ns`` of a zero-stamped target: applies at the first tick after it became usable."""

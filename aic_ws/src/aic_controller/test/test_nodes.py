@@ -9,8 +9,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import rclpy
-from aic_common.qos import CONTROL_QOS
-from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.node.qos import CONTROL_QOS
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from rclpy.executors import SingleThreadedExecutor

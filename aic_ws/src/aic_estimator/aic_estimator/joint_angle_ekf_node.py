@@ -4,7 +4,7 @@ Thin wrapper of aic_estimator.ekf.GroupedJointAngleEKF (one filter per muscle gr
 k carries the stamp of the /muscle_states of tick k; the filter's time step is the difference of
 consecutive stamps (sim time).
 The filter has a single input, so ``lockstep`` only chooses the subscription's QoS: queued and reliable in
-lockstep, newest-only in real time (aic_common.qos).
+lockstep, newest-only in real time (aic_common.node.qos).
 
 Bad input (docs/architecture.md, "Bad input"): a /muscle_states message with the wrong muscles, mismatched
 arrays, NaN/inf, a value outside its documented range or a stamp older than the newest accepted is dropped
@@ -12,7 +12,7 @@ before it reaches the filter, logged (throttled) and counted in ``rejects``. The
 lockstep re-send and gets the cached estimate.
 
 The muscle model: ``polynomial_file`` at start, then the learner's decisions on /muscle_model
-(aic_common.model_updates; ``model_update_period``), swapped between two ticks. A learned model also says
+(aic_common.node.model_updates; ``model_update_period``), swapped between two ticks. A learned model also says
 how far each wire stretches per newton (``stretch_compliance``): the measured lengths get that stretch
 added back, l + kappa (T - T_bias), before the filter compares them with the polynomials. In lockstep a tick
 at a decision slot waits (held, in stamp order) until the slot's decision is in.
@@ -21,11 +21,11 @@ at a decision slot waits (held, in stamp order) until the slot's decision is in.
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.node_utils import spin_node
-from aic_common.parameters import ParameterSpec, declare_parameters
-from aic_common.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
-from aic_common.sync import stamp_to_ns
-from aic_common.validation import check_muscle_states
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
+from aic_common.stamps import stamp_to_ns
+from aic_common.checks.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState
 
 from .ekf import NODE_NOISE, GroupedJointAngleEKF
@@ -48,7 +48,7 @@ PARAMETERS = (
                   'start uncertainty of the velocities (rad/s)', unit='rad/s', lower=1e-4, upper=100.0,
                   read_only=True),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters)."""
+"""The parameters this node declares itself, in order (aic_common.node.parameters)."""
 SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT) + (POLYNOMIAL_FILE, MODEL_UPDATE_PERIOD)
 """Those its base classes and their helpers declare for it."""
 

@@ -34,24 +34,26 @@ import numpy as np
 import yaml
 from sensor_msgs.msg import JointState
 
-from aic_common.model_updates import MODEL_TOPIC, VISION_TOPIC, fill_model_message
-from aic_common.node_utils import leave_realtime_scheduling, lockstep_parameter, spin_node
-from aic_common.parameters import ParameterSpec, declare_parameters
-from aic_common.qos import COMMAND_QOS, control_subscription_qos
-from aic_common.robot_node import POLYNOMIAL_FILE, ROBOT_NODE_PARAMETERS, RobotNode
-from aic_common.sync import stamp_to_ns
-from aic_common.validation import MAX_MUSCLE_LENGTH, StampOrder, check_muscle_states, check_stamp
+from aic_common.node.model_updates import MODEL_TOPIC, VISION_TOPIC, fill_model_message
+from aic_common.node.declaration import lockstep_parameter
+from aic_common.node.spin import spin_node
+from aic_common.timing.scheduling import leave_realtime_scheduling
+from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.qos import COMMAND_QOS, control_subscription_qos
+from aic_common.node.robot_node import POLYNOMIAL_FILE, ROBOT_NODE_PARAMETERS, RobotNode
+from aic_common.stamps import stamp_to_ns
+from aic_common.checks.validation import MAX_MUSCLE_LENGTH, StampOrder, check_muscle_states, check_stamp
 from aic_interfaces.msg import MuscleModel, MuscleState
 
 from .model_learning import HELD_OUT_SAMPLES, MIN_HELD_OUT, MuscleMapLearner
 
 SAVE_PERIOD = 5.0
-"""Wall time (s) between writes of the learned model file. Measured 2026-12-19 (arm, real time at 125 Hz,
+"""Wall time (s) between writes of the learned model file. Measured (arm, real time at 125 Hz,
 ``run_bench --learn``): writing the arm's model (85 kB of YAML) costs 111 ms of CPU against 7.4 ms for the
 decision itself; written at every accepted decision (10 Hz) it made the learner 5.9 ms of CPU per tick and
 the loop missed 14.6 % of its ticks (0.01 % without the learner)."""
 LEARNER_POLICY = os.SCHED_IDLE
-"""The learner's scheduling policy: it takes only the CPU the control loop leaves. Measured 2026-12-19 (arm,
+"""The learner's scheduling policy: it takes only the CPU the control loop leaves. Measured (arm,
 ``run_bench --learn``, one 60 s run each, after the write throttle and the cached range check): missed
 ticks at 125 Hz 0.01 % without the learner, 1.04 % with it at niceness 10, 0.60 % at SCHED_IDLE; at 500 Hz
 (the loop saturates both cores) 41.8 %, 67.1 %, 51.2 %."""
@@ -68,8 +70,8 @@ PARAMETERS = (
                   'judge each candidate (5 s of a 30 Hz camera)', unit='frames', lower=10, upper=100000,
                   read_only=True),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters); its ``model_update_period``
-is its own (the decisions' period), not the followers' (aic_common.robot_node.MODEL_UPDATE_PERIOD)."""
+"""The parameters this node declares itself, in order (aic_common.node.parameters); its ``model_update_period``
+is its own (the decisions' period), not the followers' (aic_common.node.robot_node.MODEL_UPDATE_PERIOD)."""
 SHARED_PARAMETERS = ROBOT_NODE_PARAMETERS + (POLYNOMIAL_FILE,)
 """Those its base class and its helper declare for it."""
 

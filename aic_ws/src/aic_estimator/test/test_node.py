@@ -5,10 +5,10 @@ import math
 
 import pytest
 import rclpy
-from aic_common.qos import CONTROL_QOS
-from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.node.qos import CONTROL_QOS
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
-from aic_common.validation import KNOWN_STATUS_FLAGS
+from aic_common.checks.validation import KNOWN_STATUS_FLAGS
 from aic_interfaces.msg import MuscleState
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState

@@ -29,7 +29,7 @@ the two show side by side, every row with its ``layout``.
    that read only the stamp: they add no acknowledgements to the writers, but CPU, so they are not there
    while the missed ticks are counted).
 
-The numbers come from the nodes' own /diagnostics (aic_common.diagnostics), read once a second, so the
+The numbers come from the nodes' own /diagnostics (aic_common.node.diagnostics), read once a second, so the
 bench adds no per-tick subscriber to the graph but in the latency-budget window. With --viewer every graph
 runs with the sim's live viewer open (launch_graph.sh --viewer; needs a display): the same tables with and
 without it show what the viewer costs the control loop; --learn does the same for the muscle-model learner
@@ -50,8 +50,8 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
-from aic_common.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
-from aic_common.qos import CommandPublisher
+from aic_common.node.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
+from aic_common.node.qos import CommandPublisher
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
@@ -238,8 +238,8 @@ def graph_window(node, model: str, mode: str, seconds: float, options, log_dir: 
         last_statuses = dict(watch.latest)
         cpu_after = node_cpu_seconds(processes)
         if mode == 'realtime' and budget and not gave_up:
-            # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz,
-            # 2026-12-17: 55 % of the ticks missed without them, 85 % with them).
+            # After the window: its subscriptions take CPU from the graph (measured on the elbow at 500 Hz:
+            # 55 % of the ticks missed without them, 85 % with them).
             arrivals = ArrivalWatch(node)
             spin_for(node, min(seconds, BUDGET_SECONDS), graph_running(launcher))
     finally:

@@ -1,4 +1,4 @@
-"""Micro-benchmark of one tick's message handling for 116 muscles, typed against raw (aic_common.cdr_codec).
+"""Micro-benchmark of one tick's message handling for 116 muscles, typed against raw (aic_common.wire.cdr_codec).
 
 Typed: deserialize_message of a MuscleState, check_muscle_states, fill a MuscleCommand, serialize_message.
 Raw: CdrDecoder.decode of the same bytes, cdr_codec.check_muscle_states, fill the CdrEncoder's view,
@@ -13,8 +13,9 @@ import timeit
 import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 
-from aic_common import cdr_codec, validation
-from aic_common.validation import MuscleLimits
+from aic_common.checks import validation
+from aic_common.wire import cdr_codec
+from aic_common.checks.validation import MuscleLimits
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
 

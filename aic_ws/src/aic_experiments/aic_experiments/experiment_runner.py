@@ -3,7 +3,7 @@ is ``experiment_cli``).
 
 Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
 own process group; publish every stamped target of the experiment up front on /target_posture and its latched
-twin (aic_common.qos.CommandPublisher: transient local, deep enough for all of them); wait until the
+twin (aic_common.node.qos.CommandPublisher: transient local, deep enough for all of them); wait until the
 controller and the recorder have subscribed and the recorder has matched every per-tick publisher the runner sees (its check_matched service); call the sim's
 start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
 its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
@@ -30,10 +30,10 @@ from std_srvs.srv import Trigger
 
 from aic_analysis.cli import run_analysis
 from aic_analysis.experiment import parse_experiment
-from aic_common.diagnostics import DIAGNOSTICS_TOPIC
-from aic_common.qos import RECORDER_PROGRESS_QOS, CommandPublisher, control_subscription_qos
+from aic_common.node.diagnostics import DIAGNOSTICS_TOPIC
+from aic_common.node.qos import RECORDER_PROGRESS_QOS, CommandPublisher, control_subscription_qos
 from aic_common.ros_domain import graph_domain
-from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_interfaces.srv import CheckPublishersMatched
 from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS_TOPIC
 

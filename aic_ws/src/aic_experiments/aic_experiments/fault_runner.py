@@ -62,8 +62,8 @@ from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
-from aic_common.node_utils import alive, apply_scheduling
-from aic_common.qos import REALTIME_CONTROL_QOS, CommandPublisher
+from aic_common.timing.scheduling import alive, apply_scheduling
+from aic_common.node.qos import REALTIME_CONTROL_QOS, CommandPublisher
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 

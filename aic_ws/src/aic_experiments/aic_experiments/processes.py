@@ -9,7 +9,7 @@ import signal
 import subprocess
 from pathlib import Path
 
-from aic_common.node_utils import process_cpu_seconds
+from aic_common.timing.scheduling import process_cpu_seconds
 
 
 def kill_session(session_id: int) -> list:

@@ -6,9 +6,9 @@ publishes the serialized bytes (no message object), as the graph's nodes do with
 
 from rclpy.node import Node
 
-from aic_common.node_utils import spin_node
-from aic_common.parameters import ParameterSpec, declare_parameters
-from aic_common.qos import CONTROL_QOS
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.qos import CONTROL_QOS
 from aic_interfaces.msg import MuscleState
 
 PARAMETERS = (
@@ -16,7 +16,7 @@ PARAMETERS = (
     ParameterSpec('output_topic', '/bench/hop1', 'Topic they are republished on.', read_only=True),
     ParameterSpec('raw', False, 'Relay the serialized bytes instead of message objects.', read_only=True),
 )
-"""The parameters this node declares, in order (aic_common.parameters)."""
+"""The parameters this node declares, in order (aic_common.node.parameters)."""
 SHARED_PARAMETERS = ()
 """None declared by a base class (a plain rclpy node)."""
 

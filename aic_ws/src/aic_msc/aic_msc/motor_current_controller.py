@@ -19,11 +19,12 @@ If this node itself dies, the driver's command watchdog puts every module in saf
 
 import numpy as np
 
-from aic_common.node_utils import spin_node
-from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters
-from aic_common.robot_node import TickNode, tick_node_parameters
-from aic_common.sync import StampPairing, stamp_to_ns
-from aic_common.validation import check_muscle_states, check_muscle_tensions
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.node.robot_node import TickNode, tick_node_parameters
+from aic_common.stamps import stamp_to_ns
+from aic_common.wire.sync import StampPairing
+from aic_common.checks.validation import check_muscle_states, check_muscle_tensions
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
 
 from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_KW, DEFAULT_MAX_WINDING_SPEED,
@@ -62,7 +63,7 @@ PARAMETERS = (
                   '/muscle_states beyond which every muscle is regulated to T_bias (real time only).', unit='s',
                   lower=0.0, upper=10.0, read_only=True),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters). T_bias is none of them: the
+"""The parameters this node declares itself, in order (aic_common.node.parameters). T_bias is none of them: the
 node reads the description's ``module.bias_tension``."""
 SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT)
 """Those its base classes declare for it."""

@@ -24,11 +24,12 @@ accepted is refused (the same stamp again is a lockstep re-send). A refused mess
 pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 """
 
-from aic_common.node_utils import spin_node
-from aic_common.parameters import FromDescription, ParameterSpec, declare_parameters
-from aic_common.robot_node import TickNode, tick_node_parameters
-from aic_common.sync import StampPairing, stamp_to_ns
-from aic_common.validation import check_muscle_states, check_muscle_stiffness
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.node.robot_node import TickNode, tick_node_parameters
+from aic_common.stamps import stamp_to_ns
+from aic_common.wire.sync import StampPairing
+from aic_common.checks.validation import check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
 from .stiffness_law import (DEFAULT_DAMPING_TIME, bias_tensions,
@@ -53,7 +54,7 @@ PARAMETERS = (
                   'antagonist inhibition of a tick run while the rest of the loop does (false: of tick k).',
                   read_only=True),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters). T_bias is none of them: the
+"""The parameters this node declares itself, in order (aic_common.node.parameters). T_bias is none of them: the
 node reads the description's ``module.bias_tension``."""
 SHARED_PARAMETERS = tick_node_parameters(LOCKSTEP_EFFECT)
 """Those its base classes declare for it."""

@@ -5,7 +5,7 @@ driven directly (no DDS delivery involved)."""
 import numpy as np
 import pytest
 
-from aic_common.sync import ns_to_stamp
+from aic_common.stamps import ns_to_stamp
 from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleState, MuscleTension
 from aic_msc.motor_current_controller import MotorCurrentController

@@ -6,8 +6,8 @@ import math
 
 import pytest
 import rclpy
-from aic_common.qos import CONTROL_QOS
-from aic_common.sync import ns_to_stamp, stamp_to_ns
+from aic_common.node.qos import CONTROL_QOS
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import load_description

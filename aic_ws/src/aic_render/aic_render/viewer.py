@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 from aic_common.constants import KGF
-from aic_common.node_utils import leave_realtime_scheduling
+from aic_common.timing.scheduling import leave_realtime_scheduling
 
 VIEWER_RATE_HZ = 30.0
 """Snapshots a second handed to the viewer: smooth motion on a screen; more only takes CPU from the graph."""

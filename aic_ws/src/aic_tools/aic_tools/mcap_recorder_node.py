@@ -34,14 +34,16 @@ from rclpy.node import Node
 from rclpy.qos import ReliabilityPolicy
 
 from aic_common.constants import PER_TICK_TOPICS
-from aic_common.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
-from aic_common.node_utils import lockstep_parameter, spin_node, unmatched_publishers
-from aic_common.parameters import ParameterSpec, declare_parameters
+from aic_common.node.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
+from aic_common.node.declaration import lockstep_parameter
+from aic_common.node.matching import unmatched_publishers
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import ParameterSpec, declare_parameters
 from aic_interfaces.srv import CheckPublishersMatched
-from aic_common.qos import (COMMAND_QOS, RECORDER_PROGRESS_QOS, RECORDER_QOS, RECORDER_WINDOW_TICKS,
+from aic_common.node.qos import (COMMAND_QOS, RECORDER_PROGRESS_QOS, RECORDER_QOS, RECORDER_WINDOW_TICKS,
                             create_command_subscription, recorder_qos)
-from aic_common.robot_node import ROBOT_MODEL
-from aic_common.sync import ns_to_stamp
+from aic_common.node.robot_node import ROBOT_MODEL
+from aic_common.stamps import ns_to_stamp
 from aic_bags.writer import McapBagWriter, qos_metadata_yaml
 
 from .tick_ledger import REFERENCE_TOPIC, TickLedger
@@ -51,7 +53,7 @@ TIME_OFFSET = 4
 """Byte offset of the first field (builtin_interfaces/Time: int32 sec, uint32 nanosec) in a serialized
 message: after the 4-byte CDR encapsulation header, with no padding before a 4-byte field."""
 STAMP = struct.Struct('<iI')
-"""That field, little endian: the encapsulation Fast DDS writes here (aic_common.cdr_codec)."""
+"""That field, little endian: the encapsulation Fast DDS writes here (aic_common.wire.cdr_codec)."""
 DRAIN_IDLE = 0.2
 """Wall time (s) without a new message after which the queues count as drained."""
 DRAIN_TIMEOUT = 5.0
@@ -74,7 +76,7 @@ PARAMETERS = (
                   'ticks) of the per-tick topics (not of the latched targets and /diagnostics); 1 '
                   'records every message.', unit='ticks', lower=1, upper=100000, read_only=True),
 )
-"""The parameters this node declares, in order (aic_common.parameters)."""
+"""The parameters this node declares, in order (aic_common.node.parameters)."""
 SHARED_PARAMETERS = ()
 """None declared by a base class (the recorder is a plain rclpy node)."""
 

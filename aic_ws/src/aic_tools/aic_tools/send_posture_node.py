@@ -1,4 +1,4 @@
-"""send_posture: publish one target posture on /target_posture and its latched twin (aic_common.qos.CommandPublisher), wait until a
+"""send_posture: publish one target posture on /target_posture and its latched twin (aic_common.node.qos.CommandPublisher), wait until a
 subscriber matched, linger so it is delivered, exit. ``send_posture elbow_pitch=-45 [--at 5.0]``."""
 
 import sys
@@ -9,9 +9,9 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from sensor_msgs.msg import JointState
 
-from aic_common.qos import CommandPublisher
-from aic_common.robot_node import ROBOT_MODEL, declare_robot_model
-from aic_common.sync import ns_to_stamp
+from aic_common.node.qos import CommandPublisher
+from aic_common.node.robot_node import ROBOT_MODEL, declare_robot_model
+from aic_common.stamps import ns_to_stamp
 from kengoro_description import load_description
 
 from .posture import parse_posture_args
@@ -19,7 +19,7 @@ from .posture import parse_posture_args
 POLL_PERIOD = 0.05
 """Wall time (s) between checks for a matched subscriber."""
 PARAMETERS = ()
-"""The parameters this node declares itself (aic_common.parameters): none; the posture is its command line."""
+"""The parameters this node declares itself (aic_common.node.parameters): none; the posture is its command line."""
 SHARED_PARAMETERS = (ROBOT_MODEL,)
 """``robot_model`` (``declare_robot_model``), the one parameter it has."""
 

@@ -14,7 +14,7 @@ import rclpy
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
-from aic_common.qos import CONTROL_QOS, CommandPublisher
+from aic_common.node.qos import CONTROL_QOS, CommandPublisher
 from aic_common.testing import ros_node
 from aic_interfaces.msg import MuscleStiffness
 from rosgraph_msgs.msg import Clock
@@ -237,7 +237,7 @@ def test_lockstep_accounts_for_every_tick_and_reports_its_progress(tmp_path):
     from aic_interfaces.msg import MuscleState
     from builtin_interfaces.msg import Time
 
-    from aic_common.qos import RECORDER_PROGRESS_QOS
+    from aic_common.node.qos import RECORDER_PROGRESS_QOS
 
     output = tmp_path / 'bag.mcap'
     period_ns = 2_000_000

@@ -44,7 +44,7 @@ logged (throttled) and counted in ``rejects``, and never applied.
   recorder on every per-tick topic, the learner on /vision/joint_states and /muscle_states), or a
   subscription this node's graph shows is not yet matched to its publisher: a recorder not yet discovered
   or matched would miss the first ticks, and a learner that misses a vision frame in lockstep would never
-  decide its first slot (the graph waited for it forever in CI, 2026-12-20).
+  decide its first slot (the graph once waited for it forever in CI).
 """
 
 import threading
@@ -56,17 +56,18 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
-from aic_common.model_updates import VISION_TOPIC
-from aic_common.node_utils import (lockstep_parameter, parse_start_wait_for, spin_node,
-                                   unmatched_subscriptions)
-from aic_common.parameters import ParameterSpec, declare_parameters
-from aic_common.qos import (RECORDER_PROGRESS_QOS, RECORDER_WINDOW_TICKS, control_publisher_qos,
+from aic_common.wire.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
+from aic_common.node.model_updates import VISION_TOPIC
+from aic_common.node.declaration import lockstep_parameter
+from aic_common.node.matching import parse_start_wait_for, unmatched_subscriptions
+from aic_common.node.spin import spin_node
+from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.qos import (RECORDER_PROGRESS_QOS, RECORDER_WINDOW_TICKS, control_publisher_qos,
                             control_subscription_qos)
-from aic_common.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
-from aic_common.sync import ns_to_stamp, stamp_to_ns
-from aic_common.timing import DeadlineClock
-from aic_common.validation import StampOrder, check_muscle_command, check_stamp
+from aic_common.node.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
+from aic_common.timing.durations import DeadlineClock
+from aic_common.checks.validation import StampOrder, check_muscle_command, check_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
 from . import vision
@@ -114,7 +115,7 @@ PARAMETERS = (
                   '(builtin_interfaces/Time); the next tick is held while it is more than RECORDER_WINDOW_TICKS ahead '
                   "of it. '' = no recorder in the handshake (real time ignores it).", read_only=True),
 )
-"""The parameters this node declares itself, in order (aic_common.parameters)."""
+"""The parameters this node declares itself, in order (aic_common.node.parameters)."""
 SHARED_PARAMETERS = ROBOT_NODE_PARAMETERS
 """Those its base class declares for it."""
 
@@ -156,7 +157,7 @@ class MuscleDriverSimNode(RobotNode):
                                   timestep=physics_timestep,
                                   sensor_seed=sensor_seed)
 
-        # The per-tick messages are serialized in place (aic_common.cdr_codec): each tick only writes the
+        # The per-tick messages are serialized in place (aic_common.wire.cdr_codec): each tick only writes the
         # stamp and the numbers into their buffers, and the bytes are published as they are.
         self._state_out = CdrEncoder(MUSCLE_STATE, self.muscle_names)
         self._joint_out = CdrEncoder(JOINT_STATE, self.joint_names, filled_fields=('position', 'velocity'))

@@ -9,7 +9,7 @@ import rclpy
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 
-from aic_common.sync import ns_to_stamp
+from aic_common.stamps import ns_to_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 from kengoro_sim import muscle_driver_sim_node as sim_node_module
 from kengoro_sim.muscle_driver_sim_node import MuscleDriverSimNode

@@ -1,9 +1,9 @@
 """Parameters as data, in the manner of generate_parameter_library: each node module has one table
 (``PARAMETERS``, a tuple of ``ParameterSpec``) of the parameters its constructor declares, in the order it
 declares them, and ``SHARED_PARAMETERS``, those the base classes and helpers declare for it
-(``aic_common.robot_node``: ``robot_model``, ``sched_priority``, ``cpu_affinity``, ``lockstep``,
+(``aic_common.node.robot_node``: ``robot_model``, ``sched_priority``, ``cpu_affinity``, ``lockstep``,
 ``polynomial_file``, ``model_update_period``). ``declare_parameters`` declares a table on a node through
-``aic_common.node_utils.declare`` (descriptors, ranges, choices, read-only, the integer-for-double and
+``aic_common.node.declaration.declare`` (descriptors, ranges, choices, read-only, the integer-for-double and
 number-for-string overrides) and returns the values; ``parameter_reference`` (aic_experiments) writes
 docs/parameters.md from the tables.
 
@@ -80,10 +80,10 @@ def names(table) -> list:
 
 
 def declare_parameters(node, table, description=None) -> SimpleNamespace:
-    """Declare every parameter of ``table`` on ``node``, in order, with ``aic_common.node_utils.declare``,
+    """Declare every parameter of ``table`` on ``node``, in order, with ``aic_common.node.declaration.declare``,
     and return their values as attributes (``values.kp``). A ``FromDescription`` default or bound is taken
     from ``description``, by default the node's own (``node.description``, a RobotNode's)."""
-    from .node_utils import declare     # rclpy: only where a node is at hand
+    from aic_common.node.declaration import declare
     values = {}
     for spec in table:
         if description is None and any(isinstance(entry, FromDescription)

@@ -2,7 +2,7 @@
 C++ nodes. No rclpy here: the command line of a container and where its nodes' classes come from.
 
 A node class that can be composed takes rclpy.node.Node's keyword arguments (``cli_args`` among them) and
-passes them on, as every node of the graph does (aic_common.robot_node). It is found by name in the
+passes them on, as every node of the graph does (aic_common.node.robot_node). It is found by name in the
 ``aic_common.components`` entry points that the packages' setup.py declare, one per executable and under the
 executable's name (``joint_angle_ekf = aic_estimator.joint_angle_ekf_node:JointAngleEkfNode``), or given as
 ``package.module:Class`` (a user's own controller, no registration needed).

@@ -27,7 +27,7 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .timing import DurationHistogram, timed
+from aic_common.timing.durations import DurationHistogram, timed
 
 DIAGNOSTICS_TOPIC = '/diagnostics'
 DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,

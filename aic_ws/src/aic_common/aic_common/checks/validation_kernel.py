@@ -1,4 +1,4 @@
-"""Compiled (numba) fast paths of aic_common.validation's per-tick checks: whether a message passes, in one
+"""Compiled (numba) fast paths of aic_common.checks.validation's per-tick checks: whether a message passes, in one
 call and one pass over its arrays. A message that passes here passes the reference check (the numpy code of
 validation.py, which stays the one that says why a message is refused); anything else is handed to it.
 test_validation_kernel.py holds the two to the same verdict on generated messages.

@@ -1,5 +1,5 @@
 """component_container: several nodes of the graph in one process, on one executor (ROS 2's composition,
-done for rclpy; the command line: aic_common.composition).
+done for rclpy; the command line: aic_common.node.composition).
 
     component_container --node joint_angle_ekf --ros-args --params-file config/joint_angle_ekf.yaml -- \\
                         --node muscle_stiffness_controller --ros-args -p lockstep:=true
@@ -12,7 +12,7 @@ default): a tick passed from node to node costs no process switch and no wake-up
 
 What is the process's and not a node's:
 - ``sched_priority`` and ``cpu_affinity`` (Linux schedules threads): every node of a container must ask for
-  the same, or the container refuses to start (aic_common.node_utils.apply_node_scheduling).
+  the same, or the container refuses to start (aic_common.timing.scheduling.apply_node_scheduling).
 - A failure. A node that cannot start (a bad parameter, a missing file) stops the container before it
   spins, exit status 1. A callback that raises stops the container whole, exit status 1, after rclpy has
   logged the exception with the node's name: its siblings go down with it, loudly, as a crashed process's
@@ -25,8 +25,8 @@ What is the process's and not a node's:
 import sys
 import traceback
 
-from .composition import CompositionError, parse_container_arguments, resolve_component
-from .node_utils import spin_nodes
+from aic_common.node.composition import CompositionError, parse_container_arguments, resolve_component
+from aic_common.node.spin import spin_nodes
 
 FAILED = 1
 """Exit status of a container that stopped because a node failed to start or a callback raised."""

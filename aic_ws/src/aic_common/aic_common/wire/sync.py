@@ -9,16 +9,6 @@ the newest secondary input it has, as a controller on a real robot does.
 from collections import OrderedDict
 
 
-def stamp_to_ns(stamp) -> int:
-    """builtin_interfaces/Time -> integer nanoseconds."""
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
-
-
-def ns_to_stamp(ns: int, stamp) -> None:
-    """Write integer nanoseconds into a builtin_interfaces/Time in place."""
-    stamp.sec, stamp.nanosec = divmod(int(ns), 1_000_000_000)
-
-
 class StampPairing:
     """Pairs a primary input with the secondary input of the same stamp (``exact=True``, lockstep), of the
     previous tick (``exact=True, previous_tick=True``, pipelined lockstep) or with the newest secondary input

@@ -12,10 +12,12 @@ import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
-from aic_common import node_utils
-from aic_common.node_utils import (RejectCounter, apply_node_scheduling, apply_scheduling, declare, parse_cpu_list,
-                                   parse_start_wait_for)
-from aic_common.validation import StampOrder
+from aic_common.checks.rejects import RejectCounter
+from aic_common.node.declaration import declare
+from aic_common.node.matching import parse_start_wait_for
+from aic_common.timing import scheduling
+from aic_common.timing.scheduling import apply_node_scheduling, apply_scheduling, parse_cpu_list
+from aic_common.checks.validation import StampOrder
 
 
 class FakeLogger:
@@ -97,7 +99,7 @@ def in_a_thread(function):
 # A joined thread's task can outlive join() by a moment: a thread that is gone between the listing and the
 # query is no thread of the process any more, and is left out.
 THREAD_LISTING = """
-from aic_common.node_utils import process_threads
+from aic_common.timing.scheduling import process_threads
 
 def living_threads(query):
     found = {}
@@ -112,7 +114,7 @@ def living_threads(query):
 
 SCHEDULING_PROCESS = """
 import json, os, threading
-from aic_common.node_utils import apply_scheduling
+from aic_common.timing.scheduling import apply_scheduling
 """ + THREAD_LISTING + """
 
 class Logger:
@@ -159,7 +161,7 @@ def test_scheduling_reaches_every_thread_of_the_process_or_is_refused_with_one_w
 
 LEAVING_PROCESS = """
 import json, os, threading
-from aic_common.node_utils import leave_realtime_scheduling
+from aic_common.timing.scheduling import leave_realtime_scheduling
 """ + THREAD_LISTING + """
 
 # As the live viewer starts: a child of a SCHED_FIFO node, with a thread of its own (numpy's, say).
@@ -203,7 +205,7 @@ def test_a_cpu_the_machine_lacks_is_refused_and_the_affinity_kept():
 def test_the_nodes_of_one_process_must_ask_for_the_same_scheduling(monkeypatch):
     # As in a component container: the first node's request is the process's; the same CPUs written
     # otherwise are the same request, another priority is refused naming both nodes.
-    monkeypatch.setattr(node_utils, '_process_scheduling', {})
+    monkeypatch.setattr(scheduling, '_process_scheduling', {})
     every_cpu = sorted(os.sched_getaffinity(0))
     as_range, as_list = f'{every_cpu[0]}-{every_cpu[-1]}', ','.join(map(str, every_cpu))
 
@@ -284,7 +286,7 @@ class _Graph:
 
 
 def test_unmatched_publishers_names_unseen_and_unmatched_writers_and_nothing_once_all_are_matched():
-    from aic_common.node_utils import unmatched_publishers
+    from aic_common.node.matching import unmatched_publishers
     graph = _Graph({'/muscle_stiffness': ['aic', 'other'], '/target_posture': ['runner']})
     # A latched topic has a transient-local and a volatile subscription; the better matched one counts.
     subscriptions = {'/muscle_stiffness': [_Subscription(1)], '/target_posture': [_Subscription(0),

@@ -12,14 +12,14 @@ controllers: a subclass is its own parameters, maths and I/O, and nothing else.
   and the subclass's ``update`` step timed in /diagnostics (compute_ms).
 
 The parameters the base classes and their helpers declare are tables (``ROBOT_NODE_PARAMETERS``,
-``POLYNOMIAL_FILE``, ``MODEL_UPDATE_PERIOD``, ``COMMON_PARAMETERS``; aic_common.parameters), as a subclass's
+``POLYNOMIAL_FILE``, ``MODEL_UPDATE_PERIOD``, ``COMMON_PARAMETERS``; aic_common.node.parameters), as a subclass's
 own are (its module's ``PARAMETERS``); docs/parameters.md is written from them.
 
 Per-tick messages travel as serialized bytes (rclpy's ``raw=True`` subscriptions, ``publish(bytes)``): the
 wire format is the same CDR, so every other ROS 2 node, the recorder and Foxglove see the same typed
 messages, but the node never converts 116-long arrays into Python objects and back. An input is decoded by
-an ``aic_common.cdr_codec.CdrDecoder`` built once for the description's names, into a message with the typed
-message's attributes (numpy views), which the checks of ``aic_common.validation`` take as they take a typed
+an ``aic_common.wire.cdr_codec.CdrDecoder`` built once for the description's names, into a message with the typed
+message's attributes (numpy views), which the checks of ``aic_common.checks.validation`` take as they take a typed
 one. The output is written into the views of one ``CdrEncoder`` (``self.output``) and published as bytes.
 The callbacks also take typed messages (tests drive them directly).
 """
@@ -30,13 +30,15 @@ from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 from rclpy.node import Node
 
-from .cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
-from .diagnostics import NodeDiagnostics
-from .node_utils import LOCKSTEP, RejectCounter, apply_node_scheduling, declare_lockstep, lockstep_parameter
-from .parameters import ParameterSpec, declare_parameters
-from .qos import control_publisher_qos, control_subscription_qos
-from .sync import TickGate
-from .validation import MuscleLimits, StampOrder
+from aic_common.wire.cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
+from aic_common.node.diagnostics import NodeDiagnostics
+from aic_common.checks.rejects import RejectCounter
+from aic_common.node.declaration import LOCKSTEP, declare_lockstep, lockstep_parameter
+from aic_common.timing.scheduling import apply_node_scheduling
+from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.qos import control_publisher_qos, control_subscription_qos
+from aic_common.wire.sync import TickGate
+from aic_common.checks.validation import MuscleLimits, StampOrder
 
 ROBOT_MODEL_DEFAULT = 'elbow'
 """The description a node loads when ``robot_model`` is not set: the paper's first experiment, the
@@ -67,7 +69,7 @@ MODEL_UPDATE_PERIOD = ParameterSpec(
 COMMON_PARAMETERS = ROBOT_NODE_PARAMETERS + (LOCKSTEP, POLYNOMIAL_FILE, MODEL_UPDATE_PERIOD)
 """The parameters the base classes and their helpers declare for a node; a node module's
 ``SHARED_PARAMETERS`` are those of them its node has (``LOCKSTEP`` with the node's effect in its
-description, ``aic_common.node_utils.lockstep_parameter``)."""
+description, ``aic_common.node.declaration.lockstep_parameter``)."""
 
 
 def tick_node_parameters(lockstep_effect: str) -> tuple:
@@ -131,15 +133,15 @@ class RobotNode(Node):
 
     def model_updates(self, polynomial, on_decision=None):
         """Declare ``model_update_period`` and follow the learner's decisions on ``/muscle_model``
-        (aic_common.model_updates): returns the ModelSchedule that says which model is in force at a tick,
+        (aic_common.node.model_updates): returns the ModelSchedule that says which model is in force at a tick,
         starting with ``polynomial``. ``on_decision()`` is called after each decision taken (a node in
         lockstep resumes the ticks it held back)."""
         from aic_interfaces.msg import MuscleModel
 
-        from .model_updates import MODEL_TOPIC, ModelSchedule
-        from .qos import COMMAND_QOS
-        from .sync import stamp_to_ns
-        from .validation import MAX_MUSCLE_LENGTH, check_stamp
+        from aic_common.node.model_updates import MODEL_TOPIC, ModelSchedule
+        from aic_common.node.qos import COMMAND_QOS
+        from aic_common.stamps import stamp_to_ns
+        from aic_common.checks.validation import MAX_MUSCLE_LENGTH, check_stamp
         period = declare_parameters(self, (MODEL_UPDATE_PERIOD,)).model_update_period
         schedule = ModelSchedule(polynomial, period, getattr(self, 'lockstep', False), self.description.joint_lower,
                                  self.description.joint_upper, MAX_MUSCLE_LENGTH)
@@ -191,7 +193,7 @@ class TickNode(RobotNode):
 
     def tick_input(self, msg_type, topic: str, callback, filled_fields=None):
         """Subscribe ``callback`` to a per-tick input, with the QoS of the mode (queued and reliable in
-        lockstep, newest-only in real time; aic_common.qos). The bytes are decoded for the description's
+        lockstep, newest-only in real time; aic_common.node.qos). The bytes are decoded for the description's
         names (``filled_fields``: the arrays that have one entry per name, the others empty; default all);
         bytes that are no message of the type are refused like any bad input. The callback passes the
         decoded message to ``admit_input`` before it uses it."""

@@ -1,6 +1,6 @@
 """Validation of incoming messages. No rclpy. Every check returns an error string (why the input is refused,
 naming the field, the entry and the value) or None; callers log the error (throttled), count it and drop the
-input (``aic_common.node_utils.RejectCounter``): bad input is never stored or applied, not even in part.
+input (``aic_common.checks.rejects.RejectCounter``): bad input is never stored or applied, not even in part.
 
 Messages are duck-typed (``name``, the arrays, ``header.stamp`` with ``sec`` and ``nanosec``), so the checks
 run on plain stand-in objects without ROS.
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from aic_interfaces.msg import MuscleState
 
-from . import validation_kernel
-from .sync import stamp_to_ns
+from aic_common.checks import validation_kernel
+from aic_common.stamps import stamp_to_ns
 
 _min, _max = np.minimum.reduce, np.maximum.reduce
 
@@ -236,7 +236,7 @@ def _names_error(msg, names) -> str:
 
 
 # Each message check below is check_names followed by a *_values check of everything else. The raw path
-# (aic_common.cdr_codec) decides the names from the bytes and runs the same *_values check, so both paths
+# (aic_common.wire.cdr_codec) decides the names from the bytes and runs the same *_values check, so both paths
 # refuse the same message with the same text.
 
 def check_muscle_states(msg, muscle_names, limits: MuscleLimits = None) -> str:

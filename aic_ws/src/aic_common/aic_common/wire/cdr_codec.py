@@ -31,7 +31,7 @@ array), MuscleStiffness and JointState (three). The topic's DDS type keeps them 
 A node builds one ``CdrDecoder`` per input topic and one ``CdrEncoder`` for its output, each for the
 description's name list, once. Per tick: ``decoder.decode(data)`` (raises ``CdrError`` for malformed
 bytes) gives a ``DecodedMessage`` whose arrays are read-only numpy views into ``data``; the ``check_*``
-functions of this module then run the checks of ``aic_common.validation`` on it with the same error text
+functions of this module then run the checks of ``aic_common.checks.validation`` on it with the same error text
 as on a typed message; the encoder's writable views are filled in place, ``set_stamp`` called and
 ``encoder.to_bytes()`` published.
 """
@@ -41,8 +41,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import validation
-from .validation import MuscleLimits
+from aic_common.checks import validation
+from aic_common.checks.validation import MuscleLimits
 
 ENCAPSULATION_CDR_LE = b'\x00\x01'
 """Representation id of XCDR1 little endian, the first two bytes of every message Fast DDS writes here."""
@@ -141,7 +141,7 @@ class _Header:
 
 class DecodedMessage:
     """A message read from its bytes, with the attributes of the typed message the checks of
-    ``aic_common.validation`` read: ``header.stamp.sec``/``nanosec`` (s, ns), ``header.frame_id``,
+    ``aic_common.checks.validation`` read: ``header.stamp.sec``/``nanosec`` (s, ns), ``header.frame_id``,
     ``name`` and one read-only numpy array per field (float64 in SI units, status uint8), views into the
     bytes (valid as long as the bytes object lives; copy what is kept past the callback).
 
