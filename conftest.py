@@ -21,8 +21,8 @@ from pathlib import Path
 
 import pytest
 
-from aic_common.node_utils import alive
 from aic_common.ros_domain import isolated_ros_environment
+from aic_common.timing.scheduling import alive
 
 TEST_MARKER_VARIABLE = 'AIC_TEST_MARKER'
 RETRIES = pytest.StashKey[list]()
@@ -96,5 +96,5 @@ def stop_left_over_processes(monkeypatch):
         time.sleep(0.1)
     _signal_all(processes_marked(marker), signal.SIGKILL)
     warnings.warn(f'{len(left)} processes outlived the test and were stopped: '
-                  + '; '.join(f'{pid}: {command[:120]}' for pid, command in sorted(left.items())))
+                  + '; '.join(f'{pid}: {command[:120]}' for pid, command in sorted(left.items())), stacklevel=2)
 

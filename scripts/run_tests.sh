@@ -11,6 +11,9 @@ export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-$(( 30 + $$ % 70 ))}
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export MPLBACKEND=Agg
 echo "[test] ROS_DOMAIN_ID=$ROS_DOMAIN_ID" >&2
+# The linter first (ruff.toml): a finding fails the run before the tests start.
+echo "[test] ruff check" >&2
+ruff check --quiet aic_ws/src tests scripts conftest.py
 # Test directories hold helper modules next to the tests (pytest's importlib mode does not add them).
 for dir in aic_ws/src/*/test tests; do PYTHONPATH=$ROOT/$dir:$PYTHONPATH; done
 export PYTHONPATH

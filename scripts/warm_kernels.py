@@ -39,12 +39,18 @@ def warm_checks() -> None:
     """The compiled fast paths of the input checks (aic_common.checks.validation_kernel), for the arrays they get:
     a raw message's read-only, unaligned views and a typed message's (or a test's) own arrays."""
     from rclpy.serialization import serialize_message
-
-    from aic_common.wire.cdr_codec import MESSAGE_TYPES, CdrDecoder
-    from aic_common.checks.validation import (MuscleLimits, check_joint_states, check_muscle_command,
-                                       check_muscle_states, check_muscle_stiffness, check_muscle_tensions)
-    from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
     from sensor_msgs.msg import JointState
+
+    from aic_common.checks.validation import (
+        MuscleLimits,
+        check_joint_states,
+        check_muscle_command,
+        check_muscle_states,
+        check_muscle_stiffness,
+        check_muscle_tensions,
+    )
+    from aic_common.wire.cdr_codec import MESSAGE_TYPES, CdrDecoder
+    from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
     description = load_description('elbow')
     muscles, joints = description.muscle_names, description.joint_names
     n = len(muscles)

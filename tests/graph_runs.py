@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import rclpy
 import yaml
+
 from aic_bags.reader import NAMED_ARRAY_FIELDS, read_bag
 from aic_common.constants import PER_TICK_TOPICS
 from aic_common.ros_domain import isolated_ros_environment

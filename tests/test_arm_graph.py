@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from graph_runs import ROOT, assert_bags_equal_tick_by_tick, other_layout, run_experiment
 
 from aic_bags.reader import read_bag
-from graph_runs import ROOT, assert_bags_equal_tick_by_tick, other_layout, run_experiment
 from kengoro_description import load_description
 
 

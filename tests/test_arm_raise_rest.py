@@ -8,10 +8,10 @@ swing is measured here from the bag's ground truth, not from the analysis' summa
 
 import numpy as np
 import pytest
+from graph_runs import ROOT, run_experiment
 
 from aic_analysis.rest_swing import main
 from aic_bags.reader import read_bag
-from graph_runs import ROOT, run_experiment
 
 REST_END = 8.0        # s: settle 1 s, the raise 4 s, the rest 3 s (the experiment file)
 

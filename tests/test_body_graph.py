@@ -3,12 +3,11 @@ of sim time (tests/experiments/short_dangling.yaml: hang, one pull-up, legs rais
 
 import numpy as np
 import pytest
+from graph_runs import ROOT, assert_every_tick_recorded, run_experiment
 
 from aic_bags.reader import read_bag
 from aic_common.constants import KGF
-from graph_runs import ROOT, assert_every_tick_recorded, run_experiment
 from kengoro_description import load_description
-
 
 
 @pytest.fixture(scope='module')

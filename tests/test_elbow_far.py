@@ -13,9 +13,9 @@ shows commanded, not from the controller's code. The flexion stop itself is not 
 import mujoco
 import numpy as np
 import pytest
+from graph_runs import ROOT, run_experiment
 
 from aic_bags.reader import read_bag
-from graph_runs import ROOT, run_experiment
 from kengoro_description import GeometricModel, build_mjcf, load_description
 
 KGF = 9.80665

@@ -6,13 +6,18 @@ from pathlib import Path
 import av
 import numpy as np
 import pytest
+from graph_runs import (
+    ROOT,
+    assert_bags_equal_tick_by_tick,
+    assert_every_tick_recorded,
+    other_layout,
+    run_experiment,
+    write_experiment,
+)
 
 from aic_bags.reader import read_bag
 from aic_common.constants import KGF
-from graph_runs import (ROOT, assert_bags_equal_tick_by_tick, assert_every_tick_recorded, other_layout,
-                        run_experiment, write_experiment)
 from kengoro_description import GeometricModel, load_description
-
 
 
 @pytest.fixture(scope='module')

@@ -17,9 +17,9 @@ import threading
 import time
 
 import numpy as np
-from aic_common.timing.scheduling import process_cpu_seconds
 from graph_runs import ROOT
 
+from aic_common.timing.scheduling import process_cpu_seconds
 from conftest import TEST_MARKER_VARIABLE, processes_marked
 
 RUN_FAULTS = ROOT / 'aic_ws/install/aic_experiments/lib/aic_experiments/run_faults'

@@ -8,14 +8,13 @@ import subprocess
 import time
 
 import rclpy
+from graph_runs import ROOT, wait_for
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from aic_common.constants import KGF
 from aic_common.node.qos import OBSERVER_QOS
 from aic_interfaces.msg import MuscleState
-from aic_common.constants import KGF
-from graph_runs import ROOT, wait_for
-
 
 
 def test_launcher_runs_the_graph_in_real_time_and_stops_every_node(tmp_path):
@@ -105,7 +104,8 @@ def test_the_launcher_refuses_a_wrong_layout_before_it_starts_a_node(tmp_path):
         (['--container', 'a=joint_angle_ekf', '--container', 'b=controllers'],
          '--container: joint_angle_ekf is in a and b'),
         (['--container', 'joint_angle_ekf=joint_angle_ekf'], "'joint_angle_ekf' is a node's name"),
-        (['--container', 'a=joint_angle_ekf', '--container', 'a=motor_current_controller'], '--container a given twice'),
+        (['--container', 'a=joint_angle_ekf', '--container', 'a=motor_current_controller'],
+         '--container a given twice'),
         (['--container', 'joint_angle_ekf'], '--container needs NAME=NODE,NODE,...'),
         (['--layout', 'mixed'], "--layout (and AIC_LAYOUT) must be composed or separate, not 'mixed'"),
     ]

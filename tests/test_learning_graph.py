@@ -3,10 +3,10 @@ run, and two runs with hot swaps are bit-identical."""
 
 import numpy as np
 import pytest
+from graph_runs import ROOT, run_experiment
 
 from aic_bags.reader import read_bag, read_messages
 from aic_estimator.model_learning import stretch_compliance
-from graph_runs import ROOT, run_experiment
 from kengoro_description import MusclePolynomialModel, load_description
 
 EXPERIMENT = ROOT / 'tests/experiments/short_learning.yaml'

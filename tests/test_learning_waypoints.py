@@ -3,7 +3,6 @@ the file is the experiment, and this test is what says it was drawn (docs/learni
 
 import numpy as np
 import yaml
-
 from graph_runs import ROOT
 
 JOINTS = ['scapula_elevation', 'scapula_abduction', 'scapula_upward_rotation', 'shoulder_abduction',

@@ -13,16 +13,16 @@ import subprocess
 import time
 from pathlib import Path
 
-from aic_common.node.robot_node import TickNode
-from aic_common.stamps import stamp_to_ns
-from aic_common.checks.validation import check_joint_states
-from aic_interfaces.msg import MuscleStiffness
+import rclpy
+from graph_runs import ROOT, suite_layout, wait_for
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 
-import rclpy
-from graph_runs import ROOT, suite_layout, wait_for
+from aic_common.checks.validation import check_joint_states
+from aic_common.node.robot_node import TickNode
+from aic_common.stamps import stamp_to_ns
+from aic_interfaces.msg import MuscleStiffness
 from kengoro_description import GeometricModel
 
 TARGET = math.radians(-60.0)
@@ -141,7 +141,9 @@ def test_a_user_controller_composed_into_the_controllers_process_holds_the_elbow
         worst = {'deg': 0.0}
         samples = {'n': 0}
 
-        def three_more_seconds(end=time.monotonic() + 3.0):
+        end = time.monotonic() + 3.0
+
+        def three_more_seconds():
             worst['deg'] = max(worst['deg'], abs(math.degrees(node.angle - TARGET)))
             samples['n'] += 1
             return time.monotonic() > end

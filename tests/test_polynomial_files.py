@@ -4,8 +4,8 @@ target lengths and Jacobians; the nodes refuse such a file, and so does this tes
 
 import pytest
 import yaml
-
 from graph_runs import ROOT
+
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
 

@@ -8,7 +8,6 @@ import shlex
 import subprocess
 
 import pytest
-
 from graph_runs import ROOT
 
 README = (ROOT / 'README.md').read_text()

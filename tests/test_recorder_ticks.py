@@ -17,12 +17,12 @@ import time
 from pathlib import Path
 
 import pytest
+from graph_runs import ROOT, RUN_EXPERIMENT, assert_every_tick_recorded, run_experiment, tick_stamps
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
 
 from aic_common.constants import PER_TICK_TOPICS
 from aic_common.ros_domain import isolated_ros_environment
-from graph_runs import RUN_EXPERIMENT, ROOT, assert_every_tick_recorded, run_experiment, tick_stamps
 
 
 def _spin(stop) -> None:

@@ -11,13 +11,13 @@ import time
 
 import numpy as np
 import rclpy
-from rclpy.qos import qos_profile_sensor_data
 from diagnostic_msgs.msg import DiagnosticArray
+from graph_runs import ROOT, node_log_tails, wait_for
+from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 
-from aic_interfaces.msg import MuscleState
 from aic_common.constants import KGF
-from graph_runs import ROOT, node_log_tails, wait_for
+from aic_interfaces.msg import MuscleState
 
 GRAPH = [('kengoro_sim', 'muscle_driver_sim'), ('aic_estimator', 'joint_angle_ekf'),
          ('aic_controller', 'geometric_model_server'), ('aic_controller', 'antagonist_inhibition'),

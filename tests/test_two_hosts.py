@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from graph_runs import ROOT, suite_layout
 from mcap.reader import make_reader
 
 from aic_bags.reader import read_bag
-from graph_runs import ROOT, suite_layout
 
 EXPERIMENT = ROOT / 'tests/experiments/short_elbow.yaml'
 CONTROL_RATE = 500.0

@@ -9,11 +9,11 @@ import time
 from pathlib import Path
 
 import rclpy
+from graph_runs import ROOT, wait_for
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
 from aic_common.node.qos import OBSERVER_QOS
-from graph_runs import ROOT, wait_for
 
 
 def free_display() -> int:

@@ -23,11 +23,13 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import least_squares
+
 from aic_bags.reader import columns, common_ticks, read_bag
 from aic_estimator.ekf import NODE_NOISE, JointAngleEKF
 from aic_estimator.innovation_replay import normalised_autocorrelation, replay
 from kengoro_description import load_description
 from kengoro_description.muscle_polynomial import load_or_fit
+
 
 def recorded_measurements(bag, description):
     """(stamps ns, lengths (T, m) m, velocities (T, m) m/s, true angles (T, n) rad) at the stamps both the
@@ -75,8 +77,8 @@ def model_floor(description, polynomial, measurements, stride: int = 50) -> dict
     errors = []
     for i in range(0, len(stamps), max(int(stride), 1)):
         start = np.clip(truth[i], lower + 1e-9, upper - 1e-9)
-        fit = least_squares(lambda q: polynomial.lengths(q) - lengths[i], start, jac=polynomial.jacobian,
-                            bounds=(lower, upper))
+        fit = least_squares(lambda q, measured=lengths[i]: polynomial.lengths(q) - measured, start,
+                            jac=polynomial.jacobian, bounds=(lower, upper))
         errors.append(np.degrees(fit.x - truth[i]))
     errors = np.array(errors)
     return {'rms_error_deg': dict(zip(description.joint_names, np.sqrt(np.mean(errors ** 2, axis=0)).tolist())),

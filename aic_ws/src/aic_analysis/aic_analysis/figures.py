@@ -5,6 +5,7 @@ experiment's temperatures and pull-up (``plot_dangling``), from the bags (``aic_
 from pathlib import Path
 
 import numpy as np
+
 from aic_common.constants import KGF
 
 from .experiment import CONTROLLERS
@@ -157,7 +158,8 @@ def plot_dangling(experiment, bags: dict, path) -> None:
 
     settings = experiment.analysis
     columns = [c for c in PAPER_ROW_ORDER if c in bags and bags[c].has('/muscle_states')]
-    exertions = [p for p in experiment.phases() if p.label and _is_exertion(p.label, settings.get('exertion_labels', []))]
+    exertions = [p for p in experiment.phases()
+                 if p.label and _is_exertion(p.label, settings.get('exertion_labels', []))]
     pull = (exertions[0].move_start, exertions[0].rest_end) if exertions else (0.0, experiment.duration)
     figure, axes = plt.subplots(2, max(1, len(columns)), figsize=(8 * max(1, len(columns)), 9),
                                 constrained_layout=True, squeeze=False)
@@ -181,7 +183,8 @@ def plot_dangling(experiment, bags: dict, path) -> None:
         bottom.axhline(settings.get('heat_threshold_kgf', DEFAULT_HEAT_THRESHOLD_KGF), color='grey', lw=0.8, ls=':')
         if limit is not None:
             bottom.axhline(limit, color='red', lw=0.8, ls=':')
-        bottom.set_title(f'{controller.upper()}: muscle tension during {exertions[0].label if exertions else "the run"}')
+        bottom.set_title(
+            f'{controller.upper()}: muscle tension during {exertions[0].label if exertions else "the run"}')
         bottom.set_xlabel('time (s)')
         bottom.set_ylabel('tension (kgf)')
         bottom.grid(alpha=0.3)

@@ -137,7 +137,7 @@ def summarise_learning(experiment, output_dir, controller: str, runs: dict) -> d
     random_postures = box_postures(description, experiment.waypoints)
     visited = []
     from aic_bags.reader import read_bag
-    for (name, variant), (follow, directory, summary) in runs.items():
+    for (_name, variant), (_follow, directory, summary) in runs.items():
         if variant != 'geometric':
             continue
         for c in summary['controllers']:
@@ -228,7 +228,8 @@ def summary_table(summary: dict) -> str:
             lines.append(f'| {r["experiment"]} | {r["model"]} | {r["controller"]} | ' + ' | '.join(cells) + ' |')
     if 'update_ms' in learning:
         u = learning['update_ms']
-        lines += ['', f'Learner cost per decision (CPU time of its thread, last {u["count"]}): mean {u["mean"]:.1f} ms, '
+        lines += ['',
+                  f'Learner cost per decision (CPU time of its thread, last {u["count"]}): mean {u["mean"]:.1f} ms, '
                   f'p99 {u["p99"]:.1f} ms, max {u["max"]:.1f} ms.']
     return '\n'.join(lines)
 

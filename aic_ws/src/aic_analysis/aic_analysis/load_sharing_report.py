@@ -17,6 +17,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+
 from aic_bags.reader import read_bag
 from aic_common.constants import KGF
 

@@ -37,10 +37,10 @@ import functools
 import math
 
 import numpy as np
+
 from aic_common.constants import KGF, MUSCLE_LENGTH_UNCERTAINTY, PER_TICK_TOPICS
 from aic_interfaces.msg import MuscleState
 from kengoro_description import GeometricModel, load_description
-
 
 DEFAULT_HEAT_THRESHOLD_KGF = 30.0
 

@@ -10,10 +10,11 @@ import argparse
 
 import numpy as np
 
-from kengoro_description.description import RobotDescription, load_raw, load_description
+from kengoro_description.description import RobotDescription, load_description, load_raw
 from kengoro_description.geometric_model import GeometricModel
 from kengoro_description.model_error import actual_paths, workspace_samples
 from kengoro_description.muscle_polynomial import MusclePolynomialModel
+
 
 def _mm(value: float, digits: int = 2, sign: str = '') -> str:
     """Millimetres of a value in m, without a minus sign on a value that rounds to zero."""

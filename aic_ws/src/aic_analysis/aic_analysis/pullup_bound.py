@@ -37,6 +37,7 @@ import math
 
 import mujoco
 import numpy as np
+
 from aic_common.constants import PAPER_STIFFNESS
 from kengoro_description import GeometricModel, build_mjcf, load_description
 

@@ -26,13 +26,13 @@ from pathlib import Path
 import mujoco
 import numpy as np
 from scipy.signal import find_peaks
+
 from aic_bags.reader import columns, common_ticks, read_bag
 from aic_common.constants import KGF, PAPER_STIFFNESS
 from aic_msc.stiffness_law import DEFAULT_DAMPING_TIME
 from kengoro_description import build_mjcf, load_description
 
 from .experiment import load_experiment
-
 
 SETTLED = np.radians(0.1)
 """rad: a swing below this has no period (the graph's rest oscillations at rest measure 0.02-0.4 deg)."""

@@ -3,12 +3,11 @@ with known tensions, angles and s, so the analysis can be checked with numbers."
 
 import math
 
-import numpy as np
+from cdr_encoders import Encoders
 
 from aic_bags.writer import McapBagWriter
 from aic_common.constants import KGF
 from aic_tools.topics import TOPIC_TYPES
-from cdr_encoders import Encoders
 
 MUSCLES = ['triceps_brachii', 'brachialis', 'biceps_brachii']
 TICK = 0.02
@@ -57,7 +56,7 @@ def write_synthetic_bag(path, experiment, wrong_triceps_sign_ticks=0, metadata=N
         t = k * TICK
         log_ns += 1000
         stamp = _stamp(t)
-        for repeat in range(2 if k == 0 else 1):  # the sim re-sends tick 0 at start-up
+        for _repeat in range(2 if k == 0 else 1):  # the sim re-sends tick 0 at start-up
             bag.write('/muscle_states', enc.encode(TOPIC_TYPES['/muscle_states'], {
                 'header': {'stamp': stamp, 'frame_id': ''}, 'name': MUSCLES,
                 'length': [0.1, 0.1, 0.1], 'velocity': [0.0] * 3,

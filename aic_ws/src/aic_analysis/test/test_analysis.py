@@ -7,14 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from synthetic import REST_OFFSET_DEG, TICK, write_synthetic_bag
 
 from aic_analysis.cli import run_analysis
 from aic_analysis.experiment import load_experiment
 from aic_analysis.metrics import analyze_bag, pose_holding, temperature_metrics, tension_metrics
 from aic_analysis.reports import summary_table
 from aic_bags.reader import read_bag
-
-from synthetic import REST_OFFSET_DEG, TICK, write_synthetic_bag
 
 ELBOW = Path(__file__).resolve().parents[4] / 'config' / 'experiments' / 'elbow.yaml'
 
@@ -115,7 +114,8 @@ def test_run_analysis_writes_summary_and_figure(tmp_path, experiment):
     data = json.loads((tmp_path / 'summary.json').read_text())
     assert data['controllers']['jaic']['peak_tension_kgf'] == pytest.approx(35.0)
     markdown = (tmp_path / 'summary.md').read_text()
-    assert '| JAIC | 35.0 | triceps_brachii | 13.0 | 0.50 | 0.00 | 0.50 / -1.00 / 1.50 | 100 % (triceps_brachii, step 1) |' in markdown
+    assert ('| JAIC | 35.0 | triceps_brachii | 13.0 | 0.50 | 0.00 | 0.50 / -1.00 / 1.50 | '
+            '100 % (triceps_brachii, step 1) |') in markdown
     assert '| step 1 | JAIC | 100 % (triceps_brachii) | 13.0 | 0.50 | 0.00 |' in markdown
     assert summary_table(summary) in markdown
     png = (tmp_path / 'elbow.png').read_bytes()

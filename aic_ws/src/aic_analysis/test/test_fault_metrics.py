@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from aic_common.constants import KGF
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
+from aic_common.constants import KGF
 
 SAFE = 2 * KGF
 HOLD = 1

@@ -5,9 +5,14 @@ the geometric model's lengths."""
 import numpy as np
 import pytest
 
+from aic_analysis.pullup_bound import (
+    HangingBody,
+    elbow_flexor_torque,
+    flexion_bound,
+    pullup_postures,
+    stiffness_law_torque,
+)
 from kengoro_description import GeometricModel, load_description
-from aic_analysis.pullup_bound import (HangingBody, elbow_flexor_torque, flexion_bound, pullup_postures,
-                                     stiffness_law_torque)
 
 
 @pytest.fixture(scope='module')

@@ -5,11 +5,11 @@ a zero-stamped target at the sim time of its arrival, the metadata records; and 
 from pathlib import Path
 
 import numpy as np
+from cdr_encoders import Encoders
 from mcap.reader import make_reader
 
 from aic_bags.reader import Bag, NamedSeries, read_bag
 from aic_bags.writer import McapBagWriter, qos_metadata_yaml
-from cdr_encoders import Encoders
 
 STATES, TARGET, CLOCK = '/muscle_states', '/target_posture', '/clock'
 TYPES = {STATES: 'aic_interfaces/msg/MuscleState', TARGET: 'sensor_msgs/msg/JointState',

@@ -22,14 +22,22 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
 
 from aic_common.checks import validation
-from aic_common.wire import cdr_codec
-from aic_common.wire.cdr_codec import (JOINT_STATE, MUSCLE_COMMAND, MUSCLE_STATE, MUSCLE_STIFFNESS, MUSCLE_TENSION,
-                                  CdrDecoder, CdrEncoder, CdrError)
 from aic_common.checks.validation import MuscleLimits, StampOrder
+from aic_common.wire import cdr_codec
+from aic_common.wire.cdr_codec import (
+    JOINT_STATE,
+    MUSCLE_COMMAND,
+    MUSCLE_STATE,
+    MUSCLE_STIFFNESS,
+    MUSCLE_TENSION,
+    CdrDecoder,
+    CdrEncoder,
+    CdrError,
+)
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
-from sensor_msgs.msg import JointState
 
 TYPES = {MUSCLE_STATE: MuscleState, MUSCLE_STIFFNESS: MuscleStiffness, MUSCLE_TENSION: MuscleTension,
          MUSCLE_COMMAND: MuscleCommand, JOINT_STATE: JointState}
@@ -212,9 +220,10 @@ def test_any_array_length_is_decoded_as_the_typed_deserializer_reads_it():
 def test_encoder_bytes_are_the_wire_bytes_of_a_typed_publisher():
     """What a raw subscription receives from a typed publisher, to the byte and to the length."""
     import rclpy
-    from aic_common import ros_domain
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
+
+    from aic_common import ros_domain
 
     names = names_of(3)
     fields = content(MUSCLE_STATE, names, 'w')
@@ -317,7 +326,7 @@ def test_every_truncation_is_refused_as_the_typed_deserializer_refuses_it(spec):
     data = encode(spec, fields)
     decoder = CdrDecoder(spec, names)
     for cut in range(len(data)):
-        with pytest.raises(Exception):
+        with pytest.raises(RuntimeError):   # rclpy raises its RMWError, a RuntimeError
             deserialize_message(data[:cut], TYPES[spec])
         with pytest.raises(CdrError, match=f'^not a serialized {spec.type_name}: .*'):
             decoder.decode(data[:cut])
@@ -338,7 +347,7 @@ def test_refusals_say_why():
         'not UTF-8': (data[:28] + b'\xff' + data[29:], 'name 0 is not UTF-8'),
     }
     assert data[28:30] == b'm0'
-    for case, (bad, reason) in cases.items():
+    for _case, (bad, reason) in cases.items():
         with pytest.raises(CdrError, match=reason):
             decoder.decode(bad)
 

@@ -6,12 +6,11 @@ import sys
 import time
 from pathlib import Path
 
-import rclpy
 from rclpy.qos import DurabilityPolicy
 from sensor_msgs.msg import JointState
 
-from aic_common.node.spin import make_executor
 from aic_common.node.qos import COMMAND_QOS, CommandPublisher, TwinFilter, create_command_subscription
+from aic_common.node.spin import make_executor
 from aic_common.testing import ros_node
 
 CLIENT = Path(__file__).with_name('command_client.py')
@@ -37,7 +36,8 @@ def test_latched_and_default_qos_publishers_each_reach_a_command_subscriber_once
         subscriptions = create_command_subscription(node, JointState, '/target_posture',
                                                     lambda m: received.append(m.position[0]))
         assert [(s.topic_name, s.qos_profile.durability) for s in subscriptions] == [
-            ('/target_posture/latched', DurabilityPolicy.TRANSIENT_LOCAL), ('/target_posture', DurabilityPolicy.VOLATILE)]
+            ('/target_posture/latched', DurabilityPolicy.TRANSIENT_LOCAL),
+            ('/target_posture', DurabilityPolicy.VOLATILE)]
         default = node.create_publisher(JointState, '/target_posture', 10)   # rclpy's default QoS
         executor = make_executor()
         executor.add_node(node)

@@ -8,11 +8,10 @@ from pathlib import Path
 
 import pytest
 import rclpy
+from composable_test_nodes import FAILURE_TEXT, RAISE_TOPIC
 from rcl_interfaces.srv import GetParameters
 from rclpy.qos import QoSDurabilityPolicy, QoSProfile, QoSReliabilityPolicy
 from std_msgs.msg import Empty
-
-from composable_test_nodes import FAILURE_TEXT, RAISE_TOPIC
 
 ROOT = Path(__file__).resolve().parents[4]
 CONTAINER = ROOT / 'aic_ws/install/aic_common/lib/aic_common/component_container'

@@ -3,8 +3,13 @@ without rclpy."""
 
 import pytest
 
-from aic_common.node.composition import (ComponentSpec, CompositionError, parse_container_arguments,
-                                    registered_components, resolve_component)
+from aic_common.node.composition import (
+    ComponentSpec,
+    CompositionError,
+    parse_container_arguments,
+    registered_components,
+    resolve_component,
+)
 
 
 def test_each_node_gets_the_ros_args_that_follow_it_and_the_process_the_ones_before():

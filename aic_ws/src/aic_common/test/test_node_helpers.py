@@ -13,11 +13,11 @@ import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 from aic_common.checks.rejects import RejectCounter
+from aic_common.checks.validation import StampOrder
 from aic_common.node.declaration import declare
 from aic_common.node.matching import parse_start_wait_for
 from aic_common.timing import scheduling
 from aic_common.timing.scheduling import apply_node_scheduling, apply_scheduling, parse_cpu_list
-from aic_common.checks.validation import StampOrder
 
 
 class FakeLogger:

@@ -10,8 +10,8 @@ import pytest
 import rclpy
 from rclpy.exceptions import InvalidParameterValueException
 
-from aic_common.node.declaration import LOCKSTEP, declare, lockstep_parameter
-from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters, names
+from aic_common.node.declaration import LOCKSTEP, declare, declare_parameters, lockstep_parameter
+from aic_common.node.parameters import FromDescription, ParameterSpec, names
 
 TABLE = (
     ParameterSpec('rate', 500.0, 'a rate (Hz)', unit='Hz', lower=1.0, upper=1000.0, read_only=True),

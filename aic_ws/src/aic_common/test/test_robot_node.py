@@ -4,15 +4,15 @@ once-per-tick answer and /diagnostics from the base alone."""
 
 import pytest
 import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.serialization import serialize_message
+
+from aic_common.checks.validation import check_muscle_states
 from aic_common.node.robot_node import ROBOT_MODEL_DEFAULT, TickNode
 from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
-from aic_common.checks.validation import check_muscle_states
 from aic_interfaces.msg import MuscleState, MuscleTension
-from builtin_interfaces.msg import Time
-from diagnostic_msgs.msg import DiagnosticStatus
-
 from kengoro_description import GeometricModel, load_description
 
 

@@ -1,6 +1,6 @@
+from aic_common.checks.validation import check_arrays, check_names, check_range
 from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.wire.sync import StampPairing, TickGate
-from aic_common.checks.validation import check_arrays, check_names, check_range
 
 
 class Stamp:

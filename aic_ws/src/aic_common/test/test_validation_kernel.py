@@ -12,9 +12,16 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aic_common.checks import validation, validation_kernel
-from aic_common.checks.validation import (KNOWN_STATUS_FLAGS, MAX_MUSCLE_LENGTH, MuscleLimits, check_joint_states,
-                                   check_muscle_command, check_muscle_states, check_muscle_stiffness,
-                                   check_muscle_tensions)
+from aic_common.checks.validation import (
+    KNOWN_STATUS_FLAGS,
+    MAX_MUSCLE_LENGTH,
+    MuscleLimits,
+    check_joint_states,
+    check_muscle_command,
+    check_muscle_states,
+    check_muscle_stiffness,
+    check_muscle_tensions,
+)
 
 PROPERTY = settings(max_examples=300, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.too_slow])

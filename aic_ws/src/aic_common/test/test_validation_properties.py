@@ -11,12 +11,25 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from aic_common.checks.validation import (
+    JOINT_RANGE_MARGIN,
+    KNOWN_STATUS_FLAGS,
+    MAX_MUSCLE_LENGTH,
+    STALE_AFTER,
+    TEMPERATURE_RANGE,
+    MuscleLimits,
+    StampOrder,
+    check_joint_states,
+    check_muscle_command,
+    check_muscle_states,
+    check_muscle_stiffness,
+    check_muscle_targets_answer,
+    check_muscle_tensions,
+    check_posture,
+    check_stamp,
+    check_stamp_order,
+)
 from aic_common.stamps import ns_to_stamp
-from aic_common.checks.validation import (JOINT_RANGE_MARGIN, KNOWN_STATUS_FLAGS, MAX_MUSCLE_LENGTH, STALE_AFTER,
-                                   TEMPERATURE_RANGE, MuscleLimits, StampOrder, check_joint_states,
-                                   check_muscle_command, check_muscle_states, check_muscle_stiffness,
-                                   check_muscle_targets_answer, check_muscle_tensions, check_posture,
-                                   check_stamp, check_stamp_order)
 
 # Deterministic (the same examples on every run, no example database written) and quick.
 PROPERTY = settings(max_examples=150, deadline=None, derandomize=True, database=None,

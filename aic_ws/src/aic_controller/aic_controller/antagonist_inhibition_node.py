@@ -33,15 +33,21 @@ import time
 import numpy as np
 from sensor_msgs.msg import JointState
 
+from aic_common.checks.validation import (
+    check_interval,
+    check_joint_states,
+    check_muscle_states,
+    check_muscle_targets_answer,
+    check_stamp,
+)
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.declaration import declare_parameters
+from aic_common.node.parameters import ParameterSpec
 from aic_common.node.qos import create_command_subscription
 from aic_common.node.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
+from aic_common.node.spin import spin_node
 from aic_common.stamps import stamp_to_ns
 from aic_common.wire.sync import StampPairing
-from aic_common.checks.validation import (check_interval, check_joint_states, check_muscle_states,
-                                   check_muscle_targets_answer, check_stamp)
 from aic_interfaces.msg import MuscleState, MuscleStiffness
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel

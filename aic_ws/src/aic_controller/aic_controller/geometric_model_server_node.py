@@ -15,8 +15,8 @@ model's moment arms at a posture without loading the description.
 
 import numpy as np
 
-from aic_common.node.spin import spin_node
 from aic_common.node.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
+from aic_common.node.spin import spin_node
 from aic_interfaces.srv import GetMuscleTargets
 from kengoro_description import GeometricModel
 

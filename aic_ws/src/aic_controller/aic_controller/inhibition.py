@@ -54,6 +54,7 @@ k -> 0 both take t_k; dt is the difference of tick stamps (sim time).
 """
 
 import numpy as np
+
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
 
 MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_predict', 'maic', 'msc')

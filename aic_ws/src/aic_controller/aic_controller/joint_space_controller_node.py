@@ -14,12 +14,13 @@ older than the newest accepted (the same stamp again is a lockstep re-send); tar
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.checks.validation import check_joint_states, check_stamp
+from aic_common.node.declaration import declare_parameters
+from aic_common.node.parameters import FromDescription, ParameterSpec
 from aic_common.node.qos import create_command_subscription
 from aic_common.node.robot_node import POLYNOMIAL_FILE, TickNode, tick_node_parameters
+from aic_common.node.spin import spin_node
 from aic_common.stamps import stamp_to_ns
-from aic_common.checks.validation import check_joint_states, check_stamp
 from aic_interfaces.msg import MuscleTension
 
 from .joint_space import JointSpaceController

@@ -3,8 +3,15 @@
 import numpy as np
 import pytest
 
-from aic_controller.inhibition import (AntagonistInhibition, StiffnessRamp, TargetRate, intended_direction,
-                                       joint_antagonist_value, muscle_antagonist_value, stiffness_targets)
+from aic_controller.inhibition import (
+    AntagonistInhibition,
+    StiffnessRamp,
+    TargetRate,
+    intended_direction,
+    joint_antagonist_value,
+    muscle_antagonist_value,
+    stiffness_targets,
+)
 from kengoro_description import GeometricModel, MusclePolynomialModel, load_description
 
 K = 9806.65

@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from aic_controller.joint_space import (JointSpaceController, joint_torque_from_tensions, pd_torque,
-                                        tensions_for_torque)
+from aic_controller.joint_space import JointSpaceController, joint_torque_from_tensions, pd_torque, tensions_for_torque
 from kengoro_description import MusclePolynomialModel, load_description
 
 BIAS, LIMIT = 19.6133, 490.3

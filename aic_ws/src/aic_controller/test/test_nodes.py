@@ -9,17 +9,17 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import rclpy
-from aic_common.node.qos import CONTROL_QOS
-from aic_common.stamps import ns_to_stamp, stamp_to_ns
-from aic_common.testing import nodes_alone
-from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 
+from aic_common.node.qos import CONTROL_QOS
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
+from aic_common.testing import nodes_alone
 from aic_controller.antagonist_inhibition_node import AntagonistInhibitionNode
 from aic_controller.geometric_model_server_node import GeometricModelServer
 from aic_controller.joint_space import joint_torque_from_tensions
 from aic_controller.joint_space_controller_node import JointSpaceControllerNode
+from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 from kengoro_description import GeometricModel, load_description
 
 DESCRIPTION = load_description('elbow')

@@ -10,7 +10,6 @@ from aic_controller.targets import APPLY_NOW, TargetSchedule, merge_posture, val
 from kengoro_description import load_description
 from kengoro_description.description import parse_description
 
-
 TWO_JOINT = {
     'name': 'two_joint',
     'calibration_posture': {'a': 0.2},

@@ -27,8 +27,9 @@ cost is the sum over the groups (a filter's update is cubic in its group's size,
 """
 
 import numpy as np
-from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 from filterpy.kalman import ExtendedKalmanFilter
+
+from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY
 
 from . import ekf_kernel
 
@@ -211,7 +212,8 @@ class GroupedJointAngleEKF:
         self._muscles = np.concatenate([mu for _, mu, _ in self.filters]).astype(np.int64) if ekfs else \
             np.zeros(0, dtype=np.int64)
         self._polynomials = tuple(ekf.polynomial.packed() for ekf in ekfs)
-        flat = lambda arrays: np.concatenate([np.ravel(a) for a in arrays]) if arrays else np.zeros(0)
+        def flat(arrays):
+            return np.concatenate([np.ravel(a) for a in arrays]) if arrays else np.zeros(0)
         self._x = flat([ekf._filter.x for ekf in ekfs])
         self._P = flat([ekf._filter.P for ekf in ekfs])
         self._inverse_noise = flat([ekf._inverse_noise for ekf in ekfs])

@@ -21,11 +21,12 @@ at a decision slot waits (held, in stamp order) until the slot's decision is in.
 import numpy as np
 from sensor_msgs.msg import JointState
 
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import ParameterSpec, declare_parameters
-from aic_common.node.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
-from aic_common.stamps import stamp_to_ns
 from aic_common.checks.validation import check_muscle_states
+from aic_common.node.declaration import declare_parameters
+from aic_common.node.parameters import ParameterSpec
+from aic_common.node.robot_node import MODEL_UPDATE_PERIOD, POLYNOMIAL_FILE, TickNode, tick_node_parameters
+from aic_common.node.spin import spin_node
+from aic_common.stamps import stamp_to_ns
 from aic_interfaces.msg import MuscleState
 
 from .ekf import NODE_NOISE, GroupedJointAngleEKF

@@ -80,8 +80,8 @@ def correction_prior_precision(exponents) -> np.ndarray:
     Elsewhere the posterior is what the prior says. A prior per coefficient (a ridge) left the girdle muscles'
     cubic corrections large off the visited postures, since the monomials are far from orthogonal on the box;
     this one keeps a correction the data do not ask for small everywhere in the ranges (docs/notebook.md,
-    "From docs/learning.md"; measured on a recorded learning run: 1.17 -> 0.61 of the geometric model's RMS error in the box of the
-    learning postures)."""
+    "From docs/learning.md"; measured on a recorded learning run: 1.17 -> 0.61 of the geometric model's RMS
+    error in the box of the learning postures)."""
     exponents = np.asarray(exponents, dtype=int)
     total = exponents[:, None, :] + exponents[None, :, :]
     moments = np.where(total % 2 == 0, 1.0 / (total + 1.0), 0.0)

@@ -34,15 +34,15 @@ import numpy as np
 import yaml
 from sensor_msgs.msg import JointState
 
+from aic_common.checks.validation import MAX_MUSCLE_LENGTH, StampOrder, check_muscle_states, check_stamp
+from aic_common.node.declaration import declare_parameters, lockstep_parameter
 from aic_common.node.model_updates import MODEL_TOPIC, VISION_TOPIC, fill_model_message
-from aic_common.node.declaration import lockstep_parameter
-from aic_common.node.spin import spin_node
-from aic_common.timing.scheduling import leave_realtime_scheduling
-from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.parameters import ParameterSpec
 from aic_common.node.qos import COMMAND_QOS, control_subscription_qos
 from aic_common.node.robot_node import POLYNOMIAL_FILE, ROBOT_NODE_PARAMETERS, RobotNode
+from aic_common.node.spin import spin_node
 from aic_common.stamps import stamp_to_ns
-from aic_common.checks.validation import MAX_MUSCLE_LENGTH, StampOrder, check_muscle_states, check_stamp
+from aic_common.timing.scheduling import leave_realtime_scheduling
 from aic_interfaces.msg import MuscleModel, MuscleState
 
 from .model_learning import HELD_OUT_SAMPLES, MIN_HELD_OUT, MuscleMapLearner

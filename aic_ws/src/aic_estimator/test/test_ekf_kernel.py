@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 from aic_estimator.ekf import GroupedJointAngleEKF
-from kengoro_description import load_description
 
 _spec = importlib.util.spec_from_file_location(
     'polynomial_kernel_tests',
@@ -58,7 +57,8 @@ def test_compiled_step_is_repeatable_and_checks_its_input():
     for _ in range(2):
         ekf = GroupedJointAngleEKF(polynomial, d.joint_lower, d.joint_upper, d.calibration_vector(),
                                    d.muscle_groups())
-        runs.append(np.array([np.concatenate(ekf.step(s, l, v)) for s, l, v in measurements(polynomial, d, 50)]))
+        runs.append(np.array([np.concatenate(ekf.step(s, length, v))
+                              for s, length, v in measurements(polynomial, d, 50)]))
     np.testing.assert_array_equal(runs[0], runs[1])
     with pytest.raises(ValueError):
         ekf.step(50 * DT_NS, np.zeros(len(d.muscles)), np.zeros(len(d.muscles)))   # not after the last stamp

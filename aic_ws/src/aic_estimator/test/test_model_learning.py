@@ -7,8 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aic_estimator.model_learning import (ModelRefused, MuscleMapLearner, check_model, correction_prior_precision,
-                                          stretch_compliance, unstretched_lengths, with_correction)
+from aic_estimator.model_learning import (
+    ModelRefused,
+    MuscleMapLearner,
+    check_model,
+    correction_prior_precision,
+    stretch_compliance,
+    unstretched_lengths,
+    with_correction,
+)
 from kengoro_description import MusclePolynomialModel, load_description
 from kengoro_description.muscle_polynomial import monomial_exponents
 
@@ -106,7 +113,8 @@ def test_a_one_joint_muscle_learns_a_correction_beyond_the_quadratic(arm):
     _, q, _, _ = frames(description, truth, 500, seed=99)
     error_before = start.lengths_batch(q)[:, triceps] - truth.lengths_batch(q)[:, triceps]
     error_after = model.lengths_batch(q)[:, triceps] - truth.lengths_batch(q)[:, triceps]
-    rms = lambda e: np.sqrt(np.mean(e ** 2))
+    def rms(e):
+        return np.sqrt(np.mean(e ** 2))
     elbow = description.joint_names.index('elbow_pitch')
     x = (q[:, elbow] - start.centre[elbow]) / start.half_range[elbow]
     quadratic = np.vander(x, 3)

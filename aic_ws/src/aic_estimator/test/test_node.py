@@ -5,15 +5,15 @@ import math
 
 import pytest
 import rclpy
-from aic_common.node.qos import CONTROL_QOS
-from aic_common.stamps import ns_to_stamp, stamp_to_ns
-from aic_common.testing import nodes_alone
-from aic_common.checks.validation import KNOWN_STATUS_FLAGS
-from aic_interfaces.msg import MuscleState
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 
+from aic_common.checks.validation import KNOWN_STATUS_FLAGS
+from aic_common.node.qos import CONTROL_QOS
+from aic_common.stamps import ns_to_stamp, stamp_to_ns
+from aic_common.testing import nodes_alone
 from aic_estimator.joint_angle_ekf_node import JointAngleEkfNode
+from aic_interfaces.msg import MuscleState
 from kengoro_description import GeometricModel, load_description
 
 DESCRIPTION = load_description('elbow')
@@ -56,7 +56,7 @@ def test_ekf_node():
         base = 2_000_000_000
         for k in range(60):
             pub.publish(states(base + k * 10_000_000, -1.0))
-            assert spin_until(lambda: len(got) == k + 1)
+            assert spin_until(lambda k=k: len(got) == k + 1)
             assert stamp_to_ns(got[-1].header.stamp) == base + k * 10_000_000
         assert list(got[-1].name) == DESCRIPTION.joint_names
         assert abs(got[-1].position[0] + 1.0) < 0.01  # from 0 rad to the true -1 rad

@@ -45,9 +45,8 @@ from functools import partial
 from pathlib import Path
 
 import numpy as np
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
-
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from aic_common.node.diagnostics import DIAGNOSTICS_QOS, DIAGNOSTICS_TOPIC
@@ -55,12 +54,10 @@ from aic_common.node.qos import CommandPublisher
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 
-from .bench_results import (BASELINES, COMPOSED_CHAIN_CPU, HELD_MISSED_FRACTION, HOPS, TIMED_NODES, bench_json,
-                            held)
+from .bench_results import BASELINES, COMPOSED_CHAIN_CPU, HELD_MISSED_FRACTION, HOPS, TIMED_NODES, bench_json, held
 from .graph_tools import launcher_arguments, spin_for, spin_until
 from .processes import cpu_per_tick_ms, launched_processes, machine_description, node_cpu_seconds, stop_launched
 from .relay_chain import measure_relay_chain
-
 
 SIM = '/muscle_driver_sim'
 

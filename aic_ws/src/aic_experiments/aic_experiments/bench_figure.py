@@ -4,7 +4,6 @@ from pathlib import Path
 
 from .bench_results import BASELINES, HOPS
 
-
 LAYOUT_STYLES = {'composed': ('-', 'o'), 'separate': ('--', 'x')}
 """The plot's line style and marker of each layout."""
 

@@ -14,8 +14,8 @@ import numpy as np
 from rclpy.serialization import deserialize_message, serialize_message
 
 from aic_common.checks import validation
-from aic_common.wire import cdr_codec
 from aic_common.checks.validation import MuscleLimits
+from aic_common.wire import cdr_codec
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
 
@@ -80,14 +80,18 @@ def main():
     def decode_garbage_padded():
         decoder.decode(garbage_padded)
 
-    def check_only(msg=decoder.decode(data)):
-        cdr_codec.check_muscle_states(msg, limits)
+    decoded = decoder.decode(data)
+
+    def check_only():
+        cdr_codec.check_muscle_states(decoded, limits)
 
     def typed_decode_only():
         deserialize_message(data, MuscleState)
 
-    def typed_check_only(msg=deserialize_message(data, MuscleState)):
-        validation.check_muscle_states(msg, names, limits)
+    deserialized = deserialize_message(data, MuscleState)
+
+    def typed_check_only():
+        validation.check_muscle_states(deserialized, names, limits)
 
     print(f'{n} muscles, MuscleState of {len(data)} bytes; median of {options.repeats} x {options.number} '
           f'messages, us per message')

@@ -4,14 +4,14 @@ is ``experiment_cli``).
 Per controller: start scripts/launch_graph.sh (lockstep, recording results/<exp>/<controller>.mcap) in its
 own process group; publish every stamped target of the experiment up front on /target_posture and its latched
 twin (aic_common.node.qos.CommandPublisher: transient local, deep enough for all of them); wait until the
-controller and the recorder have subscribed and the recorder has matched every per-tick publisher the runner sees (its check_matched service); call the sim's
-start service; show progress while /clock runs; stop the graph (SIGINT to the launcher, which stops
-its nodes and lets the recorder finish the file) when the clock reaches the experiment's duration. Then the
-analysis writes summary.md, summary.json and the figure, and the summary table is printed. The experiment as
-run (the file with any --sim-param applied) is kept as experiment.yaml beside the bags, for
-``analyze_experiment --experiment <results>/experiment.yaml`` and as the record of what was run. Last, unless
---no-video, the video and the stills are rendered from the bags (aic_render's render_experiment, in a process
-of its own: after the run, so it never touches the run's timing); where rendering cannot start the
+controller and the recorder have subscribed and the recorder has matched every per-tick publisher the runner
+sees (its check_matched service); call the sim's start service; show progress while /clock runs; stop the graph
+(SIGINT to the launcher, which stops its nodes and lets the recorder finish the file) when the clock reaches the
+experiment's duration. Then the analysis writes summary.md, summary.json and the figure, and the summary table
+is printed. The experiment as run (the file with any --sim-param applied) is kept as experiment.yaml beside the
+bags, for ``analyze_experiment --experiment <results>/experiment.yaml`` and as the record of what was run. Last,
+unless --no-video, the video and the stills are rendered from the bags (aic_render's render_experiment, in a
+process of its own: after the run, so it never touches the run's timing); where rendering cannot start the
 experiment still succeeds, and one line says why no video was written."""
 
 import os
@@ -22,8 +22,8 @@ from pathlib import Path
 
 import rclpy
 import yaml
-from rclpy.duration import Duration
 from builtin_interfaces.msg import Time
+from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -39,7 +39,6 @@ from aic_tools.topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_P
 
 from .graph_tools import POLL_PERIOD, aic_root, launcher_arguments, run_with_node, spin_until
 from .processes import stop_launched
-
 
 TARGET_SUBSCRIBERS = ('antagonist_inhibition', 'joint_space_controller')
 """Nodes that take /target_posture (one of them runs, depending on the controller)."""
@@ -286,8 +285,11 @@ def run_follow_ups(experiment, output_dir: Path, controller: str, options, args)
                                                         + yaml.safe_dump(data, sort_keys=False))
             chosen = list(experiment.learning.get('then_controllers') or follow.controllers)
             with graph_domain():
-                status = run_with_node('run_experiment', lambda node: [
-                    ControllerRun(follow, c, follow_dir, options).run(node) for c in chosen], (GraphError,), args)
+                status = run_with_node(
+                    'run_experiment',
+                    lambda node, follow=follow, follow_dir=follow_dir, chosen=chosen: [
+                        ControllerRun(follow, c, follow_dir, options).run(node) for c in chosen],
+                    (GraphError,), args)
             if status:
                 sys.exit(status)
             runs[(name, variant)] = (follow, follow_dir, run_analysis(follow, follow_dir, chosen))

@@ -58,12 +58,12 @@ import time
 from pathlib import Path
 
 import numpy as np
-from aic_interfaces.msg import MuscleState
 from sensor_msgs.msg import JointState
 
 from aic_analysis.fault_metrics import Series, outage_metrics, recovery_metrics
-from aic_common.timing.scheduling import alive, apply_scheduling
 from aic_common.node.qos import REALTIME_CONTROL_QOS, CommandPublisher
+from aic_common.timing.scheduling import alive, apply_scheduling
+from aic_interfaces.msg import MuscleState
 from aic_tools.topics import TOPIC_TYPES, import_message_type
 from kengoro_description import load_description
 

@@ -10,7 +10,6 @@ from pathlib import Path
 import rclpy
 from rclpy.executors import ExternalShutdownException
 
-
 POLL_PERIOD = 0.05
 """Wall time (s) between checks while waiting."""
 

@@ -28,12 +28,12 @@ from pathlib import Path
 import numpy as np
 import rclpy
 
-from aic_common.wire import cdr_codec
-from aic_common.node.spin import make_executor
-from aic_common.timing.scheduling import process_cpu_seconds
 from aic_common.node.qos import CONTROL_QOS
+from aic_common.node.spin import make_executor
 from aic_common.ros_domain import graph_domain
 from aic_common.stamps import ns_to_stamp, stamp_to_ns
+from aic_common.timing.scheduling import process_cpu_seconds
+from aic_common.wire import cdr_codec
 from aic_interfaces.msg import MuscleState
 
 RELAY_PACKAGE = 'aic_experiments'

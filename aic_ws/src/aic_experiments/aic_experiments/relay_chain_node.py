@@ -6,9 +6,10 @@ publishes the serialized bytes (no message object), as the graph's nodes do with
 
 from rclpy.node import Node
 
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.declaration import declare_parameters
+from aic_common.node.parameters import ParameterSpec
 from aic_common.node.qos import CONTROL_QOS
+from aic_common.node.spin import spin_node
 from aic_interfaces.msg import MuscleState
 
 PARAMETERS = (

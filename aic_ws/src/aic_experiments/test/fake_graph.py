@@ -20,9 +20,8 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 from aic_common.node.matching import parse_start_wait_for, unmatched_subscriptions
-
-from aic_common.node.spin import spin_node
 from aic_common.node.qos import CONTROL_QOS, create_command_subscription
+from aic_common.node.spin import spin_node
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
 MUSCLES = ['triceps_brachii', 'brachialis', 'biceps_brachii']

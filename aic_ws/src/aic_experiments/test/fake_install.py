@@ -1,7 +1,6 @@
 """A fake install tree (<dir>/<pkg>/lib/<pkg>/<exe>) whose executables run fake_graph.py, plus the real
 mcap_recorder from the source tree, for testing launch_graph.sh and run_experiment."""
 
-import os
 import stat
 import sys
 from pathlib import Path
@@ -36,7 +35,8 @@ def make_fake_install(root) -> Path:
             _write(root / pkg / 'lib' / pkg / exe,
                    f'#!/bin/sh\nexec "{python}" "{TEST_DIR / "fake_graph.py"}" {exe} "$@"\n')
     _write(root / 'aic_tools' / 'lib' / 'aic_tools' / 'mcap_recorder',
-           f'#!/bin/sh\nPYTHONPATH="{TOOLS_DIR}:{BAGS_DIR}:$PYTHONPATH" exec "{python}" -m aic_tools.mcap_recorder_node "$@"\n')
+           f'#!/bin/sh\nPYTHONPATH="{TOOLS_DIR}:{BAGS_DIR}:$PYTHONPATH" exec "{python}" '
+           '-m aic_tools.mcap_recorder_node "$@"\n')
     return root
 
 

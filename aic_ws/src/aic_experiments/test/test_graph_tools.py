@@ -4,11 +4,9 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import yaml
-
 from fake_install import PACKAGE_DIR, SOURCE_PATH, make_fake_install
 
 ROOT = PACKAGE_DIR.parents[2]
@@ -151,6 +149,7 @@ def test_stop_kills_nodes_that_outlive_the_launcher():
     control) and dies without stopping them: everything left in its session is killed, nothing else."""
     import signal
     import time
+
     from aic_experiments.processes import kill_session
     launcher = subprocess.Popen(['bash', '-c', 'set -m; sleep 120 & sleep 120 & echo started; wait'],
                                 stdout=subprocess.PIPE, text=True, start_new_session=True)

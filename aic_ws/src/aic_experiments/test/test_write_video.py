@@ -4,9 +4,10 @@ video of an earlier run is left to be taken for this one's."""
 import shutil
 from pathlib import Path
 
+from synthetic import write_synthetic_bag
+
 from aic_analysis.experiment import load_experiment
 from aic_experiments.experiment_runner import write_video
-from synthetic import write_synthetic_bag
 
 SHORT_ELBOW = Path(__file__).resolve().parents[4] / 'tests' / 'experiments' / 'short_elbow.yaml'
 

@@ -13,22 +13,32 @@ sim time) relative to the /muscle_states tick, means the tension source (MSC or 
 The node then keeps the tension loop closed on T_bias (the description's ``module.bias_tension``) for every
 muscle, so the wires stay taut and the arm goes limp, and warns (throttled). The fallback runs without the
 proportional term (current_law.FALLBACK_KP: stable however slowly and late the ticks come); fresh targets
-resume normal control. Before the first target nothing is commanded at all, so the driver's firmware keeps its safe hold.
-If this node itself dies, the driver's command watchdog puts every module in safe hold
+resume normal control. Before the first target nothing is commanded at all, so the driver's firmware keeps its
+safe hold. If this node itself dies, the driver's command watchdog puts every module in safe hold
 (docs/architecture.md)."""
 
 import numpy as np
 
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.checks.validation import check_muscle_states, check_muscle_tensions
+from aic_common.node.declaration import declare_parameters
+from aic_common.node.parameters import FromDescription, ParameterSpec
 from aic_common.node.robot_node import TickNode, tick_node_parameters
+from aic_common.node.spin import spin_node
 from aic_common.stamps import stamp_to_ns
 from aic_common.wire.sync import StampPairing
-from aic_common.checks.validation import check_muscle_states, check_muscle_tensions
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleTension
 
-from .current_law import (DEFAULT_KI, DEFAULT_KP, DEFAULT_KV, DEFAULT_KW, DEFAULT_MAX_WINDING_SPEED,
-                          DEFAULT_TARGET_TIME_CONSTANT, FALLBACK_KP, CurrentController, CurrentGains)
+from .current_law import (
+    DEFAULT_KI,
+    DEFAULT_KP,
+    DEFAULT_KV,
+    DEFAULT_KW,
+    DEFAULT_MAX_WINDING_SPEED,
+    DEFAULT_TARGET_TIME_CONSTANT,
+    FALLBACK_KP,
+    CurrentController,
+    CurrentGains,
+)
 
 
 def validate_targets(msg, muscle_names, load_cell_limit) -> str:

@@ -24,16 +24,16 @@ accepted is refused (the same stamp again is a lockstep re-send). A refused mess
 pairing (never stored or used), logged (throttled) and counted in ``rejects``.
 """
 
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import FromDescription, ParameterSpec, declare_parameters
+from aic_common.checks.validation import check_muscle_states, check_muscle_stiffness
+from aic_common.node.declaration import declare_parameters
+from aic_common.node.parameters import FromDescription, ParameterSpec
 from aic_common.node.robot_node import TickNode, tick_node_parameters
+from aic_common.node.spin import spin_node
 from aic_common.stamps import stamp_to_ns
 from aic_common.wire.sync import StampPairing
-from aic_common.checks.validation import check_muscle_states, check_muscle_stiffness
 from aic_interfaces.msg import MuscleState, MuscleStiffness, MuscleTension
 
-from .stiffness_law import (DEFAULT_DAMPING_TIME, bias_tensions,
-                            target_tensions)
+from .stiffness_law import DEFAULT_DAMPING_TIME, bias_tensions, target_tensions
 
 LOCKSTEP_EFFECT = 'pair /muscle_stiffness with /muscle_states by stamp, see pipelined'
 """What ``lockstep`` changes in this node (its description)."""

@@ -10,11 +10,11 @@ tension loop, a tick of delay). A lagging spring feeds energy into the joint: me
 K = k on every muscle (plain MSC), the forearm oscillated by 6-17 deg peak to peak at the flexed rests
 (-80, -110 deg; elbow_flex_extend), and JAIC flipped its roles every half period. The bearing's own
 damping gives the elbow's stiffness mode (K_joint = k sum G_i^2, 22-36 N m/rad at k = 10 kgf/cm) a
-damping ratio of only 0.06-0.07. A muscle spindle reports the stretch velocity as well as the length (the paper's section 3), and
-the term is that velocity part: the same K times a time constant, so an inhibited muscle (K = 0) still
-holds exactly T_bias. ``DEFAULT_DAMPING_TIME`` (0.05 s) gives the elbow's mode a damping ratio of
-0.55-0.70 over -35..-110 deg (zeta = damping_time * omega / 2, omega = sqrt(K_joint / I) = 22-28 rad/s;
-docs/jaic_decision.md); on the arm and body, with more inertia per joint, omega and so zeta are lower.
+damping ratio of only 0.06-0.07. A muscle spindle reports the stretch velocity as well as the length (the
+paper's section 3), and the term is that velocity part: the same K times a time constant, so an inhibited
+muscle (K = 0) still holds exactly T_bias. ``DEFAULT_DAMPING_TIME`` (0.05 s) gives the elbow's mode a damping
+ratio of 0.55-0.70 over -35..-110 deg (zeta = damping_time * omega / 2, omega = sqrt(K_joint / I) = 22-28
+rad/s; docs/jaic_decision.md); on the arm and body, with more inertia per joint, omega and so zeta are lower.
 
 Why the max: a wire can only pull. A muscle longer than its target (l > l_target) is stretched like a spring
 of stiffness K and pulls back by K (l - l_target) on top of T_bias. A muscle shorter than its target would

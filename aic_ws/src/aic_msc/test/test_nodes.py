@@ -6,15 +6,15 @@ import math
 
 import pytest
 import rclpy
+from rclpy.executors import SingleThreadedExecutor
+
 from aic_common.node.qos import CONTROL_QOS
 from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.testing import nodes_alone
 from aic_interfaces.msg import MuscleCommand, MuscleState, MuscleStiffness, MuscleTension
-from kengoro_description import load_description
-from rclpy.executors import SingleThreadedExecutor
-
 from aic_msc.motor_current_controller import MotorCurrentController
 from aic_msc.muscle_stiffness_controller import MuscleStiffnessController
+from kengoro_description import load_description
 
 NAMES = load_description('elbow').muscle_names
 TPC = load_description('elbow').module.tension_per_current()
@@ -164,7 +164,8 @@ def test_current_controller_drops_bad_targets_and_states(current_node):
 
 @pytest.fixture
 def stiffness_node():
-    with nodes_alone(MuscleStiffnessController, args=['--ros-args', '-p', 'pipelined:=false', '-p', 'lockstep:=true']) as (node,):
+    with nodes_alone(MuscleStiffnessController,
+                     args=['--ros-args', '-p', 'pipelined:=false', '-p', 'lockstep:=true']) as (node,):
         yield node
 
 

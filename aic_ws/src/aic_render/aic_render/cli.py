@@ -32,6 +32,7 @@ def build_parser():
 def main(argv=None) -> int:
     options = build_parser().parse_args(argv)
     from aic_analysis.experiment import load_experiment
+
     from .video import render_experiment, report_line
     from .video_settings import NoVideo
     experiment_file = options.experiment or os.path.join(options.results, 'experiment.yaml')

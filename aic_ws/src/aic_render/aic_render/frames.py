@@ -4,8 +4,8 @@ the tension scale and the step the experiment is in."""
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
-from aic_common.constants import KGF
 
+from aic_common.constants import KGF
 
 CAPTION_HEIGHT = 44
 LEGEND_HEIGHT = 56

@@ -11,7 +11,6 @@ from aic_bags.reader import read_bag
 
 from .video_settings import NoVideo
 
-
 TRUTH, STATES = '/ground_truth/joint_states', '/muscle_states'
 
 CAMERA_SAMPLES = 60

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 from PIL import Image
+
 from aic_common.constants import KGF
 from kengoro_description import load_description
 
@@ -40,7 +41,6 @@ from .scene import DisplayModel, fit_camera, moving_points, view_facing_motion
 from .tracks import camera_postures, read_tracks
 from .video_settings import NoVideo, panel_size, video_settings
 from .video_writer import VideoWriter
-
 
 PROGRESS_PERIOD = 10.0
 """Wall seconds between progress lines."""

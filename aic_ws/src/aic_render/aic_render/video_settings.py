@@ -4,7 +4,6 @@ arguments, else the experiment file's ``analysis.video``, else the defaults here
 
 from .scene import VIEW_AZIMUTH_DEG
 
-
 DEFAULT_FPS = 30
 """Frames a second of video: smooth for the experiments' moves (10-80 deg/s), and what every player plays."""
 

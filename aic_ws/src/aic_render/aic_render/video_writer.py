@@ -14,8 +14,9 @@ class VideoWriter:
     """x264's constant quality: 20 keeps the thin wires' colours without visible blocks."""
 
     def __init__(self, path: Path, width: int, height: int, fps: float):
-        import av
         from fractions import Fraction
+
+        import av
         self.path = Path(path)
         self._partial = self.path.with_name(f'.{self.path.name}.partial')
         self._container = av.open(str(self._partial), 'w', format='mp4',

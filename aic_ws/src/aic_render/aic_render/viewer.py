@@ -20,6 +20,7 @@ import threading
 import time
 
 import numpy as np
+
 from aic_common.constants import KGF
 from aic_common.timing.scheduling import leave_realtime_scheduling
 
@@ -163,7 +164,9 @@ def main(argv=None) -> int:
         import glfw
         import mujoco
         import mujoco.viewer
+
         from kengoro_description import load_description
+
         from .scene import DisplayModel, fit_camera, geom_ends, geom_points
         # The passive viewer waits forever for a window that GLFW cannot open: ask GLFW first, and say in
         # the one line why not.
@@ -215,7 +218,7 @@ def main(argv=None) -> int:
 def _show(display, handle, state, stop, frames, camera, mujoco) -> None:
     """Hand the sim's newest state to the viewer VIEWER_RATE_HZ times a second until stopped or the window
     is closed, counting them in ``frames[0]``."""
-    model, data = display.model, display.data
+    model = display.model
     names = display.description.muscle_names
     with handle.lock():
         handle.cam.type = mujoco.mjtCamera.mjCAMERA_FREE

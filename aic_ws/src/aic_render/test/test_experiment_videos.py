@@ -10,7 +10,8 @@ from aic_render.video import still_moments
 from aic_render.video_settings import DEFAULT_FPS, DEFAULT_SPEED, NoVideo, video_settings
 
 ROOT = Path(__file__).resolve().parents[4]
-FILES = sorted((ROOT / 'config' / 'experiments').glob('*.yaml')) + sorted((ROOT / 'tests' / 'experiments').glob('*.yaml'))
+FILES = (sorted((ROOT / 'config' / 'experiments').glob('*.yaml'))
+         + sorted((ROOT / 'tests' / 'experiments').glob('*.yaml')))
 
 
 @pytest.mark.parametrize('path', FILES, ids=lambda p: p.stem)

@@ -17,7 +17,9 @@ import mujoco
 import numpy as np
 import pytest
 import yaml
+from cdr_encoders import Encoders
 from PIL import Image
+from render_projection import camera_from_report, project, visible
 
 from aic_analysis.experiment import load_experiment
 from aic_bags.reader import read_bag
@@ -25,9 +27,7 @@ from aic_bags.writer import McapBagWriter
 from aic_render.frames import CAPTION_HEIGHT, LEGEND_HEIGHT
 from aic_render.scene import DisplayModel
 from aic_tools.topics import TOPIC_TYPES
-from cdr_encoders import Encoders
 from kengoro_description import load_description
-from render_projection import camera_from_report, project, visible
 
 EXPERIMENT = {
     'name': 'render_test', 'robot_model': 'elbow', 'controllers': ['jaic', 'msc'], 'settle_time': 0.2,

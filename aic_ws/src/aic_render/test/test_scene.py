@@ -5,13 +5,13 @@ import math
 
 import numpy as np
 import pytest
+from render_projection import project
 
 from aic_common.constants import KGF
 from aic_render.colours import TensionScale
 from aic_render.scene import DisplayModel, fit_camera, geom_ends, moving_points, view_facing_motion
 from kengoro_description import load_description
 from kengoro_sim.simulation import MuscleRobotSim
-from render_projection import project
 
 PANEL = 320
 

@@ -33,18 +33,24 @@ from builtin_interfaces.msg import Time
 from rclpy.node import Node
 from rclpy.qos import ReliabilityPolicy
 
-from aic_common.constants import PER_TICK_TOPICS
-from aic_common.node.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
-from aic_common.node.declaration import lockstep_parameter
-from aic_common.node.matching import unmatched_publishers
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import ParameterSpec, declare_parameters
-from aic_interfaces.srv import CheckPublishersMatched
-from aic_common.node.qos import (COMMAND_QOS, RECORDER_PROGRESS_QOS, RECORDER_QOS, RECORDER_WINDOW_TICKS,
-                            create_command_subscription, recorder_qos)
-from aic_common.node.robot_node import ROBOT_MODEL
-from aic_common.stamps import ns_to_stamp
 from aic_bags.writer import McapBagWriter, qos_metadata_yaml
+from aic_common.constants import PER_TICK_TOPICS
+from aic_common.node.declaration import declare_parameters, lockstep_parameter
+from aic_common.node.diagnostics import DIAGNOSTICS_TOPIC, NodeDiagnostics
+from aic_common.node.matching import unmatched_publishers
+from aic_common.node.parameters import ParameterSpec
+from aic_common.node.qos import (
+    COMMAND_QOS,
+    RECORDER_PROGRESS_QOS,
+    RECORDER_QOS,
+    RECORDER_WINDOW_TICKS,
+    create_command_subscription,
+    recorder_qos,
+)
+from aic_common.node.robot_node import ROBOT_MODEL
+from aic_common.node.spin import spin_node
+from aic_common.stamps import ns_to_stamp
+from aic_interfaces.srv import CheckPublishersMatched
 
 from .tick_ledger import REFERENCE_TOPIC, TickLedger
 from .topics import DEFAULT_RECORDED_TOPICS, LATCHED_TOPICS, RECORDER_PROGRESS_TOPIC, TOPIC_TYPES, import_message_type

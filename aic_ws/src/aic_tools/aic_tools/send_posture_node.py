@@ -1,5 +1,6 @@
-"""send_posture: publish one target posture on /target_posture and its latched twin (aic_common.node.qos.CommandPublisher), wait until a
-subscriber matched, linger so it is delivered, exit. ``send_posture elbow_pitch=-45 [--at 5.0]``."""
+"""send_posture: publish one target posture on /target_posture and its latched twin
+(aic_common.node.qos.CommandPublisher), wait until a subscriber matched, linger so it is delivered, exit.
+``send_posture elbow_pitch=-45 [--at 5.0]``."""
 
 import sys
 import time

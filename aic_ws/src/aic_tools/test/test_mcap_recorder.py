@@ -13,12 +13,12 @@ import pytest
 import rclpy
 from mcap.reader import make_reader
 from mcap_ros2.reader import read_ros2_messages
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 
 from aic_common.node.qos import CONTROL_QOS, CommandPublisher
 from aic_common.testing import ros_node
 from aic_interfaces.msg import MuscleStiffness
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 
@@ -234,10 +234,10 @@ def test_lockstep_accounts_for_every_tick_and_reports_its_progress(tmp_path):
     progress (the newest tick both topics reached) is reported on /mcap_recorder/recorded each time it has
     advanced 50 ticks (a quarter of RECORDER_WINDOW_TICKS, 200): at ticks 0, 50, 100 and 150 (tick 40, the
     first estimate after the gap, is 40 ticks past 0)."""
-    from aic_interfaces.msg import MuscleState
     from builtin_interfaces.msg import Time
 
     from aic_common.node.qos import RECORDER_PROGRESS_QOS
+    from aic_interfaces.msg import MuscleState
 
     output = tmp_path / 'bag.mcap'
     period_ns = 2_000_000

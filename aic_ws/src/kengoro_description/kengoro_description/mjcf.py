@@ -57,7 +57,7 @@ def _grasp_points(description, variant, model_error_scale, timestep) -> list:
     """World positions (m) of the grasp points at the calibration posture in this variant's own kinematics
     (the actual robot's shifted joint centres move its hands): where its bar must be for the hands to hold
     it without a jolt at the first step."""
-    import mujoco   # only for descriptions with grasps
+    import mujoco  # only for descriptions with grasps
 
     text = build_mjcf(description, variant, model_error_scale, timestep, grasp_points=[np.zeros(3)] * len(
         description.grasps))

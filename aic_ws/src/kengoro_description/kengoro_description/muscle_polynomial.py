@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .description import RobotDescription, load_description
 from . import polynomial_kernel
+from .description import RobotDescription, load_description
 from .geometric_model import GeometricModel
 
 FORMAT_VERSION = 1
@@ -426,7 +426,7 @@ class MusclePolynomialModel:
             q_test = rng.uniform(lower[joints], upper[joints], size=(held_out, n))
             posture = description.calibration_vector()
 
-            def group_lengths(q_group):
+            def group_lengths(q_group, posture=posture, joints=joints, rows=rows):
                 full = np.tile(posture, (len(q_group), 1))
                 full[:, joints] = q_group
                 return np.array([geometric.muscle_lengths(q, rows) for q in full])
@@ -504,7 +504,8 @@ class MusclePolynomialModel:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         source = 'fitted to the geometric model' if self.learned is None else 'learned on the robot (issue 17)'
-        header = (f'# Muscle length polynomials of model {self.model_name!r} (degree {self.degree}), {source}.\n# Lengths in m, angles in rad; written by MusclePolynomialModel.save.\n')
+        header = (f'# Muscle length polynomials of model {self.model_name!r} (degree {self.degree}), {source}.\n'
+                  '# Lengths in m, angles in rad; written by MusclePolynomialModel.save.\n')
         path.write_text(header + yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None))
 
     @classmethod

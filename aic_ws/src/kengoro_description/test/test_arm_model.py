@@ -7,11 +7,11 @@ import mujoco
 import numpy as np
 import pytest
 import yaml
+from tendon_probe import TendonProbe
 
 from kengoro_description import GeometricModel, build_mjcf
 from kengoro_description.description import load_description, parse_description
 from kengoro_description.model_error import actual_lengths, calibrated_error, model_error, workspace_samples
-from tendon_probe import TendonProbe
 
 HUMERAL_HEAD_MUSCLES = ('deltoid_front', 'deltoid_middle', 'deltoid_back', 'supraspinatus')
 """The wires wrapping over the humeral head cover on the actual robot."""

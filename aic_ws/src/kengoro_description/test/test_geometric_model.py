@@ -3,10 +3,10 @@
 import mujoco
 import numpy as np
 import pytest
+from tendon_probe import mujoco_lengths
 
 from kengoro_description import GeometricModel, build_mjcf, load_description
 from kengoro_description.mjcf import attachment_offsets
-from tendon_probe import mujoco_lengths
 
 
 @pytest.fixture(scope='module')
@@ -114,9 +114,11 @@ def test_no_muscle_length_jumps_over_the_joint_range(elbow, variant):
 
 
 def test_description_rejects_unknown_joints():
-    from kengoro_description.description import parse_description
-    import yaml
     from importlib import resources
+
+    import yaml
+
+    from kengoro_description.description import parse_description
     data = yaml.safe_load(resources.files('kengoro_description').joinpath('models', 'elbow.yaml').read_text())
     data['muscles'][0]['joints'] = ['wrist_roll']
     with pytest.raises(ValueError, match='unknown joints'):

@@ -7,15 +7,14 @@ import re
 from pathlib import Path
 
 import mujoco
+import myo_sim
 import numpy as np
 import pytest
+from tendon_probe import mujoco_lengths
 
-import myo_sim
-from kengoro_description import GeometricModel, build_mjcf, load_description
-from kengoro_description import mjcf_import
+from kengoro_description import GeometricModel, build_mjcf, load_description, mjcf_import
 from kengoro_description.description import parse_description
 from kengoro_description.mjcf_import import ImportRefused, import_model
-from tendon_probe import mujoco_lengths
 
 MYO_ELBOW = myo_sim.MODELS_DIR / 'legacy' / 'elbow' / 'myoelbow_1dof6muscles.xml'
 

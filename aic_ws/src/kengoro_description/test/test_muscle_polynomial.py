@@ -131,6 +131,7 @@ def test_a_file_older_than_the_routes_is_refused(elbow, tmp_path):
     """Same names and joints, but one insertion moved 1 cm since the fit (a route edited without
     refitting): loading the file fails and says to refit; the file still loads for the unchanged model."""
     import copy
+
     from kengoro_description.description import load_raw
     from kengoro_description.muscle_polynomial import load_or_fit
     description, _, model = elbow

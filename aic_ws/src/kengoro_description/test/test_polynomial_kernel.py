@@ -5,8 +5,7 @@ and the body's muscle structure and on random postures."""
 import numpy as np
 import pytest
 
-from kengoro_description import MusclePolynomialModel, load_description
-from kengoro_description import polynomial_kernel
+from kengoro_description import MusclePolynomialModel, load_description, polynomial_kernel
 from kengoro_description.muscle_polynomial import monomial_exponents
 
 RELATIVE = 1e-12

@@ -5,10 +5,10 @@ Publishes every tick ``/muscle_states`` (aic_interfaces/MuscleState, header.stam
 controller may use it) and ``/clock``; and ``/vision/joint_states`` (sensor_msgs/JointState, position of the
 observed joints, header.stamp = the frame's capture time) as a camera tracking markers reports them
 (``kengoro_sim.vision``: ``vision_rate``, ``vision_latency``, ``vision_noise``, ``vision_dropout``,
-``vision_seed``, ``vision_joints``; a frame without markers has no names). Subscribes ``/muscle_commands`` (aic_interfaces/MuscleCommand): a
-command must name the description's muscles in order with one finite current within +-max_current (A) each
-and a well-formed stamp, and in real time a stamp not older than the newest applied; any other is dropped,
-logged (throttled) and counted in ``rejects``, and never applied.
+``vision_seed``, ``vision_joints``; a frame without markers has no names). Subscribes ``/muscle_commands``
+(aic_interfaces/MuscleCommand): a command must name the description's muscles in order with one finite current
+within +-max_current (A) each and a well-formed stamp, and in real time a stamp not older than the newest
+applied; any other is dropped, logged (throttled) and counted in ``rejects``, and never applied.
 
 - ``lockstep: true``: publish tick 0, then advance one control period with the command's currents only
   when a valid command whose stamp equals the current tick's arrives, and publish the next tick. While it
@@ -56,18 +56,22 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
-from aic_common.wire.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
-from aic_common.node.model_updates import VISION_TOPIC
-from aic_common.node.declaration import lockstep_parameter
+from aic_common.checks.validation import StampOrder, check_muscle_command, check_stamp
+from aic_common.node.declaration import declare_parameters, lockstep_parameter
 from aic_common.node.matching import parse_start_wait_for, unmatched_subscriptions
-from aic_common.node.spin import spin_node
-from aic_common.node.parameters import ParameterSpec, declare_parameters
-from aic_common.node.qos import (RECORDER_PROGRESS_QOS, RECORDER_WINDOW_TICKS, control_publisher_qos,
-                            control_subscription_qos)
+from aic_common.node.model_updates import VISION_TOPIC
+from aic_common.node.parameters import ParameterSpec
+from aic_common.node.qos import (
+    RECORDER_PROGRESS_QOS,
+    RECORDER_WINDOW_TICKS,
+    control_publisher_qos,
+    control_subscription_qos,
+)
 from aic_common.node.robot_node import ROBOT_NODE_PARAMETERS, RobotNode
+from aic_common.node.spin import spin_node
 from aic_common.stamps import ns_to_stamp, stamp_to_ns
 from aic_common.timing.durations import DeadlineClock
-from aic_common.checks.validation import StampOrder, check_muscle_command, check_stamp
+from aic_common.wire.cdr_codec import JOINT_STATE, MUSCLE_STATE, CdrEncoder
 from aic_interfaces.msg import MuscleCommand, MuscleState
 
 from . import vision

@@ -14,7 +14,7 @@ wire_damping.
 """
 
 import numba
-import numpy as np
+
 from aic_interfaces.msg import MuscleState
 
 (PAID_OUT, PAID_OUT_RATE, TEMPERATURE, APPLIED_CURRENT, COMMANDED_CURRENT, HOLD_TENSION, HOLD_REFERENCE,

@@ -68,10 +68,10 @@ module. The elbow's wire mode coupled to the forearm is faster than the module's
 still far below 1/dt. Like the motor current controller (aic_msc current_law, same default gains), the
 loop damps the wire speed (``hold_damping``, 3 A/(m/s)) and brakes winding in faster than 0.1 m/s
 (``hold_winding_brake``, 10 A/(m/s)): without them a limp elbow dragging the modules' 28 kg of reflected
-inertia swung between its stops with 0-55 kgf snaps. A module entering safe hold under load does not drop to ``T_hold`` at once: its
-reference starts at the tension the wire has and moves to ``T_hold`` at ``hold_ramp_rate`` (N/s). A step
-from 300 N to 20 N let the motor pay out so fast that the wires went slack and then snapped taut again at
-~20 kgf; ramped at 1000 N/s they stay taut.
+inertia swung between its stops with 0-55 kgf snaps. A module entering safe hold under load does not drop to
+``T_hold`` at once: its reference starts at the tension the wire has and moves to ``T_hold`` at
+``hold_ramp_rate`` (N/s). A step from 300 N to 20 N let the motor pay out so fast that the wires went slack
+and then snapped taut again at ~20 kgf; ramped at 1000 N/s they stay taut.
 """
 
 import math
@@ -80,6 +80,7 @@ import numpy as np
 
 from . import muscle_kernel
 from .muscle_kernel import STATUS_DERATED, STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED
+
 _NO_CTRL = np.zeros(0)
 
 

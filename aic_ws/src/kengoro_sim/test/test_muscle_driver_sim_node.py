@@ -3,17 +3,17 @@
 import time
 
 import numpy as np
-from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
 import rclpy
+from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 
+from aic_common.constants import KGF
 from aic_common.stamps import ns_to_stamp
 from aic_interfaces.msg import MuscleCommand, MuscleState
 from kengoro_sim import muscle_driver_sim_node as sim_node_module
 from kengoro_sim.muscle_driver_sim_node import MuscleDriverSimNode
-from aic_common.constants import KGF
 
 
 def typed(data: bytes) -> MuscleState:

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
+from aic_common.constants import KGF
 from kengoro_description import load_description
 from kengoro_sim.muscle_module import STATUS_DERATED, STATUS_SAFE_HOLD, STATUS_TENSION_LIMITED, MuscleModules
 
-from aic_common.constants import KGF
 DT = 0.0005
 
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from kengoro_description import GeometricModel, load_description
 from aic_common.constants import KGF
+from kengoro_description import GeometricModel, load_description
 from kengoro_sim.simulation import MuscleRobotSim
 
 TICK = 0.002

@@ -25,10 +25,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from aic_interfaces.msg import MuscleState
 
 from aic_common.checks import validation_kernel
 from aic_common.stamps import stamp_to_ns
+from aic_interfaces.msg import MuscleState
 
 _min, _max = np.minimum.reduce, np.maximum.reduce
 

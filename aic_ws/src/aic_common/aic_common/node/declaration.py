@@ -2,12 +2,13 @@
 command line's number overrides read as the parameter's type; the ``lockstep`` parameter every node has."""
 
 import dataclasses
+from types import SimpleNamespace
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.parameter import Parameter
 
 from aic_common.constants import LOCKSTEP_DEFAULT
-from aic_common.node.parameters import ParameterSpec, declare_parameters
+from aic_common.node.parameters import FromDescription, ParameterSpec
 
 
 def _integer_override_as_double(node, name: str) -> None:
@@ -53,6 +54,22 @@ def declare(node, name: str, default, description: str, lower=None, upper=None, 
     if choices is not None and value not in choices:
         raise ValueError(f'parameter {name}={value!r} must be one of {choices}')
     return value
+
+
+
+def declare_parameters(node, table, description=None) -> SimpleNamespace:
+    """Declare every parameter of ``table`` on ``node``, in order, with ``declare``,
+    and return their values as attributes (``values.kp``). A ``FromDescription`` default or bound is taken
+    from ``description``, by default the node's own (``node.description``, a RobotNode's)."""
+    values = {}
+    for spec in table:
+        if description is None and any(isinstance(entry, FromDescription)
+                                       for entry in (spec.default, spec.lower, spec.upper)):
+            description = node.description
+        default, lower, upper = spec.resolved(description)
+        values[spec.name] = declare(node, spec.name, default, spec.description, lower, upper,
+                                    read_only=spec.read_only, choices=spec.choices)
+    return SimpleNamespace(**values)
 
 
 LOCKSTEP = ParameterSpec('lockstep', LOCKSTEP_DEFAULT, 'true: lockstep run ({effect}); false: real time.',

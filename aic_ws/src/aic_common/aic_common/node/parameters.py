@@ -2,8 +2,8 @@
 (``PARAMETERS``, a tuple of ``ParameterSpec``) of the parameters its constructor declares, in the order it
 declares them, and ``SHARED_PARAMETERS``, those the base classes and helpers declare for it
 (``aic_common.node.robot_node``: ``robot_model``, ``sched_priority``, ``cpu_affinity``, ``lockstep``,
-``polynomial_file``, ``model_update_period``). ``declare_parameters`` declares a table on a node through
-``aic_common.node.declaration.declare`` (descriptors, ranges, choices, read-only, the integer-for-double and
+``polynomial_file``, ``model_update_period``). ``aic_common.node.declaration.declare_parameters`` declares a
+table on a node through ``declare`` (descriptors, ranges, choices, read-only, the integer-for-double and
 number-for-string overrides) and returns the values; ``parameter_reference`` (aic_experiments) writes
 docs/parameters.md from the tables.
 
@@ -11,7 +11,6 @@ No rclpy here: the tables can be read (by the reference generator, by a test) wi
 """
 
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 
 @dataclass(frozen=True)
@@ -77,19 +76,3 @@ class ParameterSpec:
 def names(table) -> list:
     """The parameter names of a table, in order."""
     return [spec.name for spec in table]
-
-
-def declare_parameters(node, table, description=None) -> SimpleNamespace:
-    """Declare every parameter of ``table`` on ``node``, in order, with ``aic_common.node.declaration.declare``,
-    and return their values as attributes (``values.kp``). A ``FromDescription`` default or bound is taken
-    from ``description``, by default the node's own (``node.description``, a RobotNode's)."""
-    from aic_common.node.declaration import declare
-    values = {}
-    for spec in table:
-        if description is None and any(isinstance(entry, FromDescription)
-                                       for entry in (spec.default, spec.lower, spec.upper)):
-            description = node.description
-        default, lower, upper = spec.resolved(description)
-        values[spec.name] = declare(node, spec.name, default, spec.description, lower, upper,
-                                    read_only=spec.read_only, choices=spec.choices)
-    return SimpleNamespace(**values)

@@ -139,12 +139,12 @@ newest counts."""
 
 class TwinFilter:
     """Admits each message of a command topic once although our tools send each on the topic and on its
-    latched twin (``CommandPublisher``), so it reaches both subscriptions. A message is a twin (dropped) when the same serialized bytes arrived on the *other*
-    subscription within ``window`` s and were not yet matched; repeats on one subscription are always
-    admitted (a client may send the same command twice). The MessageInfo's sequence numbers would be exact,
-    but the EventsExecutor of these wheels fails on callbacks that take it ("null argument to internal
-    routine"). A wrong match needs identical bytes, stamp included: the same command again, so dropping it
-    changes nothing."""
+    latched twin (``CommandPublisher``), so it reaches both subscriptions. A message is a twin (dropped)
+    when the same serialized bytes arrived on the *other* subscription within ``window`` s and were not yet
+    matched; repeats on one subscription are always admitted (a client may send the same command twice). The
+    MessageInfo's sequence numbers would be exact, but the EventsExecutor of these wheels fails on callbacks
+    that take it ("null argument to internal routine"). A wrong match needs identical bytes, stamp included:
+    the same command again, so dropping it changes nothing."""
 
     def __init__(self, window: float = 5.0, capacity: int = 4096):
         self.window = window

@@ -26,19 +26,19 @@ The callbacks also take typed messages (tests drive them directly).
 
 import dataclasses
 
-from kengoro_description import load_description
-from kengoro_description.muscle_polynomial import load_or_fit
 from rclpy.node import Node
 
-from aic_common.wire.cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
-from aic_common.node.diagnostics import NodeDiagnostics
 from aic_common.checks.rejects import RejectCounter
-from aic_common.node.declaration import LOCKSTEP, declare_lockstep, lockstep_parameter
-from aic_common.timing.scheduling import apply_node_scheduling
-from aic_common.node.parameters import ParameterSpec, declare_parameters
-from aic_common.node.qos import control_publisher_qos, control_subscription_qos
-from aic_common.wire.sync import TickGate
 from aic_common.checks.validation import MuscleLimits, StampOrder
+from aic_common.node.declaration import LOCKSTEP, declare_lockstep, declare_parameters, lockstep_parameter
+from aic_common.node.diagnostics import NodeDiagnostics
+from aic_common.node.parameters import ParameterSpec
+from aic_common.node.qos import control_publisher_qos, control_subscription_qos
+from aic_common.timing.scheduling import apply_node_scheduling
+from aic_common.wire.cdr_codec import MESSAGE_TYPES, CdrDecoder, CdrEncoder, CdrError
+from aic_common.wire.sync import TickGate
+from kengoro_description import load_description
+from kengoro_description.muscle_polynomial import load_or_fit
 
 ROBOT_MODEL_DEFAULT = 'elbow'
 """The description a node loads when ``robot_model`` is not set: the paper's first experiment, the
@@ -136,12 +136,11 @@ class RobotNode(Node):
         (aic_common.node.model_updates): returns the ModelSchedule that says which model is in force at a tick,
         starting with ``polynomial``. ``on_decision()`` is called after each decision taken (a node in
         lockstep resumes the ticks it held back)."""
-        from aic_interfaces.msg import MuscleModel
-
+        from aic_common.checks.validation import MAX_MUSCLE_LENGTH, check_stamp
         from aic_common.node.model_updates import MODEL_TOPIC, ModelSchedule
         from aic_common.node.qos import COMMAND_QOS
         from aic_common.stamps import stamp_to_ns
-        from aic_common.checks.validation import MAX_MUSCLE_LENGTH, check_stamp
+        from aic_interfaces.msg import MuscleModel
         period = declare_parameters(self, (MODEL_UPDATE_PERIOD,)).model_update_period
         schedule = ModelSchedule(polynomial, period, getattr(self, 'lockstep', False), self.description.joint_lower,
                                  self.description.joint_upper, MAX_MUSCLE_LENGTH)

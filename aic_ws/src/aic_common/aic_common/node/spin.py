@@ -10,7 +10,6 @@ from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
-
 EXECUTOR_VARIABLE = 'AIC_EXECUTOR'
 """Environment variable choosing every node's executor: ``events`` (rclpy.experimental.EventsExecutor, in
 C++: no wait set rebuilt in Python per callback) or ``single`` (rclpy's SingleThreadedExecutor)."""

@@ -240,7 +240,6 @@ class CdrDecoder:
         string without its NUL or not UTF-8, another encoding)."""
         if not isinstance(data, bytes):
             data = bytes(data)  # views into a bytes object are read-only; a bytearray could change under them
-        size = len(data)
         self._need(data, 0, ENCAPSULATION_SIZE + _HEADER.size, 'the header')
         if data[:2] != ENCAPSULATION_CDR_LE:
             self._refuse(f'encapsulation {data[:2].hex()} is not CDR little endian (0001)')
