@@ -4,4 +4,4 @@
 antagonist_inhibition:
   ros__parameters:
     robot_model: elbow
-    # mode: jaic                # jaic (the paper's rule) | jaic_intent | jaic_load | jaic_ls | jaic_predict | maic | msc: docs/jaic_decision.md, docs/load_sharing.md
+    # mode: jaic                # jaic (the paper's rule) | jaic_intent | jaic_load | jaic_ls | jaic_ff | jaic_predict | maic | msc: docs/jaic_decision.md, docs/load_sharing.md

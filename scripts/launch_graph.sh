@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Start the AIC graph and keep it in the foreground until Ctrl-C / SIGTERM:
-#   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|jaic_predict|maic|msc|jsc [--mode realtime|lockstep]
+#   scripts/launch_graph.sh --model elbow --controller jaic|jaic_intent|jaic_load|jaic_ls|jaic_ff|jaic_predict|maic|msc|jsc [--mode realtime|lockstep]
 #                           [--record FILE.mcap] [--sim-param name:=value ...] [--recorder-param name:=value ...]
 #                           [--param name:=value ...] [--controller-param name:=value ...]
 #                           [--controller-remap from:=to ...] [--nodes LIST]
@@ -138,7 +138,7 @@ is_selected() { [[ -z $selected || $selected == *",$1,"* ]]; }
 needs_controller=0
 for name in "${controller_nodes[@]}"; do is_selected "$name" && needs_controller=1; done
 if ((needs_controller)) || [[ -n $controller ]]; then
-    case $controller in jaic|jaic_intent|jaic_load|jaic_ls|jaic_predict|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc or jsc" ;; esac
+    case $controller in jaic|jaic_intent|jaic_load|jaic_ls|jaic_ff|jaic_predict|maic|msc|jsc) ;; *) usage >&2; die "--controller must be jaic, jaic_intent, jaic_load, jaic_ls, jaic_ff, jaic_predict, maic, msc or jsc" ;; esac
 fi
 case $mode in realtime) lockstep=false ;; lockstep) lockstep=true ;; *) die "--mode must be realtime or lockstep" ;; esac
 

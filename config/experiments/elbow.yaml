@@ -2,7 +2,7 @@
 # elbow_pitch from 0 to -90 deg in -30 deg steps with each controller.
 name: elbow
 robot_model: elbow
-controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc, jsc]
+controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_ff, jaic_predict, maic, msc, jsc]
 
 # Sim time (s) with no target at the start: every muscle holds T_bias.
 settle_time: 1.0

@@ -3,7 +3,7 @@
 # elbow experiment (3 s move, 3 s rest).
 name: elbow_far
 robot_model: elbow
-controllers: [jaic, jaic_intent, jaic_load, jaic_predict, maic, msc]
+controllers: [jaic, jaic_intent, jaic_load, jaic_ff, jaic_predict, maic, msc]
 settle_time: 1.0
 target_period: 0.05
 motion:

@@ -5,7 +5,7 @@
 # rests hold the forearm against gravity; the extensions (to -35 deg) go the way gravity pulls.
 name: elbow_flex_extend
 robot_model: elbow
-controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc, jsc]
+controllers: [jaic, jaic_intent, jaic_load, jaic_ls, jaic_ff, jaic_predict, maic, msc, jsc]
 settle_time: 1.0
 target_period: 0.05
 motion:

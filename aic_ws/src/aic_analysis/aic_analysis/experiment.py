@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-CONTROLLERS = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_predict', 'maic', 'msc', 'jsc')
+CONTROLLERS = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_ff', 'jaic_predict', 'maic', 'msc', 'jsc')
 
 
 @dataclass(frozen=True)

@@ -137,7 +137,7 @@ def estimation_errors(estimate_t, estimate_names, estimate, truth_t, truth_names
     return result
 
 
-ROLE_MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_predict', 'maic')
+ROLE_MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_ff', 'jaic_predict', 'maic')
 """Controllers whose published s decides the roles (msc reports the jaic formula's s but decides nothing)."""
 
 

@@ -14,7 +14,8 @@ ELBOW = Path(__file__).resolve().parents[4] / 'config' / 'experiments' / 'elbow.
 def test_elbow_file():
     e = load_experiment(ELBOW)
     assert e.name == 'elbow' and e.robot_model == 'elbow'
-    assert e.controllers == ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_predict', 'maic', 'msc', 'jsc')
+    assert e.controllers == ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_ff', 'jaic_predict', 'maic', 'msc',
+                             'jsc')
     assert e.sim_parameters == {'model_error_scale': 1.0}
     assert e.duration == pytest.approx(1.0 + 3 * 6.0)
     assert [p.move_start for p in e.phases()] == pytest.approx([1.0, 7.0, 13.0])

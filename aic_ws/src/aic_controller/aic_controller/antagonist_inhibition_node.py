@@ -1,7 +1,7 @@
 """Node antagonist_inhibition: the AIC decision per tick.
 
 Inputs: /estimated_joint_states (primary, one update per stamp), /muscle_states (MAIC, whose s needs the
-lengths l, and jaic_ls, whose load sharing needs the lengths and temperatures: secondary, paired by stamp in
+lengths l, and jaic_ls and jaic_ff, whose load sharing needs the lengths and temperatures: secondary, paired by stamp in
 lockstep; the other modes do not subscribe), /target_posture
 (latched commands). Output: /muscle_stiffness (K, target length, s per muscle) with the stamp of the tick.
 
@@ -54,7 +54,7 @@ from kengoro_description import GeometricModel
 
 from .geometric_model_server_node import SERVICE
 from .inhibition import MODES, AntagonistInhibition
-from .load_sharing import module_capacity, shared_target_lengths
+from .load_sharing import holding_feed_forward, module_capacity, shared_target_lengths
 from .targets import TargetSchedule
 
 REQUEST_RETRY = 1.0
@@ -69,7 +69,8 @@ PARAMETERS = (
     ParameterSpec('mode', 'jaic', "jaic: joint-based AIC (the paper's rule), jaic_intent: JAIC with "
                   "the intended direction inside the estimate's uncertainty, jaic_load: JAIC with the direction "
                   "from the joint torque the move needs, gravity included, jaic_ls: JAIC with the load shared "
-                  "among the agonists (docs/load_sharing.md), jaic_predict: JAIC on the error predicted t_k / 2 "
+                  "among the agonists (docs/load_sharing.md), jaic_ff: jaic_ls with the model's holding torque fed "
+                  "forward (docs/load_sharing.md), jaic_predict: JAIC on the error predicted t_k / 2 "
                   "ahead (docs/jaic_decision.md), maic: muscle-based AIC, "
                   'msc: plain muscle stiffness control (k for every muscle)', read_only=True, choices=MODES),
     ParameterSpec('stiffness', PAPER_STIFFNESS,
@@ -111,9 +112,11 @@ class AntagonistInhibitionNode(TickNode):
         self.calibration_lengths = geometric_model.muscle_lengths(self.description.calibration_vector())
         # jaic_load's gravity: the model's link masses at the estimated posture.
         self.holding_torque = geometric_model.holding_torque if mode == 'jaic_load' else lambda theta: None
+        # jaic_ff's feed-forward: the same statics, given to the agonists through the load sharing.
+        self.feed_forward_statics = geometric_model.holding_torque if mode == 'jaic_ff' else None
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
                                                length_uncertainty, self.description.muscle_groups())
-        self.load_sharing = mode == 'jaic_ls'
+        self.load_sharing = mode in ('jaic_ls', 'jaic_ff')
         # jaic_predict decides on the estimate's velocity too: a non-finite one is refused like a position.
         self.estimate_fields = ('position', 'velocity') if mode == 'jaic_predict' else ('position',)
         self.stiffness = stiffness
@@ -130,9 +133,9 @@ class AntagonistInhibitionNode(TickNode):
         create_command_subscription(self, JointState, '/target_posture', self.on_target)
         self.tick_input(JointState, '/estimated_joint_states', self.on_estimate,
                         filled_fields=('position', 'velocity'))
-        # Only MAIC's s and jaic_ls's sharing read the muscle states; the other modes do not take
+        # Only MAIC's s and the sharing of jaic_ls and jaic_ff read the muscle states; the other modes do not take
         # /muscle_states at all (one 116-wide message a tick fewer to convert).
-        self.uses_lengths = mode in ('maic', 'jaic_ls')
+        self.uses_lengths = mode in ('maic', 'jaic_ls', 'jaic_ff')
         if self.uses_lengths:
             self.tick_input(MuscleState, '/muscle_states', self.on_muscle_states)
         # Wall-clock retry of requests sent before the server was up or lost: only latency depends on it.
@@ -260,8 +263,11 @@ class AntagonistInhibitionNode(TickNode):
             if self.load_sharing:
                 module = self.description.module
                 capacity = module_capacity(np.asarray(muscle_states.temperature, dtype=float), module)
+                feed_forward = None if self.feed_forward_statics is None else holding_feed_forward(
+                    jacobian, self.feed_forward_statics(theta), module.bias_tension)
                 target_lengths = shared_target_lengths(jacobian, stiffness, lengths, target_lengths, capacity,
-                                                       module.bias_tension, self.stiffness, self.groups)
+                                                       module.bias_tension, self.stiffness, self.groups,
+                                                       feed_forward)
         self.output.stiffness[:] = stiffness
         self.output.target_length[:] = target_lengths
         self.output.s[:] = s

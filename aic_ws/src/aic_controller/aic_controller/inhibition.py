@@ -29,6 +29,16 @@ rule. Why it exists: issue "the limb that moves with gravity".
 JAIC with load sharing (``jaic_ls``, ours, not the paper's): the paper's decision exactly; the node then
 shares each group's load among the agonists it left on (load_sharing.py, docs/load_sharing.md).
 
+JAIC with the holding torque fed forward (``jaic_ff``, ours, not the paper's): the decision of ``jaic_intent``
+(the paper's rule outside the estimate's uncertainty); the node then gives the agonists, shared as in
+``jaic_ls``, the torque that holds the estimated posture still by the model's statics on top of the stiffness
+law's (load_sharing.py, docs/load_sharing.md). Why it exists: the paper's law carries a load only by a
+stretch, and where the agonists' moment arms are small (the flexed elbow) or the load large (the pull-up)
+that stretch is a sag of tens of degrees. Why jaic_intent's decision: without the sag the estimate reaches
+and crosses its target at a rest, and the paper's rule reverses the roles at each crossing; at the elbow's
+flexion stop it swung the forearm between -110 and -144 deg (docs/load_sharing.md, "The holding torque fed
+forward").
+
 JAIC on the predicted error (``jaic_predict``, ours, not the paper's): the paper's s, with the error taken
 where it will be when a role change has taken effect: e + t_p de/dt, e = theta_target - theta, de/dt = the
 target's rate minus the estimate's velocity, t_p = t_k / 2 (a linear ramp started now has brought half of its
@@ -57,7 +67,7 @@ import numpy as np
 
 from aic_common.constants import MUSCLE_LENGTH_UNCERTAINTY, PAPER_STIFFNESS
 
-MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_predict', 'maic', 'msc')
+MODES = ('jaic', 'jaic_intent', 'jaic_load', 'jaic_ls', 'jaic_ff', 'jaic_predict', 'maic', 'msc')
 
 
 def joint_antagonist_value(jacobian, direction, previous_s):
@@ -204,7 +214,7 @@ class AntagonistInhibition:
         jacobian = np.asarray(jacobian, dtype=float)
         if self._blocks is None:
             self._blocks = self._group_blocks(len(theta))
-        intent = self.mode == 'jaic_intent'
+        intent = self.mode in ('jaic_intent', 'jaic_ff')
         load = self.mode == 'jaic_load'
         if load:
             if holding_torque is None:

@@ -109,6 +109,18 @@ def test_intent_band_from_the_length_uncertainty(elbow):
     assert s[0, brachialis] > 0
 
 
+def test_jaic_ff_decides_with_the_intended_direction(elbow):
+    """jaic_ff's roles are jaic_intent's: on the rest above (the estimate inside the band around the target
+    after a flexion) the brachialis stays the agonist on every tick, where the paper's rule flips it."""
+    description, polynomial = elbow
+    band = 1e-3 / np.max(np.abs(polynomial.jacobian(np.array([-np.pi / 2]))))
+    target = -np.pi / 2
+    targets = [target + 0.01, target] + [target] * 40
+    estimates = [target + 0.02, target + 0.01] + list(target + 0.8 * band * np.sin(np.arange(40)))
+    s = run_elbow(AntagonistInhibition(3, 'jaic_ff', K, 0.0, 1.0), polynomial, estimates, targets)
+    assert np.all(s[1:, description.muscle_names.index('brachialis')] < 0)
+
+
 def test_maic_rule():
     s = muscle_antagonist_value([0.20, 0.15, 0.30], [0.21, 0.15, 0.29])
     np.testing.assert_allclose(s, [-0.01, 0.0, 0.01])
