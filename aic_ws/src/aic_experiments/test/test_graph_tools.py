@@ -141,7 +141,8 @@ def test_launch_graph_stops_when_a_node_exits(tmp_path, fake_env):
 def test_launch_graph_rejects_bad_arguments(fake_env):
     result = subprocess.run([str(LAUNCHER), '--controller', 'pid'], env=fake_env, capture_output=True, text=True)
     assert result.returncode == 2
-    assert '--controller must be jaic, jaic_intent, jaic_load, jaic_ls, jaic_predict, maic, msc or jsc' in result.stderr
+    assert ('--controller must be jaic, jaic_intent, jaic_load, jaic_ls, jaic_ff, jaic_predict, maic, msc or jsc'
+            in result.stderr)
 
 
 def test_stop_kills_nodes_that_outlive_the_launcher():
