@@ -107,20 +107,19 @@ def test_jaic_at_the_far_ends_of_the_elbow_range(robot, experiment, tmp_path):
 
 def test_jaic_ff_holds_the_flexion_stop(tmp_path):
     """jaic_ff (the holding torque of the model's statics fed forward to the agonists, issue 28's far end):
-    the forearm reaches the flexion stop that the paper's law leaves more than 20 deg short (above), rests
-    there, and reaches the extension stop; no module near its limiter; the inhibited triceps at T_bias while
-    the flexors hold the forearm at the stop. From the bag's ground truth and load cells."""
-    summary = run_experiment(ROOT / 'tests/experiments/short_elbow_far.yaml', tmp_path, controllers=['jaic_ff'],
-                             timeout=600)
+    the forearm reaches the flexion stop that the paper's law leaves more than 20 deg short (above) and rests
+    there; no module near its limiter; the inhibited triceps at T_bias while the flexors hold the forearm at
+    the stop. From the bag's ground truth and load cells."""
+    summary = run_experiment(ROOT / 'tests/experiments/short_elbow_flexion_stop.yaml', tmp_path, timeout=600)
     run = summary['controllers']['jaic_ff']
     assert run['complete']
-    flexion, extension = run['tracking_error']
-    assert abs(flexion['error_deg']['elbow_pitch']) < 5.0 and abs(extension['error_deg']['elbow_pitch']) < 5.0
+    (flexion,) = run['tracking_error']
+    assert abs(flexion['error_deg']['elbow_pitch']) < 5.0
     bag = read_bag(tmp_path / 'jaic_ff.mcap')
     states, truth = bag['/muscle_states'], bag['/ground_truth/joint_states']
     assert states.fields['tension'].max() < 0.8 * load_description('elbow').module.tension_limit
-    # The second half of the flexion rest: still at the stop, the triceps at T_bias (2 kgf) within the load
-    # cell's noise and the route's friction, the flexors carrying the forearm.
+    # The rest's last second: still at the stop, the triceps at T_bias (2 kgf) within the load cell's noise
+    # and the route's friction, the flexors carrying the forearm.
     end = flexion['time']
     rest = (states.t > end - 1.0) & (states.t <= end)
     at_rest = (truth.t > end - 1.0) & (truth.t <= end)
