@@ -110,10 +110,10 @@ class AntagonistInhibitionNode(TickNode):
         self._learned_targets = (None, None, None)   # (model, target, its lengths): the last evaluated
         geometric_model = GeometricModel(self.description)
         self.calibration_lengths = geometric_model.muscle_lengths(self.description.calibration_vector())
-        # jaic_load's gravity: the model's link masses at the estimated posture.
-        self.holding_torque = geometric_model.holding_torque if mode == 'jaic_load' else lambda theta: None
-        # jaic_ff's feed-forward: the same statics, given to the agonists through the load sharing.
-        self.feed_forward_statics = geometric_model.holding_torque if mode == 'jaic_ff' else None
+        # The model's statics at the estimated posture (the description's link masses), once a tick for the
+        # modes that read them: jaic_load's direction, jaic_ff's feed-forward through the load sharing.
+        self.statics = geometric_model.holding_torque if mode in ('jaic_load', 'jaic_ff') else None
+        self.feeds_forward = mode == 'jaic_ff'
         self.inhibition = AntagonistInhibition(len(self.muscle_names), mode, stiffness, threshold, ramp_time,
                                                length_uncertainty, self.description.muscle_groups())
         self.load_sharing = mode in ('jaic_ls', 'jaic_ff')
@@ -256,15 +256,16 @@ class AntagonistInhibitionNode(TickNode):
             theta = np.asarray(estimate.position, dtype=float)
             lengths = None if muscle_states is None else np.asarray(muscle_states.length, dtype=float)
             jacobian = self.polynomial.jacobian(theta)
+            holding_torque = None if self.statics is None else self.statics(theta)
             stiffness, s = self.inhibition.update(dt, jacobian, theta, target.posture, lengths, target.data,
-                                                  self.holding_torque(theta), estimate.velocity)
+                                                  holding_torque, estimate.velocity)
             learned = self.targets_from_model and self.polynomial.learned is not None
             target_lengths = self.learned_target(target) if learned else target.data
             if self.load_sharing:
                 module = self.description.module
                 capacity = module_capacity(np.asarray(muscle_states.temperature, dtype=float), module)
-                feed_forward = None if self.feed_forward_statics is None else holding_feed_forward(
-                    jacobian, self.feed_forward_statics(theta), module.bias_tension)
+                feed_forward = holding_feed_forward(jacobian, holding_torque, module.bias_tension) \
+                    if self.feeds_forward else None
                 target_lengths = shared_target_lengths(jacobian, stiffness, lengths, target_lengths, capacity,
                                                        module.bias_tension, self.stiffness, self.groups,
                                                        feed_forward)
